@@ -1,0 +1,38 @@
+//! Command-line grammar (clap).
+
+use clap::{Parser, Subcommand};
+
+/// Modelling, steady motions and simulation of gliding robotic fish.
+///
+/// Quantities carry their unit: `30g`, `0.5cm`, `45deg`, `120s`, `0.3m/s`.
+#[derive(Debug, Parser)]
+#[command(name = "glidefish", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List, show and check vehicle files.
+    #[command(subcommand)]
+    Vehicle(VehicleCmd),
+    /// Simulate the 6-DOF model from an initial state under (scheduled) controls.
+    Simulate(crate::commands::simulate::SimulateArgs),
+}
+
+#[derive(Debug, Subcommand)]
+pub enum VehicleCmd {
+    /// List the built-in vehicles.
+    List,
+    /// Show a vehicle's parameters with units and provenance.
+    Show {
+        /// Built-in vehicle name or path to a vehicle TOML file.
+        vehicle: String,
+    },
+    /// Validate a vehicle file (exit code 2 with a message naming the field if it is wrong).
+    Check {
+        /// Path to a vehicle TOML file.
+        file: String,
+    },
+}

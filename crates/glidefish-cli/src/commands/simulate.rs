@@ -1,0 +1,250 @@
+//! `glidefish simulate`: integrate the 6-DOF model and write CSV and plots.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use glidefish::dynamics::{derived, Controls};
+use glidefish::sim::{ControlSchedule, InitialState, SimConfig, Simulator, StopReason, Trajectory};
+use glidefish::units::Dimension;
+
+use super::args::{positive_number, quantity};
+use super::scenario::{self, Scenario};
+use super::vehicle::resolve;
+use crate::error::{CliError, CliResult};
+use crate::render;
+
+/// Simulate a vehicle from an initial state under constant or scheduled controls.
+///
+/// Without a scenario file the run starts from the dissertation's spiral initial state
+/// (θ = −10°, φ = −10°, V = 0.3 m/s along the body, 0.1 rad/s about the vertical) with the
+/// controls given by the flags. A scenario file (TOML) can give schedules, the initial
+/// state, tolerances, stop rules and outputs; flags given on the command line override it.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Scenario file (TOML); see docs/scenario-file.md.
+    pub scenario: Option<PathBuf>,
+    /// Built-in vehicle name or vehicle file [default: miniature-glider].
+    #[arg(long)]
+    pub vehicle: Option<String>,
+    /// Excess mass m0, e.g. 30g (positive sinks) [default: 30g].
+    #[arg(long, allow_hyphen_values = true)]
+    pub m0: Option<String>,
+    /// Movable-mass position r_p1, e.g. 0.5cm [default: 0.5cm].
+    #[arg(long, allow_hyphen_values = true)]
+    pub rp1: Option<String>,
+    /// Tail angle δ, e.g. 45deg [default: 45deg].
+    #[arg(long, allow_hyphen_values = true)]
+    pub tail: Option<String>,
+    /// Simulated time, e.g. 120s [default: 120s].
+    #[arg(long)]
+    pub duration: Option<String>,
+    /// Output sample interval, e.g. 0.1s [default: 0.1s].
+    #[arg(long)]
+    pub sample: Option<String>,
+    /// Relative tolerance of the integrator [default: 1e-8].
+    #[arg(long)]
+    pub rtol: Option<String>,
+    /// Absolute tolerance of the integrator [default: 1e-10].
+    #[arg(long)]
+    pub atol: Option<String>,
+    /// Initial pitch θ, e.g. -10deg.
+    #[arg(long, allow_hyphen_values = true)]
+    pub theta0: Option<String>,
+    /// Initial roll φ, e.g. -10deg.
+    #[arg(long, allow_hyphen_values = true)]
+    pub phi0: Option<String>,
+    /// Initial speed along the body x axis, e.g. 0.3m/s.
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed0: Option<String>,
+    /// Initial angular rate about the inertial vertical, e.g. 0.1rad/s.
+    #[arg(long, allow_hyphen_values = true)]
+    pub yaw_rate0: Option<String>,
+    /// Stop when the depth reaches this value, e.g. 50m.
+    #[arg(long)]
+    pub depth_limit: Option<String>,
+    /// Stop when the vehicle comes back to the surface.
+    #[arg(long)]
+    pub stop_at_surface: bool,
+    /// CSV output file (every column names its unit); `-` for standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Figure: 3-D trajectory and time series (.svg or .png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Everything a run needs, resolved from scenario and flags.
+struct Run {
+    vehicle: glidefish::Vehicle,
+    init: InitialState,
+    schedule: ControlSchedule,
+    config: SimConfig,
+    out: Option<PathBuf>,
+    plot: Option<PathBuf>,
+}
+
+fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
+    let sc = match &a.scenario {
+        Some(p) => scenario::load(p)?,
+        None => Scenario::default(),
+    };
+    let vehicle = resolve(a.vehicle.as_deref().or(sc.vehicle.as_deref()).unwrap_or("miniature-glider"))?;
+
+    let mut schedule = sc.controls.clone().unwrap_or_else(|| {
+        ControlSchedule::constant(Controls::new(0.030, 0.005, 45f64.to_radians()))
+    });
+    if let Some(s) = &a.m0 {
+        schedule.m0 = glidefish::sim::Schedule::constant(quantity("--m0", s, Dimension::Mass)?);
+    }
+    if let Some(s) = &a.rp1 {
+        schedule.r_p1 = glidefish::sim::Schedule::constant(quantity("--rp1", s, Dimension::Length)?);
+    }
+    if let Some(s) = &a.tail {
+        schedule.tail = glidefish::sim::Schedule::constant(quantity("--tail", s, Dimension::Angle)?);
+    }
+    check_ranges(&vehicle, &schedule)?;
+
+    let mut init = sc.initial.unwrap_or_else(InitialState::dissertation_spiral_start);
+    if let Some(s) = &a.theta0 {
+        init.theta = quantity("--theta0", s, Dimension::Angle)?;
+    }
+    if let Some(s) = &a.phi0 {
+        init.phi = quantity("--phi0", s, Dimension::Angle)?;
+    }
+    if let Some(s) = &a.speed0 {
+        init.velocity = [quantity("--speed0", s, Dimension::Speed)?, 0.0, 0.0];
+    }
+    if a.yaw_rate0.is_some() || a.theta0.is_some() || a.phi0.is_some() {
+        // keep the rate about the vertical consistent with the (possibly new) attitude
+        let r = match &a.yaw_rate0 {
+            Some(s) => quantity("--yaw-rate0", s, Dimension::AngularRate)?,
+            None => scenario::vertical_rate_of(&init),
+        };
+        init.rate = scenario::rate_about_vertical(init.phi, init.theta, r);
+    }
+
+    let mut config = sc.config.clone().unwrap_or_default();
+    if let Some(s) = &a.duration {
+        config.duration = quantity("--duration", s, Dimension::Time)?;
+    }
+    if let Some(s) = &a.sample {
+        config.sample_interval = quantity("--sample", s, Dimension::Time)?;
+    }
+    if let Some(s) = &a.rtol {
+        config.integrator.rtol = positive_number("--rtol", s)?;
+    }
+    if let Some(s) = &a.atol {
+        config.integrator.atol = positive_number("--atol", s)?;
+    }
+    if let Some(s) = &a.depth_limit {
+        config.stop.depth_limit = Some(quantity("--depth-limit", s, Dimension::Length)?);
+    }
+    config.stop.surfacing |= a.stop_at_surface;
+    if !(config.duration > 0.0 && config.duration.is_finite()) {
+        return Err(CliError::bad(format!("duration: must be positive (got {} s)", config.duration)));
+    }
+    if !(config.sample_interval > 0.0) || config.duration / config.sample_interval > 1e8 {
+        return Err(CliError::bad(format!(
+            "sample interval: {} s gives too many samples for {} s (at most 1e8)",
+            config.sample_interval, config.duration
+        )));
+    }
+    Ok(Run {
+        vehicle,
+        init,
+        schedule,
+        config,
+        out: a.out.clone().or(sc.out),
+        plot: a.plot.clone().or(sc.plot),
+    })
+}
+
+/// Commands outside an actuator's range are bad input, not silently clamped.
+fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
+    let checks = [
+        ("m0", &s.m0, &v.actuators.m0, 1e3, "g"),
+        ("r_p1", &s.r_p1, &v.actuators.r_p1, 1e2, "cm"),
+        ("tail", &s.tail, &v.actuators.tail, 180.0 / std::f64::consts::PI, "deg"),
+    ];
+    for (name, sched, act, k, unit) in checks {
+        for &(t, u) in sched.knots() {
+            if u < act.min || u > act.max {
+                return Err(CliError::bad(format!(
+                    "{name}: {:.6}{unit} at t = {t} s is outside the actuator range of {} [{:.6}{unit}, {:.6}{unit}]",
+                    u * k,
+                    v.name,
+                    act.min * k,
+                    act.max * k
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+pub fn run(a: SimulateArgs) -> CliResult {
+    let run = resolve_run(&a)?;
+    let sim = Simulator::new(&run.vehicle);
+    let traj = sim
+        .simulate(&run.init, &run.schedule, &run.config)
+        .map_err(|e| CliError::failed(format!("{}: {e}", run.vehicle.name)))?;
+
+    match &run.out {
+        Some(p) if p.as_os_str() == "-" => {
+            print!("{}", render::csv::trajectory_csv(&traj));
+        }
+        Some(p) => render::write_atomic(p, render::csv::trajectory_csv(&traj).as_bytes())?,
+        None => {}
+    }
+    if let Some(p) = &run.plot {
+        let title = format!(
+            "{}: m0 = {:.1} g, r_p1 = {:.2} cm, tail = {:.1} deg",
+            run.vehicle.name,
+            run.schedule.m0.at(0.0) * 1e3,
+            run.schedule.r_p1.at(0.0) * 1e2,
+            run.schedule.tail.at(0.0).to_degrees()
+        );
+        render::plot::trajectory_figure(&traj, &title, p).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+    }
+    if !a.quiet {
+        eprint!("{}", summary(&run.vehicle.name, &traj, run.out.as_deref(), run.plot.as_deref()));
+    }
+    Ok(())
+}
+
+fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>) -> String {
+    let last = t.samples.last().expect("a trajectory has at least its initial sample");
+    let d = derived(&last.state);
+    let why = match t.stop {
+        StopReason::Duration => "duration reached".to_string(),
+        StopReason::DepthLimit { depth } => format!("depth limit {depth} m reached"),
+        StopReason::Surfaced => "surfaced".to_string(),
+    };
+    let mut s = format!(
+        "{name}: simulated {:.3} s ({why}); {} steps accepted, {} rejected, {} field evaluations\n\
+         final: depth {:.4} m, theta {:.4} deg, phi {:.4} deg, V {:.5} m/s, alpha {:.4} deg, beta {:.4} deg, yaw rate {:.5} rad/s\n",
+        last.t,
+        t.stats.accepted,
+        t.stats.rejected,
+        t.stats.evaluations,
+        last.state[2],
+        d.theta.to_degrees(),
+        d.phi.to_degrees(),
+        d.speed,
+        d.alpha.to_degrees(),
+        d.beta.to_degrees(),
+        d.yaw_rate
+    );
+    if let Some(p) = out {
+        if p.as_os_str() != "-" {
+            s += &format!("wrote {} ({} samples)\n", p.display(), t.samples.len());
+        }
+    }
+    if let Some(p) = plot {
+        s += &format!("wrote {}\n", p.display());
+    }
+    s
+}

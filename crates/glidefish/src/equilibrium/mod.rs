@@ -1,0 +1,57 @@
+//! Steady motions: glides in the sagittal plane (Chapter 4), spirals (Chapter 5), their
+//! inverse problems (§4.2, §8.3.1), and the Newton solver they share.
+
+pub mod glide;
+pub mod newton;
+pub mod spiral;
+
+pub use newton::{Damping, NewtonError, NewtonOptions, NewtonReport};
+
+/// Wrap an angle to (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    let mut x = a % (2.0 * PI);
+    if x > PI {
+        x -= 2.0 * PI;
+    } else if x <= -PI {
+        x += 2.0 * PI;
+    }
+    x
+}
+
+/// Which start led to a solution.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Start {
+    /// The dissertation's (or the module's documented) default guess.
+    DefaultGuess,
+    /// A guess the caller gave.
+    UserGuess,
+    /// Continuation from another equilibrium along a path in the controls.
+    Continuation { from: String, steps: usize },
+}
+
+impl std::fmt::Display for Start {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Start::DefaultGuess => f.write_str("default guess"),
+            Start::UserGuess => f.write_str("user guess"),
+            Start::Continuation { from, steps } => write!(f, "continuation from {from} in {steps} steps"),
+        }
+    }
+}
+
+/// Why a steady motion could not be found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum EquilibriumError {
+    #[error("invalid request: {0}")]
+    InvalidRequest(String),
+    #[error("{what}: {source}")]
+    Newton { what: String, source: NewtonError },
+    #[error("{what}: Newton converged to a non-physical root ({why}) at {x:?}")]
+    NonPhysical { what: String, why: String, x: Vec<f64> },
+    #[error("{what}: every start failed: {}", attempts.join("; "))]
+    AllStartsFailed { what: String, attempts: Vec<String> },
+    #[error("requested glide angle {requested_deg:.3}° is outside the admissible range: |glide angle| must lie in [{min_deg:.3}°, 90°) for this vehicle (best lift-to-drag ratio {best_lift_to_drag:.3} at α = {alpha_best_deg:.3}°)")]
+    GlideAngleUnreachable { requested_deg: f64, min_deg: f64, best_lift_to_drag: f64, alpha_best_deg: f64 },
+}

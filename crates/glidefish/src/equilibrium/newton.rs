@@ -1,0 +1,269 @@
+//! Newton's method with exact (AD) Jacobians, optional damping, and full diagnostics.
+//!
+//! A [`System`] gives the residual generically over the scalar, so the Jacobian comes from
+//! forward-mode automatic differentiation. [`solve`] returns a [`NewtonReport`] (solution,
+//! iterations, residual norm, Jacobian condition number) or a [`NewtonError`] that says
+//! which limit was hit and where the iteration stopped. Never a silent wrong number.
+
+use nalgebra::{SMatrix, SVector};
+use num_dual::{jacobian, DualSVec64};
+
+use crate::scalar::Scalar;
+
+/// A square nonlinear system f(x) = 0 in N unknowns.
+pub trait System<const N: usize> {
+    /// The residual, for any scalar (f64 or dual numbers).
+    fn residual<T: Scalar>(&self, x: &[T; N]) -> [T; N];
+    /// Map an iterate to its canonical representative (e.g. wrap angles); default: none.
+    fn normalise(&self, _x: &mut [f64; N]) {}
+}
+
+/// How to take steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Damping {
+    /// The plain Newton step, always λ = 1 (as in the dissertation, eq 5.16).
+    None,
+    /// Backtracking line search on ½‖f‖² (Armijo condition), λ halved down to 2⁻¹⁰.
+    LineSearch,
+}
+
+/// Settings of a Newton solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonOptions {
+    pub max_iterations: usize,
+    /// Converged when ‖f‖∞ ≤ this (in the residual's units).
+    pub residual_tolerance: f64,
+    pub damping: Damping,
+    /// A Jacobian whose estimated condition number exceeds this is treated as singular.
+    pub max_condition: f64,
+}
+
+impl Default for NewtonOptions {
+    fn default() -> Self {
+        NewtonOptions { max_iterations: 60, residual_tolerance: 1e-11, damping: Damping::LineSearch, max_condition: 1e13 }
+    }
+}
+
+/// A converged solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonReport<const N: usize> {
+    pub x: [f64; N],
+    pub iterations: usize,
+    /// ‖f(x)‖∞ at the solution.
+    pub residual_norm: f64,
+    /// 2-norm condition number of the Jacobian at the solution (from its singular values).
+    pub jacobian_condition: f64,
+    /// Number of steps the line search shortened.
+    pub damped_steps: usize,
+}
+
+/// A failed solve, with where it stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum NewtonError {
+    #[error("Newton did not converge in {iterations} iterations: residual ‖f‖∞ = {residual_norm:.3e} at x = {x:?}")]
+    MaxIterations { iterations: usize, residual_norm: f64, x: Vec<f64> },
+    #[error("singular Jacobian at iteration {iteration} (condition ≈ {condition:.3e}) at x = {x:?}")]
+    SingularJacobian { iteration: usize, condition: f64, x: Vec<f64> },
+    #[error("line search failed at iteration {iteration}: no step along the Newton direction reduces ‖f‖ (= {residual_norm:.3e}) at x = {x:?}")]
+    LineSearchFailed { iteration: usize, residual_norm: f64, x: Vec<f64> },
+    #[error("non-finite residual at iteration {iteration} at x = {x:?}")]
+    NonFinite { iteration: usize, x: Vec<f64> },
+}
+
+impl NewtonError {
+    /// The iterate where the solve stopped.
+    pub fn last_iterate(&self) -> &[f64] {
+        match self {
+            NewtonError::MaxIterations { x, .. }
+            | NewtonError::SingularJacobian { x, .. }
+            | NewtonError::LineSearchFailed { x, .. }
+            | NewtonError::NonFinite { x, .. } => x,
+        }
+    }
+}
+
+/// Residual and exact Jacobian at x.
+pub fn residual_and_jacobian<const N: usize, S: System<N>>(s: &S, x: &[f64; N]) -> ([f64; N], SMatrix<f64, N, N>) {
+    let (f, j) = jacobian(
+        |xd: SVector<DualSVec64<N>, N>| {
+            let a: [DualSVec64<N>; N] = xd.into();
+            SVector::from(s.residual(&a))
+        },
+        &SVector::from(*x),
+    );
+    (f.into(), j)
+}
+
+fn inf_norm<const N: usize>(f: &[f64; N]) -> f64 {
+    f.iter().fold(0.0, |m, v| if v.is_nan() { f64::NAN } else { m.max(v.abs()) })
+}
+
+fn half_sq<const N: usize>(f: &[f64; N]) -> f64 {
+    0.5 * f.iter().map(|v| v * v).sum::<f64>()
+}
+
+/// Solve `a x = b` by LU with partial pivoting on the stack; `None` if a pivot vanishes.
+pub fn lu_solve<const N: usize>(a: &SMatrix<f64, N, N>, b: &SVector<f64, N>) -> Option<SVector<f64, N>> {
+    let mut m = *a;
+    let mut x = *b;
+    let scale = m.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    if !(scale > 0.0) || !scale.is_finite() {
+        return None;
+    }
+    for col in 0..N {
+        let mut p = col;
+        for r in col + 1..N {
+            if m[(r, col)].abs() > m[(p, col)].abs() {
+                p = r;
+            }
+        }
+        if m[(p, col)].abs() <= 1e-300_f64.max(scale * f64::EPSILON * 1e-3) {
+            return None;
+        }
+        if p != col {
+            m.swap_rows(p, col);
+            x.swap_rows(p, col);
+        }
+        let piv = m[(col, col)];
+        for r in col + 1..N {
+            let f = m[(r, col)] / piv;
+            if f != 0.0 {
+                for cc in col..N {
+                    m[(r, cc)] -= f * m[(col, cc)];
+                }
+                x[r] -= f * x[col];
+            }
+        }
+    }
+    for r in (0..N).rev() {
+        let mut s = x[r];
+        for cc in r + 1..N {
+            s -= m[(r, cc)] * x[cc];
+        }
+        x[r] = s / m[(r, r)];
+    }
+    Some(x)
+}
+
+/// Condition number of a square matrix from its singular values.
+pub fn condition_number<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
+    let d = nalgebra::DMatrix::from_fn(N, N, |r, c| j[(r, c)]);
+    let sv = d.svd_unordered(false, false).singular_values;
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for s in sv.iter() {
+        lo = lo.min(*s);
+        hi = hi.max(*s);
+    }
+    if lo == 0.0 {
+        f64::INFINITY
+    } else {
+        hi / lo
+    }
+}
+
+/// Solve f(x) = 0 from x0.
+pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOptions) -> Result<NewtonReport<N>, NewtonError> {
+    let mut x = x0;
+    s.normalise(&mut x);
+    let mut damped = 0;
+    for it in 0..=o.max_iterations {
+        let (f, j) = residual_and_jacobian(s, &x);
+        let fnorm = inf_norm(&f);
+        if !fnorm.is_finite() {
+            return Err(NewtonError::NonFinite { iteration: it, x: x.to_vec() });
+        }
+        if fnorm <= o.residual_tolerance {
+            let cond = condition_number(&j);
+            if cond > o.max_condition {
+                return Err(NewtonError::SingularJacobian { iteration: it, condition: cond, x: x.to_vec() });
+            }
+            return Ok(NewtonReport { x, iterations: it, residual_norm: fnorm, jacobian_condition: cond, damped_steps: damped });
+        }
+        if it == o.max_iterations {
+            return Err(NewtonError::MaxIterations { iterations: it, residual_norm: fnorm, x: x.to_vec() });
+        }
+        let rhs = -SVector::from(f);
+        let dx = match lu_solve(&j, &rhs) {
+            Some(d) if d.iter().all(|v| v.is_finite()) => d,
+            _ => {
+                return Err(NewtonError::SingularJacobian { iteration: it, condition: condition_number(&j), x: x.to_vec() })
+            }
+        };
+        match o.damping {
+            Damping::None => {
+                for i in 0..N {
+                    x[i] += dx[i];
+                }
+                s.normalise(&mut x);
+            }
+            Damping::LineSearch => {
+                let phi0 = half_sq(&f);
+                let mut lambda = 1.0;
+                loop {
+                    let mut xt = x;
+                    for i in 0..N {
+                        xt[i] += lambda * dx[i];
+                    }
+                    let ft = s.residual(&xt);
+                    let phi = half_sq(&ft);
+                    // Armijo: directional derivative of ½‖f‖² along the Newton step is −‖f‖².
+                    if phi.is_finite() && phi <= phi0 * (1.0 - 2.0 * 1e-4 * lambda) {
+                        x = xt;
+                        s.normalise(&mut x);
+                        break;
+                    }
+                    lambda *= 0.5;
+                    if lambda < 1.0 / 1024.0 {
+                        return Err(NewtonError::LineSearchFailed { iteration: it, residual_norm: fnorm, x: x.to_vec() });
+                    }
+                }
+                if lambda < 1.0 {
+                    damped += 1;
+                }
+            }
+        }
+    }
+    unreachable!("the loop returns at it == max_iterations")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Circle;
+    impl System<2> for Circle {
+        fn residual<T: Scalar>(&self, x: &[T; 2]) -> [T; 2] {
+            [x[0] * x[0] + x[1] * x[1] - 4.0, x[0] - x[1]]
+        }
+    }
+
+    #[test]
+    fn converges_quadratically_and_reports() {
+        let r = solve(&Circle, [3.0, 1.0], &NewtonOptions::default()).unwrap();
+        let s = 2f64.sqrt();
+        assert!((r.x[0] - s).abs() < 1e-12 && (r.x[1] - s).abs() < 1e-12);
+        assert!(r.iterations <= 8 && r.residual_norm <= 1e-11 && r.jacobian_condition.is_finite());
+    }
+
+    #[test]
+    fn singular_start_is_an_error() {
+        let e = solve(&Circle, [0.0, 0.0], &NewtonOptions::default()).unwrap_err();
+        assert!(matches!(e, NewtonError::SingularJacobian { iteration: 0, .. }), "{e}");
+    }
+
+    struct NoRoot;
+    impl System<1> for NoRoot {
+        fn residual<T: Scalar>(&self, x: &[T; 1]) -> [T; 1] {
+            [x[0] * x[0] + 1.0]
+        }
+    }
+
+    #[test]
+    fn no_root_fails_with_a_reason() {
+        let e = solve(&NoRoot, [0.5], &NewtonOptions::default()).unwrap_err();
+        assert!(matches!(e, NewtonError::LineSearchFailed { .. } | NewtonError::SingularJacobian { .. } | NewtonError::MaxIterations { .. }));
+        let o = NewtonOptions { damping: Damping::None, max_iterations: 20, ..Default::default() };
+        assert!(solve(&NoRoot, [0.5], &o).is_err());
+    }
+}

@@ -1,0 +1,1272 @@
+//! Quantities with explicit units.
+//!
+//! Vehicle files and the command line write every dimensional number with its unit
+//! (`"3.88 kg"`, `30g`, `0.5cm`, `45deg`, `"-0.1 m*s/rad"`); the library works in SI.
+//! [`parse_quantity`] reads such a text for an expected [`Dimension`] and returns the SI value;
+//! [`format_si`] writes an SI value back with its unit.
+//!
+//! A unit is a product of powers of the symbols below, written with `*`, `·`, spaces or `/`,
+//! exponents as `^2`, `^-1`, `²`, `⁻¹` or a trailing digit (`m2`), and parentheses
+//! (`kg/(m*rad^2)`). A leading `/` or `1/` means "per" (`/rad`, `1/m`).
+//!
+//! | symbol | meaning | SI factor |
+//! |---|---|---|
+//! | `kg`, `g`, `mg` | kilogram, gram, milligram | 1, 1e-3, 1e-6 kg |
+//! | `m`, `cm`, `mm`, `km` | metre, centimetre, millimetre, kilometre | 1, 1e-2, 1e-3, 1e3 m |
+//! | `s`, `ms`, `min`, `h` | second, millisecond, minute, hour | 1, 1e-3, 60, 3600 s |
+//! | `rad`, `deg` (`°`) | radian, degree | 1, π/180 rad |
+//! | `N` | newton | 1 kg·m/s² |
+//!
+//! Angles are a dimension of their own: `rad/s` is an angular rate, `m/s` a speed, and a
+//! coefficient "per radian" must say `1/rad`. So a value is accepted exactly when its unit
+//! reduces to the same powers of kg, m, s and rad as the expected dimension; anything else is
+//! an error naming what was given and what is allowed. Note that `ms` is a millisecond: a
+//! metre-second is `m*s` (or `m s`).
+//!
+//! ```
+//! use glidefish::units::{parse_quantity, Dimension};
+//! assert_eq!(parse_quantity("30g", Dimension::Mass).unwrap(), 0.03);
+//! assert!((parse_quantity("45deg", Dimension::Angle).unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+//! assert_eq!(parse_quantity("-2 rad⁻¹", Dimension::PerRad).unwrap(), -2.0);
+//! assert!(parse_quantity("30", Dimension::Mass).is_err()); // a mass needs its unit
+//! ```
+
+use std::f64::consts::PI;
+use std::fmt;
+
+/// Powers of the base units kg, m, s, rad.
+type Signature = [i32; 4];
+
+/// Index of the metre in a [`Signature`].
+const METRE: usize = 1;
+
+/// The kind of quantity a number stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dimension {
+    /// A pure number (drag coefficient C_D0, ...).
+    Dimensionless,
+    /// kg.
+    Mass,
+    /// m.
+    Length,
+    /// s.
+    Time,
+    /// rad.
+    Angle,
+    /// m/s.
+    Speed,
+    /// rad/s.
+    AngularRate,
+    /// kg/s (pumping rate of the excess mass).
+    MassRate,
+    /// m/s² (gravity).
+    Acceleration,
+    /// kg/m³.
+    Density,
+    /// m² (characteristic area S).
+    Area,
+    /// kg·m² (moments of inertia).
+    Inertia,
+    /// kg·m (point mass times its position, m_w·r_w).
+    MassLength,
+    /// 1/rad (C_L^α, C_S^β, ...).
+    PerRad,
+    /// 1/rad² (C_D^α, C_D^δ).
+    PerRad2,
+    /// m/rad (dimensionless-form moment slopes C_MP^α, C_MR^β, ...).
+    LengthPerRad,
+    /// m·s/rad (dimensionless-form rotational damping K_q).
+    LengthTimePerRad,
+    /// kg/m (dimensional force coefficients K_D0, K_L0).
+    MassPerLength,
+    /// kg/(m·rad) (K_Lα, K_Sβ, K_Sδ).
+    MassPerLengthPerRad,
+    /// kg/(m·rad²) (K_Dα, K_Dδ).
+    MassPerLengthPerRad2,
+    /// kg, as a moment coefficient N·m/(m/s)² (K_M0).
+    MassMoment,
+    /// kg/rad (K_MPα, K_MRβ, K_MYβ, K_MYδ).
+    MassPerRad,
+    /// kg·s/rad (dimensional rotational damping K_q).
+    MassTimePerRad,
+    /// 1/m (curvature, torsion).
+    PerLength,
+}
+
+impl Dimension {
+    /// Every dimension, in declaration order.
+    pub const ALL: [Dimension; 24] = [
+        Dimension::Dimensionless,
+        Dimension::Mass,
+        Dimension::Length,
+        Dimension::Time,
+        Dimension::Angle,
+        Dimension::Speed,
+        Dimension::AngularRate,
+        Dimension::MassRate,
+        Dimension::Acceleration,
+        Dimension::Density,
+        Dimension::Area,
+        Dimension::Inertia,
+        Dimension::MassLength,
+        Dimension::PerRad,
+        Dimension::PerRad2,
+        Dimension::LengthPerRad,
+        Dimension::LengthTimePerRad,
+        Dimension::MassPerLength,
+        Dimension::MassPerLengthPerRad,
+        Dimension::MassPerLengthPerRad2,
+        Dimension::MassMoment,
+        Dimension::MassPerRad,
+        Dimension::MassTimePerRad,
+        Dimension::PerLength,
+    ];
+
+    /// The SI unit, in a spelling that [`parse_quantity`] accepts ("" for dimensionless).
+    pub fn si_unit(self) -> &'static str {
+        use Dimension::*;
+        match self {
+            Dimensionless => "",
+            Mass => "kg",
+            Length => "m",
+            Time => "s",
+            Angle => "rad",
+            Speed => "m/s",
+            AngularRate => "rad/s",
+            MassRate => "kg/s",
+            Acceleration => "m/s^2",
+            Density => "kg/m^3",
+            Area => "m^2",
+            Inertia => "kg*m^2",
+            MassLength => "kg*m",
+            PerRad => "1/rad",
+            PerRad2 => "1/rad^2",
+            LengthPerRad => "m/rad",
+            LengthTimePerRad => "m*s/rad",
+            MassPerLength => "kg/m",
+            MassPerLengthPerRad => "kg/m/rad",
+            MassPerLengthPerRad2 => "kg/m/rad^2",
+            MassMoment => "kg",
+            MassPerRad => "kg/rad",
+            MassTimePerRad => "kg*s/rad",
+            PerLength => "1/m",
+        }
+    }
+
+    /// The usual spellings of units for this dimension (the first is SI). Any other spelling
+    /// that reduces to the same powers of kg, m, s and rad is accepted as well.
+    pub fn accepted(self) -> &'static [&'static str] {
+        use Dimension::*;
+        match self {
+            Dimensionless => &["(no unit)", "1"],
+            Mass => &["kg", "g", "mg"],
+            Length => &["m", "cm", "mm"],
+            Time => &["s", "ms", "min"],
+            Angle => &["rad", "deg"],
+            Speed => &["m/s", "cm/s", "mm/s"],
+            AngularRate => &["rad/s", "deg/s"],
+            MassRate => &["kg/s", "g/s"],
+            Acceleration => &["m/s^2"],
+            Density => &["kg/m^3", "g/cm^3"],
+            Area => &["m^2", "cm^2"],
+            Inertia => &["kg*m^2", "g*cm^2"],
+            MassLength => &["kg*m", "g*cm"],
+            PerRad => &["1/rad", "rad^-1", "1/deg"],
+            PerRad2 => &["1/rad^2", "rad^-2"],
+            LengthPerRad => &["m/rad", "cm/rad"],
+            LengthTimePerRad => &["m*s/rad"],
+            MassPerLength => &["kg/m"],
+            MassPerLengthPerRad => &["kg/m/rad"],
+            MassPerLengthPerRad2 => &["kg/m/rad^2"],
+            MassMoment => &["kg", "N*m*s^2/m^2"],
+            MassPerRad => &["kg/rad"],
+            MassTimePerRad => &["kg*s/rad"],
+            PerLength => &["1/m", "1/cm"],
+        }
+    }
+
+    /// A short description for messages ("mass", "angular rate", ...).
+    pub fn name(self) -> &'static str {
+        use Dimension::*;
+        match self {
+            Dimensionless => "dimensionless number",
+            Mass => "mass",
+            Length => "length",
+            Time => "time",
+            Angle => "angle",
+            Speed => "speed",
+            AngularRate => "angular rate",
+            MassRate => "mass rate",
+            Acceleration => "acceleration",
+            Density => "density",
+            Area => "area",
+            Inertia => "moment of inertia",
+            MassLength => "mass times length",
+            PerRad => "coefficient per radian",
+            PerRad2 => "coefficient per radian squared",
+            LengthPerRad => "length per radian",
+            LengthTimePerRad => "length times time per radian",
+            MassPerLength => "mass per length",
+            MassPerLengthPerRad => "mass per length per radian",
+            MassPerLengthPerRad2 => "mass per length per radian squared",
+            MassMoment => "moment coefficient (N*m per (m/s)^2)",
+            MassPerRad => "mass per radian",
+            MassTimePerRad => "mass times time per radian",
+            PerLength => "curvature (per length)",
+        }
+    }
+
+    /// "a mass", "an angle".
+    fn with_article(self) -> String {
+        let name = self.name();
+        let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
+        format!("{article} {name}")
+    }
+
+    fn signature(self) -> Signature {
+        use Dimension::*;
+        match self {
+            Dimensionless => [0, 0, 0, 0],
+            Mass | MassMoment => [1, 0, 0, 0],
+            Length => [0, 1, 0, 0],
+            Time => [0, 0, 1, 0],
+            Angle => [0, 0, 0, 1],
+            Speed => [0, 1, -1, 0],
+            AngularRate => [0, 0, -1, 1],
+            MassRate => [1, 0, -1, 0],
+            Acceleration => [0, 1, -2, 0],
+            Density => [1, -3, 0, 0],
+            Area => [0, 2, 0, 0],
+            Inertia => [1, 2, 0, 0],
+            MassLength => [1, 1, 0, 0],
+            PerRad => [0, 0, 0, -1],
+            PerRad2 => [0, 0, 0, -2],
+            LengthPerRad => [0, 1, 0, -1],
+            LengthTimePerRad => [0, 1, 1, -1],
+            MassPerLength => [1, -1, 0, 0],
+            MassPerLengthPerRad => [1, -1, 0, -1],
+            MassPerLengthPerRad2 => [1, -1, 0, -2],
+            MassPerRad => [1, 0, 0, -1],
+            MassTimePerRad => [1, 0, 1, -1],
+            PerLength => [0, -1, 0, 0],
+        }
+    }
+
+    fn from_signature(sig: Signature) -> Option<Dimension> {
+        Dimension::ALL
+            .iter()
+            .copied()
+            .find(|d| d.signature() == sig)
+    }
+
+    /// The accepted spellings joined for a message: "kg, g, mg".
+    fn accepted_list(self) -> String {
+        self.accepted().join(", ")
+    }
+
+    /// An example of a well-formed value, for messages.
+    fn example(self, number: &str) -> String {
+        let number = if number.is_empty() { "1" } else { number };
+        match self {
+            Dimension::Dimensionless => number.to_string(),
+            _ => format!("{number} {}", self.accepted()[0]),
+        }
+    }
+}
+
+impl fmt::Display for Dimension {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Why a quantity could not be read. Every message quotes the text and says what is allowed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum UnitError {
+    /// Nothing was written.
+    #[error("empty value; {} is written like \"{}\"", .expected.with_article(), .expected.example(""))]
+    Empty { expected: Dimension },
+    /// The text does not start with a number.
+    #[error("\"{text}\" is not a number with a unit; {} is written like \"{}\"", .expected.with_article(), .expected.example(""))]
+    NotANumber { text: String, expected: Dimension },
+    /// The number is NaN or infinite (or overflows once converted to SI).
+    #[error("\"{text}\" is not a finite number")]
+    NonFinite { text: String },
+    /// A dimensional quantity was written without its unit.
+    #[error("\"{text}\" has no unit; {} (e.g. \"{}\")", needs(*.expected), .expected.example(.text))]
+    MissingUnit { text: String, expected: Dimension },
+    /// The unit contains a symbol that is not a unit.
+    #[error("\"{text}\": unknown unit \"{symbol}\"; {}", needs(*.expected))]
+    UnknownUnit {
+        text: String,
+        symbol: String,
+        expected: Dimension,
+    },
+    /// The unit is not well formed (unbalanced parentheses, dangling operator, ...).
+    #[error("\"{text}\": cannot read the unit \"{unit}\" ({reason}); {}", needs(*.expected))]
+    MalformedUnit {
+        text: String,
+        unit: String,
+        reason: String,
+        expected: Dimension,
+    },
+    /// The unit is a unit, but of another kind of quantity.
+    #[error("\"{text}\": \"{unit}\" is {found}, but {}{}", needs(*.expected), ms_hint(.unit, *.expected))]
+    WrongUnit {
+        text: String,
+        unit: String,
+        /// What the given unit measures ("a length unit", "a unit of kg·m^-1").
+        found: String,
+        expected: Dimension,
+    },
+}
+
+/// "a mass needs one of: kg, g, mg" / "a dimensionless number takes no unit (or "1")".
+fn needs(d: Dimension) -> String {
+    match d {
+        Dimension::Dimensionless => format!("{} takes no unit (or \"1\")", d.with_article()),
+        _ => format!("{} needs one of: {}", d.with_article(), d.accepted_list()),
+    }
+}
+
+fn ms_hint(unit: &str, expected: Dimension) -> &'static str {
+    let has_ms = unit
+        .split(|c: char| !c.is_ascii_alphabetic())
+        .any(|w| w == "ms");
+    if has_ms && expected.signature()[METRE] != 0 {
+        " (\"ms\" is a millisecond; write \"m*s\" for metre-seconds)"
+    } else {
+        ""
+    }
+}
+
+/// Read `text` as a number followed by a unit of dimension `dim`; return the SI value.
+///
+/// The number and the unit may be separated by spaces or not (`30g`, `30 g`). Unicode
+/// spellings (`·`, `²`, `³`, `⁻¹`, `°`, the minus sign `−`) are accepted. A dimensionless
+/// quantity takes no unit (or `1`). Never panics.
+pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
+    let norm = normalise(text);
+    let trimmed = norm.trim();
+    if trimmed.is_empty() {
+        return Err(UnitError::Empty { expected: dim });
+    }
+    let (number_text, unit_text) = split_number(trimmed);
+    if number_text.is_empty() {
+        let lower = trimmed.to_ascii_lowercase();
+        let word = lower.trim_start_matches(['+', '-']);
+        if word.starts_with("nan") || word.starts_with("inf") {
+            return Err(UnitError::NonFinite {
+                text: text.trim().to_string(),
+            });
+        }
+        return Err(UnitError::NotANumber {
+            text: text.trim().to_string(),
+            expected: dim,
+        });
+    }
+    let number: f64 = match number_text.parse() {
+        Ok(x) => x,
+        Err(_) => {
+            return Err(UnitError::NotANumber {
+                text: text.trim().to_string(),
+                expected: dim,
+            })
+        }
+    };
+    if !number.is_finite() {
+        return Err(UnitError::NonFinite {
+            text: text.trim().to_string(),
+        });
+    }
+    let unit = unit_text.trim();
+    let (factor, sig) = if unit.is_empty() {
+        if dim != Dimension::Dimensionless {
+            return Err(UnitError::MissingUnit {
+                text: text.trim().to_string(),
+                expected: dim,
+            });
+        }
+        (1.0, [0; 4])
+    } else {
+        match parse_unit(unit) {
+            Ok(u) => u,
+            Err(UnitSyntax::UnknownSymbol(symbol)) => {
+                return Err(UnitError::UnknownUnit {
+                    text: text.trim().to_string(),
+                    symbol,
+                    expected: dim,
+                })
+            }
+            Err(UnitSyntax::Malformed(reason)) => {
+                return Err(UnitError::MalformedUnit {
+                    text: text.trim().to_string(),
+                    unit: unit.to_string(),
+                    reason,
+                    expected: dim,
+                })
+            }
+        }
+    };
+    if sig != dim.signature() {
+        return Err(UnitError::WrongUnit {
+            text: text.trim().to_string(),
+            unit: unit.to_string(),
+            found: describe_signature(sig),
+            expected: dim,
+        });
+    }
+    let value = number * factor;
+    if !value.is_finite() {
+        return Err(UnitError::NonFinite {
+            text: text.trim().to_string(),
+        });
+    }
+    Ok(value)
+}
+
+/// Write an SI value with its unit, to 6 significant digits: `format_si(0.012, Area)` is
+/// `"0.012 m^2"`. The result is accepted by [`parse_quantity`].
+pub fn format_si(value: f64, dim: Dimension) -> String {
+    let number = format_number(value);
+    let unit = dim.si_unit();
+    if unit.is_empty() {
+        number
+    } else {
+        format!("{number} {unit}")
+    }
+}
+
+/// A number to 6 significant digits without trailing zeros; scientific notation outside
+/// 1e-4 ≤ |x| < 1e6.
+pub fn format_number(value: f64) -> String {
+    if !value.is_finite() {
+        return format!("{value}");
+    }
+    if value == 0.0 {
+        return "0".to_string();
+    }
+    let magnitude = value.abs();
+    if (1e-4..1e6).contains(&magnitude) {
+        let exponent = magnitude.log10().floor() as i32;
+        let decimals = (5 - exponent).clamp(0, 12) as usize;
+        let s = format!("{value:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        };
+        if s == "-0" {
+            "0".to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{value:.5e}");
+        match s.split_once('e') {
+            Some((mantissa, exp)) => {
+                let mantissa = if mantissa.contains('.') {
+                    mantissa.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    mantissa
+                };
+                format!("{mantissa}e{exp}")
+            }
+            None => s,
+        }
+    }
+}
+
+/// Describe a unit's powers for a message: "a length unit", "a unit of kg*m^-1*s^2".
+fn describe_signature(sig: Signature) -> String {
+    match Dimension::from_signature(sig) {
+        Some(Dimension::Dimensionless) => "dimensionless".to_string(),
+        Some(d) => format!("{} unit", d.with_article()),
+        None => {
+            let names = ["kg", "m", "s", "rad"];
+            let parts: Vec<String> = sig
+                .iter()
+                .zip(names)
+                .filter(|(e, _)| **e != 0)
+                .map(|(e, n)| {
+                    if *e == 1 {
+                        n.to_string()
+                    } else {
+                        format!("{n}^{e}")
+                    }
+                })
+                .collect();
+            format!("a unit of {}", parts.join("*"))
+        }
+    }
+}
+
+/// Replace Unicode spellings by ASCII ones: `·` → `*`, `²` → `^2`, `⁻¹` → `^-1`, `°` → `deg`,
+/// `−` → `-`, `**` → `^`, non-breaking spaces → spaces.
+fn normalise(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if let Some(first) = superscript(c) {
+            out.push('^');
+            out.push(first);
+            while let Some(&n) = chars.peek() {
+                match superscript(n) {
+                    Some(d) => {
+                        out.push(d);
+                        chars.next();
+                    }
+                    None => break,
+                }
+            }
+            continue;
+        }
+        match c {
+            '·' | '⋅' | '•' | '×' | '∙' => out.push('*'),
+            '°' => out.push_str("deg"),
+            '−' | '‒' | '–' => out.push('-'),
+            '\u{a0}' | '\u{2009}' | '\u{202f}' | '\u{2002}' | '\u{2003}' | '\t' => out.push(' '),
+            '*' if chars.peek() == Some(&'*') => {
+                chars.next();
+                out.push('^');
+            }
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+fn superscript(c: char) -> Option<char> {
+    Some(match c {
+        '⁰' => '0',
+        '¹' => '1',
+        '²' => '2',
+        '³' => '3',
+        '⁴' => '4',
+        '⁵' => '5',
+        '⁶' => '6',
+        '⁷' => '7',
+        '⁸' => '8',
+        '⁹' => '9',
+        '⁻' => '-',
+        '⁺' => '+',
+        _ => return None,
+    })
+}
+
+/// Split `"3.88 kg"` into `("3.88", " kg")`: the longest prefix that is a decimal number
+/// (sign, digits, point, exponent). The prefix is ASCII, so the split is on a char boundary.
+fn split_number(s: &str) -> (&str, &str) {
+    let b = s.as_bytes();
+    let mut i = 0;
+    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
+        i += 1;
+    }
+    let int_start = i;
+    while i < b.len() && b[i].is_ascii_digit() {
+        i += 1;
+    }
+    let mut digits = i - int_start;
+    if i < b.len() && b[i] == b'.' {
+        let frac_start = i + 1;
+        let mut j = frac_start;
+        while j < b.len() && b[j].is_ascii_digit() {
+            j += 1;
+        }
+        if digits > 0 || j > frac_start {
+            digits += j - frac_start;
+            i = j;
+        }
+    }
+    if digits == 0 {
+        return ("", s);
+    }
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        let exp_start = j;
+        while j < b.len() && b[j].is_ascii_digit() {
+            j += 1;
+        }
+        if j > exp_start {
+            i = j;
+        }
+    }
+    (&s[..i], &s[i..])
+}
+
+enum UnitSyntax {
+    UnknownSymbol(String),
+    Malformed(String),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Token {
+    /// A unit symbol with an optional exponent written right after it (`m2`).
+    Symbol(String, Option<i32>),
+    /// A bare integer (only `1` is meaningful, as in `1/rad`).
+    Number(String),
+    Caret,
+    Times,
+    Per,
+    Open,
+    Close,
+    Minus,
+    Plus,
+}
+
+const MAX_EXPONENT: i32 = 12;
+
+fn symbol(name: &str) -> Option<(f64, Signature)> {
+    Some(match name {
+        "kg" => (1.0, [1, 0, 0, 0]),
+        "g" => (1e-3, [1, 0, 0, 0]),
+        "mg" => (1e-6, [1, 0, 0, 0]),
+        "m" => (1.0, [0, 1, 0, 0]),
+        "cm" => (1e-2, [0, 1, 0, 0]),
+        "mm" => (1e-3, [0, 1, 0, 0]),
+        "km" => (1e3, [0, 1, 0, 0]),
+        "s" => (1.0, [0, 0, 1, 0]),
+        "ms" => (1e-3, [0, 0, 1, 0]),
+        "min" => (60.0, [0, 0, 1, 0]),
+        "h" => (3600.0, [0, 0, 1, 0]),
+        "rad" | "radian" | "radians" => (1.0, [0, 0, 0, 1]),
+        "deg" | "degree" | "degrees" => (PI / 180.0, [0, 0, 0, 1]),
+        "N" => (1.0, [1, 1, -2, 0]),
+        _ => return None,
+    })
+}
+
+fn tokenize(unit: &str) -> Result<Vec<Token>, UnitSyntax> {
+    let mut tokens = Vec::new();
+    let chars: Vec<char> = unit.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c.is_whitespace() {
+            i += 1;
+        } else if c.is_ascii_alphabetic() {
+            let start = i;
+            while i < chars.len() && chars[i].is_ascii_alphabetic() {
+                i += 1;
+            }
+            let name: String = chars[start..i].iter().collect();
+            let dstart = i;
+            while i < chars.len() && chars[i].is_ascii_digit() {
+                i += 1;
+            }
+            let exponent = if i > dstart {
+                let digits: String = chars[dstart..i].iter().collect();
+                Some(parse_exponent_digits(&digits)?)
+            } else {
+                None
+            };
+            tokens.push(Token::Symbol(name, exponent));
+        } else if c.is_ascii_digit() {
+            let start = i;
+            while i < chars.len() && chars[i].is_ascii_digit() {
+                i += 1;
+            }
+            tokens.push(Token::Number(chars[start..i].iter().collect()));
+        } else {
+            tokens.push(match c {
+                '^' => Token::Caret,
+                '*' => Token::Times,
+                '/' => Token::Per,
+                '(' => Token::Open,
+                ')' => Token::Close,
+                '-' => Token::Minus,
+                '+' => Token::Plus,
+                other => {
+                    // Collect the rest of a non-ASCII word so the message quotes it whole.
+                    let start = i;
+                    while i < chars.len()
+                        && !chars[i].is_whitespace()
+                        && !"^*/()".contains(chars[i])
+                    {
+                        i += 1;
+                    }
+                    let word: String = chars[start..i.max(start + 1)].iter().collect();
+                    return Err(if other.is_alphabetic() {
+                        UnitSyntax::UnknownSymbol(word)
+                    } else {
+                        UnitSyntax::Malformed(format!("unexpected character '{other}'"))
+                    });
+                }
+            });
+            i += 1;
+        }
+    }
+    Ok(tokens)
+}
+
+fn parse_exponent_digits(digits: &str) -> Result<i32, UnitSyntax> {
+    match digits.parse::<i32>() {
+        Ok(e) if e <= MAX_EXPONENT => Ok(e),
+        _ => Err(UnitSyntax::Malformed(format!(
+            "exponent {digits} is too large"
+        ))),
+    }
+}
+
+/// Recursive-descent parser over the tokens:
+/// `expr := ['/'] term { ('*' | '/' | juxtaposition) term }`,
+/// `term := atom ['^' ['+'|'-'] int | '^' '(' ['+'|'-'] int ')']`,
+/// `atom := symbol | '1' | '(' expr ')'`.
+struct Parser {
+    tokens: Vec<Token>,
+    pos: usize,
+    depth: usize,
+}
+
+type Unit = (f64, Signature);
+
+fn combine(a: Unit, b: Unit, sign: i32) -> Result<Unit, UnitSyntax> {
+    let mut out = a.1;
+    for (o, e) in out.iter_mut().zip(b.1) {
+        *o += sign * e;
+        if o.abs() > 4 * MAX_EXPONENT {
+            return Err(UnitSyntax::Malformed("exponent too large".into()));
+        }
+    }
+    let factor = if sign > 0 { a.0 * b.0 } else { a.0 / b.0 };
+    Ok((factor, out))
+}
+
+impl Parser {
+    fn peek(&self) -> Option<&Token> {
+        self.tokens.get(self.pos)
+    }
+
+    fn next(&mut self) -> Option<Token> {
+        let t = self.tokens.get(self.pos).cloned();
+        if t.is_some() {
+            self.pos += 1;
+        }
+        t
+    }
+
+    fn expr(&mut self) -> Result<Unit, UnitSyntax> {
+        self.depth += 1;
+        if self.depth > 16 {
+            return Err(UnitSyntax::Malformed("too deeply nested".into()));
+        }
+        let mut acc: Unit = if self.peek() == Some(&Token::Per) {
+            self.next();
+            let t = self.term()?;
+            combine((1.0, [0; 4]), t, -1)?
+        } else {
+            self.term()?
+        };
+        loop {
+            match self.peek() {
+                Some(Token::Times) => {
+                    self.next();
+                    let t = self.term()?;
+                    acc = combine(acc, t, 1)?;
+                }
+                Some(Token::Per) => {
+                    self.next();
+                    let t = self.term()?;
+                    acc = combine(acc, t, -1)?;
+                }
+                Some(Token::Symbol(..)) | Some(Token::Open) => {
+                    let t = self.term()?;
+                    acc = combine(acc, t, 1)?;
+                }
+                _ => break,
+            }
+        }
+        self.depth -= 1;
+        Ok(acc)
+    }
+
+    fn term(&mut self) -> Result<Unit, UnitSyntax> {
+        let (factor, sig) = self.atom()?;
+        let exponent = if self.peek() == Some(&Token::Caret) {
+            self.next();
+            let parenthesised = if self.peek() == Some(&Token::Open) {
+                self.next();
+                true
+            } else {
+                false
+            };
+            let sign = match self.peek() {
+                Some(Token::Minus) => {
+                    self.next();
+                    -1
+                }
+                Some(Token::Plus) => {
+                    self.next();
+                    1
+                }
+                _ => 1,
+            };
+            let e = match self.next() {
+                Some(Token::Number(d)) => parse_exponent_digits(&d)?,
+                _ => {
+                    return Err(UnitSyntax::Malformed(
+                        "'^' must be followed by an integer".into(),
+                    ))
+                }
+            };
+            if parenthesised && self.next() != Some(Token::Close) {
+                return Err(UnitSyntax::Malformed(
+                    "missing ')' after the exponent".into(),
+                ));
+            }
+            sign * e
+        } else {
+            1
+        };
+        if exponent == 1 {
+            return Ok((factor, sig));
+        }
+        Ok((factor.powi(exponent), sig.map(|s| s * exponent)))
+    }
+
+    fn atom(&mut self) -> Result<Unit, UnitSyntax> {
+        match self.next() {
+            Some(Token::Symbol(name, exp)) => {
+                let (factor, sig) =
+                    symbol(&name).ok_or_else(|| UnitSyntax::UnknownSymbol(name.clone()))?;
+                let e = exp.unwrap_or(1);
+                Ok((factor.powi(e), sig.map(|s| s * e)))
+            }
+            Some(Token::Number(d)) if d == "1" => Ok((1.0, [0; 4])),
+            Some(Token::Number(d)) => Err(UnitSyntax::Malformed(format!(
+                "a number {d} inside the unit (only 1, as in 1/rad, is allowed)"
+            ))),
+            Some(Token::Open) => {
+                let inner = self.expr()?;
+                if self.next() != Some(Token::Close) {
+                    return Err(UnitSyntax::Malformed("missing ')'".into()));
+                }
+                Ok(inner)
+            }
+            Some(Token::Close) => Err(UnitSyntax::Malformed("unexpected ')'".into())),
+            Some(_) => Err(UnitSyntax::Malformed(
+                "an operator where a unit belongs".into(),
+            )),
+            None => Err(UnitSyntax::Malformed(
+                "the unit ends with an operator".into(),
+            )),
+        }
+    }
+}
+
+/// Parse a unit expression into its SI factor and powers of kg, m, s, rad.
+fn parse_unit(unit: &str) -> Result<Unit, UnitSyntax> {
+    let tokens = tokenize(unit)?;
+    if tokens.is_empty() {
+        return Ok((1.0, [0; 4]));
+    }
+    let mut p = Parser {
+        tokens,
+        pos: 0,
+        depth: 0,
+    };
+    let u = p.expr()?;
+    if p.pos != p.tokens.len() {
+        return Err(UnitSyntax::Malformed(match p.peek() {
+            Some(Token::Close) => "unbalanced ')'".to_string(),
+            _ => "unexpected text after the unit".to_string(),
+        }));
+    }
+    if !u.0.is_finite() || u.0 == 0.0 {
+        return Err(UnitSyntax::Malformed("the unit's scale overflows".into()));
+    }
+    Ok(u)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Dimension::*;
+    use super::*;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1e-300)
+    }
+
+    fn ok(text: &str, dim: Dimension, expected: f64) {
+        match parse_quantity(text, dim) {
+            Ok(v) => assert!(
+                close(v, expected),
+                "{text:?} as {dim:?}: got {v}, want {expected}"
+            ),
+            Err(e) => panic!("{text:?} as {dim:?}: unexpected error {e}"),
+        }
+    }
+
+    #[test]
+    fn examples_from_the_design() {
+        ok("30g", Mass, 0.03);
+        ok("0.5cm", Length, 0.005);
+        ok("45deg", Angle, PI / 4.0);
+        ok("120s", Time, 120.0);
+        ok("0.3m/s", Speed, 0.3);
+        ok("3.88 kg", Mass, 3.88);
+        ok("0.8 kg*m^2", Inertia, 0.8);
+        ok("0.8 kg·m²", Inertia, 0.8);
+        ok("2 1/rad", PerRad, 2.0);
+        ok("2 rad^-1", PerRad, 2.0);
+        ok("2/rad", PerRad, 2.0);
+        ok("-0.1 m*s/rad", LengthTimePerRad, -0.1);
+        ok("1000 kg/m^3", Density, 1000.0);
+        ok("9.8 m/s^2", Acceleration, 9.8);
+        ok("1.2/m", PerLength, 1.2);
+        ok("-2 rad^-1", PerRad, -2.0);
+        ok("1e-3 kg", Mass, 1e-3);
+    }
+
+    #[test]
+    fn unicode_and_spacing() {
+        ok("0.8 kg⋅m²", Inertia, 0.8);
+        ok("−2 rad⁻¹", PerRad, -2.0);
+        ok("17.59 rad⁻²", PerRad2, 17.59);
+        ok("1000 kg/m³", Density, 1000.0);
+        ok("1000 kg m^-3", Density, 1000.0);
+        ok("45°", Angle, PI / 4.0);
+        ok("  3.88\u{a0}kg  ", Mass, 3.88);
+        ok("9.8 m s^-2", Acceleration, 9.8);
+        ok("9.8 m/s**2", Acceleration, 9.8);
+        ok("9.8 m/s2", Acceleration, 9.8);
+        ok("0.5 m s/rad", LengthTimePerRad, 0.5);
+        ok("2.7 kg/(m*rad^2)", MassPerLengthPerRad2, 2.7);
+        ok("2.7 kg/m/rad^2", MassPerLengthPerRad2, 2.7);
+        ok("2.7 kg*m^-1*rad^(-2)", MassPerLengthPerRad2, 2.7);
+        ok("0.45", Dimensionless, 0.45);
+        ok("0.45 1", Dimensionless, 0.45);
+        ok("+7", Dimensionless, 7.0);
+        ok(".5", Dimensionless, 0.5);
+        ok("5.", Dimensionless, 5.0);
+    }
+
+    #[test]
+    fn non_si_units_convert() {
+        ok("25 g", Mass, 0.025);
+        ok("800 mg", Mass, 8e-4);
+        ok("7 mm", Length, 0.007);
+        ok("10 ms", Time, 0.01);
+        ok("2 min", Time, 120.0);
+        ok("90 deg/s", AngularRate, PI / 2.0);
+        ok("2 g/s", MassRate, 0.002);
+        ok("1.5 cm/s", Speed, 0.015);
+        ok("1 g/cm^3", Density, 1000.0);
+        ok("120 cm^2", Area, 0.012);
+        ok("600 g*cm", MassLength, 0.006);
+        ok("1 /deg", PerRad, 180.0 / PI);
+        ok("2.7 N*s^2/m^2", MassPerLength, 2.7);
+        ok("0.39 N*m*s^2/m^2", MassMoment, 0.39);
+    }
+
+    #[test]
+    fn bare_number_message_lists_units() {
+        let e = parse_quantity("30", Mass).unwrap_err();
+        assert!(matches!(e, UnitError::MissingUnit { .. }));
+        let msg = e.to_string();
+        assert!(msg.contains("\"30\" has no unit"), "{msg}");
+        assert!(msg.contains("a mass needs one of: kg, g, mg"), "{msg}");
+        let msg = parse_quantity("45", Angle).unwrap_err().to_string();
+        assert!(msg.contains("an angle needs one of: rad, deg"), "{msg}");
+    }
+
+    #[test]
+    fn wrong_unit_message_says_what_was_given() {
+        let e = parse_quantity("3 cm", Mass).unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, UnitError::WrongUnit { .. }));
+        assert!(msg.contains("\"cm\" is a length unit"), "{msg}");
+        assert!(msg.contains("a mass needs one of: kg, g, mg"), "{msg}");
+        let msg = parse_quantity("0.45 rad", Dimensionless)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("no unit"), "{msg}");
+        let msg = parse_quantity("-0.1 ms/rad", LengthTimePerRad)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("millisecond"), "{msg}");
+        let msg = parse_quantity("1 kg/m^2", Mass).unwrap_err().to_string();
+        assert!(msg.contains("kg*m^-2"), "{msg}");
+        // Angles are not dimensionless: an angular rate needs rad, not 1/s.
+        assert!(parse_quantity("1 1/s", AngularRate).is_err());
+        assert!(parse_quantity("1 m/s", AngularRate).is_err());
+    }
+
+    #[test]
+    fn other_errors_have_their_own_variants() {
+        assert!(matches!(
+            parse_quantity("", Mass),
+            Err(UnitError::Empty { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("   ", Mass),
+            Err(UnitError::Empty { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("heavy", Mass),
+            Err(UnitError::NotANumber { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("kg", Mass),
+            Err(UnitError::NotANumber { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("NaN kg", Mass),
+            Err(UnitError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("inf", Dimensionless),
+            Err(UnitError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("-Infinity g", Mass),
+            Err(UnitError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("1e999 kg", Mass),
+            Err(UnitError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("1e308 km", Length),
+            Err(UnitError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 lb", Mass),
+            Err(UnitError::UnknownUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 kg^", Mass),
+            Err(UnitError::MalformedUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 (kg", Mass),
+            Err(UnitError::MalformedUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 kg)", Mass),
+            Err(UnitError::MalformedUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 kg/", Mass),
+            Err(UnitError::MalformedUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 2kg", Mass),
+            Err(UnitError::MalformedUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 kg^99999999999", Mass),
+            Err(UnitError::MalformedUnit { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("3 kg#", Mass),
+            Err(UnitError::MalformedUnit { .. })
+        ));
+        let msg = parse_quantity("3 克", Mass).unwrap_err().to_string();
+        assert!(msg.contains("克"), "{msg}");
+    }
+
+    #[test]
+    fn every_accepted_unit_parses_for_its_dimension() {
+        for dim in Dimension::ALL {
+            for unit in dim.accepted() {
+                let unit = if *unit == "(no unit)" { "" } else { unit };
+                let text = format!("2.5 {unit}");
+                let v = parse_quantity(&text, dim);
+                assert!(v.is_ok(), "{text:?} as {dim:?}: {v:?}");
+                // Glued to the number (not for units starting with a digit: "2.51/rad").
+                if !unit.starts_with(|c: char| c.is_ascii_digit()) {
+                    let glued = format!("2.5{unit}");
+                    assert_eq!(parse_quantity(&glued, dim), v, "{glued:?}");
+                }
+            }
+            // The SI unit has factor 1.
+            let text = format!("2.5 {}", dim.si_unit());
+            assert_eq!(parse_quantity(&text, dim), Ok(2.5), "{text}");
+        }
+    }
+
+    #[test]
+    fn dimensions_reject_each_others_si_units() {
+        for a in Dimension::ALL {
+            for b in Dimension::ALL {
+                let text = format!("1.5 {}", b.si_unit());
+                let r = parse_quantity(&text, a);
+                if a.signature() == b.signature() {
+                    assert_eq!(r, Ok(1.5), "{text} as {a:?}");
+                } else {
+                    let e = r.expect_err(&format!("{text} as {a:?} must fail"));
+                    let msg = e.to_string();
+                    assert!(msg.contains(a.accepted()[0]) || a == Dimensionless, "{msg}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn format_round_trips() {
+        let values = [
+            0.0, 1.0, -1.0, 0.012, 2.7165, 17.5948, -0.1, 1e-7, 3.5e8, 123456.7, 0.00012345,
+            -0.0075719, 9.8, 1000.0, 0.5665,
+        ];
+        for dim in Dimension::ALL {
+            for &v in &values {
+                let s = format_si(v, dim);
+                let back = parse_quantity(&s, dim).unwrap_or_else(|e| panic!("{s}: {e}"));
+                assert!(
+                    (back - v).abs() <= 1e-5 * v.abs(),
+                    "{s} -> {back}, want {v}"
+                );
+            }
+        }
+        assert_eq!(format_si(0.012, Area), "0.012 m^2");
+        assert_eq!(
+            format_si(0.5 * 1000.0 * 0.012 * 0.45275, MassPerLength),
+            "2.7165 kg/m"
+        );
+        assert_eq!(format_si(0.45275, Dimensionless), "0.45275");
+        assert_eq!(format_number(-1.0e-9), "-1e-9");
+        assert_eq!(format_number(2.5e6), "2.5e6");
+        assert_eq!(format_number(100.0), "100");
+    }
+
+    #[test]
+    fn many_numbers_and_spacings() {
+        // Property-style: for many numbers, prefixes and spacings, the SI value is the
+        // number times the unit's factor.
+        let numbers = [
+            "0",
+            "1",
+            "-1",
+            "3.88",
+            "-0.0075719",
+            "1e-3",
+            "2.5E+2",
+            "+12",
+            ".25",
+            "7.",
+        ];
+        let units: [(&str, Dimension, f64); 12] = [
+            ("kg", Mass, 1.0),
+            ("g", Mass, 1e-3),
+            ("mg", Mass, 1e-6),
+            ("cm", Length, 1e-2),
+            ("mm", Length, 1e-3),
+            ("deg", Angle, PI / 180.0),
+            ("ms", Time, 1e-3),
+            ("cm/s", Speed, 1e-2),
+            ("deg/s", AngularRate, PI / 180.0),
+            ("g/s", MassRate, 1e-3),
+            ("g*cm", MassLength, 1e-5),
+            ("kg*m^2", Inertia, 1.0),
+        ];
+        let seps = ["", " ", "  ", "\t", "\u{a0}"];
+        for n in numbers {
+            let x: f64 = n.parse().unwrap();
+            for (u, dim, factor) in units {
+                for sep in seps {
+                    let text = format!("{n}{sep}{u}");
+                    let v = parse_quantity(&text, dim).unwrap_or_else(|e| panic!("{text:?}: {e}"));
+                    assert!(
+                        (v - x * factor).abs() <= 1e-15 * (x * factor).abs(),
+                        "{text:?}"
+                    );
+                    // And the bare number is always refused for a dimensional quantity.
+                    assert!(matches!(
+                        parse_quantity(n, dim),
+                        Err(UnitError::MissingUnit { .. })
+                    ));
+                }
+            }
+        }
+    }
+
+    /// A small deterministic generator (xorshift64*), so the fuzz tests need no dependency.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+        }
+        fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+    }
+
+    #[test]
+    fn fuzz_random_bytes_never_panic() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for _ in 0..10_000 {
+            let len = rng.below(24);
+            let bytes: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
+            let text = String::from_utf8_lossy(&bytes);
+            for dim in [Mass, Dimensionless, LengthTimePerRad, PerRad2] {
+                if let Err(e) = parse_quantity(&text, dim) {
+                    let _ = e.to_string();
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fuzz_token_soup_never_panics() {
+        let pieces = [
+            "1",
+            "2",
+            "0.5",
+            "-",
+            "+",
+            "e",
+            "E",
+            "9",
+            ".",
+            "kg",
+            "g",
+            "m",
+            "s",
+            "rad",
+            "deg",
+            "^",
+            "*",
+            "/",
+            "(",
+            ")",
+            " ",
+            "²",
+            "⁻",
+            "¹",
+            "·",
+            "°",
+            "**",
+            "ms",
+            "min",
+            "N",
+            "nan",
+            "inf",
+            "x",
+            "é",
+            "12345678901234567890",
+        ];
+        let mut rng = Rng(12345);
+        for _ in 0..10_000 {
+            let n = rng.below(10);
+            let text: String = (0..n).map(|_| pieces[rng.below(pieces.len())]).collect();
+            for dim in Dimension::ALL {
+                match parse_quantity(&text, dim) {
+                    Ok(v) => assert!(v.is_finite(), "{text:?} gave {v}"),
+                    Err(e) => assert!(!e.to_string().is_empty()),
+                }
+            }
+        }
+    }
+}

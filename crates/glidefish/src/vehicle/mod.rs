@@ -1,0 +1,151 @@
+//! Vehicle parameter sets: the SI description of one gliding robot.
+//!
+//! A [`Vehicle`] is what the model consumes: plain SI numbers, validated. It is produced by
+//! parsing a vehicle file (TOML with units and provenance, see [`file`]) or taken from the
+//! built-in set ([`builtin`]). Hydrodynamic coefficients are stored in the *dimensional*
+//! form `force = K·V²` (Leonard & Graver; Chapter 6); a file written in the dissertation's
+//! dimensionless form `force = ½ρV²S·C` (eqs 3.9–3.14) is converted with `K = ½ρS·C` on load.
+
+pub mod builtin;
+pub mod file;
+
+pub use file::{parse_vehicle, FieldInfo, Provenance, VehicleError};
+
+/// Mass and inertia properties (Chapter 3, Fig. 3.1), all SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MassProperties {
+    /// Body plus added mass along body x, y, z (kg), **excluding** the movable mass.
+    /// The model's mass matrix is `M = diag(m1+m̄, m2+m̄, m3+m̄)` (PARAMETERS.md).
+    pub m: [f64; 3],
+    /// Movable (sliding) mass m̄ (kg).
+    pub movable: f64,
+    /// Fixed offsets r_p2, r_p3 of the movable mass from the geometric centre (m);
+    /// r_p1 is a control.
+    pub rp_fixed: [f64; 2],
+    /// Stationary point mass times its position, m_w·r_w (kg·m), body frame
+    /// (bottom-heaviness is a positive third component: z points down).
+    pub mw_rw: [f64; 3],
+    /// Diagonal inertia J1, J2, J3 (kg·m²), body plus added inertia.
+    pub inertia: [f64; 3],
+}
+
+/// Surroundings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Environment {
+    /// Gravitational acceleration g (m/s²).
+    pub g: f64,
+    /// Water density ρ (kg/m³).
+    pub rho: f64,
+}
+
+/// Hydrodynamic coefficients in dimensional form (eqs 3.9–3.14 with K = ½ρS·C):
+///
+/// ```text
+/// D  = V² (K_D0 + K_Dα α² + K_Dδ δ²)          (3.9)
+/// F_S = V² (K_Sβ β + K_Sδ δ)                   (3.10)
+/// L  = V² (K_L0 + K_Lα α)                      (3.11)
+/// M1 = V² (K_MRβ β + K_q1 ω1)                  (3.12)
+/// M2 = V² (K_M0 + K_MPα α + K_q2 ω2)           (3.13)
+/// M3 = V² (K_MYβ β + K_q3 ω3 + K_MYδ δ)        (3.14)
+/// ```
+/// Forces in N with V in m/s, so force coefficients are kg/m (per rad or rad² where an angle
+/// multiplies them); moment coefficients are kg (per rad); damping K_q is kg·s/rad.
+/// All angles, the tail angle δ included, in radians.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hydrodynamics {
+    pub k_d0: f64,
+    pub k_d_alpha: f64,
+    pub k_d_delta: f64,
+    pub k_s_beta: f64,
+    pub k_s_delta: f64,
+    pub k_l0: f64,
+    pub k_l_alpha: f64,
+    pub k_mr_beta: f64,
+    pub k_m0: f64,
+    pub k_mp_alpha: f64,
+    pub k_my_beta: f64,
+    pub k_my_delta: f64,
+    /// Rotational damping K_q1, K_q2, K_q3 (kg·s/rad).
+    pub k_q: [f64; 3],
+}
+
+impl Hydrodynamics {
+    /// All coefficients zero: no hydrodynamic forces or moments (Kirchhoff's equations).
+    pub fn none() -> Self {
+        Hydrodynamics {
+            k_d0: 0.0,
+            k_d_alpha: 0.0,
+            k_d_delta: 0.0,
+            k_s_beta: 0.0,
+            k_s_delta: 0.0,
+            k_l0: 0.0,
+            k_l_alpha: 0.0,
+            k_mr_beta: 0.0,
+            k_m0: 0.0,
+            k_mp_alpha: 0.0,
+            k_my_beta: 0.0,
+            k_my_delta: 0.0,
+            k_q: [0.0; 3],
+        }
+    }
+}
+
+/// One actuator: an admissible range, and optionally a first-order lag with a rate limit.
+///
+/// With `time_constant = 0` the actuator is ideal: the command (clamped to the range) acts
+/// at once, and `rate_limit` must be infinite. With `time_constant > 0` the actuator state
+/// obeys `ẋ = clamp((u − x)/τ, −rate, +rate)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Actuator {
+    /// Lower end of the range (SI).
+    pub min: f64,
+    /// Upper end of the range (SI).
+    pub max: f64,
+    /// Largest |ẋ| (SI per second); `f64::INFINITY` for none.
+    pub rate_limit: f64,
+    /// First-order lag time constant τ (s); 0 for an ideal actuator.
+    pub time_constant: f64,
+}
+
+impl Actuator {
+    /// Clamp a command into the range.
+    pub fn clamp(&self, u: f64) -> f64 {
+        u.clamp(self.min, self.max)
+    }
+    /// Whether the actuator has its own state (a lag).
+    pub fn has_lag(&self) -> bool {
+        self.time_constant > 0.0
+    }
+}
+
+/// The three controls of a gliding robotic fish.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Actuators {
+    /// Excess mass m0 = m_s + m̄ − m (kg): positive sinks (net buoyancy −m0·g).
+    pub m0: Actuator,
+    /// Movable-mass position r_p1 along body x (m).
+    pub r_p1: Actuator,
+    /// Tail angle δ (rad), positive about body z.
+    pub tail: Actuator,
+}
+
+/// A validated vehicle, SI throughout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    pub name: String,
+    pub description: String,
+    pub mass: MassProperties,
+    pub environment: Environment,
+    pub hydro: Hydrodynamics,
+    pub actuators: Actuators,
+    /// Every parameter as written in the file, with unit and provenance (for display).
+    pub fields: Vec<FieldInfo>,
+}
+
+impl Vehicle {
+    /// Diagonal of the translational mass matrix M = diag(m1+m̄, m2+m̄, m3+m̄).
+    pub fn mass_matrix_diag(&self) -> [f64; 3] {
+        let mb = self.mass.movable;
+        [self.mass.m[0] + mb, self.mass.m[1] + mb, self.mass.m[2] + mb]
+    }
+}
