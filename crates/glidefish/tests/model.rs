@@ -184,3 +184,24 @@ fn simulation_settles_into_table_5_2_spiral() {
     assert!((d.speed - speed).abs() < 0.002, "V {} vs {speed}", d.speed);
     assert!((d.yaw_rate - w3).abs() < 0.003, "yaw rate {} vs {w3}", d.yaw_rate);
 }
+
+/// A model that blows up in finite time (drag turned into a thrust growing with V², so
+/// V̇ ≈ 10 V² and V → ∞ near t ≈ 0.3 s) is an error that gives the time and the state, not
+/// a silently wrong trajectory.
+#[test]
+fn blow_up_is_an_error_with_time_and_state() {
+    let mut sim = Simulator::new(&miniature());
+    sim.model.hydro.k_d0 = -50.0;
+    sim.model.hydro.k_q = [0.0; 3]; // no rotational damping: keeps the blow-up non-stiff, so it is reached fast
+    let sched = ControlSchedule::constant(Controls::new(0.030, 0.005, deg(45.0)));
+    let cfg = SimConfig { duration: 1e6, sample_interval: 1e3, ..Default::default() };
+    let e = sim.simulate(&InitialState::dissertation_spiral_start(), &sched, &cfg).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("t = ") && msg.contains("v1="), "{msg}");
+    let t = match &e {
+        glidefish::sim::SimError::NonFinite { t, .. } | glidefish::sim::SimError::StepSizeUnderflow { t, .. } => *t,
+        _ => f64::NAN,
+    };
+    assert!(t > 0.1 && t < 1.0, "blow-up time {t} s");
+    assert!(matches!(e, glidefish::sim::SimError::NonFinite { .. } | glidefish::sim::SimError::StepSizeUnderflow { .. }), "{msg}");
+}

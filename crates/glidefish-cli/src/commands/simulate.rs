@@ -36,16 +36,16 @@ pub struct SimulateArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub tail: Option<String>,
     /// Simulated time, e.g. 120s [default: 120s].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<String>,
     /// Output sample interval, e.g. 0.1s [default: 0.1s].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub sample: Option<String>,
     /// Relative tolerance of the integrator [default: 1e-8].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rtol: Option<String>,
     /// Absolute tolerance of the integrator [default: 1e-10].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub atol: Option<String>,
     /// Initial pitch θ, e.g. -10deg.
     #[arg(long, allow_hyphen_values = true)]
@@ -60,7 +60,7 @@ pub struct SimulateArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub yaw_rate0: Option<String>,
     /// Stop when the depth reaches this value, e.g. 50m.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub depth_limit: Option<String>,
     /// Stop when the vehicle comes back to the surface.
     #[arg(long)]

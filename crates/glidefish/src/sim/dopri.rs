@@ -47,8 +47,8 @@ pub enum DopriError {
     NonFinite { t: f64, state: Vec<f64> },
     #[error("step size underflow at t = {t} s (h = {h:e} s): the solution varies too fast to follow at rtol {rtol:e}, atol {atol:e}; state: {state:?}")]
     StepSizeUnderflow { t: f64, h: f64, rtol: f64, atol: f64, state: Vec<f64> },
-    #[error("more than {max_steps} steps before t = {t} s")]
-    TooManySteps { t: f64, max_steps: u64 },
+    #[error("more than {max_steps} steps before t = {t} s; state: {state:?}")]
+    TooManySteps { t: f64, max_steps: u64, state: Vec<f64> },
     #[error("invalid integrator options: {0}")]
     InvalidOptions(String),
 }
@@ -264,7 +264,7 @@ impl<const N: usize> Dopri5<N> {
         let o = self.opts;
         loop {
             if self.stats.accepted + self.stats.rejected >= o.max_steps {
-                return Err(DopriError::TooManySteps { t: self.t, max_steps: o.max_steps });
+                return Err(DopriError::TooManySteps { t: self.t, max_steps: o.max_steps, state: self.y.iter().copied().collect() });
             }
             let mut h = self.h.min(o.h_max);
             let mut last = false;

@@ -141,8 +141,8 @@ pub enum SimError {
     NonFinite { t: f64, state: Vec<f64> },
     #[error("simulation stalled at t = {t:.6} s: step size underflow (h = {h:e} s) at rtol {rtol:e}; state {}", describe(state))]
     StepSizeUnderflow { t: f64, h: f64, rtol: f64, state: Vec<f64> },
-    #[error("simulation gave up at t = {t:.6} s after {max_steps} steps (raise the step limit or loosen the tolerances)")]
-    TooManySteps { t: f64, max_steps: u64 },
+    #[error("simulation gave up at t = {t:.6} s after {max_steps} steps (raise the step limit or loosen the tolerances); state {}", describe(state))]
+    TooManySteps { t: f64, max_steps: u64, state: Vec<f64> },
 }
 
 fn describe(s: &[f64]) -> String {
@@ -156,7 +156,7 @@ impl From<DopriError> for SimError {
         match e {
             DopriError::NonFinite { t, state } => SimError::NonFinite { t, state },
             DopriError::StepSizeUnderflow { t, h, rtol, state, .. } => SimError::StepSizeUnderflow { t, h, rtol, state },
-            DopriError::TooManySteps { t, max_steps } => SimError::TooManySteps { t, max_steps },
+            DopriError::TooManySteps { t, max_steps, state } => SimError::TooManySteps { t, max_steps, state },
             DopriError::InvalidOptions(m) => SimError::InvalidConfig(m),
         }
     }
