@@ -19,6 +19,14 @@ pub enum Command {
     Vehicle(VehicleCmd),
     /// Simulate the 6-DOF model from an initial state under (scheduled) controls.
     Simulate(crate::commands::simulate::SimulateArgs),
+    /// Steady glide in the sagittal plane: (r_p1, m0) → glide, or (glide angle, speed) → controls.
+    Glide(crate::commands::glide::GlideArgs),
+    /// Steady spiral: (m0, r_p1, tail) → spiral, or (curvature, torsion, speed) → controls.
+    Spiral(crate::commands::spiral::SpiralArgs),
+    /// Reproduce a table of the dissertation and print it beside the computed one.
+    Reproduce(crate::commands::reproduce::ReproduceArgs),
+    /// Fit vehicle parameters to observed steady motions (least squares).
+    Identify(crate::commands::identify::IdentifyArgs),
 }
 
 #[derive(Debug, Subcommand)]

@@ -1,8 +1,13 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod glide;
+pub mod identify;
+pub mod reproduce;
 pub mod scenario;
 pub mod simulate;
+pub mod spiral;
+pub mod steady;
 pub mod vehicle;
 
 use crate::cli::{Cli, Command};
@@ -12,5 +17,9 @@ pub fn dispatch(cli: Cli) -> CliResult {
     match cli.command {
         Command::Vehicle(cmd) => vehicle::run(cmd),
         Command::Simulate(args) => simulate::run(args),
+        Command::Glide(args) => glide::run(args),
+        Command::Spiral(args) => spiral::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
+        Command::Identify(args) => identify::run(args),
     }
 }

@@ -1,11 +1,37 @@
 //! Rendering of results: CSV, tables, plots, and safe file writing.
 
 pub mod csv;
+#[cfg(feature = "parquet")]
+pub mod parquet;
 pub mod plot;
+pub mod record;
 
 use std::path::Path;
 
 use crate::error::{CliError, CliResult};
+
+/// Write a trajectory to `path`, choosing the format by extension: .csv, .parquet (feature `parquet`).
+pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliResult {
+    let ext = path.extension().map(|e| e.to_string_lossy());
+    match ext.as_deref().map(str::to_ascii_lowercase).as_deref() {
+        Some("csv") => write_atomic(path, csv::trajectory_csv(traj).as_bytes()),
+        #[cfg(feature = "parquet")]
+        Some("parquet") => parquet::write_trajectory(traj, path).map_err(CliError::failed),
+        #[cfg(not(feature = "parquet"))]
+        Some("parquet") => Err(CliError::bad(format!(
+            "{}: Parquet output needs the `parquet` feature: cargo build --release -p glidefish-cli --features parquet",
+            path.display()
+        ))),
+        _ => Err(CliError::bad(format!(
+            "{}: unknown output extension {}; accepted: .csv, .parquet",
+            path.display(),
+            match ext {
+                Some(e) => format!("\".{e}\""),
+                None => "(none)".to_string(),
+            }
+        ))),
+    }
+}
 
 /// Write a file so that it never exists half-written under its final name: write a
 /// temporary sibling, then rename.

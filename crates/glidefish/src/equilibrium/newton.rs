@@ -25,6 +25,10 @@ pub enum Damping {
     None,
     /// Backtracking line search on ½‖f‖² (Armijo condition), λ halved down to 2⁻¹⁰.
     LineSearch,
+    /// Powell's dogleg trust region with Jacobian column scaling (the method of MINPACK's
+    /// `hybrj`, which MATLAB's and scipy's `fsolve` use). The default: it walks around the
+    /// local minima of ‖f‖ where a line search stalls.
+    TrustRegion,
 }
 
 /// Settings of a Newton solve.
@@ -40,7 +44,7 @@ pub struct NewtonOptions {
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        NewtonOptions { max_iterations: 60, residual_tolerance: 1e-11, damping: Damping::LineSearch, max_condition: 1e13 }
+        NewtonOptions { max_iterations: 100, residual_tolerance: 1e-11, damping: Damping::TrustRegion, max_condition: 1e13 }
     }
 }
 
@@ -69,6 +73,8 @@ pub enum NewtonError {
     LineSearchFailed { iteration: usize, residual_norm: f64, x: Vec<f64> },
     #[error("non-finite residual at iteration {iteration} at x = {x:?}")]
     NonFinite { iteration: usize, x: Vec<f64> },
+    #[error("trust region collapsed at iteration {iteration} (radius {radius:.3e}): stuck at a local minimum of ‖f‖ = {residual_norm:.3e} at x = {x:?}")]
+    TrustRegionCollapsed { iteration: usize, radius: f64, residual_norm: f64, x: Vec<f64> },
 }
 
 impl NewtonError {
@@ -78,7 +84,8 @@ impl NewtonError {
             NewtonError::MaxIterations { x, .. }
             | NewtonError::SingularJacobian { x, .. }
             | NewtonError::LineSearchFailed { x, .. }
-            | NewtonError::NonFinite { x, .. } => x,
+            | NewtonError::NonFinite { x, .. }
+            | NewtonError::TrustRegionCollapsed { x, .. } => x,
         }
     }
 }
@@ -162,8 +169,15 @@ pub fn condition_number<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
     }
 }
 
+fn norm2<const N: usize>(v: &SVector<f64, N>) -> f64 {
+    v.norm()
+}
+
 /// Solve f(x) = 0 from x0.
 pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOptions) -> Result<NewtonReport<N>, NewtonError> {
+    if o.damping == Damping::TrustRegion {
+        return solve_dogleg(s, x0, o);
+    }
     let mut x = x0;
     s.normalise(&mut x);
     let mut damped = 0;
@@ -197,7 +211,7 @@ pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOption
                 }
                 s.normalise(&mut x);
             }
-            Damping::LineSearch => {
+            Damping::LineSearch | Damping::TrustRegion => {
                 let phi0 = half_sq(&f);
                 let mut lambda = 1.0;
                 loop {
@@ -223,6 +237,107 @@ pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOption
                 }
             }
         }
+    }
+    unreachable!("the loop returns at it == max_iterations")
+}
+
+/// Powell's dogleg with scaling D = diag(column norms of J, never decreasing), as in
+/// MINPACK `hybrj` (Moré, Garbow & Hillstrom 1980) but with the exact Jacobian every step.
+fn solve_dogleg<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOptions) -> Result<NewtonReport<N>, NewtonError> {
+    let mut x = x0;
+    s.normalise(&mut x);
+    let (mut f, mut j) = residual_and_jacobian(s, &x);
+    let mut d = SVector::<f64, N>::zeros();
+    let mut radius = 0.0;
+    let mut damped = 0;
+    for it in 0..=o.max_iterations {
+        let fnorm = inf_norm(&f);
+        if !fnorm.is_finite() {
+            return Err(NewtonError::NonFinite { iteration: it, x: x.to_vec() });
+        }
+        if fnorm <= o.residual_tolerance {
+            let cond = condition_number(&j);
+            if cond > o.max_condition {
+                return Err(NewtonError::SingularJacobian { iteration: it, condition: cond, x: x.to_vec() });
+            }
+            return Ok(NewtonReport { x, iterations: it, residual_norm: fnorm, jacobian_condition: cond, damped_steps: damped });
+        }
+        if it == o.max_iterations {
+            return Err(NewtonError::MaxIterations { iterations: it, residual_norm: fnorm, x: x.to_vec() });
+        }
+        // scaling: column norms, kept non-decreasing
+        for c in 0..N {
+            let cn = j.column(c).norm();
+            d[c] = if it == 0 { if cn > 0.0 { cn } else { 1.0 } } else { d[c].max(cn) };
+        }
+        if it == 0 {
+            let dx = SVector::from(x).component_mul(&d).norm();
+            radius = if dx > 0.0 { 100.0 * dx } else { 100.0 };
+        }
+        let fv = SVector::from(f);
+        let gn = lu_solve(&j, &(-fv));
+        // steepest descent in scaled variables
+        let g = j.transpose() * fv; // gradient of ½‖f‖²
+        let gs = g.component_div(&d).component_div(&d); // D⁻² g
+        let jgs = j * gs;
+        let step = loop {
+            let p = match gn {
+                Some(p) if norm2(&p.component_mul(&d)) <= radius => p,
+                _ => {
+                    let alpha = if jgs.norm() > 0.0 { g.dot(&gs) / jgs.norm_squared() } else { 0.0 };
+                    let pc = -gs * alpha; // Cauchy point
+                    let pcn = norm2(&pc.component_mul(&d));
+                    match gn {
+                        Some(pg) if pcn < radius => {
+                            // p = pc + τ (pg − pc), ‖D p‖ = radius
+                            let dd = (pg - pc).component_mul(&d);
+                            let a = dd.norm_squared();
+                            let b = 2.0 * pc.component_mul(&d).dot(&dd);
+                            let c = pcn * pcn - radius * radius;
+                            let tau = (-b + (b * b - 4.0 * a * c).max(0.0).sqrt()) / (2.0 * a);
+                            pc + (pg - pc) * tau
+                        }
+                        _ => {
+                            let gsn = norm2(&gs.component_mul(&d));
+                            if gsn == 0.0 {
+                                return Err(NewtonError::SingularJacobian { iteration: it, condition: condition_number(&j), x: x.to_vec() });
+                            }
+                            -gs * (radius / gsn)
+                        }
+                    }
+                }
+            };
+            let pn = norm2(&p.component_mul(&d));
+            let mut xt = x;
+            for i in 0..N {
+                xt[i] += p[i];
+            }
+            let ft = s.residual(&xt);
+            let actual = fv.norm_squared() - SVector::from(ft).norm_squared();
+            let predicted = fv.norm_squared() - (fv + j * p).norm_squared();
+            let rho = if predicted > 0.0 && actual.is_finite() { actual / predicted } else { -1.0 };
+            // MINPACK's radius update
+            if rho < 0.1 {
+                radius = 0.5 * radius.min(pn);
+            } else if rho >= 0.5 {
+                radius = radius.max(2.0 * pn);
+            }
+            if rho > 1e-4 {
+                if gn.map_or(true, |pg| (pg - p).norm() > 1e-14 * pg.norm()) {
+                    damped += 1;
+                }
+                break xt;
+            }
+            let xs = SVector::from(x).component_mul(&d).norm().max(1.0);
+            if radius < 1e-15 * xs {
+                return Err(NewtonError::TrustRegionCollapsed { iteration: it, radius, residual_norm: fnorm, x: x.to_vec() });
+            }
+        };
+        x = step;
+        s.normalise(&mut x);
+        let (fnew, jnew) = residual_and_jacobian(s, &x);
+        f = fnew;
+        j = jnew;
     }
     unreachable!("the loop returns at it == max_iterations")
 }
@@ -262,7 +377,9 @@ mod tests {
     #[test]
     fn no_root_fails_with_a_reason() {
         let e = solve(&NoRoot, [0.5], &NewtonOptions::default()).unwrap_err();
-        assert!(matches!(e, NewtonError::LineSearchFailed { .. } | NewtonError::SingularJacobian { .. } | NewtonError::MaxIterations { .. }));
+        assert!(matches!(e, NewtonError::TrustRegionCollapsed { .. } | NewtonError::SingularJacobian { .. } | NewtonError::MaxIterations { .. }), "{e}");
+        let ls = NewtonOptions { damping: Damping::LineSearch, ..Default::default() };
+        assert!(matches!(solve(&NoRoot, [0.5], &ls).unwrap_err(), NewtonError::LineSearchFailed { .. } | NewtonError::SingularJacobian { .. }));
         let o = NewtonOptions { damping: Damping::None, max_iterations: 20, ..Default::default() };
         assert!(solve(&NoRoot, [0.5], &o).is_err());
     }

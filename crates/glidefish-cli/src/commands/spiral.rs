@@ -1,0 +1,145 @@
+//! `glidefish spiral`: steady spirals, forward (controls → spiral) or inverse (helix → controls).
+
+use clap::Args;
+use glidefish::dynamics::{Controls, Model};
+use glidefish::equilibrium::spiral;
+use glidefish::units::Dimension;
+
+use super::args::quantity;
+use super::steady::{check_range, map_err, report_json_error, spiral_record, SolverArgs};
+use super::vehicle::resolve;
+use crate::error::{CliError, CliResult};
+use crate::render::record::{render, Format};
+
+/// Solve a steady spiral (§5.1–5.2): give the controls (--m0, --rp1, --tail), or the helix
+/// (--curvature, --torsion, --speed) for the inverse problem (§8.3.1).
+///
+/// Prints the spiral states, the physically correct vertical speed and radius, the
+/// dissertation's variant that omits v2, helix curvature and torsion, the eigenvalues of
+/// the true linearisation (8 states: φ, θ, v, ω; position and heading are cyclic) and the
+/// Newton diagnostics.
+#[derive(Debug, Args)]
+pub struct SpiralArgs {
+    /// Built-in vehicle name or vehicle file.
+    #[arg(long, default_value = "miniature-glider")]
+    pub vehicle: String,
+    /// Excess mass, e.g. 25g.
+    #[arg(long, allow_hyphen_values = true)]
+    pub m0: Option<String>,
+    /// Movable-mass position, e.g. 0.3cm.
+    #[arg(long, allow_hyphen_values = true)]
+    pub rp1: Option<String>,
+    /// Tail angle, e.g. 45deg.
+    #[arg(long, allow_hyphen_values = true)]
+    pub tail: Option<String>,
+    /// Inverse problem: helix curvature, e.g. 1.2/m.
+    #[arg(long, allow_hyphen_values = true)]
+    pub curvature: Option<String>,
+    /// Inverse problem: helix torsion, e.g. 1.07/m (positive: descending with a positive yaw rate).
+    #[arg(long, allow_hyphen_values = true)]
+    pub torsion: Option<String>,
+    /// Inverse problem: speed, e.g. 0.264m/s.
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: Option<String>,
+    /// Inverse problem: turning direction, the sign of the yaw rate.
+    #[arg(long, value_enum, default_value = "positive")]
+    pub turn: Turn,
+    /// Initial guess for the forward solve, tried after the default guess:
+    /// "theta=-40deg,phi=-30deg,w3=0.4rad/s,V=0.27m/s,alpha=-1deg,beta=4deg".
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: Option<String>,
+    /// Also print the eigenvalues of the dissertation's recipe (5.24) (not a true Jacobian).
+    #[arg(long)]
+    pub as_printed: bool,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Turn {
+    /// Positive yaw rate ω3 > 0.
+    Positive,
+    /// Negative yaw rate ω3 < 0.
+    Negative,
+}
+
+/// Parse "theta=-40deg,phi=..." into the six spiral unknowns.
+pub fn parse_guess(text: &str) -> CliResult<[f64; 6]> {
+    let mut g = spiral::DISSERTATION_GUESS;
+    let names = ["theta", "phi", "w3", "V", "alpha", "beta"];
+    let dims = [Dimension::Angle, Dimension::Angle, Dimension::AngularRate, Dimension::Speed, Dimension::Angle, Dimension::Angle];
+    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let (k, v) = part
+            .split_once('=')
+            .ok_or_else(|| CliError::bad(format!("--guess: \"{part}\" is not NAME=VALUE (names: {})", names.join(", "))))?;
+        let i = names
+            .iter()
+            .position(|n| *n == k.trim())
+            .ok_or_else(|| CliError::bad(format!("--guess: unknown name \"{k}\" (names: {})", names.join(", "))))?;
+        g[i] = quantity(&format!("--guess {k}"), v, dims[i])?;
+    }
+    Ok(g)
+}
+
+pub fn run(a: SpiralArgs) -> CliResult {
+    let fmt = a.format;
+    let out = compute(a).map_err(|e| report_json_error(fmt, e))?;
+    print!("{out}");
+    Ok(())
+}
+
+fn compute(a: SpiralArgs) -> CliResult<String> {
+    let vehicle = resolve(&a.vehicle)?;
+    let model = Model::new(&vehicle);
+    let opts = a.solver.options()?;
+    let forward = a.m0.is_some() || a.rp1.is_some() || a.tail.is_some();
+    let inverse = a.curvature.is_some() || a.torsion.is_some() || a.speed.is_some();
+    let mut inverse_iterations = None;
+    let s = match (forward, inverse) {
+        (true, true) => {
+            return Err(CliError::bad(
+                "give either the controls (--m0, --rp1, --tail) or the helix (--curvature, --torsion, --speed), not both",
+            ))
+        }
+        (false, false) => {
+            return Err(CliError::bad(
+                "give the controls (--m0 25g --rp1 0.3cm --tail 45deg) or the helix (--curvature 1.2/m --torsion 1.07/m --speed 0.264m/s)",
+            ))
+        }
+        (true, false) => {
+            let need = |o: &Option<String>, f: &str| o.clone().ok_or_else(|| CliError::bad(format!("{f} is required with the controls")));
+            let m0 = quantity("--m0", &need(&a.m0, "--m0")?, Dimension::Mass)?;
+            let rp1 = quantity("--rp1", &need(&a.rp1, "--rp1")?, Dimension::Length)?;
+            let tail = quantity("--tail", &need(&a.tail, "--tail")?, Dimension::Angle)?;
+            check_range(&vehicle, "m0", m0)?;
+            check_range(&vehicle, "r_p1", rp1)?;
+            check_range(&vehicle, "tail", tail)?;
+            let guess = a.guess.as_deref().map(parse_guess).transpose()?;
+            spiral::solve(&model, Controls::new(m0, rp1, tail), guess, &opts).map_err(map_err)?
+        }
+        (false, true) => {
+            let need = |o: &Option<String>, f: &str| o.clone().ok_or_else(|| CliError::bad(format!("{f} is required with the helix")));
+            let k = quantity("--curvature", &need(&a.curvature, "--curvature")?, Dimension::PerLength)?;
+            let t = quantity("--torsion", &need(&a.torsion, "--torsion")?, Dimension::PerLength)?;
+            let v = quantity("--speed", &need(&a.speed, "--speed")?, Dimension::Speed)?;
+            let turn = if a.turn == Turn::Negative { -1.0 } else { 1.0 };
+            let inv = spiral::solve_inverse(&model, k, t, v, turn, None, &opts).map_err(map_err)?;
+            let u = inv.spiral.controls;
+            check_range(&vehicle, "m0", u.m0).map_err(|e| CliError::failed(format!("the helix needs {e}")))?;
+            check_range(&vehicle, "r_p1", u.r_p1).map_err(|e| CliError::failed(format!("the helix needs {e}")))?;
+            check_range(&vehicle, "tail", u.tail).map_err(|e| CliError::failed(format!("the helix needs {e}")))?;
+            inverse_iterations = Some(inv.inverse_newton.iterations);
+            inv.spiral
+        }
+    };
+    let st = s.stability(&model);
+    let printed = if a.as_printed { Some(s.stability_as_printed(&model).map_err(map_err)?) } else { None };
+    let mut rec = spiral_record(&vehicle.name, &s, &st, printed.as_ref());
+    if let Some(n) = inverse_iterations {
+        rec.int("inverse_iterations", "Newton iterations of the inverse solve", n as u64);
+    }
+    Ok(render(&rec, a.format))
+}

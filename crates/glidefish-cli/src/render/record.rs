@@ -1,0 +1,174 @@
+//! One result as an ordered list of named fields, rendered as an aligned table, JSON or CSV.
+//! Field names carry their unit (`V_m_s`, `theta_deg`), as the JSON and CSV keys do.
+
+use std::fmt::Write;
+
+use clap::ValueEnum;
+use nalgebra::Complex;
+
+/// Output format of analysis commands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum Format {
+    /// Aligned table for people.
+    #[default]
+    Table,
+    /// One JSON object (keys carry units).
+    Json,
+    /// A header line and one row per result.
+    Csv,
+}
+
+/// A field value.
+#[derive(Debug, Clone)]
+pub enum Value {
+    Num(f64),
+    Int(u64),
+    Bool(bool),
+    Text(String),
+    /// Eigenvalues in 1/s.
+    Eigen(Vec<Complex<f64>>),
+}
+
+/// An ordered record: (key with unit, human label, value).
+#[derive(Debug, Clone, Default)]
+pub struct Record {
+    pub fields: Vec<(String, String, Value)>,
+}
+
+impl Record {
+    pub fn new() -> Self {
+        Record::default()
+    }
+    /// Add a number; `label` is the human-readable name for the table.
+    pub fn num(&mut self, key: &str, label: &str, v: f64) -> &mut Self {
+        self.fields.push((key.into(), label.into(), Value::Num(v)));
+        self
+    }
+    pub fn int(&mut self, key: &str, label: &str, v: u64) -> &mut Self {
+        self.fields.push((key.into(), label.into(), Value::Int(v)));
+        self
+    }
+    pub fn flag(&mut self, key: &str, label: &str, v: bool) -> &mut Self {
+        self.fields.push((key.into(), label.into(), Value::Bool(v)));
+        self
+    }
+    pub fn text(&mut self, key: &str, label: &str, v: impl Into<String>) -> &mut Self {
+        self.fields.push((key.into(), label.into(), Value::Text(v.into())));
+        self
+    }
+    pub fn eigen(&mut self, key: &str, label: &str, v: &[Complex<f64>]) -> &mut Self {
+        self.fields.push((key.into(), label.into(), Value::Eigen(v.to_vec())));
+        self
+    }
+}
+
+fn json_num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:?}")
+    } else {
+        "null".into()
+    }
+}
+
+fn eigen_text(ev: &[Complex<f64>]) -> String {
+    ev.iter()
+        .map(|z| if z.im.abs() < 1e-12 { format!("{:.5}", z.re) } else { format!("{:.5}{:+.5}i", z.re, z.im) })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// JSON object with keys in order.
+pub fn to_json(r: &Record) -> String {
+    let mut s = String::from("{");
+    for (i, (k, _, v)) in r.fields.iter().enumerate() {
+        if i > 0 {
+            s.push_str(", ");
+        }
+        let _ = write!(s, "{}: ", serde_json::to_string(k).unwrap_or_default());
+        match v {
+            Value::Num(x) => s.push_str(&json_num(*x)),
+            Value::Int(x) => s.push_str(&x.to_string()),
+            Value::Bool(b) => s.push_str(if *b { "true" } else { "false" }),
+            Value::Text(t) => s.push_str(&serde_json::to_string(t).unwrap_or_default()),
+            Value::Eigen(ev) => {
+                s.push('[');
+                for (j, z) in ev.iter().enumerate() {
+                    if j > 0 {
+                        s.push_str(", ");
+                    }
+                    let _ = write!(s, "{{\"re\": {}, \"im\": {}}}", json_num(z.re), json_num(z.im));
+                }
+                s.push(']');
+            }
+        }
+    }
+    s.push('}');
+    s
+}
+
+fn csv_cell(v: &Value) -> String {
+    match v {
+        Value::Num(x) => format!("{x:?}"),
+        Value::Int(x) => x.to_string(),
+        Value::Bool(b) => b.to_string(),
+        Value::Text(t) => {
+            if t.contains(',') || t.contains('"') {
+                format!("\"{}\"", t.replace('"', "\"\""))
+            } else {
+                t.clone()
+            }
+        }
+        Value::Eigen(ev) => format!("\"{}\"", eigen_text(ev)),
+    }
+}
+
+/// CSV header line for records of this shape.
+pub fn csv_header(r: &Record) -> String {
+    r.fields.iter().map(|(k, _, _)| k.as_str()).collect::<Vec<_>>().join(",")
+}
+
+/// CSV data line.
+pub fn csv_row(r: &Record) -> String {
+    r.fields.iter().map(|(_, _, v)| csv_cell(v)).collect::<Vec<_>>().join(",")
+}
+
+/// Aligned two-column table for people.
+pub fn to_table(r: &Record) -> String {
+    let w = r.fields.iter().map(|(_, l, _)| l.chars().count()).max().unwrap_or(0);
+    let mut s = String::new();
+    for (_, label, v) in &r.fields {
+        let val = match v {
+            Value::Num(x) => {
+                if x.abs() >= 1e-3 && x.abs() < 1e5 || *x == 0.0 {
+                    format!("{x:.6}")
+                } else {
+                    format!("{x:.6e}")
+                }
+            }
+            Value::Int(x) => x.to_string(),
+            Value::Bool(b) => if *b { "yes" } else { "no" }.to_string(),
+            Value::Text(t) => t.clone(),
+            Value::Eigen(ev) => eigen_text(ev),
+        };
+        let _ = writeln!(s, "{label:<w$}  {val}");
+    }
+    s
+}
+
+/// Render one record.
+pub fn render(r: &Record, f: Format) -> String {
+    match f {
+        Format::Table => to_table(r),
+        Format::Json => to_json(r) + "\n",
+        Format::Csv => format!("{}\n{}\n", csv_header(r), csv_row(r)),
+    }
+}
+
+/// An error as a JSON object (for `--format json`).
+pub fn error_json(kind: &str, message: &str) -> String {
+    format!(
+        "{{\"error\": {}, \"kind\": {}}}\n",
+        serde_json::to_string(message).unwrap_or_default(),
+        serde_json::to_string(kind).unwrap_or_default()
+    )
+}
