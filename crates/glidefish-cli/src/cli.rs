@@ -23,6 +23,9 @@ pub enum Command {
     Glide(crate::commands::glide::GlideArgs),
     /// Steady spiral: (m0, r_p1, tail) → spiral, or (curvature, torsion, speed) → controls.
     Spiral(crate::commands::spiral::SpiralArgs),
+    /// Sweep steady glides or spirals over ranges of the controls (table, CSV, JSON, plots).
+    #[command(subcommand)]
+    Sweep(crate::commands::sweep::SweepCmd),
     /// Reproduce a table of the dissertation and print it beside the computed one.
     Reproduce(crate::commands::reproduce::ReproduceArgs),
     /// Fit vehicle parameters to observed steady motions (least squares).

@@ -14,6 +14,7 @@ pub mod equilibrium;
 pub mod frames;
 pub mod hydro;
 pub mod scalar;
+pub mod scaling;
 pub mod sim;
 pub mod stability;
 pub mod units;

@@ -8,6 +8,7 @@ pub mod scenario;
 pub mod simulate;
 pub mod spiral;
 pub mod steady;
+pub mod sweep;
 pub mod vehicle;
 
 use crate::cli::{Cli, Command};
@@ -20,6 +21,7 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Glide(args) => glide::run(args),
         Command::Spiral(args) => spiral::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Sweep(cmd) => sweep::run(cmd),
         Command::Identify(args) => identify::run(args),
     }
 }

@@ -5,6 +5,7 @@ pub mod csv;
 pub mod parquet;
 pub mod plot;
 pub mod record;
+pub mod xy;
 
 use std::path::Path;
 

@@ -113,7 +113,7 @@ impl Format {
 }
 
 /// Register the embedded DejaVu Sans under [`FONT`] (once per process).
-fn ensure_font() -> Result<(), String> {
+pub(crate) fn ensure_font() -> Result<(), String> {
     static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {

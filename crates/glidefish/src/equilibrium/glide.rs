@@ -159,6 +159,19 @@ pub fn solve(model: &Model, m0: f64, r_p1: f64, opts: &NewtonOptions) -> Result<
     Err(EquilibriumError::AllStartsFailed { what, attempts })
 }
 
+/// Forward glide from a given guess (θ, V, α), e.g. a neighbouring solution.
+pub fn solve_from(model: &Model, m0: f64, r_p1: f64, guess: [f64; 3], opts: &NewtonOptions) -> Result<Glide, EquilibriumError> {
+    if m0 == 0.0 || !m0.is_finite() || !r_p1.is_finite() {
+        return solve(model, m0, r_p1, opts);
+    }
+    check_symmetric(model)?;
+    let eqs = GlideEquations { model, m0, r_p1 };
+    let what = "steady glide".to_string();
+    let r = newton::solve(&eqs, guess, opts).map_err(|e| EquilibriumError::Newton { what: what.clone(), source: e })?;
+    physical_glide(m0, r.x[0], r.x[1], r.x[2]).map_err(|why| EquilibriumError::NonPhysical { what, why, x: r.x.to_vec() })?;
+    Ok(Glide::new(m0, r_p1, r.x[0], r.x[1], r.x[2], r, Start::Continuation { from: "the previous sweep point".into(), steps: 1 }))
+}
+
 /// The best lift-to-drag ratio of the vehicle and its angle of attack (rad), from
 /// L/D = (K_L0 + K_Lα α)/(K_D0 + K_Dα α²) (eqs 3.9, 3.11 with δ = 0).
 pub fn best_lift_to_drag(model: &Model) -> (f64, f64) {

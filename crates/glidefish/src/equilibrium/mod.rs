@@ -4,6 +4,7 @@
 pub mod glide;
 pub mod newton;
 pub mod spiral;
+pub mod sweep;
 
 pub use newton::{Damping, NewtonError, NewtonOptions, NewtonReport};
 

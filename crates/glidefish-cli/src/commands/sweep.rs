@@ -1,0 +1,310 @@
+//! `glidefish sweep glide|spiral`: steady motions over Cartesian products of controls.
+
+use std::path::PathBuf;
+
+use clap::{Args, Subcommand};
+use glidefish::dynamics::{Controls, Model};
+use glidefish::equilibrium::sweep;
+use glidefish::units::Dimension;
+
+use super::args::values;
+use super::steady::{check_range, glide_record, spiral_record, SolverArgs};
+use super::vehicle::resolve;
+use crate::error::{CliError, CliResult};
+use crate::render::record::{csv_header, csv_row, to_json, Format, Record, Value};
+use crate::render::xy::{line_chart, Series};
+
+#[derive(Debug, Subcommand)]
+pub enum SweepCmd {
+    /// Sweep steady spirals over m0 × r_p1 × tail.
+    Spiral(SweepSpiralArgs),
+    /// Sweep steady glides over m0 × r_p1.
+    Glide(SweepGlideArgs),
+}
+
+/// Output options shared by both sweeps.
+#[derive(Debug, Args)]
+pub struct SweepOutput {
+    /// Output format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+    /// Write the results to this file instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Plot an output against an input (.svg or .png); one curve per value of the other inputs.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Horizontal axis of the plot: an input key (m0_kg, r_p1_m, tail_deg) [default: the input with most values].
+    #[arg(long)]
+    pub x: Option<String>,
+    /// Vertical axis of the plot: any output key, e.g. R_m, V_m_s, curvature_per_m, torsion_per_m, theta_deg.
+    #[arg(long)]
+    pub y: Option<String>,
+}
+
+/// Steady spirals over a grid of controls, each solve continued from its neighbour.
+///
+/// Values: `30g`, a list `10g,20g,35g`, a range with a step `10g..40g:5g` or with a count
+/// `30deg..60deg:7`. A point that cannot be solved is reported in its row (column `error`)
+/// and makes the exit code 1 once every point has been tried.
+#[derive(Debug, Args)]
+pub struct SweepSpiralArgs {
+    #[arg(long, default_value = "miniature-glider")]
+    pub vehicle: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub m0: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub rp1: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub tail: String,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    #[command(flatten)]
+    pub output: SweepOutput,
+}
+
+/// Steady glides over a grid of (m0, r_p1), each solve continued from its neighbour.
+#[derive(Debug, Args)]
+pub struct SweepGlideArgs {
+    #[arg(long, default_value = "miniature-glider")]
+    pub vehicle: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub m0: String,
+    #[arg(long, allow_hyphen_values = true)]
+    pub rp1: String,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    #[command(flatten)]
+    pub output: SweepOutput,
+}
+
+pub fn run(cmd: SweepCmd) -> CliResult {
+    match cmd {
+        SweepCmd::Spiral(a) => run_spiral(a),
+        SweepCmd::Glide(a) => run_glide(a),
+    }
+}
+
+fn grid_size(lens: &[usize]) -> CliResult<usize> {
+    let n: usize = lens.iter().product();
+    if n > 10_000_000 {
+        return Err(CliError::bad(format!("the sweep has {n} points, more than the limit of 10,000,000")));
+    }
+    Ok(n)
+}
+
+fn run_spiral(a: SweepSpiralArgs) -> CliResult {
+    let vehicle = resolve(&a.vehicle)?;
+    let model = Model::new(&vehicle);
+    let opts = a.solver.options()?;
+    let axes = [
+        ("m0_kg", values("--m0", &a.m0, Dimension::Mass)?),
+        ("r_p1_m", values("--rp1", &a.rp1, Dimension::Length)?),
+        ("tail_deg", values("--tail", &a.tail, Dimension::Angle)?),
+    ];
+    for (k, vs) in &axes {
+        let which = match *k {
+            "m0_kg" => "m0",
+            "r_p1_m" => "r_p1",
+            _ => "tail",
+        };
+        for &v in vs {
+            check_range(&vehicle, which, v)?;
+        }
+    }
+    grid_size(&axes.iter().map(|a| a.1.len()).collect::<Vec<_>>())?;
+    let order = sweep::snake_order(&axes.iter().map(|a| a.1.len()).collect::<Vec<_>>());
+    let points: Vec<Controls> = order.iter().map(|i| Controls::new(axes[0].1[i[0]], axes[1].1[i[1]], axes[2].1[i[2]])).collect();
+    let results = sweep::spirals(&model, &points, &opts);
+    let mut recs = Vec::with_capacity(points.len());
+    let mut template: Option<Record> = None;
+    let mut failures = 0;
+    for (u, r) in points.iter().zip(&results) {
+        match r {
+            Ok(s) => {
+                let mut rec = spiral_record(&vehicle.name, s, &s.stability(&model), None);
+                rec.text("error", "error", "");
+                template.get_or_insert_with(|| rec.clone());
+                recs.push(Ok(rec));
+            }
+            Err(e) => {
+                failures += 1;
+                recs.push(Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], e.to_string())));
+            }
+        }
+    }
+    finish(&vehicle.name, "spiral", &axes, recs, template, failures, &a.output, "R_m")
+}
+
+fn run_glide(a: SweepGlideArgs) -> CliResult {
+    let vehicle = resolve(&a.vehicle)?;
+    let model = Model::new(&vehicle);
+    let opts = a.solver.options()?;
+    let axes = [("m0_kg", values("--m0", &a.m0, Dimension::Mass)?), ("r_p1_m", values("--rp1", &a.rp1, Dimension::Length)?)];
+    for &v in &axes[0].1 {
+        check_range(&vehicle, "m0", v)?;
+    }
+    for &v in &axes[1].1 {
+        check_range(&vehicle, "r_p1", v)?;
+    }
+    grid_size(&[axes[0].1.len(), axes[1].1.len()])?;
+    let order = sweep::snake_order(&[axes[0].1.len(), axes[1].1.len()]);
+    let points: Vec<(f64, f64)> = order.iter().map(|i| (axes[0].1[i[0]], axes[1].1[i[1]])).collect();
+    let results = sweep::glides(&model, &points, &opts);
+    let mut recs = Vec::with_capacity(points.len());
+    let mut template: Option<Record> = None;
+    let mut failures = 0;
+    for (p, r) in points.iter().zip(&results) {
+        match r {
+            Ok(g) => {
+                let mut rec = glide_record(&vehicle.name, g, &g.stability(&model));
+                rec.text("error", "error", "");
+                template.get_or_insert_with(|| rec.clone());
+                recs.push(Ok(rec));
+            }
+            Err(e) => {
+                failures += 1;
+                recs.push(Err((vec![p.0, p.1], e.to_string())));
+            }
+        }
+    }
+    finish(&vehicle.name, "glide", &axes, recs, template, failures, &a.output, "V_m_s")
+}
+
+type Row = Result<Record, (Vec<f64>, String)>;
+
+/// A failed point as a record of the same shape as the successful ones: inputs filled in,
+/// outputs NaN (JSON null), the reason in `error`.
+fn failed_record(vehicle: &str, template: &Option<Record>, keys: &[&str], inputs: &[f64], why: &str) -> Record {
+    let mut r = Record::new();
+    match template {
+        Some(t) => {
+            for (k, l, v) in &t.fields {
+                let nv = if let Some(i) = keys.iter().position(|kk| kk == k) {
+                    Value::Num(inputs[i])
+                } else {
+                    match (k.as_str(), v) {
+                        ("vehicle", _) => Value::Text(vehicle.into()),
+                        ("error", _) => Value::Text(why.into()),
+                        (_, Value::Text(_)) => Value::Text(String::new()),
+                        (_, Value::Eigen(_)) => Value::Eigen(vec![]),
+                        (_, Value::Bool(_)) => Value::Bool(false),
+                        _ => Value::Num(f64::NAN),
+                    }
+                };
+                r.fields.push((k.clone(), l.clone(), nv));
+            }
+        }
+        None => {
+            r.text("vehicle", "vehicle", vehicle);
+            for (k, v) in keys.iter().zip(inputs) {
+                r.num(k, k, *v);
+            }
+            r.text("error", "error", why);
+        }
+    }
+    r
+}
+
+fn value_of(r: &Record, key: &str) -> Option<f64> {
+    r.fields.iter().find(|f| f.0 == key).and_then(|f| match f.2 {
+        Value::Num(x) => Some(x),
+        Value::Int(x) => Some(x as f64),
+        _ => None,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, template: Option<Record>, failures: usize, o: &SweepOutput, default_y: &str) -> CliResult {
+    let keys: Vec<&str> = axes.iter().map(|a| a.0).collect();
+    let recs: Vec<Record> = rows
+        .into_iter()
+        .map(|r| match r {
+            Ok(rec) => rec,
+            Err((inputs, why)) => failed_record(vehicle, &template, &keys, &inputs, &why),
+        })
+        .collect();
+    let text = match o.format {
+        Format::Csv => {
+            let mut s = csv_header(&recs[0]) + "\n";
+            for r in &recs {
+                s += &csv_row(r);
+                s.push('\n');
+            }
+            s
+        }
+        Format::Json => format!("[\n{}\n]\n", recs.iter().map(to_json).collect::<Vec<_>>().join(",\n")),
+        Format::Table => table(&recs, kind),
+    };
+    match &o.out {
+        Some(p) => crate::render::write_atomic(p, text.as_bytes())?,
+        None => print!("{text}"),
+    }
+    if let Some(p) = &o.plot {
+        let x = o.x.clone().unwrap_or_else(|| axes.iter().max_by_key(|a| a.1.len()).unwrap().0.to_string());
+        let xi = keys.iter().position(|k| *k == x).ok_or_else(|| {
+            CliError::bad(format!("--x {x}: not a swept input; choose one of {}", keys.join(", ")))
+        })?;
+        let y = o.y.clone().unwrap_or_else(|| default_y.to_string());
+        if recs.iter().all(|r| value_of(r, &y).is_none()) {
+            return Err(CliError::bad(format!(
+                "--y {y}: not an output of this sweep; numeric keys: {}",
+                template.as_ref().map(|t| t.fields.iter().filter(|f| matches!(f.2, Value::Num(_))).map(|f| f.0.as_str()).collect::<Vec<_>>().join(", ")).unwrap_or_default()
+            )));
+        }
+        // one series per combination of the other inputs
+        let mut series: Vec<Series> = Vec::new();
+        for r in &recs {
+            let label: Vec<String> = keys
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != xi)
+                .map(|(_, k)| format!("{k} = {}", super::steady::round(value_of(r, k).unwrap_or(f64::NAN))))
+                .collect();
+            let label = label.join(", ");
+            let pt = (value_of(r, &x).unwrap_or(f64::NAN), value_of(r, &y).unwrap_or(f64::NAN));
+            match series.iter_mut().find(|s| s.label == label) {
+                Some(s) => s.points.push(pt),
+                None => series.push(Series { label, points: vec![pt] }),
+            }
+        }
+        for s in &mut series {
+            s.points.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+        }
+        let title = format!("{vehicle}: steady {kind}s, {y} against {x}");
+        line_chart(p, &title, &x, &y, &series).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+    }
+    eprintln!("{kind} sweep: {} points, {} solved, {failures} failed", recs.len(), recs.len() - failures);
+    if failures > 0 {
+        return Err(CliError::failed(format!("{failures} of {} points could not be solved; see the `error` column", recs.len())));
+    }
+    Ok(())
+}
+
+fn table(recs: &[Record], kind: &str) -> String {
+    let cols: &[&str] = if kind == "spiral" {
+        &["m0_kg", "r_p1_m", "tail_deg", "theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg", "V_vertical_m_s", "R_m", "curvature_per_m", "torsion_per_m", "stable"]
+    } else {
+        &["m0_kg", "r_p1_m", "V_m_s", "alpha_deg", "theta_deg", "glide_angle_deg", "V_h_m_s", "V_v_m_s", "stable"]
+    };
+    let mut s = String::new();
+    for c in cols {
+        s += &format!("{c:>16}");
+    }
+    s += "  error\n";
+    for r in recs {
+        for c in cols {
+            let cell = match r.fields.iter().find(|f| f.0 == *c).map(|f| &f.2) {
+                Some(Value::Num(x)) => format!("{x:.6}"),
+                Some(Value::Bool(b)) => if *b { "yes" } else { "no" }.into(),
+                _ => String::new(),
+            };
+            s += &format!("{cell:>16}");
+        }
+        if let Some((_, _, Value::Text(e))) = r.fields.iter().find(|f| f.0 == "error") {
+            s += &format!("  {e}");
+        }
+        s.push('\n');
+    }
+    s
+}
