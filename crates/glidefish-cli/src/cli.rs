@@ -26,6 +26,16 @@ pub enum Command {
     /// Sweep steady glides or spirals over ranges of the controls (table, CSV, JSON, plots).
     #[command(subcommand)]
     Sweep(crate::commands::sweep::SweepCmd),
+    /// Linear-systems tools: continuous algebraic Riccati equations (control and filter forms).
+    #[command(subcommand)]
+    Lti(crate::commands::lti::LtiCmd),
+    /// Chapter 6: the sagittal model, passivity-based glide control, P/PI, observer, figures.
+    #[command(subcommand)]
+    Sagittal(crate::commands::sagittal::SagittalCmd),
+    /// Map Newton's convergence region for a steady spiral over initial guesses (§5.2.2, Fig. 5.1).
+    NewtonRegion(crate::commands::ensemble::NewtonRegionArgs),
+    /// Map the basin of attraction of a steady spiral with convergence times (§5.2.4, Figs 5.2–5.3).
+    Basin(crate::commands::ensemble::BasinArgs),
     /// Reproduce a table of the dissertation and print it beside the computed one.
     Reproduce(crate::commands::reproduce::ReproduceArgs),
     /// Fit vehicle parameters to observed steady motions (least squares).

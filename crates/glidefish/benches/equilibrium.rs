@@ -4,7 +4,8 @@
 //!
 //! Top-level numbers: one spiral solve from the dissertation's default guess (dogleg trust
 //! region, the default), plain Newton from the same guess, one glide, one inverse spiral, the
-//! stability eigenvalues of a spiral, and a 1,000-point spiral sweep with continuation.
+//! stability eigenvalues of a spiral, and a 1,000-point spiral sweep with continuation (by
+//! hand, and through the library's `equilibrium::sweep::spirals`).
 //! The `spiral_parts/*` group times the pieces of one Newton iteration (residual, residual
 //! with the AD Jacobian, the 6×6 LU solve, the SVD condition number) so that a slow solve
 //! can be attributed; `bench/README.md` reports and interprets them.
@@ -16,7 +17,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use glidefish::dynamics::{Controls, Model};
 use glidefish::equilibrium::newton::{self, System};
 use glidefish::equilibrium::spiral::{self, SpiralEquations, DISSERTATION_GUESS};
-use glidefish::equilibrium::{glide, Damping, NewtonOptions, Start};
+use glidefish::equilibrium::{glide, sweep as lib_sweep, Damping, NewtonOptions, Start};
 use glidefish::stability;
 use glidefish::vehicle::builtin;
 use nalgebra::SVector;
@@ -44,8 +45,8 @@ fn sweep(model: &Model, opts: &NewtonOptions) -> (usize, usize) {
             let u = Controls::new(lin(SWEEP_M0, i), SWEEP_RP1, lin(SWEEP_TAIL, j));
             let s = match prev.map(|g| spiral::solve_from(model, u, g, opts, Start::UserGuess)) {
                 Some(Ok(s)) => s,
-                _ => {
-                    fallbacks += 1;
+                failed => {
+                    fallbacks += failed.is_some() as usize; // the first point has no neighbour
                     spiral::solve(model, u, None, opts).expect("sweep point")
                 }
             };
@@ -100,6 +101,13 @@ fn benches(c: &mut Criterion) {
         g.sample_size(10);
         g.measurement_time(Duration::from_secs(4));
         g.bench_function("1000_points_m0x_tail_continuation", |b| b.iter(|| sweep(&model, black_box(&dogleg))));
+        // the same grid through the library's sweep (what `glidefish sweep` runs)
+        let points: Vec<Controls> = lib_sweep::snake_order(&[SWEEP_M0.2, SWEEP_TAIL.2])
+            .iter()
+            .map(|ij| Controls::new(lin(SWEEP_M0, ij[0]), SWEEP_RP1, lin(SWEEP_TAIL, ij[1])))
+            .collect();
+        assert!(lib_sweep::spirals(&model, &points, &dogleg).iter().all(|r| r.is_ok()));
+        g.bench_function("1000_points_library_sweep_spirals", |b| b.iter(|| lib_sweep::spirals(&model, black_box(&points), &dogleg)));
         g.finish();
     }
 

@@ -9,10 +9,15 @@
 //! [`sim::Trajectory`]; the CLI renders results. The library never prints, never exits and
 //! never reads the clock.
 
+pub mod control;
 pub mod dynamics;
+pub mod ensemble;
 pub mod equilibrium;
 pub mod frames;
 pub mod hydro;
+pub mod identify;
+pub mod lti;
+pub mod sagittal;
 pub mod scalar;
 pub mod scaling;
 pub mod sim;

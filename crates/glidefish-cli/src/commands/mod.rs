@@ -1,9 +1,13 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod ensemble;
+pub mod ensemble_run;
 pub mod glide;
 pub mod identify;
+pub mod lti;
 pub mod reproduce;
+pub mod sagittal;
 pub mod scenario;
 pub mod simulate;
 pub mod spiral;
@@ -22,6 +26,10 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Spiral(args) => spiral::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Sweep(cmd) => sweep::run(cmd),
+        Command::Lti(cmd) => lti::run(cmd),
+        Command::NewtonRegion(a) => ensemble::run_newton_region(a),
+        Command::Basin(a) => ensemble::run_basin(a),
+        Command::Sagittal(cmd) => sagittal::run(cmd),
         Command::Identify(args) => identify::run(args),
     }
 }

@@ -1,10 +1,1112 @@
-// TEMPORARY placeholder: being written by a helper.
-use clap::Args;
+//! `glidefish reproduce`: the dissertation's tables beside the computed ones.
+//!
+//! Each table reads its reference CSV (`../shared/reference` by default), computes every
+//! row with the library, and prints the printed value, the computed value and their
+//! difference, with a summary of the largest |difference| per column. What does and does
+//! not reproduce, and why, is in `docs/discrepancies.md`.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, ValueEnum};
+use glidefish::dynamics::{Controls, Model};
+use glidefish::equilibrium::{glide, spiral, NewtonOptions};
+use glidefish::scaling::{self, Design, ScalingLaw};
+use glidefish::units::Dimension;
+use glidefish::vehicle::builtin;
+use glidefish::Vehicle;
+
+use super::args::quantity;
 use crate::error::{CliError, CliResult};
+use crate::render::record::Format;
+use crate::render::write_atomic;
+
 /// Reproduce a table of the dissertation beside the computed one.
+///
+/// table-4.1: steady glides in the sagittal plane (both wing sets); table-4.2: the scaling
+/// study (and, with --plot, Figs 4.1–4.2); table-5.2: steady spirals; all: the three.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
     /// Which table.
-    pub what: String,
+    #[arg(value_enum)]
+    pub what: What,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+    /// Directory holding the reference CSVs (table_4_1_steady_glide.csv, …).
+    #[arg(long, default_value = "../shared/reference")]
+    pub reference: PathBuf,
+    /// Write the figures of table-4.2 (Figs 4.1 and 4.2) as SVG into this directory.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Scaling law of table-4.2: as the table's columns show (masses ∝ scale, S fixed) or
+    /// geometric similarity (masses ∝ scale³, S ∝ scale²).
+    #[arg(long, value_enum, default_value = "table-4.2")]
+    pub scaling: Law,
+    /// The mass m of eq (4.10), z_cg = m_w·r_w3/m, that turns Table 4.1's z_cg into
+    /// m_w·r_w3 (default: the glider's weight in Table 4.3).
+    #[arg(long, default_value = "4.2kg")]
+    pub zcg_mass: String,
 }
-pub fn run(_a: ReproduceArgs) -> CliResult { Err(CliError::failed("not yet")) }
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum What {
+    #[value(name = "table-4.1")]
+    Table41,
+    #[value(name = "table-4.2")]
+    Table42,
+    #[value(name = "table-5.2")]
+    Table52,
+    All,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Law {
+    /// Masses and m0 ∝ scale, S unchanged, C_M and r_p1 ∝ scale (Table 4.2's columns).
+    #[value(name = "table-4.2")]
+    Table42,
+    /// Geometric similarity: masses ∝ scale³, S ∝ scale², lengths ∝ scale.
+    Geometric,
+}
+
+impl Law {
+    fn law(self) -> ScalingLaw {
+        match self {
+            Law::Table42 => ScalingLaw::table_4_2(),
+            Law::Geometric => ScalingLaw::geometric(),
+        }
+    }
+    fn describe(self) -> &'static str {
+        match self {
+            Law::Table42 => "masses and m0 ∝ scale, S = 0.012 m² fixed, C_M and r_p1 ∝ scale (as Table 4.2's columns show)",
+            Law::Geometric => "geometric similarity: masses ∝ scale³, S ∝ scale², lengths and C_M ∝ scale",
+        }
+    }
+}
+
+const FILE_4_1: &str = "table_4_1_steady_glide.csv";
+const FILE_4_2: &str = "table_4_2_scaling.csv";
+const FILE_5_2: &str = "table_5_2_steady_spiral.csv";
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+pub fn run(a: ReproduceArgs) -> CliResult {
+    let dir = check_reference_dir(&a.reference)?;
+    let zcg_mass = quantity("--zcg-mass", &a.zcg_mass, Dimension::Mass)?;
+    if !(zcg_mass > 0.0) {
+        return Err(CliError::bad(format!("--zcg-mass: must be positive (got {})", a.zcg_mass)));
+    }
+    let which: Vec<What> = match a.what {
+        What::All => vec![What::Table41, What::Table42, What::Table52],
+        w => vec![w],
+    };
+    let mut tables = Vec::new();
+    let mut failures = Vec::new();
+    for w in which {
+        let t = match w {
+            What::Table41 => table_4_1(&dir, zcg_mass)?,
+            What::Table42 => {
+                let (t, curves) = table_4_2(&dir, a.scaling)?;
+                if let Some(p) = &a.plot {
+                    figures(p, &t, &curves, a.scaling)?;
+                }
+                t
+            }
+            What::Table52 => table_5_2(&dir)?,
+            What::All => unreachable!("expanded above"),
+        };
+        failures.extend(t.failures.iter().map(|f| format!("{}: {f}", t.name)));
+        tables.push(t);
+    }
+    print!("{}", render_all(&tables, a.format));
+    if !failures.is_empty() {
+        return Err(CliError::failed(format!("{} row(s) could not be computed: {}", failures.len(), failures.join("; "))));
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// Reference files
+
+fn check_reference_dir(dir: &Path) -> CliResult<PathBuf> {
+    if dir.is_dir() {
+        return Ok(dir.to_path_buf());
+    }
+    let cwd = std::env::current_dir().map(|c| c.display().to_string()).unwrap_or_else(|_| "?".into());
+    let resolved = if dir.is_absolute() { dir.to_path_buf() } else { Path::new(&cwd).join(dir) };
+    Err(CliError::bad(format!(
+        "reference directory not found: looked in {} (resolved from the current directory {} as {}); pass --reference DIR, the folder holding {FILE_4_1}, {FILE_4_2} and {FILE_5_2}",
+        dir.display(),
+        cwd,
+        resolved.display()
+    )))
+}
+
+/// A reference CSV: `#` lines are comments, the first other line is the header.
+struct Csv {
+    path: PathBuf,
+    header: Vec<String>,
+    rows: Vec<(usize, Vec<String>)>,
+}
+
+impl Csv {
+    fn read(dir: &Path, file: &str) -> CliResult<Csv> {
+        let path = dir.join(file);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| CliError::bad(format!("cannot read the reference table {}: {e}", path.display())))?;
+        let mut header = None;
+        let mut rows = Vec::new();
+        for (i, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let cells: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
+            match header {
+                None => header = Some(cells),
+                Some(ref h) => {
+                    if cells.len() != h.len() {
+                        return Err(CliError::bad(format!(
+                            "{}:{}: {} cells, the header has {}",
+                            path.display(),
+                            i + 1,
+                            cells.len(),
+                            h.len()
+                        )));
+                    }
+                    rows.push((i + 1, cells));
+                }
+            }
+        }
+        let header = header.ok_or_else(|| CliError::bad(format!("{}: no header line", path.display())))?;
+        if rows.is_empty() {
+            return Err(CliError::bad(format!("{}: no data rows", path.display())));
+        }
+        Ok(Csv { path, header, rows })
+    }
+
+    fn col(&self, name: &str) -> CliResult<usize> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| CliError::bad(format!("{}: no column \"{name}\" (columns: {})", self.path.display(), self.header.join(", "))))
+    }
+
+    fn num(&self, row: &(usize, Vec<String>), name: &str) -> CliResult<f64> {
+        let c = self.col(name)?;
+        let s = &row.1[c];
+        s.parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| CliError::bad(format!("{}:{}: column {name}: \"{s}\" is not a number", self.path.display(), row.0)))
+    }
+
+    fn text<'a>(&self, row: &'a (usize, Vec<String>), name: &str) -> CliResult<&'a str> {
+        Ok(&row.1[self.col(name)?])
+    }
+}
+
+fn builtin_vehicle(name: &str) -> CliResult<Vehicle> {
+    builtin::load(name)
+        .ok_or_else(|| CliError::failed(format!("built-in vehicle {name} is missing")))?
+        .map_err(|e| CliError::failed(format!("built-in vehicle {name}: {e}")))
+}
+
+/// The characteristic area S of a vehicle written in the dimensionless form.
+fn reference_area(v: &Vehicle) -> CliResult<f64> {
+    v.fields
+        .iter()
+        .find(|f| f.path == "hydrodynamics.S")
+        .map(|f| f.si_value)
+        .ok_or_else(|| CliError::failed(format!("{}: no characteristic area S (dimensional hydrodynamics)", v.name)))
+}
+
+// ---------------------------------------------------------------------------------------
+// Result tables
+
+#[derive(Debug, Clone)]
+enum Cell {
+    Num(f64, usize),
+    Text(String),
+}
+
+#[derive(Debug, Clone)]
+struct Column {
+    key: String,
+    header: String,
+    /// A difference column: summarised by max |value|.
+    diff: bool,
+}
+
+/// A group of columns printed together in the table format (the id columns repeat).
+#[derive(Debug, Clone)]
+struct Group {
+    title: String,
+    columns: std::ops::Range<usize>,
+}
+
+#[derive(Debug, Clone)]
+struct Table {
+    name: &'static str,
+    title: String,
+    columns: Vec<Column>,
+    /// Number of leading id columns.
+    ids: usize,
+    groups: Vec<Group>,
+    rows: Vec<Vec<Cell>>,
+    /// Rows excluded from the second summary line (flagged as typos).
+    flagged: Vec<bool>,
+    notes: Vec<String>,
+    failures: Vec<String>,
+}
+
+struct TableBuilder {
+    t: Table,
+    group_start: usize,
+    group_title: Option<String>,
+}
+
+impl TableBuilder {
+    fn new(name: &'static str, title: impl Into<String>) -> Self {
+        TableBuilder {
+            t: Table {
+                name,
+                title: title.into(),
+                columns: Vec::new(),
+                ids: 0,
+                groups: Vec::new(),
+                rows: Vec::new(),
+                flagged: Vec::new(),
+                notes: Vec::new(),
+                failures: Vec::new(),
+            },
+            group_start: 0,
+            group_title: None,
+        }
+    }
+    fn id(&mut self, key: &str, header: &str) -> &mut Self {
+        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: false });
+        self.t.ids += 1;
+        self.group_start = self.t.columns.len();
+        self
+    }
+    fn group(&mut self, title: impl Into<String>) -> &mut Self {
+        self.close_group();
+        self.group_title = Some(title.into());
+        self.group_start = self.t.columns.len();
+        self
+    }
+    fn close_group(&mut self) {
+        if let Some(title) = self.group_title.take() {
+            self.t.groups.push(Group { title, columns: self.group_start..self.t.columns.len() });
+        }
+    }
+    fn col(&mut self, key: &str, header: &str) -> &mut Self {
+        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: false });
+        self
+    }
+    fn diff(&mut self, key: &str, header: &str) -> &mut Self {
+        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: true });
+        self
+    }
+    fn finish(mut self) -> Table {
+        self.close_group();
+        self.t
+    }
+}
+
+fn num(x: f64, decimals: usize) -> Cell {
+    Cell::Num(x, decimals)
+}
+
+fn text(s: impl Into<String>) -> Cell {
+    Cell::Text(s.into())
+}
+
+impl Table {
+    fn push(&mut self, row: Vec<Cell>, flagged: bool) {
+        assert_eq!(row.len(), self.columns.len(), "{}: row width", self.name);
+        self.rows.push(row);
+        self.flagged.push(flagged);
+    }
+
+    /// max |value| of a difference column over the rows (optionally without the flagged ones).
+    fn max_abs(&self, c: usize, skip_flagged: bool) -> Option<f64> {
+        let mut m: Option<f64> = None;
+        for (r, f) in self.rows.iter().zip(&self.flagged) {
+            if skip_flagged && *f {
+                continue;
+            }
+            if let Cell::Num(x, _) = r[c] {
+                if x.is_finite() {
+                    m = Some(m.map_or(x.abs(), |v: f64| v.max(x.abs())));
+                }
+            }
+        }
+        m
+    }
+
+    fn any_flagged(&self) -> bool {
+        self.flagged.iter().any(|f| *f)
+    }
+
+    fn decimals(&self, c: usize) -> usize {
+        self.rows
+            .iter()
+            .find_map(|r| match r[c] {
+                Cell::Num(_, d) => Some(d),
+                _ => None,
+            })
+            .unwrap_or(4)
+    }
+}
+
+fn fmt_num(x: f64, d: usize) -> String {
+    if !x.is_finite() {
+        return "—".into();
+    }
+    let s = format!("{x:.d$}");
+    // no "-0.000"
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+fn cell_text(c: &Cell) -> String {
+    match c {
+        Cell::Num(x, d) => fmt_num(*x, *d),
+        Cell::Text(t) => t.clone(),
+    }
+}
+
+fn render_table_text(t: &Table) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "== {} — {}", t.name, t.title);
+    for n in &t.notes {
+        let _ = writeln!(s, "   {n}");
+    }
+    let summaries: Vec<(&str, bool)> =
+        if t.any_flagged() { vec![("max |Δ|", false), ("max |Δ| w/o flagged", true)] } else { vec![("max |Δ|", false)] };
+    for g in &t.groups {
+        let cols: Vec<usize> = (0..t.ids).chain(g.columns.clone()).collect();
+        let mut lines: Vec<Vec<String>> = Vec::new();
+        lines.push(cols.iter().map(|&c| t.columns[c].header.clone()).collect());
+        for r in &t.rows {
+            lines.push(cols.iter().map(|&c| cell_text(&r[c])).collect());
+        }
+        for (label, skip) in &summaries {
+            let mut line: Vec<String> = Vec::new();
+            for (i, &c) in cols.iter().enumerate() {
+                if i == 0 {
+                    line.push(label.to_string());
+                } else if t.columns[c].diff {
+                    line.push(t.max_abs(c, *skip).map(|m| fmt_num(m, t.decimals(c))).unwrap_or_default());
+                } else {
+                    line.push(String::new());
+                }
+            }
+            lines.push(line);
+        }
+        let n = cols.len();
+        let nsum = summaries.len();
+        let ndata = lines.len() - nsum;
+        let mut w = vec![0usize; n];
+        for (li, l) in lines.iter().enumerate() {
+            for (i, cell) in l.iter().enumerate() {
+                // a summary label spans the id columns; it does not widen the first one
+                if !(li >= ndata && i == 0) {
+                    w[i] = w[i].max(cell.chars().count());
+                }
+            }
+        }
+        let label_w = summaries.iter().map(|(l, _)| l.chars().count()).max().unwrap_or(0);
+        let id_span: usize = w[..t.ids].iter().sum::<usize>() + 2 * (t.ids - 1);
+        if label_w > id_span {
+            w[t.ids - 1] += label_w - id_span;
+        }
+        let _ = writeln!(s, "\n-- {}", g.title);
+        let numeric: Vec<bool> = cols.iter().map(|&c| t.rows.iter().any(|r| matches!(r[c], Cell::Num(..)))).collect();
+        for (li, l) in lines.iter().enumerate() {
+            let summary = li >= ndata;
+            if li == ndata {
+                let total: usize = w.iter().sum::<usize>() + 2 * (n - 1);
+                let _ = writeln!(s, "{}", "-".repeat(total));
+            }
+            let mut out = String::new();
+            let mut i = 0;
+            if summary {
+                let span: usize = w[..t.ids].iter().sum::<usize>() + 2 * (t.ids - 1);
+                let _ = write!(out, "{:<span$}", l[0]);
+                i = t.ids;
+            }
+            while i < n {
+                if i > 0 {
+                    out.push_str("  ");
+                }
+                if numeric[i] {
+                    let _ = write!(out, "{:>width$}", l[i], width = w[i]);
+                } else {
+                    let _ = write!(out, "{:<width$}", l[i], width = w[i]);
+                }
+                i += 1;
+            }
+            let _ = writeln!(s, "{}", out.trim_end());
+        }
+    }
+    if !t.failures.is_empty() {
+        let _ = writeln!(s, "\nfailed rows:");
+        for f in &t.failures {
+            let _ = writeln!(s, "   {f}");
+        }
+    }
+    s
+}
+
+fn json_value(c: &Cell) -> String {
+    match c {
+        Cell::Num(x, _) if x.is_finite() => format!("{x:?}"),
+        Cell::Num(..) => "null".into(),
+        Cell::Text(t) => serde_json::to_string(t).unwrap_or_default(),
+    }
+}
+
+fn render_table_json(t: &Table) -> String {
+    let key = |k: &str| serde_json::to_string(k).unwrap_or_default();
+    let mut s = String::from("{");
+    let _ = write!(s, "\"table\": {}, \"title\": {}, \"notes\": [", key(t.name), key(&t.title));
+    s.push_str(&t.notes.iter().map(|n| key(n)).collect::<Vec<_>>().join(", "));
+    s.push_str("], \"rows\": [");
+    for (i, r) in t.rows.iter().enumerate() {
+        if i > 0 {
+            s.push_str(", ");
+        }
+        s.push('{');
+        let mut parts: Vec<String> = t.columns.iter().zip(r).map(|(c, v)| format!("{}: {}", key(&c.key), json_value(v))).collect();
+        parts.push(format!("\"flagged\": {}", t.flagged[i]));
+        s.push_str(&parts.join(", "));
+        s.push('}');
+    }
+    s.push_str("], \"summary\": {");
+    let mut parts = Vec::new();
+    for (c, col) in t.columns.iter().enumerate() {
+        if col.diff {
+            let v = t.max_abs(c, false).map(|m| format!("{m:?}")).unwrap_or("null".into());
+            parts.push(format!("{}: {v}", key(&format!("max_abs_{}", col.key))));
+            if t.any_flagged() {
+                let v = t.max_abs(c, true).map(|m| format!("{m:?}")).unwrap_or("null".into());
+                parts.push(format!("{}: {v}", key(&format!("max_abs_{}_without_flagged", col.key))));
+            }
+        }
+    }
+    s.push_str(&parts.join(", "));
+    s.push_str("}, \"failures\": [");
+    s.push_str(&t.failures.iter().map(|f| key(f)).collect::<Vec<_>>().join(", "));
+    s.push_str("]}");
+    s
+}
+
+fn csv_cell(c: &Cell) -> String {
+    match c {
+        Cell::Num(x, _) if x.is_finite() => format!("{x:?}"),
+        Cell::Num(..) => String::new(),
+        Cell::Text(t) if t.contains(',') || t.contains('"') => format!("\"{}\"", t.replace('"', "\"\"")),
+        Cell::Text(t) => t.clone(),
+    }
+}
+
+/// CSV: a header, one line per row, and summary lines whose first cell names them
+/// (`max_abs_diff`, `max_abs_diff_without_flagged`) with values in the difference columns.
+fn render_table_csv(t: &Table) -> String {
+    let mut s = String::new();
+    let mut header: Vec<&str> = t.columns.iter().map(|c| c.key.as_str()).collect();
+    header.push("flagged");
+    let _ = writeln!(s, "{}", header.join(","));
+    for (r, f) in t.rows.iter().zip(&t.flagged) {
+        let mut cells: Vec<String> = r.iter().map(csv_cell).collect();
+        cells.push(f.to_string());
+        let _ = writeln!(s, "{}", cells.join(","));
+    }
+    let mut summaries = vec![("max_abs_diff", false)];
+    if t.any_flagged() {
+        summaries.push(("max_abs_diff_without_flagged", true));
+    }
+    for (label, skip) in summaries {
+        let mut cells = Vec::new();
+        for (c, col) in t.columns.iter().enumerate() {
+            if c == 0 {
+                cells.push(label.to_string());
+            } else if col.diff {
+                cells.push(t.max_abs(c, skip).map(|m| format!("{m:?}")).unwrap_or_default());
+            } else {
+                cells.push(String::new());
+            }
+        }
+        cells.push(String::new());
+        let _ = writeln!(s, "{}", cells.join(","));
+    }
+    s
+}
+
+fn render_all(tables: &[Table], f: Format) -> String {
+    match f {
+        Format::Table => tables.iter().map(render_table_text).collect::<Vec<_>>().join("\n"),
+        Format::Json => {
+            if tables.len() == 1 {
+                render_table_json(&tables[0]) + "\n"
+            } else {
+                format!("{{\"tables\": [{}]}}\n", tables.iter().map(render_table_json).collect::<Vec<_>>().join(", "))
+            }
+        }
+        Format::Csv => {
+            if tables.len() == 1 {
+                render_table_csv(&tables[0])
+            } else {
+                tables
+                    .iter()
+                    .map(|t| format!("# {}: {}\n{}", t.name, t.title, render_table_csv(t)))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Table 4.1
+
+/// Rows whose α contradicts their own force balance (implied C_L off the printed law by
+/// more than 20 times its rounding): probable typos.
+const CL_TYPO_FACTOR: f64 = 20.0;
+
+fn table_4_1(dir: &Path, zcg_mass: f64) -> CliResult<Table> {
+    let csv = Csv::read(dir, FILE_4_1)?;
+    let opts = NewtonOptions::default();
+    let mut large = builtin_vehicle("miniature-glider")?;
+    let mut small = builtin_vehicle("miniature-glider-small-wings")?;
+    large.name = "large".into();
+    small.name = "small".into();
+
+    struct Row {
+        wings: String,
+        zcg: f64,
+        rp: f64,
+        m0: f64,
+        v: f64,
+        alpha: f64,
+        tg: f64,
+    }
+    let mut rows = Vec::new();
+    for r in &csv.rows {
+        let wings = csv.text(r, "wings")?.to_string();
+        if wings != "large" && wings != "small" {
+            return Err(CliError::bad(format!("{}:{}: wings must be large or small (got \"{wings}\")", csv.path.display(), r.0)));
+        }
+        rows.push(Row {
+            wings,
+            zcg: csv.num(r, "z_cg_cm")? * 1e-2,
+            rp: csv.num(r, "r_p1_cm")? * 1e-2,
+            m0: csv.num(r, "m0_g")? * 1e-3,
+            v: csv.num(r, "V_m_s")?,
+            alpha: csv.num(r, "alpha_deg")? * DEG,
+            tg: csv.num(r, "theta_g_deg")? * DEG,
+        });
+    }
+
+    // The force balance of every row, read in the dimensionless coefficients of the vehicle.
+    struct Reading {
+        cd: f64,
+        cd0: f64,
+        cl: f64,
+        cl_law: f64,
+        cl_bound: f64,
+        mw_rw3: f64,
+    }
+    let mut readings = Vec::new();
+    for r in &rows {
+        let v = if r.wings == "large" { &large } else { &small };
+        let model = Model::new(v);
+        let area = reference_area(v)?;
+        let q = 0.5 * v.environment.rho * area;
+        let c = scaling::implied_force_coefficients(r.m0, model.g, v.environment.rho, area, r.v, r.tg);
+        let cd_alpha = model.hydro.k_d_alpha / q;
+        let cl_law = (model.hydro.k_l0 + model.hydro.k_l_alpha * r.alpha) / q;
+        // rounding of the printed V (4 decimals): δC/C = 2 δV/V
+        let cl_bound = c.lift * 2.0 * 0.5e-4 / r.v;
+        let mw_rw3 = scaling::implied_mw_rw3(&model, r.m0, r.rp, r.tg + r.alpha, r.v, r.alpha);
+        readings.push(Reading { cd: c.drag, cd0: c.drag - cd_alpha * r.alpha * r.alpha, cl: c.lift, cl_law, cl_bound, mw_rw3 });
+    }
+    let typo = |rd: &Reading| (rd.cl - rd.cl_law).abs() > CL_TYPO_FACTOR * rd.cl_bound;
+    let mean_cd0 = |w: &str| {
+        let xs: Vec<f64> = rows.iter().zip(&readings).filter(|(r, rd)| r.wings == w && !typo(rd)).map(|(_, rd)| rd.cd0).collect();
+        xs.iter().sum::<f64>() / xs.len().max(1) as f64
+    };
+    let (cd0_large, cd0_small) = (mean_cd0("large"), mean_cd0("small"));
+
+    let mut b = TableBuilder::new("table-4.1", "steady glides in the sagittal plane (Table 4.1), eqs (4.7)–(4.9)");
+    b.id("wings", "wings").id("z_cg_cm", "z_cg cm").id("r_p1_cm", "r_p1 cm").id("m0_g", "m0 g");
+    b.group(format!(
+        "A. computed with the built-in vehicles (printed §3.2.2 coefficients), m_w·r_w3 = {zcg_mass} kg × z_cg (eq 4.10)"
+    ))
+    .col("V_table_m_s", "V table")
+    .col("V_m_s", "V comp")
+    .diff("dV_m_s", "ΔV m/s")
+    .col("alpha_table_deg", "α table")
+    .col("alpha_deg", "α comp")
+    .diff("dalpha_deg", "Δα deg")
+    .col("theta_g_table_deg", "θg table")
+    .col("theta_g_deg", "θg comp")
+    .diff("dtheta_g_deg", "Δθg deg");
+    b.group("B. the table's own states read through the force balance (4.7)–(4.8) and the pitch balance (4.9)")
+        .col("CD_implied", "C_D impl")
+        .col("CD0_implied", "C_D0 impl")
+        .col("CD0_printed", "C_D0 §3.2.2")
+        .diff("dCD0", "ΔC_D0")
+        .col("CL_implied", "C_L impl")
+        .col("CL_law", "C_L0+C_Lα·α")
+        .diff("dCL", "ΔC_L")
+        .col("mw_rw3_implied_kg_m", "m_w·r_w3 impl kg·m")
+        .col("mass_implied_kg", "m = m_w·r_w3/z_cg kg")
+        .col("note", "note");
+    b.group(format!(
+        "C. computed with C_D0 replaced by the mean the force balance implies ({cd0_large:.5} large, {cd0_small:.5} small), m_w·r_w3 as in A"
+    ))
+    .col("V_cd0fit_m_s", "V comp")
+    .diff("dV_cd0fit_m_s", "ΔV m/s")
+    .col("alpha_cd0fit_deg", "α comp")
+    .diff("dalpha_cd0fit_deg", "Δα deg")
+    .col("theta_g_cd0fit_deg", "θg comp")
+    .diff("dtheta_g_cd0fit_deg", "Δθg deg");
+    let mut t = b.finish();
+    t.notes.push(format!(
+        "z_cg → m_w·r_w3 with m = {zcg_mass} kg (Table 4.3: the glider's weight; eq 4.10's mass is illegible). Table 4.1 does not follow from the printed coefficients: see docs/discrepancies.md."
+    ));
+    t.notes.push(format!(
+        "Rows flagged 'typo?': α contradicts the row's own force balance (implied C_L off the printed law by > {CL_TYPO_FACTOR}× the rounding of V)."
+    ));
+
+    for (r, rd) in rows.iter().zip(&readings) {
+        let v = if r.wings == "large" { &large } else { &small };
+        let mut model = Model::new(v);
+        model.mw_rw[2] = scaling::mw_rw3_from_zcg(r.zcg, zcg_mass);
+        let area = reference_area(v)?;
+        let q = 0.5 * v.environment.rho * area;
+        let cd0_printed = v.hydro.k_d0 / q;
+        let mut fit = model.clone();
+        fit.hydro.k_d0 = if r.wings == "large" { cd0_large } else { cd0_small } * q;
+        let id = format!("{} {}cm {}cm {}g", r.wings, r.zcg * 1e2, r.rp * 1e2, r.m0 * 1e3);
+        let flagged = typo(rd);
+        let mut cells = vec![text(&r.wings), num(r.zcg * 1e2, 1), num(r.rp * 1e2, 1), num(r.m0 * 1e3, 0)];
+        let solved = |m: &Model, what: &str, t: &mut Table| -> [Cell; 6] {
+            match glide::solve(m, r.m0, r.rp, &opts) {
+                Ok(g) => [
+                    num(g.speed, 4),
+                    num(g.speed - r.v, 4),
+                    num(g.alpha / DEG, 4),
+                    num((g.alpha - r.alpha) / DEG, 4),
+                    num(g.glide_angle / DEG, 4),
+                    num((g.glide_angle - r.tg) / DEG, 4),
+                ],
+                Err(e) => {
+                    t.failures.push(format!("{id} ({what}): {e}"));
+                    std::array::from_fn(|_| num(f64::NAN, 4))
+                }
+            }
+        };
+        let a = solved(&model, "printed coefficients", &mut t);
+        let c = solved(&fit, "fitted C_D0", &mut t);
+        cells.extend([num(r.v, 4), a[0].clone(), a[1].clone(), num(r.alpha / DEG, 4), a[2].clone(), a[3].clone(), num(r.tg / DEG, 4), a[4].clone(), a[5].clone()]);
+        cells.extend([
+            num(rd.cd, 4),
+            num(rd.cd0, 4),
+            num(cd0_printed, 5),
+            num(rd.cd0 - cd0_printed, 4),
+            num(rd.cl, 4),
+            num(rd.cl_law, 4),
+            num(rd.cl - rd.cl_law, 4),
+            num(rd.mw_rw3, 5),
+            num(rd.mw_rw3 / r.zcg, 3),
+            text(if flagged { "typo? α inconsistent with its C_L" } else { "" }),
+        ]);
+        cells.extend(c);
+        t.push(cells, flagged);
+    }
+    Ok(t)
+}
+
+// ---------------------------------------------------------------------------------------
+// Table 4.2
+
+/// The computed curves of Figs 4.1–4.2: (scale, V_h, index (4.14), index as printed).
+struct Curves {
+    points: Vec<(f64, f64, f64, f64)>,
+}
+
+fn table_4_2(dir: &Path, law_choice: Law) -> CliResult<(Table, Curves)> {
+    let csv = Csv::read(dir, FILE_4_2)?;
+    let opts = NewtonOptions::default();
+    let base = builtin_vehicle("miniature-glider")?;
+    let law = law_choice.law();
+    let design = Design::table_4_2();
+
+    let mut b = TableBuilder::new("table-4.2", "steady glides of the scaled large-wing glider (Table 4.2, §4.3)");
+    b.id("scale", "scale");
+    b.group(format!("A. computed: {}; 1:1 = built-in miniature-glider, m0 = 30 g, r_p1 = 5 mm", law_choice.describe()))
+        .col("mass_table_kg", "mass table")
+        .col("mass_kg", "mass comp")
+        .col("m0_table_kg", "m0 table")
+        .col("m0_kg", "m0 comp")
+        .col("V_h_table_m_s", "V_h table")
+        .col("V_h_m_s", "V_h comp")
+        .diff("dV_h_m_s", "ΔV_h")
+        .col("V_v_table_m_s", "V_v table")
+        .col("V_v_m_s", "V_v comp")
+        .diff("dV_v_m_s", "ΔV_v")
+        .col("cost_index_table_per_kg", "index table")
+        .col("cost_index_per_kg", "V_h/(V_v·m0)")
+        .diff("dcost_index_per_kg", "Δ")
+        .col("cost_index_as_printed_per_kg", "V/(V_v·m0)")
+        .diff("dcost_index_as_printed_per_kg", "Δ")
+        .col("glide_ratio_table", "GR table")
+        .col("glide_ratio", "GR comp")
+        .diff("dglide_ratio", "ΔGR")
+        .col("alpha_deg", "α comp deg");
+    b.group("B. the table's own columns: the index formula, and the force balance (4.7)–(4.8) at γ = −asin(1/(index·m0)) with the 1:1 coefficients and S = 0.012 m²")
+        .col("index_from_own_Vh_Vv", "V_h/(V_v·m0) own")
+        .col("index_as_printed_from_own", "V/(V_v·m0) own")
+        .col("glide_ratio_from_own", "V_h/V_v own")
+        .col("gamma_from_index_deg", "γ deg")
+        .col("alpha_force_balance_deg", "α deg")
+        .col("V_h_force_balance_m_s", "V_h")
+        .diff("dV_h_force_balance_m_s", "ΔV_h")
+        .col("V_v_force_balance_m_s", "V_v")
+        .diff("dV_v_force_balance_m_s", "ΔV_v")
+        .col("mw_rw3_needed_kg_m", "m_w·r_w3 for (4.9)")
+        .col("mw_rw3_law_kg_m", "m_w·r_w3 law");
+    let mut t = b.finish();
+    t.notes.push("Index: eq (4.14) defines V_h/(V_v·m0); the printed column agrees only with V/(V_v·m0) (speed along the path) to the rounding of the table's own V_h, V_v.".into());
+    t.notes.push("Under any consistent scaling of the §4.3 laws the glide angle is scale-invariant (all terms of 4.9 scale alike), so the falling glide ratio of the table is not reproduced; see docs/discrepancies.md.".into());
+
+    // the 1:1 model with S fixed, for the force-balance reading of every row
+    let base_model = Model::new(&base);
+    for r in &csv.rows {
+        let s = csv.num(r, "scale")?;
+        let mass_t = csv.num(r, "mass_kg")?;
+        let m0_t = csv.num(r, "m0_kg")?;
+        let vh_t = csv.num(r, "V_h_m_s")?;
+        let vv_t = csv.num(r, "V_v_m_s")?;
+        let idx_t = csv.num(r, "cost_index_per_kg")?;
+        let gr_t = csv.num(r, "glide_ratio")?;
+        if !(s > 0.0) {
+            return Err(CliError::bad(format!("{}:{}: scale must be positive (got {s})", csv.path.display(), r.0)));
+        }
+        let mut cells = vec![num(s, 2)];
+        let sg = scaling::scaled_glide(&base, &law, &design, s, &opts);
+        match &sg {
+            Ok(g) => {
+                let p = g.performance;
+                cells.extend([
+                    num(mass_t, 2),
+                    num(g.total_mass, 3),
+                    num(m0_t, 4),
+                    num(g.m0, 5),
+                    num(vh_t, 3),
+                    num(p.horizontal_speed, 4),
+                    num(p.horizontal_speed - vh_t, 4),
+                    num(vv_t, 3),
+                    num(p.vertical_speed, 4),
+                    num(p.vertical_speed - vv_t, 4),
+                    num(idx_t, 2),
+                    num(p.cost_index, 2),
+                    num(p.cost_index - idx_t, 2),
+                    num(p.cost_index_as_printed, 2),
+                    num(p.cost_index_as_printed - idx_t, 2),
+                    num(gr_t, 2),
+                    num(p.glide_ratio, 3),
+                    num(p.glide_ratio - gr_t, 3),
+                    num(g.glide.alpha / DEG, 3),
+                ]);
+            }
+            Err(e) => {
+                t.failures.push(format!("scale {s}: {e}"));
+                cells.extend([num(mass_t, 2), num(f64::NAN, 3), num(m0_t, 4)]);
+                cells.extend((0..16).map(|_| num(f64::NAN, 3)));
+            }
+        }
+        // B: the table's own columns
+        let v_t = vh_t.hypot(vv_t);
+        let gamma = -(1.0 / (idx_t * m0_t)).clamp(-1.0, 1.0).asin();
+        cells.extend([
+            num(scaling::cost_index(vh_t, vv_t, m0_t), 2),
+            num(scaling::cost_index_as_printed(v_t, vv_t, m0_t), 2),
+            num(scaling::glide_ratio(vh_t, vv_t), 3),
+            num(gamma / DEG, 3),
+        ]);
+        match scaling::glide_from_force_balance(&base_model, m0_t, gamma) {
+            Ok(fb) => {
+                let scaled = scaling::scale_vehicle(&base, s, &law).map_err(|e| CliError::failed(e.to_string()))?;
+                let sm = Model::new(&scaled);
+                let r_p1 = design.r_p1 * s; // r_p1 ∝ length under every law
+                let needed = scaling::implied_mw_rw3(&sm, m0_t, r_p1, fb.theta, fb.speed, fb.alpha);
+                cells.extend([
+                    num(fb.alpha / DEG, 3),
+                    num(fb.horizontal_speed, 4),
+                    num(fb.horizontal_speed - vh_t, 4),
+                    num(fb.vertical_speed, 4),
+                    num(fb.vertical_speed - vv_t, 4),
+                    num(needed, 5),
+                    num(sm.mw_rw[2], 5),
+                ]);
+            }
+            Err(e) => {
+                t.failures.push(format!("scale {s} (force balance): {e}"));
+                cells.extend((0..7).map(|_| num(f64::NAN, 4)));
+            }
+        }
+        t.push(cells, false);
+    }
+
+    // dense computed curve for the figures
+    let mut points = Vec::new();
+    let n = 48;
+    let (lo, hi) = (0.25f64.ln(), 8f64.ln());
+    for i in 0..=n {
+        let s = (lo + (hi - lo) * i as f64 / n as f64).exp();
+        if let Ok(g) = scaling::scaled_glide(&base, &law, &design, s, &opts) {
+            points.push((s, g.performance.horizontal_speed, g.performance.cost_index, g.performance.cost_index_as_printed));
+        }
+    }
+    Ok((t, Curves { points }))
+}
+
+// ---------------------------------------------------------------------------------------
+// Table 5.2
+
+fn table_5_2(dir: &Path) -> CliResult<Table> {
+    let csv = Csv::read(dir, FILE_5_2)?;
+    let opts = NewtonOptions::default();
+    let v = builtin_vehicle("miniature-glider")?;
+    let model = Model::new(&v);
+    let mut b = TableBuilder::new("table-5.2", "steady spirals of the miniature glider (Table 5.2), eqs (5.7)–(5.8)");
+    b.id("m0_g", "m0 g").id("r_p1_cm", "r_p1 cm").id("delta_deg", "δ deg");
+    b.group("A. states: table, computed (built-in miniature-glider, spiral::solve), difference");
+    let states = [
+        ("theta_deg", "θ", 2),
+        ("phi_deg", "φ", 2),
+        ("w3_rad_s", "ω3", 4),
+        ("V_m_s", "V", 4),
+        ("alpha_deg", "α", 3),
+        ("beta_deg", "β", 3),
+    ];
+    for (k, h, _) in states {
+        b.col(&format!("{k}_table"), &format!("{h} table")).col(k, &format!("{h} comp")).diff(&format!("d{k}"), &format!("Δ{h}"));
+    }
+    b.group("B. vertical speed and radius: table; computed physically (with v2) and as the dissertation computed them (without v2)")
+        .col("V_vertical_table_m_s", "V_vert table")
+        .col("V_vertical_m_s", "V_vert phys")
+        .diff("dV_vertical_m_s", "Δ phys")
+        .col("V_vertical_dissertation_m_s", "V_vert diss")
+        .diff("dV_vertical_dissertation_m_s", "Δ diss")
+        .col("R_table_m", "R table")
+        .col("R_m", "R phys")
+        .diff("dR_m", "Δ phys")
+        .col("R_dissertation_m", "R diss")
+        .diff("dR_dissertation_m", "Δ diss")
+        .col("start", "start used")
+        .col("note", "note");
+    let mut t = b.finish();
+    t.notes.push("Angles in degrees, ω3 in rad/s, V and V_vert in m/s, R in m. 'diss' = the body velocity projected without its v2 component, as Table 5.2 was computed (PARAMETERS.md).".into());
+    t.notes.push("The row (25 g, 0.7 cm, 45°) is flagged: its V_vertical and R are inconsistent with its own states (a typo in the table).".into());
+    for r in &csv.rows {
+        let m0 = csv.num(r, "m0_g")? * 1e-3;
+        let rp = csv.num(r, "r_p1_cm")? * 1e-2;
+        let delta = csv.num(r, "delta_deg")? * DEG;
+        let tab: Vec<f64> = ["theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg"]
+            .iter()
+            .map(|k| csv.num(r, k))
+            .collect::<CliResult<_>>()?;
+        let vz_t = csv.num(r, "V_vertical_m_s")?;
+        let r_t = csv.num(r, "R_m")?;
+        let flagged = (m0 - 0.025).abs() < 1e-9 && (rp - 0.007).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9;
+        let mut cells = vec![num(m0 * 1e3, 0), num(rp * 1e2, 1), num(delta / DEG, 0)];
+        match spiral::solve(&model, Controls { m0, r_p1: rp, tail: delta }, None, &opts) {
+            Ok(sp) => {
+                let comp = [sp.theta / DEG, sp.phi / DEG, sp.w3, sp.speed, sp.alpha / DEG, sp.beta / DEG];
+                for (i, (_, _, d)) in states.iter().enumerate() {
+                    cells.extend([num(tab[i], *d), num(comp[i], *d + 1), num(comp[i] - tab[i], *d + 1)]);
+                }
+                cells.extend([
+                    num(vz_t, 3),
+                    num(sp.vertical_speed, 4),
+                    num(sp.vertical_speed - vz_t, 4),
+                    num(sp.vertical_speed_dissertation, 4),
+                    num(sp.vertical_speed_dissertation - vz_t, 4),
+                    num(r_t, 3),
+                    num(sp.radius, 4),
+                    num(sp.radius - r_t, 4),
+                    num(sp.radius_dissertation, 4),
+                    num(sp.radius_dissertation - r_t, 4),
+                    text(sp.start.to_string()),
+                ]);
+            }
+            Err(e) => {
+                t.failures.push(format!("{}g {}cm {}deg: {e}", m0 * 1e3, rp * 1e2, delta / DEG));
+                for (i, (_, _, d)) in states.iter().enumerate() {
+                    cells.extend([num(tab[i], *d), num(f64::NAN, *d + 1), num(f64::NAN, *d + 1)]);
+                }
+                cells.extend([num(vz_t, 3), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4)]);
+                cells.extend([num(r_t, 3), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), text("failed")]);
+            }
+        }
+        cells.push(text(if flagged { "typo in the table (V_vert, R)" } else { "" }));
+        t.push(cells, flagged);
+    }
+    Ok(t)
+}
+
+// ---------------------------------------------------------------------------------------
+// Figures 4.1 and 4.2
+
+fn figures(dir: &Path, t: &Table, c: &Curves, law: Law) -> CliResult {
+    std::fs::create_dir_all(dir).map_err(|e| CliError::failed(format!("cannot create the plot directory {}: {e}", dir.display())))?;
+    crate::render::plot::ensure_font().map_err(CliError::failed)?;
+    let col = |k: &str| t.columns.iter().position(|c| c.key == k).expect("column exists");
+    let (cs, ci, cv) = (col("scale"), col("cost_index_table_per_kg"), col("V_h_table_m_s"));
+    let val = |r: &Vec<Cell>, i: usize| match r[i] {
+        Cell::Num(x, _) => x,
+        _ => f64::NAN,
+    };
+    let table_idx: Vec<(f64, f64)> = t.rows.iter().map(|r| (val(r, cs), val(r, ci))).collect();
+    let table_vh: Vec<(f64, f64)> = t.rows.iter().map(|r| (val(r, cs), val(r, cv))).collect();
+    let law_label = match law {
+        Law::Table42 => "computed (masses ∝ scale, S fixed)",
+        Law::Geometric => "computed (geometric similarity)",
+    };
+    let idx_curves = vec![
+        (format!("{law_label}: V_h/(V_v·m0), eq 4.14"), c.points.iter().map(|p| (p.0, p.2)).collect::<Vec<_>>()),
+        (format!("{law_label}: V/(V_v·m0)"), c.points.iter().map(|p| (p.0, p.3)).collect()),
+    ];
+    let vh_curves = vec![(law_label.to_string(), c.points.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>())];
+    let f1 = dir.join("fig_4_1_cost_index.svg");
+    let svg = chart_svg(
+        "Fig. 4.1: cost performance index against scale",
+        "cost performance index (1/kg)",
+        true,
+        &table_idx,
+        &idx_curves,
+    )?;
+    write_atomic(&f1, svg.as_bytes())?;
+    let f2 = dir.join("fig_4_2_horizontal_speed.svg");
+    let svg = chart_svg("Fig. 4.2: horizontal speed against scale", "horizontal speed V_h (m/s)", false, &table_vh, &vh_curves)?;
+    write_atomic(&f2, svg.as_bytes())?;
+    eprintln!("wrote {} and {}", f1.display(), f2.display());
+    Ok(())
+}
+
+fn chart_svg(title: &str, y_label: &str, log_y: bool, points: &[(f64, f64)], curves: &[(String, Vec<(f64, f64)>)]) -> CliResult<String> {
+    use plotters::prelude::*;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 620)).into_drawing_area();
+        draw_chart(&root, title, y_label, log_y, points, curves).map_err(|e| CliError::failed(format!("cannot draw {title}: {e}")))?;
+        root.present().map_err(|e| CliError::failed(format!("cannot draw {title}: {e}")))?;
+    }
+    Ok(svg)
+}
+
+/// A tick label: six decimals at most, no trailing zeros.
+fn tidy(v: f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
+}
+
+/// One figure: the dissertation's points and the computed curves against the scale (log x).
+fn draw_chart<DB: plotters::prelude::DrawingBackend>(
+    root: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    y_label: &str,
+    log_y: bool,
+    points: &[(f64, f64)],
+    curves: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::prelude::*;
+    const BLUE: RGBColor = RGBColor(0, 114, 178);
+    const VERMILION: RGBColor = RGBColor(213, 94, 0);
+    const GREEN: RGBColor = RGBColor(0, 158, 115);
+    let colours = [BLUE, GREEN];
+    let all_y = points.iter().map(|p| p.1).chain(curves.iter().flat_map(|c| c.1.iter().map(|p| p.1))).filter(|y| y.is_finite() && (!log_y || *y > 0.0));
+    let (mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY);
+    for y in all_y {
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(y0 < y1) {
+        return Err("nothing to plot".into());
+    }
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let x_range = (0.2f64..10.0f64).log_scale().with_key_points(vec![0.25, 0.5, 1.0, 2.0, 4.0, 8.0]);
+    let mut builder = ChartBuilder::on(root);
+    builder.caption(title, ("sans-serif", 22)).margin(16).x_label_area_size(48).y_label_area_size(72);
+    // The two y axes (log, linear) are different coordinate types: one body for both.
+    macro_rules! body {
+        ($chart:expr) => {{
+            let chart = $chart;
+            chart
+                .configure_mesh()
+                .x_desc("scale (length ratio to the 1:1 model, log axis)")
+                .y_desc(y_label)
+                .label_style(("sans-serif", 14))
+                .axis_desc_style(("sans-serif", 16))
+                .x_label_formatter(&|x| tidy(*x))
+                .y_label_formatter(&|y| tidy(*y))
+                .light_line_style(WHITE)
+                .bold_line_style(BLACK.mix(0.12))
+                .draw()
+                .map_err(|x| e(&x))?;
+            for (i, (label, pts)) in curves.iter().enumerate() {
+                let col = colours[i % colours.len()];
+                let pts: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.1.is_finite()).collect();
+                if i == 0 {
+                    chart.draw_series(LineSeries::new(pts, col.stroke_width(2))).map_err(|x| e(&x))?
+                } else {
+                    chart.draw_series(DashedLineSeries::new(pts, 8, 5, col.stroke_width(2))).map_err(|x| e(&x))?
+                }
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], col.stroke_width(2)));
+            }
+            chart
+                .draw_series(points.iter().filter(|p| p.1.is_finite()).map(|&p| Circle::new(p, 6, VERMILION.filled())))
+                .map_err(|x| e(&x))?
+                .label("dissertation (Table 4.2)")
+                .legend(|(x, y)| Circle::new((x + 12, y), 6, VERMILION.filled()));
+            chart
+                .configure_series_labels()
+                .position(if log_y { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::UpperLeft })
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK.mix(0.3))
+                .label_font(("sans-serif", 14))
+                .draw()
+                .map_err(|x| e(&x))?;
+        }};
+    }
+    if log_y {
+        let pad = (y1 / y0).powf(0.05);
+        let (lo, hi) = (y0 / pad, y1 * pad);
+        // 1-2-5 ticks of the log axis inside the range
+        let ticks: Vec<f64> = (-3..6)
+            .flat_map(|p| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(p)))
+            .filter(|v| *v >= lo && *v <= hi)
+            .collect();
+        let mut chart = builder.build_cartesian_2d(x_range, (lo..hi).log_scale().with_key_points(ticks)).map_err(|x| e(&x))?;
+        body!(&mut chart);
+    } else {
+        let pad = 0.06 * (y1 - y0);
+        let mut chart = builder.build_cartesian_2d(x_range, (y0 - pad).min(0.0)..(y1 + pad)).map_err(|x| e(&x))?;
+        body!(&mut chart);
+    }
+    Ok(())
+}

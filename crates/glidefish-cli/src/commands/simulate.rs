@@ -187,6 +187,9 @@ fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
 
 pub fn run(a: SimulateArgs) -> CliResult {
     let run = resolve_run(&a)?;
+    if let Some(p) = run.out.as_deref().filter(|p| p.as_os_str() != "-") {
+        render::check_trajectory_path(p)?;
+    }
     let sim = Simulator::new(&run.vehicle);
     let traj = sim
         .simulate(&run.init, &run.schedule, &run.config)
@@ -196,7 +199,7 @@ pub fn run(a: SimulateArgs) -> CliResult {
         Some(p) if p.as_os_str() == "-" => {
             print!("{}", render::csv::trajectory_csv(&traj));
         }
-        Some(p) => render::write_atomic(p, render::csv::trajectory_csv(&traj).as_bytes())?,
+        Some(p) => render::write_trajectory(&traj, p)?,
         None => {}
     }
     if let Some(p) = &run.plot {

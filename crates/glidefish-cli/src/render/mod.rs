@@ -1,6 +1,7 @@
 //! Rendering of results: CSV, tables, plots, and safe file writing.
 
 pub mod csv;
+pub mod heatmap;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod plot;
@@ -11,13 +12,15 @@ use std::path::Path;
 
 use crate::error::{CliError, CliResult};
 
-/// Write a trajectory to `path`, choosing the format by extension: .csv, .parquet (feature `parquet`).
-pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliResult {
+/// Check that `path` names an output format this build can write (by extension, any case):
+/// .csv always, .parquet with the `parquet` feature. Called before any work is done, so that
+/// a bad name costs nothing and writes nothing.
+pub fn check_trajectory_path(path: &Path) -> CliResult {
     let ext = path.extension().map(|e| e.to_string_lossy());
     match ext.as_deref().map(str::to_ascii_lowercase).as_deref() {
-        Some("csv") => write_atomic(path, csv::trajectory_csv(traj).as_bytes()),
+        Some("csv") => Ok(()),
         #[cfg(feature = "parquet")]
-        Some("parquet") => parquet::write_trajectory(traj, path).map_err(CliError::failed),
+        Some("parquet") => Ok(()),
         #[cfg(not(feature = "parquet"))]
         Some("parquet") => Err(CliError::bad(format!(
             "{}: Parquet output needs the `parquet` feature: cargo build --release -p glidefish-cli --features parquet",
@@ -32,6 +35,16 @@ pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliRe
             }
         ))),
     }
+}
+
+/// Write a trajectory to `path`, choosing the format by extension: .csv, .parquet (feature `parquet`).
+pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliResult {
+    check_trajectory_path(path)?;
+    #[cfg(feature = "parquet")]
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet")) {
+        return parquet::write_trajectory(traj, path).map_err(CliError::failed);
+    }
+    write_atomic(path, csv::trajectory_csv(traj).as_bytes())
 }
 
 /// Write a file so that it never exists half-written under its final name: write a

@@ -13,7 +13,7 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use parquet::basic::{Compression, Repetition, Type as PhysicalType};
+use parquet::basic::{Compression, Encoding, Repetition, Type as PhysicalType};
 use parquet::data_type::DoubleType;
 use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
@@ -26,6 +26,7 @@ use super::csv::{trajectory_row, TRAJECTORY_COLUMNS};
 pub const TRAJECTORY_ROWS_PER_GROUP: usize = 65_536;
 
 /// A Parquet file being written: all columns DOUBLE, REQUIRED, named at creation.
+#[derive(Debug)]
 pub struct ParquetSink {
     /// `None` once finished (or after a failed flush).
     writer: Option<SerializedFileWriter<BufWriter<File>>>,
@@ -75,7 +76,14 @@ impl ParquetSink {
             .with_fields(fields)
             .build()
             .map_err(|e| format!("{shown}: Parquet schema: {e}"))?;
-        let props = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
+        // PLAIN + Snappy, no dictionary: for smooth f64 series a dictionary only adds size and
+        // time (measured on a 600 s trajectory: 1.05 MB with the default dictionary, 0.88 MB
+        // without, 1.40 MB raw), and PLAIN pages of format 1.0 are read by every Parquet reader.
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_dictionary_enabled(false)
+            .set_encoding(Encoding::PLAIN)
+            .build();
 
         let file = File::create(&tmp).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
         // From here on, `Drop` removes the temporary file if anything fails.
@@ -180,6 +188,45 @@ pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> Resul
     let mut sink = ParquetSink::create(path, TRAJECTORY_COLUMNS, rows)?;
     for smp in &traj.samples {
         sink.write_row(&trajectory_row(smp))?;
+    }
+    sink.finish()
+}
+
+/// Rows per row group of [`csv_to_parquet`].
+pub const CSV_ROWS_PER_GROUP: usize = 65_536;
+
+/// Convert a numeric CSV file (a header line of column names, then rows of numbers; `NaN`
+/// and `inf` allowed) into a Parquet file at `out` with the same columns, streaming: memory
+/// stays flat however long the CSV is. `out` appears only when complete.
+pub fn csv_to_parquet(csv: &Path, out: &Path) -> Result<(), String> {
+    use std::io::BufRead;
+    let shown = csv.display();
+    let mut lines = std::io::BufReader::new(File::open(csv).map_err(|e| format!("cannot read {shown}: {e}"))?).lines();
+    let header = match lines.next() {
+        Some(h) => h.map_err(|e| format!("cannot read {shown}: {e}"))?,
+        None => return Err(format!("{shown}: empty file, no header line")),
+    };
+    let names: Vec<&str> = header.trim_end_matches('\r').split(',').collect();
+    let mut sink = ParquetSink::create(out, &names, CSV_ROWS_PER_GROUP)?;
+    let mut row = Vec::with_capacity(names.len());
+    for (i, line) in lines.enumerate() {
+        let line = line.map_err(|e| format!("cannot read {shown}: {e}"))?;
+        let line = line.trim_end_matches('\r');
+        if line.is_empty() {
+            continue;
+        }
+        row.clear();
+        for (j, cell) in line.split(',').enumerate() {
+            let v = cell.trim().parse::<f64>().map_err(|_| {
+                let col = names.get(j).copied().unwrap_or("(extra)");
+                format!("{shown}, line {}, column {col}: {cell:?} is not a number", i + 2)
+            })?;
+            row.push(v);
+        }
+        if row.len() != names.len() {
+            return Err(format!("{shown}, line {}: {} values for {} columns", i + 2, row.len(), names.len()));
+        }
+        sink.write_row(&row)?;
     }
     sink.finish()
 }
@@ -302,6 +349,41 @@ mod tests {
     }
 
     #[test]
+    fn csv_converts_to_parquet_value_for_value() {
+        let d = tmpdir("csv");
+        let (csv, out) = (d.join(".run.parquet.partial"), d.join("run.parquet"));
+        let mut text = String::from("index,x_m,outcome\n");
+        let mut want = Vec::new();
+        for k in 0..150_000u64 {
+            let x = if k % 1000 == 7 { f64::NAN } else { (k as f64).sqrt() * 1e-3 };
+            want.push([k as f64, x, (k % 4) as f64]);
+            let xs = if x.is_nan() { "NaN".to_string() } else { format!("{x:?}") };
+            text.push_str(&format!("{k},{xs},{}\n", k % 4));
+        }
+        std::fs::write(&csv, &text).unwrap();
+        csv_to_parquet(&csv, &out).unwrap();
+        let (names, cols, groups) = read_back(&out);
+        assert_eq!(names, ["index", "x_m", "outcome"]);
+        assert_eq!(groups, vec![65_536, 65_536, 150_000 - 2 * 65_536]);
+        for (k, w) in want.iter().enumerate() {
+            for j in 0..3 {
+                assert_eq!(cols[j][k].to_bits(), w[j].to_bits(), "row {k} column {j}");
+            }
+        }
+        std::fs::remove_file(&csv).unwrap();
+        no_temp_files(&d);
+
+        std::fs::write(&csv, "a_m,b_s\n1,2\n3,x\n").unwrap();
+        let err = csv_to_parquet(&csv, &out).unwrap_err();
+        assert!(err.contains("line 3, column b_s") && err.contains("\"x\""), "{err}");
+        std::fs::write(&csv, "a_m,b_s\n1,2,3\n").unwrap();
+        assert!(csv_to_parquet(&csv, &out).unwrap_err().contains("3 values for 2 columns"));
+        std::fs::remove_file(&csv).unwrap();
+        no_temp_files(&d);
+        assert_eq!(read_back(&out).1.len(), 3, "a failed conversion leaves the earlier file alone");
+    }
+
+    #[test]
     fn bad_rows_and_abandoned_sinks_leave_nothing_behind() {
         let d = tmpdir("bad");
         let path = d.join("x.parquet");
@@ -325,5 +407,22 @@ mod tests {
         ParquetSink::create(&path, &["a_m"], 4).unwrap().finish().unwrap();
         let (names, cols, groups) = read_back(&path);
         assert_eq!((names, cols, groups), (vec!["a_m".to_string()], vec![vec![]], vec![]));
+    }
+
+    #[test]
+    #[ignore]
+    fn tmp_memory_probe() {
+        let n: usize = std::env::var("PQ_ROWS").unwrap().parse().unwrap();
+        let path = std::env::temp_dir().join("pq-mem-probe.parquet");
+        let cols: Vec<String> = (0..29).map(|j| format!("c{j}")).collect();
+        let names: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
+        let mut sink = ParquetSink::create(&path, &names, 65_536).unwrap();
+        let mut row = [0.0; 29];
+        for k in 0..n {
+            for (j, r) in row.iter_mut().enumerate() { *r = (k as f64 * 1e-3 + j as f64).sin(); }
+            sink.write_row(&row).unwrap();
+        }
+        sink.finish().unwrap();
+        eprintln!("size {}", std::fs::metadata(&path).unwrap().len());
     }
 }

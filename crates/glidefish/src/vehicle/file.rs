@@ -330,6 +330,37 @@ pub fn parse_vehicle_document(source: &str, origin: &str) -> Result<VehicleDocum
     Parser { source, origin }.document()
 }
 
+/// The byte range, in `source`, of the value of the field at the dotted `path`
+/// (`"mass.mw_rw3"`, `"actuators.tail.max"`): the value exactly as written — a quoted string,
+/// a number, or an inline table `{ value = ..., ... }`. `None` if the text is not TOML or has
+/// no such field. For editing a vehicle file in place, keeping its comments and order
+/// (`glidefish::identify::update_vehicle_source`).
+///
+/// ```
+/// let src = "[mass]\nmw_rw3 = { value = \"0.006 kg*m\" } # bottom-heavy\n";
+/// let span = glidefish::vehicle::file::field_value_span(src, "mass.mw_rw3").unwrap();
+/// assert_eq!(&src[span], "{ value = \"0.006 kg*m\" }");
+/// ```
+pub fn field_value_span(source: &str, path: &str) -> Option<Range<usize>> {
+    let bom = if source.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
+    let text = &source[bom..];
+    let root = DeTable::parse(text).ok()?;
+    let mut table: &DeTable<'_> = root.get_ref();
+    let mut keys = path.split('.').peekable();
+    while let Some(key) = keys.next() {
+        let (_, v) = find(table, key)?;
+        if keys.peek().is_none() {
+            let span = v.span();
+            return Some(span.start + bom..span.end + bom);
+        }
+        match v.get_ref() {
+            DeValue::Table(t) => table = t,
+            _ => return None,
+        }
+    }
+    None
+}
+
 // ---------------------------------------------------------------------------------------
 // The format: tables and fields.
 

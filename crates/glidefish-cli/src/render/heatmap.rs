@@ -1,0 +1,197 @@
+//! Heat maps of ensemble results: 2-D grids, and the three orthogonal middle slices of a
+//! 3-D grid (as in Figs 5.1–5.3), each with a colour bar. Read from the ensemble's CSV by
+//! streaming, keeping only the cells that are drawn.
+
+use std::io::BufRead;
+use std::path::Path;
+
+use plotters::prelude::*;
+
+/// Viridis-like colour map on [0, 1] (5 anchor colours, linear in between).
+fn colour(t: f64) -> RGBColor {
+    const A: [(f64, f64, f64); 5] = [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    let t = t.clamp(0.0, 1.0) * 4.0;
+    let i = (t.floor() as usize).min(3);
+    let f = t - i as f64;
+    let (a, b) = (A[i], A[i + 1]);
+    let m = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
+    RGBColor(m(a.0, b.0), m(a.1, b.1), m(a.2, b.2))
+}
+
+const MISSING: RGBColor = RGBColor(200, 200, 200);
+
+struct Panel {
+    title: String,
+    xl: String,
+    yl: String,
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    /// values[iy * xs.len() + ix]
+    values: Vec<f64>,
+}
+
+/// Plot `value_cols` of the CSV at `csv` over the grid `axes` (names with units, values in
+/// display units, in the grid's order: last axis fastest).
+pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str) -> Result<(), String> {
+    let f = std::fs::File::open(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
+    let mut lines = std::io::BufReader::new(f).lines();
+    let header = lines.next().ok_or("empty results file")?.map_err(|e| e.to_string())?;
+    let cols: Vec<&str> = header.split(',').collect();
+    let vidx: Vec<usize> = value_cols
+        .iter()
+        .map(|c| cols.iter().position(|h| h == c).ok_or_else(|| format!("column {c} not in the results")))
+        .collect::<Result<_, _>>()?;
+    let iidx = cols.iter().position(|h| *h == "index").ok_or("column index not in the results")?;
+    let lens: Vec<usize> = axes.iter().map(|a| a.1.len()).collect();
+    let mid: Vec<usize> = lens.iter().map(|n| n / 2).collect();
+    // panel layout: for 2 axes one panel per value column (x = axis 1, y = axis 0);
+    // for 3 axes, per value column three slices: fix axis 0, axis 1, axis 2 at its middle.
+    let mut panels: Vec<(usize, Option<usize>, Panel)> = Vec::new(); // (value col, fixed axis, panel)
+    let pair = |fixed: Option<usize>| -> (usize, usize) {
+        match (axes.len(), fixed) {
+            (2, _) => (1, 0),
+            (3, Some(0)) => (2, 1),
+            (3, Some(1)) => (2, 0),
+            (3, Some(2)) => (1, 0),
+            _ => (0, 0),
+        }
+    };
+    if axes.len() < 2 || axes.len() > 3 {
+        return Err("heat maps need a grid over two or three components".into());
+    }
+    for (vi, vc) in value_cols.iter().enumerate() {
+        let fixes: Vec<Option<usize>> = if axes.len() == 2 { vec![None] } else { vec![Some(0), Some(1), Some(2)] };
+        for fx in fixes {
+            let (xa, ya) = pair(fx);
+            let t = match fx {
+                None => vc.clone(),
+                Some(k) => format!("{vc}, {} = {:.4}", axes[k].0, axes[k].1[mid[k]]),
+            };
+            panels.push((
+                vi,
+                fx,
+                Panel { title: t, xl: axes[xa].0.clone(), yl: axes[ya].0.clone(), xs: axes[xa].1.clone(), ys: axes[ya].1.clone(), values: vec![f64::NAN; lens[xa] * lens[ya]] },
+            ));
+        }
+    }
+    for line in lines {
+        let line = line.map_err(|e| e.to_string())?;
+        let cells: Vec<&str> = line.split(',').collect();
+        let i: usize = cells.get(iidx).and_then(|c| c.parse().ok()).ok_or("bad index cell")?;
+        // mixed radix, last axis fastest
+        let mut rem = i;
+        let mut ix = vec![0usize; axes.len()];
+        for k in (0..axes.len()).rev() {
+            ix[k] = rem % lens[k];
+            rem /= lens[k];
+        }
+        for (vi, fx, p) in panels.iter_mut() {
+            if let Some(k) = fx {
+                if ix[*k] != mid[*k] {
+                    continue;
+                }
+            }
+            let (xa, ya) = pair(*fx);
+            let v: f64 = cells.get(vidx[*vi]).and_then(|c| c.parse().ok()).unwrap_or(f64::NAN);
+            p.values[ix[ya] * lens[xa] + ix[xa]] = v;
+        }
+    }
+    let ps: Vec<Panel> = panels.into_iter().map(|(_, _, p)| p).collect();
+    draw(out, title, value_label, &ps)
+}
+
+fn draw(out: &Path, title: &str, value_label: &str, panels: &[Panel]) -> Result<(), String> {
+    super::plot::ensure_font()?;
+    let n = panels.len();
+    let cols = n.min(3);
+    let rows = n.div_ceil(cols);
+    let (w, h) = (520 * cols as u32 + 140, 470 * rows as u32 + 70);
+    let ext = out.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
+    match ext.as_str() {
+        "svg" => render(SVGBackend::new(out, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows),
+        "png" => render(BitMapBackend::new(out, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows),
+        other => Err(format!("unsupported figure format '.{other}' (accepted: .svg, .png)")),
+    }
+}
+
+fn edges(v: &[f64]) -> Vec<f64> {
+    let n = v.len();
+    if n == 1 {
+        return vec![v[0] - 0.5, v[0] + 0.5];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(v[0] - 0.5 * (v[1] - v[0]));
+    for i in 0..n - 1 {
+        e.push(0.5 * (v[i] + v[i + 1]));
+    }
+    e.push(v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]));
+    e
+}
+
+fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, value_label: &str, panels: &[Panel], cols: usize, rows: usize) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let er = |e: &dyn std::fmt::Display| e.to_string();
+    root.fill(&WHITE).map_err(|e| er(&e))?;
+    let (top, rest) = root.split_vertically(50);
+    top.draw(&Text::new(title.to_string(), (20, 15), ("sans-serif", 22).into_font())).map_err(|e| er(&e))?;
+    let (grid, bar_area) = rest.split_horizontally(rest.dim_in_pixel().0 - 140);
+    // common colour range over all finite values
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in panels {
+        for v in p.values.iter().filter(|v| v.is_finite()) {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+        }
+    }
+    if !lo.is_finite() {
+        lo = 0.0;
+        hi = 1.0;
+    }
+    if hi <= lo {
+        hi = lo + 1.0;
+    }
+    let cells = grid.split_evenly((rows, cols));
+    for (p, area) in panels.iter().zip(cells.iter()) {
+        let (xe, ye) = (edges(&p.xs), edges(&p.ys));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])
+            .map_err(|e| er(&e))?;
+        chart.configure_mesh().disable_mesh().x_desc(&p.xl).y_desc(&p.yl).label_style(("sans-serif", 13)).draw().map_err(|e| er(&e))?;
+        let nx = p.xs.len();
+        chart
+            .draw_series((0..p.ys.len()).flat_map(|iy| {
+                let (xe, ye) = (&xe, &ye);
+                (0..nx).map(move |ix| {
+                    let v = p.values[iy * nx + ix];
+                    let c = if v.is_finite() { colour((v - lo) / (hi - lo)) } else { MISSING };
+                    Rectangle::new([(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])], c.filled())
+                })
+            }))
+            .map_err(|e| er(&e))?;
+    }
+    // colour bar
+    let mut bar = ChartBuilder::on(&bar_area)
+        .margin_top(40)
+        .margin_bottom(60)
+        .margin_right(70)
+        .y_label_area_size(0)
+        .right_y_label_area_size(50)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(|e| er(&e))?;
+    bar.configure_mesh().disable_mesh().disable_x_axis().y_desc(value_label).label_style(("sans-serif", 13)).draw().map_err(|e| er(&e))?;
+    let steps = 100;
+    bar.draw_series((0..steps).map(|k| {
+        let a = lo + (hi - lo) * k as f64 / steps as f64;
+        let b = lo + (hi - lo) * (k + 1) as f64 / steps as f64;
+        Rectangle::new([(0.0, a), (1.0, b)], colour(k as f64 / (steps - 1) as f64).filled())
+    }))
+    .map_err(|e| er(&e))?;
+    root.present().map_err(|e| er(&e))?;
+    Ok(())
+}

@@ -1,0 +1,119 @@
+//! `glidefish basin` and `newton-region`: determinism over threads and blocks, checkpoint
+//! and resume after an interruption (also after SIGKILL), outputs never half-written.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_glidefish"))
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glidefish-ens-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const BASIN: &[&str] = &["basin", "--vary", "phi=-60deg..60deg:5", "--vary", "theta=-60deg..40deg:4", "--vary", "v1=0.1m/s..0.4m/s:3", "--max-time", "150s", "--quiet"];
+
+fn basin(out: &Path, extra: &[&str], threads: &str) -> Output {
+    bin().env("RAYON_NUM_THREADS", threads).args(BASIN).arg("--out").arg(out).args(extra).output().unwrap()
+}
+
+#[test]
+fn same_bytes_for_one_or_two_threads_and_any_block_size() {
+    let d = dir("det");
+    let (a, b, c) = (d.join("a.csv"), d.join("b.csv"), d.join("c.csv"));
+    assert!(basin(&a, &[], "1").status.success());
+    assert!(basin(&b, &["--block", "7"], "2").status.success());
+    assert!(basin(&c, &["--block", "1000"], "2").status.success());
+    let (ta, tb, tc) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), std::fs::read(&c).unwrap());
+    assert_eq!(ta, tb);
+    assert_eq!(ta, tc);
+    let text = String::from_utf8(ta).unwrap();
+    assert_eq!(text.lines().count(), 1 + 60);
+    assert!(text.lines().skip(1).all(|l| matches!(l.split(',').nth(4), Some("0" | "1"))), "{text}");
+    // no checkpoint or partial file is left behind
+    let left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 3, "{left:?}");
+}
+
+#[test]
+fn resume_after_a_stop_gives_the_rows_of_an_uninterrupted_run() {
+    let d = dir("resume");
+    let (full, part) = (d.join("full.csv"), d.join("part.csv"));
+    assert!(basin(&full, &["--block", "7"], "2").status.success());
+    let o = basin(&part, &["--block", "7", "--stop-after-rows", "20"], "2");
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!part.exists(), "the final name must not exist before the run completes");
+    assert!(d.join(".part.csv.ckpt").exists() && d.join(".part.csv.partial").exists());
+    // without --resume the interrupted run is not silently overwritten
+    let o = basin(&part, &["--block", "7"], "2");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+    // a different run cannot resume this checkpoint
+    let o = bin().args(BASIN).args(["--dwell", "3s"]).arg("--out").arg(&part).arg("--resume").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different run"));
+    let o = basin(&part, &["--block", "5", "--resume"], "1");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&full).unwrap(), std::fs::read(&part).unwrap());
+}
+
+#[test]
+fn resume_after_sigkill_at_an_arbitrary_moment() {
+    let d = dir("kill");
+    let (full, killed) = (d.join("full.csv"), d.join("killed.csv"));
+    let args = ["newton-region", "--vary", "phi=-90deg..90deg:41", "--vary", "theta=-90deg..90deg:41", "--vary", "V=0.05m/s..0.6m/s:12", "--quiet", "--block", "64"];
+    assert!(bin().args(args).arg("--out").arg(&full).status().unwrap().success());
+    let mut child = bin().args(args).arg("--out").arg(&killed).spawn().unwrap();
+    let ckpt = d.join(".killed.csv.ckpt");
+    let t0 = Instant::now();
+    // wait until some blocks are on disk, then kill without warning
+    loop {
+        if let Ok(t) = std::fs::read_to_string(&ckpt) {
+            if !t.contains("\"rows\": 0,") && t.contains("rows") {
+                break;
+            }
+        }
+        if t0.elapsed() > Duration::from_secs(60) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    let status = child.wait().unwrap();
+    if status.success() {
+        // the run finished before it could be killed: nothing to resume, still correct
+        assert_eq!(std::fs::read(&full).unwrap(), std::fs::read(&killed).unwrap());
+        return;
+    }
+    assert!(!killed.exists());
+    let o = bin().args(args).arg("--out").arg(&killed).arg("--resume").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&full).unwrap(), std::fs::read(&killed).unwrap());
+}
+
+#[test]
+fn newton_region_marks_the_default_guess_as_target() {
+    let d = dir("nr");
+    let out = d.join("nr.csv");
+    let o = bin()
+        .args(["newton-region", "--vary", "phi=-10deg,-80deg", "--vary", "theta=-10deg", "--quiet"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    assert_eq!(row[col("phi_deg")], "-10.0");
+    assert_eq!(row[col("plain_outcome")], "0", "{text}");
+    assert_eq!(row[col("damped_outcome")], "0");
+    let o = bin().args(["newton-region", "--vary", "gamma=1deg..2deg:2", "--out"]).arg(d.join("x.csv")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}

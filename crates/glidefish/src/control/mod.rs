@@ -1,0 +1,3 @@
+//! Controllers, observers and filters as plain state machines (no simulator access), so that they can later run on the robot.
+pub mod passivity;
+pub mod pid;

@@ -1,0 +1,150 @@
+//! Basins of attraction with convergence time (§5.2.4, Figs 5.2–5.3): from an initial state,
+//! does the glider settle into the steady spiral, and how long does it take?
+//!
+//! Convergence rule: the attitude–velocity state s = (φ, θ, v1, v2, v3, ω1, ω2, ω3) is
+//! checked every `check_interval` seconds on the integrator's dense output; it is *in the
+//! band* when |φ−φ*|, |θ−θ*| ≤ `angle`, |vᵢ−vᵢ*| ≤ `speed` and |ωᵢ−ωᵢ*| ≤ `rate`. The run has
+//! converged once it has stayed in the band for `dwell` seconds; the convergence time is
+//! the first check time of that stay. Heading ψ and position are excluded (cyclic). The run
+//! stops early on convergence, or at `max_time`.
+
+use nalgebra::SVector;
+
+use crate::dynamics::{self, Controls, Model, State};
+use crate::equilibrium::wrap_angle;
+use crate::frames;
+use crate::sim::dopri::{Dopri5, DopriOptions};
+
+/// The band around the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    /// Roll and pitch tolerance (rad).
+    pub angle: f64,
+    /// Body-velocity tolerance per component (m/s).
+    pub speed: f64,
+    /// Body-rate tolerance per component (rad/s).
+    pub rate: f64,
+}
+
+impl Default for Band {
+    /// 0.5°, 0.005 m/s, 0.01 rad/s.
+    fn default() -> Self {
+        Band { angle: 0.5f64.to_radians(), speed: 0.005, rate: 0.01 }
+    }
+}
+
+/// Everything fixed across the points of a basin map.
+#[derive(Debug, Clone)]
+pub struct BasinSpec<'a> {
+    pub model: &'a Model,
+    pub controls: Controls,
+    /// The steady spiral's (φ, θ, v1, v2, v3, ω1, ω2, ω3).
+    pub target: [f64; 8],
+    pub band: Band,
+    /// Time the state must stay in the band (s).
+    pub dwell: f64,
+    /// Time limit (s).
+    pub max_time: f64,
+    /// Interval of the band checks (s); the convergence time's resolution.
+    pub check_interval: f64,
+    pub integrator: DopriOptions,
+}
+
+/// How a basin trajectory ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ending {
+    Converged,
+    TimeLimit,
+    /// The integration failed (blow-up or step-size underflow).
+    Failed,
+}
+
+impl Ending {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Ending::Converged => "converged",
+            Ending::TimeLimit => "time_limit",
+            Ending::Failed => "integration_failed",
+        }
+    }
+}
+
+/// One point of a basin map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BasinOutcome {
+    pub ending: Ending,
+    /// Convergence time (s); NaN unless converged.
+    pub time: f64,
+    /// Time at which the run stopped (s).
+    pub final_time: f64,
+    /// (φ, θ, v1, v2, v3, ω1, ω2, ω3) when it stopped.
+    pub final_state: [f64; 8],
+    /// Accepted integrator steps.
+    pub steps: u64,
+}
+
+/// The reduced state (φ, θ, v, ω) of a full state.
+pub fn reduced(x: &State) -> [f64; 8] {
+    let r = frames::rotation_from_quaternion([x[3], x[4], x[5], x[6]]);
+    let (phi, theta, _) = frames::euler_from_rotation(&r);
+    [phi, theta, x[7], x[8], x[9], x[10], x[11], x[12]]
+}
+
+fn in_band(s: &[f64; 8], t: &[f64; 8], b: &Band) -> bool {
+    wrap_angle(s[0] - t[0]).abs() <= b.angle
+        && (s[1] - t[1]).abs() <= b.angle
+        && (2..5).all(|i| (s[i] - t[i]).abs() <= b.speed)
+        && (5..8).all(|i| (s[i] - t[i]).abs() <= b.rate)
+}
+
+/// Simulate from the initial attitude (φ, θ, ψ), body velocity and rate.
+pub fn run(spec: &BasinSpec, phi: f64, theta: f64, psi: f64, v: [f64; 3], w: [f64; 3]) -> BasinOutcome {
+    let x0 = dynamics::state_from_euler([0.0; 3], phi, theta, psi, v, w);
+    let u = spec.controls;
+    let f = |_t: f64, y: &SVector<f64, 13>| spec.model.field(y, &u);
+    let fail = |t: f64, y: &State| BasinOutcome { ending: Ending::Failed, time: f64::NAN, final_time: t, final_state: reduced(y), steps: 0 };
+    let mut s = match Dopri5::new(&f, 0.0, x0, spec.integrator) {
+        Ok(s) => s,
+        Err(_) => return fail(0.0, &x0),
+    };
+    let mut k: u64 = 0; // next check index
+    let mut entered: Option<f64> = None;
+    loop {
+        // checks inside [t_prev, t]
+        while (k as f64) * spec.check_interval <= s.t() {
+            let tc = k as f64 * spec.check_interval;
+            let y = if tc >= s.t() { *s.y() } else { s.dense(tc) };
+            let r = reduced(&y);
+            if in_band(&r, &spec.target, &spec.band) {
+                let t0 = *entered.get_or_insert(tc);
+                if tc - t0 >= spec.dwell {
+                    return BasinOutcome { ending: Ending::Converged, time: t0, final_time: tc, final_state: r, steps: s.stats.accepted };
+                }
+            } else {
+                entered = None;
+            }
+            if tc >= spec.max_time {
+                return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: tc, final_state: r, steps: s.stats.accepted };
+            }
+            k += 1;
+        }
+        if s.t() >= spec.max_time {
+            let r = reduced(s.y());
+            return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: s.t(), final_state: r, steps: s.stats.accepted };
+        }
+        let t_next = spec.max_time.min((k as f64 + 64.0) * spec.check_interval);
+        if s.step(&f, t_next).is_err() {
+            let y = *s.y();
+            let mut o = fail(s.t(), &y);
+            o.steps = s.stats.accepted;
+            return o;
+        }
+        s.project(|y, dy| {
+            let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
+            for i in 3..7 {
+                y[i] /= n;
+                dy[i] /= n;
+            }
+        });
+    }
+}

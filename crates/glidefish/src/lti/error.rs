@@ -1,0 +1,53 @@
+//! The error type of the `lti` module family.
+
+/// What went wrong in an LTI computation (Riccati, Lyapunov/Sylvester, rank tests).
+///
+/// Input errors ([`LtiError::Dimension`], [`LtiError::NotSymmetric`],
+/// [`LtiError::NotPositiveDefinite`], [`LtiError::NonFinite`], [`LtiError::Empty`]) name the
+/// matrix; computation errors say what failed and with which numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LtiError {
+    /// A matrix has the wrong shape. `why` says what the shape should be and why,
+    /// e.g. `A is 4×4, so B must have 4 rows`.
+    #[error("{name} is {rows}×{cols} but {why}")]
+    Dimension {
+        /// The matrix, as the equation names it (`A`, `B`, `C`, `Q`, `R`, `S`).
+        name: &'static str,
+        rows: usize,
+        cols: usize,
+        why: String,
+    },
+    /// A matrix has no rows or no columns.
+    #[error("{name} is {rows}×{cols}: it must have at least one row and one column")]
+    Empty { name: &'static str, rows: usize, cols: usize },
+    /// An entry is NaN or infinite.
+    #[error("{name} has a non-finite entry {value} at row {row}, column {col} (counting from 1)")]
+    NonFinite { name: &'static str, row: usize, col: usize, value: f64 },
+    /// A matrix that must be symmetric is not (relative asymmetry above the tolerance).
+    #[error(
+        "{name} must be symmetric: ‖{name} − {name}ᵀ‖_F / ‖{name}‖_F = {relative_asymmetry:.3e} exceeds {tolerance:.1e}"
+    )]
+    NotSymmetric { name: &'static str, relative_asymmetry: f64, tolerance: f64 },
+    /// A matrix that must be symmetric positive definite (the weight R) is not.
+    #[error("{name} must be positive definite, but its Cholesky factorisation fails (smallest eigenvalue {min_eigenvalue:.3e})")]
+    NotPositiveDefinite { name: &'static str, min_eigenvalue: f64 },
+    /// The Riccati equation has no stabilising solution; `reason` says why
+    /// (an uncontrollable/unobservable mode, Hamiltonian eigenvalues on the imaginary axis).
+    #[error("no stabilising solution: {reason}")]
+    NoStabilisingSolution { reason: String },
+    /// An iteration stopped without reaching its tolerance.
+    #[error("{what} did not converge after {iterations} iterations ({measure} = {residual:.3e}, tolerance {tolerance:.1e})")]
+    NotConverged {
+        /// Which iteration (`matrix sign function`, `Schur decomposition`, …).
+        what: &'static str,
+        iterations: usize,
+        /// What `residual` measures.
+        measure: &'static str,
+        residual: f64,
+        tolerance: f64,
+    },
+    /// A Sylvester/Lyapunov equation is singular: λᵢ(A) + λⱼ(B) ≈ 0 for some eigenvalues.
+    #[error("the Sylvester equation AX + XB = C is (nearly) singular: A and −B have a common eigenvalue (pivot {pivot:.3e} relative to {scale:.3e})")]
+    SingularSylvester { pivot: f64, scale: f64 },
+}

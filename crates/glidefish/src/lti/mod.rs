@@ -1,0 +1,47 @@
+//! Linear time-invariant systems: continuous algebraic Riccati equations and related tools.
+//!
+//! - [`care`] / [`care_filter`]: the stabilising solution of the continuous algebraic Riccati
+//!   equation in control form, AᵀP + PA − (PB+S)R⁻¹(BᵀP+Sᵀ) + Q = 0 with gain
+//!   K = R⁻¹(BᵀP+Sᵀ) and closed loop A − BK, or in filter form (dissertation eq 6.36),
+//!   AP + PAᵀ − PCᵀR⁻¹CP + Q = 0 with observer gain H = PCᵀR⁻¹ (eq 6.37) and closed loop
+//!   A − HC. Hamiltonian matrix sign function with determinant scaling (Byers), then
+//!   Newton–Kleinman refinement; the result carries the residual and the closed-loop
+//!   eigenvalues. See `care.rs` for the method and `docs/lti.md` for the accuracy tests.
+//! - [`lyapunov`] (AᵀX + XA + Q = 0) and [`sylvester`] (AX + XB = C): Bartels–Stewart on
+//!   real Schur forms.
+//! - [`controllability_rank`], [`observability_rank`] (Kalman rank tests by SVD),
+//!   [`is_stabilisable`], [`is_detectable`], [`uncontrollable_modes`] (PBH tests).
+//!
+//! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
+//! Errors are one enum, [`LtiError`].
+
+mod care;
+mod check;
+mod error;
+mod lyapunov;
+mod structure;
+#[cfg(test)]
+pub(crate) mod test_systems;
+
+pub use care::{care, care_filter, care_filter_with_params, care_with_params, CareParams, CareSolution, Residual};
+pub use error::LtiError;
+pub use lyapunov::{lyapunov, sylvester};
+pub use structure::{
+    controllability_matrix, controllability_rank, is_controllable, is_detectable, is_observable, is_stabilisable,
+    observability_matrix, observability_rank, uncontrollable_modes, KalmanRank, PBH_TOLERANCE,
+};
+
+/// Eigenvalues of a real square matrix (real Schur form), sorted by real part, then imaginary
+/// part; `[re, im]` pairs are `z.re`, `z.im`.
+///
+/// ```
+/// use nalgebra::dmatrix;
+/// let ev = glidefish::lti::eigenvalues(&dmatrix![0.0, 1.0; -1.0, 0.0]).unwrap();
+/// assert!((ev[0].im + 1.0).abs() < 1e-15 && (ev[1].im - 1.0).abs() < 1e-15);
+/// ```
+pub fn eigenvalues(m: &nalgebra::DMatrix<f64>) -> Result<Vec<nalgebra::Complex<f64>>, LtiError> {
+    check::non_empty("M", m)?;
+    check::square("M", m)?;
+    check::finite("M", m)?;
+    lyapunov::eigenvalues(m)
+}

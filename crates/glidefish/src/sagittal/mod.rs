@@ -1,0 +1,83 @@
+//! The sagittal-plane model of Chapter 6 (eqs 6.6–6.9), its equilibrium, its
+//! singular-perturbation form (6.10)–(6.20), and the closed loop with the controllers of
+//! [`crate::control`].
+//!
+//! * [`model`]: the 4-state model in `x = (V, θ_g, α, ω2)` with the control surface's
+//!   effective angle of attack `u_δ` as input, the Chapter 6 parameter set
+//!   [`SagittalParams::CHAPTER6`] (OCR decimal points restored), the equilibrium by the
+//!   project's Newton, and the exact (AD) linearisation.
+//! * [`nondim`]: the non-dimensional form (6.10)–(6.19) with `T_s`, `ε1`, `ε2`, `μ`, the
+//!   reduced and approximated reduced models (6.20), the Lyapunov function (6.21), the
+//!   passivity output (6.24)–(6.25), and the Jacobian (6.32) *typed in as printed*.
+//! * [`closed_loop`]: the linearisation of the **full** closed loop with the actuator lag
+//!   (5 states) beside the two 2×2 block tests of §6.2.2, K_C / K_Fδ sweeps and stability
+//!   boundaries, and sample-and-hold closed-loop simulation with metrics.
+//! * [`noise`]: a small seeded Gaussian generator for measurement noise.
+//!
+//! Sign conventions (Fig. 6.1): pitch θ nose up positive, glide angle θ_g positive gliding
+//! up, α = θ − θ_g, ω2 = θ̇. The text of §6.1.1 says the control force F_s acts "in the
+//! Oz direction" (against the lift), but (6.6)–(6.7) add `F_s sinα` to the speed equation
+//! and `F_s cosα` to the path equation with the lift's sign, i.e. F_s acts along −Oz_b
+//! (with the lift). This code follows the equations; with the text's reading the sign of
+//! K_Fδ flips, which a user can reproduce with a negative `k_fd`.
+
+pub mod closed_loop;
+pub mod model;
+pub mod noise;
+pub mod nondim;
+
+pub use model::{Equilibrium, SagittalModel, SagittalParams};
+pub use nondim::Scaling;
+
+/// Index of the speed V (m/s) in the sagittal state.
+pub const V: usize = 0;
+/// Index of the glide angle θ_g (rad, positive gliding up).
+pub const THETA_G: usize = 1;
+/// Index of the angle of attack α (rad).
+pub const ALPHA: usize = 2;
+/// Index of the pitch rate ω2 (rad/s).
+pub const OMEGA2: usize = 3;
+/// Names of the sagittal states, in order.
+pub const STATE_NAMES: [&str; 4] = ["V", "theta_g", "alpha", "omega2"];
+
+/// What a sagittal glide controller is given at each tick: the speed and the glide angle,
+/// either the true ones (full-state feedback) or an observer's estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlideMeasurement {
+    /// Speed V (m/s).
+    pub speed: f64,
+    /// Glide angle θ_g (rad, positive gliding up).
+    pub glide_angle: f64,
+}
+
+/// A glide-stabilising controller as a plain state machine: it is called once per sample
+/// with the measurement and the time (s) and returns the commanded `u_δ` (rad, the control
+/// surface's effective angle of attack, eq 6.3). It never sees the simulator.
+pub trait GlideController {
+    /// The command for this tick.
+    fn update(&mut self, m: &GlideMeasurement, t: f64) -> f64;
+    /// Forget internal state (integrators, last time).
+    fn reset(&mut self) {}
+    /// A short name for reports.
+    fn name(&self) -> String;
+}
+
+/// Errors of the sagittal model and its analyses.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SagittalError {
+    #[error("invalid sagittal parameter {field} = {value}: {allowed}")]
+    InvalidParameter { field: &'static str, value: f64, allowed: &'static str },
+    #[error("sagittal equilibrium: {0}")]
+    Equilibrium(#[from] crate::equilibrium::newton::NewtonError),
+    #[error("the equilibrium is not a forward glide (V = {speed} m/s)")]
+    NotGliding { speed: f64 },
+    #[error("closed-loop simulation failed: {0}")]
+    Simulation(#[from] crate::sim::dopri::DopriError),
+    #[error("invalid simulation setting {field} = {value}: {allowed}")]
+    InvalidSetting { field: &'static str, value: f64, allowed: &'static str },
+    #[error("observer design failed: {0}")]
+    Observer(String),
+    #[error("no stability change of the full closed loop in {what} ∈ [{lo}, {hi}]")]
+    NoBoundary { what: &'static str, lo: f64, hi: f64 },
+}
