@@ -23,7 +23,9 @@ except ImportError as e:  # pragma: no cover
     sys.exit(f"skipped: {e}; pip install numpy scipy")
 
 
-def make_rhs(p):
+def make_rhs(p, xp=None):
+    """The 13-state model as f(t, x); `xp` is the array module (numpy by default, or jax.numpy)."""
+    xp = np if xp is None else xp
     m = np.array(p["m"]); j = np.array(p["j"]); g = p["g"]; mb = p["movable"]
     mw_rw = np.array(p["mw_rw"]) * g
     rpf = p["rp_fixed"]; h = p["hydro"]; kq = np.array(h["k_q"])
@@ -33,34 +35,34 @@ def make_rhs(p):
         q = x[3:7]; v = x[7:10]; w = x[10:13]
         qw, qx, qy, qz = q
         n = q @ q; s = 2.0 / n
-        R = np.array([
+        R = xp.array([
             [1 - s * (qy * qy + qz * qz), s * (qx * qy - qw * qz), s * (qx * qz + qw * qy)],
             [s * (qx * qy + qw * qz), 1 - s * (qx * qx + qz * qz), s * (qy * qz - qw * qx)],
             [s * (qx * qz - qw * qy), s * (qy * qz + qw * qx), 1 - s * (qx * qx + qy * qy)],
         ])
         k = R[2]
-        V2 = v @ v; V = np.sqrt(V2)
-        a = np.arctan2(v[2], v[0]); b = np.arcsin(v[1] / V)
+        V2 = v @ v; V = xp.sqrt(V2)
+        a = xp.arctan2(v[2], v[0]); b = xp.arcsin(v[1] / V)
         D = V2 * (h["k_d0"] + h["k_d_alpha"] * a * a + h["k_d_delta"] * tail * tail)
         FS = V2 * (h["k_s_beta"] * b + h["k_s_delta"] * tail)
         L = V2 * (h["k_l0"] + h["k_l_alpha"] * a)
         M1 = V2 * (h["k_mr_beta"] * b + kq[0] * w[0])
         M2 = V2 * (h["k_m0"] + h["k_mp_alpha"] * a + kq[1] * w[1])
         M3 = V2 * (h["k_my_beta"] * b + kq[2] * w[2] + h["k_my_delta"] * tail)
-        ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
-        Rbv = np.array([[ca * cb, -ca * sb, -sa], [sb, cb, 0.0], [sa * cb, -sa * sb, ca]])
-        F = Rbv @ np.array([-D, FS, -L]); T = Rbv @ np.array([M1, M2, M3])
+        ca, sa, cb, sb = xp.cos(a), xp.sin(a), xp.cos(b), xp.sin(b)
+        Rbv = xp.array([[ca * cb, -ca * sb, -sa], [sb, cb, 0.0], [sa * cb, -sa * sb, ca]])
+        F = Rbv @ xp.array([-D, FS, -L]); T = Rbv @ xp.array([M1, M2, M3])
         mv = m * v; jw = j * w
-        vd = (np.cross(mv, w) + m0 * g * k + F) / m
-        rp = np.array([rp1, rpf[0], rpf[1]]) * mb * g
-        wd = (np.cross(jw, w) + np.cross(mv, v) + T + np.cross(mw_rw, k) + np.cross(rp, k)) / j
-        qd = 0.5 * np.array([
+        vd = (xp.cross(mv, w) + m0 * g * k + F) / m
+        rp = xp.array([rp1, rpf[0], rpf[1]]) * mb * g
+        wd = (xp.cross(jw, w) + xp.cross(mv, v) + T + xp.cross(mw_rw, k) + xp.cross(rp, k)) / j
+        qd = 0.5 * xp.array([
             -(qx * w[0] + qy * w[1] + qz * w[2]),
             qw * w[0] + qy * w[2] - qz * w[1],
             qw * w[1] + qz * w[0] - qx * w[2],
             qw * w[2] + qx * w[1] - qy * w[0],
         ])
-        return np.concatenate([R @ v, qd, vd, wd])
+        return xp.concatenate([R @ v, qd, vd, wd])
 
     return rhs
 

@@ -81,6 +81,8 @@ pub struct BasinOutcome {
     pub final_state: [f64; 8],
     /// Accepted integrator steps.
     pub steps: u64,
+    /// Vector-field evaluations (accepted and rejected steps, and the initial step choice).
+    pub evaluations: u64,
 }
 
 /// The reduced state (φ, θ, v, ω) of a full state.
@@ -102,7 +104,7 @@ pub fn run(spec: &BasinSpec, phi: f64, theta: f64, psi: f64, v: [f64; 3], w: [f6
     let x0 = dynamics::state_from_euler([0.0; 3], phi, theta, psi, v, w);
     let u = spec.controls;
     let f = |_t: f64, y: &SVector<f64, 13>| spec.model.field(y, &u);
-    let fail = |t: f64, y: &State| BasinOutcome { ending: Ending::Failed, time: f64::NAN, final_time: t, final_state: reduced(y), steps: 0 };
+    let fail = |t: f64, y: &State| BasinOutcome { ending: Ending::Failed, time: f64::NAN, final_time: t, final_state: reduced(y), steps: 0, evaluations: 0 };
     let mut s = match Dopri5::new(&f, 0.0, x0, spec.integrator) {
         Ok(s) => s,
         Err(_) => return fail(0.0, &x0),
@@ -118,25 +120,26 @@ pub fn run(spec: &BasinSpec, phi: f64, theta: f64, psi: f64, v: [f64; 3], w: [f6
             if in_band(&r, &spec.target, &spec.band) {
                 let t0 = *entered.get_or_insert(tc);
                 if tc - t0 >= spec.dwell {
-                    return BasinOutcome { ending: Ending::Converged, time: t0, final_time: tc, final_state: r, steps: s.stats.accepted };
+                    return BasinOutcome { ending: Ending::Converged, time: t0, final_time: tc, final_state: r, steps: s.stats.accepted, evaluations: s.stats.evaluations };
                 }
             } else {
                 entered = None;
             }
             if tc >= spec.max_time {
-                return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: tc, final_state: r, steps: s.stats.accepted };
+                return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: tc, final_state: r, steps: s.stats.accepted, evaluations: s.stats.evaluations };
             }
             k += 1;
         }
         if s.t() >= spec.max_time {
             let r = reduced(s.y());
-            return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: s.t(), final_state: r, steps: s.stats.accepted };
+            return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: s.t(), final_state: r, steps: s.stats.accepted, evaluations: s.stats.evaluations };
         }
         let t_next = spec.max_time.min((k as f64 + 64.0) * spec.check_interval);
         if s.step(&f, t_next).is_err() {
             let y = *s.y();
             let mut o = fail(s.t(), &y);
             o.steps = s.stats.accepted;
+            o.evaluations = s.stats.evaluations;
             return o;
         }
         s.project(|y, dy| {
