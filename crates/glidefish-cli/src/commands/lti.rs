@@ -1,9 +1,279 @@
-// TEMPORARY placeholder: being written by a helper.
-use clap::Subcommand;
+//! `glidefish lti care FILE.json`: the continuous algebraic Riccati equation from a JSON file
+//! (or stdin), solved by `glidefish::lti::care` / `care_filter`, printed as JSON or a table.
+
+mod matrix_json;
+
+use std::fmt::Write;
+use std::io::Read;
+
+use clap::{Args, Subcommand, ValueEnum};
+use glidefish::lti::{self, CareSolution, LtiError};
+use nalgebra::{Complex, DMatrix};
+use serde_json::{Map, Value};
+
 use crate::error::{CliError, CliResult};
+use crate::render::record::error_json;
+
 #[derive(Debug, Subcommand)]
 pub enum LtiCmd {
-    /// Solve a continuous algebraic Riccati equation given as JSON.
-    Care { file: String },
+    /// Solve a continuous algebraic Riccati equation given as JSON, for its stabilising solution.
+    ///
+    /// Control form (default): {"A", "B", "Q", "R"} and optionally "S" (the n×m cross term)
+    /// for A'P + PA − (PB+S)R⁻¹(B'P+S') + Q = 0; prints P, K = R⁻¹(B'P+S'), the relative
+    /// residual and the eigenvalues of A − BK as [re, im] pairs.
+    ///
+    /// Filter form ("mode": "filter", eq 6.36): {"A", "C", "Q", "R"} for
+    /// AP + PA' − PC'R⁻¹CP + Q = 0; prints P, H = PC'R⁻¹ (eq 6.37), the residual and the
+    /// eigenvalues of A − HC.
+    ///
+    /// Matrices are nested row-major arrays, e.g. "A": [[0, 1], [0, 0]]; a bare number is a
+    /// 1×1 matrix. Exit code 1 if there is no stabilising solution (the message says why),
+    /// 2 for malformed or mis-sized matrices (the message names the key and the shapes).
+    Care(CareArgs),
 }
-pub fn run(_c: LtiCmd) -> CliResult { Err(CliError::failed("not yet")) }
+
+#[derive(Debug, Args)]
+pub struct CareArgs {
+    /// JSON file with the matrices, or `-` for standard input.
+    pub file: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: CareFormat,
+}
+
+/// Output of `lti care`: its result is a set of matrices, so there is no CSV form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CareFormat {
+    /// One JSON object: mode, P, K or H, residual, residual_frobenius, eig_closed, iterations.
+    Json,
+    /// Matrices and numbers laid out for people.
+    Table,
+}
+
+pub fn run(c: LtiCmd) -> CliResult {
+    match c {
+        LtiCmd::Care(a) => {
+            let out = care(&a).map_err(|e| {
+                if a.format == CareFormat::Json {
+                    let kind = if e.exit_code() == 2 { "bad_input" } else { "solve_failed" };
+                    print!("{}", error_json(kind, &e.to_string()));
+                }
+                e
+            })?;
+            print!("{out}");
+            Ok(())
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    Control,
+    Filter,
+}
+
+/// A parsed problem: for the filter form `b` holds C and `s` is None.
+struct Problem {
+    mode: Mode,
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    q: DMatrix<f64>,
+    r: DMatrix<f64>,
+    s: Option<DMatrix<f64>>,
+}
+
+fn care(a: &CareArgs) -> CliResult<String> {
+    let (source, text) = read_input(&a.file)?;
+    let pb = parse_problem(&text).map_err(|m| CliError::bad(format!("{source}: {m}")))?;
+    let sol = match pb.mode {
+        Mode::Control => lti::care(&pb.a, &pb.b, &pb.q, &pb.r, pb.s.as_ref()),
+        Mode::Filter => lti::care_filter(&pb.a, &pb.b, &pb.q, &pb.r),
+    }
+    .map_err(|e| lti_error(&source, e))?;
+    Ok(match a.format {
+        CareFormat::Json => to_json(&pb, &sol),
+        CareFormat::Table => to_table(&pb, &sol),
+    })
+}
+
+fn read_input(file: &str) -> CliResult<(String, String)> {
+    if file == "-" {
+        let mut text = String::new();
+        std::io::stdin().read_to_string(&mut text).map_err(|e| CliError::bad(format!("standard input: {e}")))?;
+        Ok(("standard input".into(), text))
+    } else {
+        let text = std::fs::read_to_string(file).map_err(|e| CliError::bad(format!("{file}: {e}")))?;
+        Ok((file.to_string(), text))
+    }
+}
+
+/// Bad matrices (shape, symmetry, definiteness, non-finite) are the user's input: exit 2.
+/// No stabilising solution or a failed iteration: exit 1.
+fn lti_error(source: &str, e: LtiError) -> CliError {
+    match e {
+        LtiError::Dimension { .. }
+        | LtiError::Empty { .. }
+        | LtiError::NonFinite { .. }
+        | LtiError::NotSymmetric { .. }
+        | LtiError::NotPositiveDefinite { .. } => CliError::bad(format!("{source}: {e}")),
+        _ => CliError::failed(format!("{source}: {e}")),
+    }
+}
+
+fn parse_problem(text: &str) -> Result<Problem, String> {
+    let v: Value = serde_json::from_str(text).map_err(|e| format!("not valid JSON: {e}"))?;
+    let obj: Map<String, Value> = match v {
+        Value::Object(o) => o,
+        other => return Err(format!("expected a JSON object with the matrices, got {}", matrix_json::kind(&other))),
+    };
+    let mode = match obj.get("mode") {
+        None => Mode::Control,
+        Some(Value::String(s)) if s == "control" => Mode::Control,
+        Some(Value::String(s)) if s == "filter" => Mode::Filter,
+        Some(other) => return Err(format!("\"mode\" is {other}; allowed: \"control\" (default) or \"filter\"")),
+    };
+    let (needed, optional): (&[&str], &[&str]) = match mode {
+        Mode::Control => (&["A", "B", "Q", "R"], &["S"]),
+        Mode::Filter => (&["A", "C", "Q", "R"], &[]),
+    };
+    let form = match mode {
+        Mode::Control => "the control form needs \"A\", \"B\", \"Q\", \"R\" (and optionally \"S\")",
+        Mode::Filter => "the filter form (\"mode\": \"filter\") needs \"A\", \"C\", \"Q\", \"R\"",
+    };
+    for k in obj.keys() {
+        if k != "mode" && !needed.contains(&k.as_str()) && !optional.contains(&k.as_str()) {
+            let hint = match (mode, k.as_str()) {
+                (Mode::Control, "C") => "; for the filter form set \"mode\": \"filter\"",
+                (Mode::Filter, "B" | "S") => "; the filter form has no input matrix or cross term",
+                _ => "",
+            };
+            return Err(format!("unknown key \"{k}\": {form}{hint}"));
+        }
+    }
+    for k in needed {
+        if !obj.contains_key(*k) {
+            return Err(format!("\"{k}\" is missing: {form}"));
+        }
+    }
+    let get = |k: &str| matrix_json::matrix(&obj, k);
+    Ok(Problem {
+        mode,
+        a: get("A")?,
+        b: get(needed[1])?,
+        q: get("Q")?,
+        r: get("R")?,
+        s: if obj.contains_key("S") { Some(get("S")?) } else { None },
+    })
+}
+
+fn gain_key(mode: Mode) -> &'static str {
+    match mode {
+        Mode::Control => "K",
+        Mode::Filter => "H",
+    }
+}
+
+fn json_num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:?}")
+    } else {
+        "null".into()
+    }
+}
+
+fn json_matrix(m: &DMatrix<f64>) -> String {
+    let rows: Vec<String> =
+        m.row_iter().map(|r| format!("[{}]", r.iter().map(|&x| json_num(x)).collect::<Vec<_>>().join(", "))).collect();
+    format!("[{}]", rows.join(", "))
+}
+
+fn json_eigs(ev: &[Complex<f64>]) -> String {
+    let pairs: Vec<String> = ev.iter().map(|z| format!("[{}, {}]", json_num(z.re), json_num(z.im))).collect();
+    format!("[{}]", pairs.join(", "))
+}
+
+/// One key per line, in a fixed order.
+fn to_json(pb: &Problem, sol: &CareSolution) -> String {
+    let mode = match pb.mode {
+        Mode::Control => "control",
+        Mode::Filter => "filter",
+    };
+    let fields = [
+        ("mode", format!("\"{mode}\"")),
+        ("P", json_matrix(&sol.p)),
+        (gain_key(pb.mode), json_matrix(&sol.gain)),
+        ("residual", json_num(sol.residual.relative)),
+        ("residual_frobenius", json_num(sol.residual.frobenius)),
+        ("eig_closed", json_eigs(&sol.eig_closed)),
+        ("sign_iterations", sol.sign_iterations.to_string()),
+        ("newton_steps", sol.newton_steps.to_string()),
+    ];
+    let body: Vec<String> = fields.iter().map(|(k, v)| format!("  \"{k}\": {v}")).collect();
+    format!("{{\n{}\n}}\n", body.join(",\n"))
+}
+
+/// A matrix with aligned columns: fixed point when all entries are of moderate size,
+/// otherwise scientific notation.
+fn moderate<'a>(xs: impl IntoIterator<Item = &'a f64>) -> bool {
+    xs.into_iter().all(|x| *x == 0.0 || (x.abs() >= 1e-3 && x.abs() < 1e5))
+}
+
+fn cell(x: f64, moderate: bool) -> String {
+    if moderate {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.6e}")
+    }
+}
+
+fn table_matrix(out: &mut String, m: &DMatrix<f64>) {
+    let fixed = moderate(m.iter());
+    let cells: Vec<String> = m.iter().map(|&x| cell(x, fixed)).collect();
+    let w = cells.iter().map(String::len).max().unwrap_or(0);
+    for i in 0..m.nrows() {
+        out.push_str("   ");
+        for j in 0..m.ncols() {
+            let _ = write!(out, " {:>w$}", cells[j * m.nrows() + i]);
+        }
+        out.push('\n');
+    }
+}
+
+fn to_table(pb: &Problem, sol: &CareSolution) -> String {
+    let mut s = String::new();
+    let n = pb.a.nrows();
+    match pb.mode {
+        Mode::Control => {
+            let cross = if pb.s.is_some() { " with cross term S" } else { "" };
+            let _ = writeln!(s, "control form{cross}: A'P + PA − (PB+S)R⁻¹(B'P+S') + Q = 0   (n = {n}, m = {})", pb.b.ncols());
+        }
+        Mode::Filter => {
+            let _ = writeln!(s, "filter form (6.36): AP + PA' − PC'R⁻¹CP + Q = 0   (n = {n}, p = {})", pb.b.nrows());
+        }
+    }
+    s.push_str("\nP =\n");
+    table_matrix(&mut s, &sol.p);
+    match pb.mode {
+        Mode::Control => s.push_str("\nK = R⁻¹(B'P+S') =\n"),
+        Mode::Filter => s.push_str("\nH = PC'R⁻¹ =\n"),
+    }
+    table_matrix(&mut s, &sol.gain);
+    let closed = match pb.mode {
+        Mode::Control => "A − BK",
+        Mode::Filter => "A − HC",
+    };
+    let _ = writeln!(s, "\neigenvalues of {closed}:");
+    let fixed = moderate(sol.eig_closed.iter().flat_map(|z| [&z.re, &z.im]));
+    for z in &sol.eig_closed {
+        if z.im == 0.0 {
+            let _ = writeln!(s, "    {}", cell(z.re, fixed));
+        } else {
+            let sign = if z.im < 0.0 { '-' } else { '+' };
+            let _ = writeln!(s, "    {} {sign} {}i", cell(z.re, fixed), cell(z.im.abs(), fixed));
+        }
+    }
+    let _ = writeln!(s, "\nrelative residual    {:.3e}", sol.residual.relative);
+    let _ = writeln!(s, "residual ‖·‖_F       {:.3e}", sol.residual.frobenius);
+    let _ = writeln!(s, "iterations           {} sign-function, {} Newton–Kleinman", sol.sign_iterations, sol.newton_steps);
+    s
+}

@@ -484,7 +484,6 @@ mod tests {
                 }
             }
             worst = worst.max(sol.residual.relative);
-            eprintln!("DEBUG n={n} form={:?} s={} sign_it={} newton={} rel={:.3e} abs={:.3e} pnorm={:.3e}", pb.form, pb.s.is_some(), sol.sign_iterations, sol.newton_steps, sol.residual.relative, sol.residual.frobenius, sol.p.norm());
         }
         eprintln!("worst relative residual over {} random systems: {worst:.3e}", problems.len());
     }
