@@ -30,6 +30,8 @@ use std::process::{Command, Stdio};
 use glidefish::lti::{care, care_filter};
 use nalgebra::DMatrix;
 
+mod common;
+
 include!("../src/lti/test_systems.rs");
 
 const SCRIPT: &str = r#"
@@ -58,17 +60,6 @@ for p in json.load(sys.stdin):
     out["D_ours"].append(correction(a, b, q, r, s, np.array(p["p_ours"], dtype=float)).tolist())
 json.dump(out, sys.stdout)
 "#;
-
-/// Why the oracle cannot run, if it cannot.
-fn unavailable() -> Option<String> {
-    match Command::new("python3").args(["-c", "import numpy, scipy.linalg"]).output() {
-        Err(e) => Some(format!("python3 not found ({e})")),
-        Ok(o) if !o.status.success() => {
-            Some(format!("python3 has no numpy/scipy ({})", String::from_utf8_lossy(&o.stderr).trim().lines().last().unwrap_or("")))
-        }
-        Ok(_) => None,
-    }
-}
 
 fn rows(m: &DMatrix<f64>) -> serde_json::Value {
     serde_json::Value::Array(
@@ -103,7 +94,7 @@ fn residual(pb: &Problem, p: &DMatrix<f64>) -> (DMatrix<f64>, f64) {
 
 #[test]
 fn care_agrees_with_scipy_solve_continuous_are() {
-    if let Some(why) = unavailable() {
+    if let Some(why) = common::python_unavailable("numpy, scipy.linalg") {
         eprintln!("SKIPPED care_agrees_with_scipy_solve_continuous_are: {why}; install with `pip install numpy scipy`");
         return;
     }

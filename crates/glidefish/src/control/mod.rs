@@ -1,3 +1,4 @@
 //! Controllers, observers and filters as plain state machines (no simulator access), so that they can later run on the robot.
+pub mod filters;
 pub mod passivity;
 pub mod pid;
