@@ -13,7 +13,7 @@
 //! equilibrium (θ̄_g < 0) commands u_δ > 0, which raises α and the lift and pulls the path up.
 //! |u_δ| < π/(2K_C): K_C ∈ (1, 10) bounds the command between 9° and 90° (§6.2.2).
 //!
-//! The law is generic over the scalar, so [`crate::sagittal::closed_loop`] linearises the
+//! The law is generic over the scalar, so `crate::sagittal::closed_loop` linearises the
 //! closed loop exactly with the same code that runs in simulation.
 //!
 //! **Warning.** The design model keeps u_δ only in the control force F_s and leaves out
@@ -21,8 +21,7 @@
 //! the full closed loop is stable depends on K_Fδ and K_C and must be checked on the full
 //! model: with the printed K_Fδ = 29.5 it is not (see `docs/chapter6.md`).
 
-use crate::sagittal::closed_loop::SmoothLaw;
-use crate::sagittal::{Equilibrium, GlideController, GlideMeasurement, SagittalError, SagittalModel};
+use super::glide::{ControlError, GlideController, GlideMeasurement, SmoothLaw};
 use crate::scalar::Scalar;
 
 /// The constants of (6.30): gain K_C, the model's K_Fδ and K_De, and the equilibrium.
@@ -41,12 +40,28 @@ pub struct PassivityDesign {
 }
 
 impl PassivityDesign {
-    /// The design for `model` about its open-loop equilibrium `eq` with gain `k_c`.
-    pub fn new(model: &SagittalModel, eq: &Equilibrium, k_c: f64) -> Result<Self, SagittalError> {
+    /// The design with gain `k_c` for a model with control-force coefficient `k_fd` (kg/m/rad)
+    /// about an open-loop equilibrium (speed `v_e` m/s, glide angle `theta_ge` rad, angle of
+    /// attack `alpha_e` rad, K_De = `k_de` kg/m). `crate::sagittal::closed_loop::passivity_design`
+    /// fills these in from a solved sagittal model.
+    pub fn new(k_c: f64, k_fd: f64, k_de: f64, v_e: f64, theta_ge: f64, alpha_e: f64) -> Result<Self, ControlError> {
+        let bad = |field, value, allowed| Err(ControlError::InvalidSetting { field, value, allowed });
         if !(k_c > 0.0 && k_c.is_finite()) {
-            return Err(SagittalError::InvalidSetting { field: "k_c", value: k_c, allowed: "must be positive and finite" });
+            return bad("k_c", k_c, "must be positive and finite");
         }
-        Ok(PassivityDesign { k_c, k_fd: model.p.k_fd, k_de: eq.k_de, v_e: eq.x[0], theta_ge: eq.x[1], alpha_e: eq.x[2] })
+        if !k_fd.is_finite() {
+            return bad("k_fd", k_fd, "must be finite (kg/m/rad)");
+        }
+        if !(k_de > 0.0 && k_de.is_finite()) {
+            return bad("k_de", k_de, "must be positive (kg/m)");
+        }
+        if !(v_e > 0.0 && v_e.is_finite()) {
+            return bad("v_e", v_e, "must be positive (m/s)");
+        }
+        if !(theta_ge.is_finite() && alpha_e.is_finite()) {
+            return bad("theta_ge/alpha_e", if theta_ge.is_finite() { alpha_e } else { theta_ge }, "must be finite (rad)");
+        }
+        Ok(PassivityDesign { k_c, k_fd, k_de, v_e, theta_ge, alpha_e })
     }
 
     /// y_r of (6.24)/(6.30) at speed `v` (m/s) and glide angle `theta_g` (rad).

@@ -14,12 +14,16 @@
 //! reference (e < 0) command u_δ > 0, the direction that raises the path (as the
 //! passivity law does). Anti-windup is conditional integration: the integral is frozen while
 //! the output is saturated and integrating would drive it further into saturation.
-//! Defaults ([`PiGains::default`]): K_p = 2 (rad/rad, the smaller gain of Fig. 6.17),
-//! K_i = 0 for P; [`PiGains::default_pi`] K_i = 0.5 1/s; u_max = 45° (the passivity law's
-//! bound at K_C = 2, so that comparisons share the same authority).
+//! Defaults ([`PiGains::default`]): K_p = 0.5 rad/rad, K_i = 0 for P; [`PiGains::default_pi`]
+//! K_i = 0.1 1/s; u_max = 45° (the passivity law's bound at K_C = 2, so that comparisons share
+//! the same authority). The experiments' K_p = 2 and 3 (Figs 6.17–6.20) act on the tail angle
+//! δ in units the dissertation does not give (u_δ = K_uδ δ with K_uδ unprinted); as a gain on
+//! u_δ, K_p = 2 makes the full Chapter 6 closed loop unstable (the linear boundary is near
+//! K_p ≈ 1.4 with K_Fδ = 2.95, see `sagittal::closed_loop::kp_boundaries`), so the default
+//! is a stable gain whose small-signal slope is close to the passivity law's at K_C = 2 with
+//! K_Fδ = 2.95 (K_Fδ cosα_e/(K_C K_De) ≈ 0.44).
 
-use crate::sagittal::closed_loop::SmoothLaw;
-use crate::sagittal::{GlideController, GlideMeasurement, SagittalError};
+use super::glide::{ControlError, GlideController, GlideMeasurement, SmoothLaw};
 use crate::scalar::{c, Scalar};
 
 /// Gains and limit of the P/PI laws.
@@ -34,27 +38,27 @@ pub struct PiGains {
 }
 
 impl Default for PiGains {
-    /// The P baseline: K_p = 2, K_i = 0, u_max = 45°.
+    /// The P baseline: K_p = 0.5, K_i = 0, u_max = 45°.
     fn default() -> Self {
-        PiGains { k_p: 2.0, k_i: 0.0, u_max: 45f64.to_radians() }
+        PiGains { k_p: 0.5, k_i: 0.0, u_max: 45f64.to_radians() }
     }
 }
 
 impl PiGains {
-    /// The PI baseline: K_p = 2, K_i = 0.5 1/s, u_max = 45°.
+    /// The PI baseline: K_p = 0.5, K_i = 0.1 1/s, u_max = 45°.
     pub fn default_pi() -> Self {
-        PiGains { k_i: 0.5, ..Default::default() }
+        PiGains { k_i: 0.1, ..Default::default() }
     }
 
-    pub fn validate(&self) -> Result<(), SagittalError> {
+    pub fn validate(&self) -> Result<(), ControlError> {
         if !(self.k_p.is_finite() && self.k_p >= 0.0) {
-            return Err(SagittalError::InvalidSetting { field: "k_p", value: self.k_p, allowed: "must be finite and ≥ 0" });
+            return Err(ControlError::InvalidSetting { field: "k_p", value: self.k_p, allowed: "must be finite and ≥ 0" });
         }
         if !(self.k_i.is_finite() && self.k_i >= 0.0) {
-            return Err(SagittalError::InvalidSetting { field: "k_i", value: self.k_i, allowed: "must be finite and ≥ 0 (1/s)" });
+            return Err(ControlError::InvalidSetting { field: "k_i", value: self.k_i, allowed: "must be finite and ≥ 0 (1/s)" });
         }
         if !(self.u_max.is_finite() && self.u_max > 0.0) {
-            return Err(SagittalError::InvalidSetting { field: "u_max", value: self.u_max, allowed: "must be positive (rad)" });
+            return Err(ControlError::InvalidSetting { field: "u_max", value: self.u_max, allowed: "must be positive (rad)" });
         }
         Ok(())
     }
@@ -97,7 +101,7 @@ pub struct PiController {
 }
 
 impl PiController {
-    pub fn new(gains: PiGains, reference: f64) -> Result<Self, SagittalError> {
+    pub fn new(gains: PiGains, reference: f64) -> Result<Self, ControlError> {
         gains.validate()?;
         Ok(PiController { gains, reference, integral: 0.0, last_t: None })
     }
@@ -172,7 +176,7 @@ mod tests {
 
     #[test]
     fn p_law_sign_and_saturation() {
-        let mut p = PiController::new(PiGains::default(), 0.0).unwrap();
+        let mut p = PiController::new(PiGains { k_p: 2.0, ..Default::default() }, 0.0).unwrap();
         assert!((p.update(&m(-0.1), 0.0) - 0.2).abs() < 1e-15);
         assert!((p.update(&m(-2.0), 0.1) - 45f64.to_radians()).abs() < 1e-15);
     }

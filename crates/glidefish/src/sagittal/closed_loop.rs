@@ -23,16 +23,10 @@ use num_dual::{jacobian, DualSVec64};
 use super::model::{Equilibrium, SagittalModel, SagittalParams};
 use super::nondim::Scaling;
 use super::SagittalError;
+pub use crate::control::glide::SmoothLaw;
 use crate::control::passivity::PassivityDesign;
 use crate::scalar::Scalar;
 use crate::stability::{assess, Stability};
-
-/// A memoryless feedback law u_δ = k(V, θ_g), generic over the scalar so that the closed
-/// loop is linearised exactly by AD with the code that runs in simulation.
-pub trait SmoothLaw {
-    /// The command (rad) at speed `v` (m/s) and glide angle `theta_g` (rad).
-    fn command<T: Scalar>(&self, v: T, theta_g: T) -> T;
-}
 
 /// The closed loop with a first-order actuator, y = (V, θ_g, α, ω2, δ):
 /// ẋ = (6.6)–(6.9) with u_δ = δ, δ̇ = (k(V, θ_g) − δ)/τ.
@@ -179,12 +173,18 @@ pub fn analyse<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, n
     }
 }
 
+/// The passivity design (6.30) with gain `k_c` for `model` about its open-loop equilibrium
+/// `eq` (the design assumes the model's K_Fδ).
+pub fn passivity_design(model: &SagittalModel, eq: &Equilibrium, k_c: f64) -> Result<PassivityDesign, SagittalError> {
+    Ok(PassivityDesign::new(k_c, model.p.k_fd, eq.k_de, eq.x[0], eq.x[1], eq.x[2])?)
+}
+
 /// The passivity law (6.30) with gain `k_c` on the model `params` (the controller assumes
 /// the plant's K_Fδ).
 pub fn analyse_passivity(params: &SagittalParams, k_c: f64) -> Result<ClosedLoopAnalysis, SagittalError> {
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    let d = PassivityDesign::new(&model, &eq, k_c)?;
+    let d = passivity_design(&model, &eq, k_c)?;
     Ok(analyse(&model, &eq, &d, format!("passivity (K_C = {k_c})")))
 }
 
@@ -270,7 +270,7 @@ pub fn kc_boundaries(params: &SagittalParams, criterion: Criterion, lo: f64, hi:
     let eq = model.equilibrium()?;
     boundaries(
         |k_c| {
-            let d = PassivityDesign::new(&model, &eq, k_c)?;
+            let d = passivity_design(&model, &eq, k_c)?;
             Ok(criterion.abscissa(&analyse(&model, &eq, &d, "")))
         },
         lo,
@@ -287,3 +287,21 @@ pub fn kfd_boundaries(params: &SagittalParams, k_c: f64, criterion: Criterion, l
     boundaries(|k_fd| Ok(criterion.abscissa(&analyse_passivity(&params.with_k_fd(k_fd), k_c)?)), lo, hi, n, lo > 0.0, 1e-10)
 }
 
+
+/// Stability boundaries of the P law u_δ = sat(−K_p(θ_g − θ_ge)) in K_p ∈ [lo, hi] (linear,
+/// so the saturation does not enter) for `params`.
+pub fn kp_boundaries(params: &SagittalParams, criterion: Criterion, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+    let model = SagittalModel::new(*params)?;
+    let eq = model.equilibrium()?;
+    boundaries(
+        |k_p| {
+            let law = crate::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] };
+            Ok(criterion.abscissa(&analyse(&model, &eq, &law, "")))
+        },
+        lo,
+        hi,
+        n,
+        lo > 0.0,
+        1e-10,
+    )
+}

@@ -12,6 +12,11 @@
 //! * [`closed_loop`]: the linearisation of the **full** closed loop with the actuator lag
 //!   (5 states) beside the two 2×2 block tests of §6.2.2, K_C / K_Fδ sweeps and stability
 //!   boundaries, and sample-and-hold closed-loop simulation with metrics.
+//! * [`observer`]: the design of the nonlinear observer of §6.3 (A0, C0, the filter Riccati
+//!   equation (6.36), H0 (6.37), observability) and the model the observer runs.
+//! * [`simulate`]: the closed loop in time — plant with actuator lag, sampled (noisy) pitch,
+//!   controller and observer at the sample rate — with settling time, overshoot, peak
+//!   control effort and integrated absolute error.
 //! * [`noise`]: a small seeded Gaussian generator for measurement noise.
 //!
 //! Sign conventions (Fig. 6.1): pitch θ nose up positive, glide angle θ_g positive gliding
@@ -25,6 +30,8 @@ pub mod closed_loop;
 pub mod model;
 pub mod noise;
 pub mod nondim;
+pub mod observer;
+pub mod simulate;
 
 pub use model::{Equilibrium, SagittalModel, SagittalParams};
 pub use nondim::Scaling;
@@ -40,27 +47,7 @@ pub const OMEGA2: usize = 3;
 /// Names of the sagittal states, in order.
 pub const STATE_NAMES: [&str; 4] = ["V", "theta_g", "alpha", "omega2"];
 
-/// What a sagittal glide controller is given at each tick: the speed and the glide angle,
-/// either the true ones (full-state feedback) or an observer's estimate.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GlideMeasurement {
-    /// Speed V (m/s).
-    pub speed: f64,
-    /// Glide angle θ_g (rad, positive gliding up).
-    pub glide_angle: f64,
-}
-
-/// A glide-stabilising controller as a plain state machine: it is called once per sample
-/// with the measurement and the time (s) and returns the commanded `u_δ` (rad, the control
-/// surface's effective angle of attack, eq 6.3). It never sees the simulator.
-pub trait GlideController {
-    /// The command for this tick.
-    fn update(&mut self, m: &GlideMeasurement, t: f64) -> f64;
-    /// Forget internal state (integrators, last time).
-    fn reset(&mut self) {}
-    /// A short name for reports.
-    fn name(&self) -> String;
-}
+pub use crate::control::glide::{GlideController, GlideMeasurement, SmoothLaw};
 
 /// Errors of the sagittal model and its analyses.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -78,6 +65,10 @@ pub enum SagittalError {
     InvalidSetting { field: &'static str, value: f64, allowed: &'static str },
     #[error("observer design failed: {0}")]
     Observer(String),
+    #[error(transparent)]
+    Control(#[from] crate::control::glide::ControlError),
+    #[error("the speed fell to {speed} m/s at t = {t} s: the glider stalled (the model (6.7) divides by V)")]
+    Stalled { t: f64, speed: f64 },
     #[error("no stability change of the full closed loop in {what} ∈ [{lo}, {hi}]")]
     NoBoundary { what: &'static str, lo: f64, hi: f64 },
 }

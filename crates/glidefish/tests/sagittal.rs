@@ -1,0 +1,316 @@
+//! Chapter 6: the sagittal model, its equilibrium and non-dimensional form, the printed
+//! Jacobians, the closed-loop stability of the passivity law on the full model, closed-loop
+//! simulation and the observer.
+
+use glidefish::control::passivity::PassivityController;
+use glidefish::control::pid::{OpenLoop, PiController, PiGains};
+use glidefish::control::glide::GlideController;
+use glidefish::sagittal::closed_loop::{
+    analyse_passivity, kc_boundaries, kfd_boundaries, kp_boundaries, nondim_jacobian, passivity_design, Criterion,
+};
+use glidefish::sagittal::nondim::{printed_jacobian_632, printed_observer_a0};
+use glidefish::sagittal::observer::{design, ObserverSettings, C0};
+use glidefish::sagittal::simulate::{metrics, simulate, Feedback, RunSample, RunSettings, SettleBand};
+use glidefish::sagittal::{SagittalModel, SagittalParams, Scaling};
+
+const KC: [f64; 5] = [1.0, 2.0, 3.0, 5.0, 10.0];
+
+fn model(k_fd: f64) -> SagittalModel {
+    SagittalModel::new(SagittalParams::CHAPTER6.with_k_fd(k_fd)).unwrap()
+}
+
+#[test]
+fn equilibrium_matches_the_quoted_one() {
+    for k_fd in [SagittalParams::K_FD_PRINTED, SagittalParams::K_FD_DECIMAL_VARIANT] {
+        let m = model(k_fd);
+        let eq = m.equilibrium().unwrap();
+        // Quoted in §6.2.3 to 2 (V), 1 (θ_g) and 2 (α) decimals: the tolerances are the
+        // issue's 0.01 m/s, 0.1°, 0.01°, i.e. the printed rounding.
+        assert!((eq.x[0] - 0.24).abs() < 0.01, "V_e = {}", eq.x[0]);
+        assert!((eq.x[1].to_degrees() + 22.5).abs() < 0.1, "θ_ge = {}°", eq.x[1].to_degrees());
+        assert!((eq.x[2].to_degrees() - 1.52).abs() < 0.01, "α_e = {}°", eq.x[2].to_degrees());
+        assert!(eq.x[3].abs() < 1e-12);
+        // Newton agrees with the closed form printed after (6.9) to rounding.
+        let cf = m.closed_form_equilibrium();
+        for i in 0..4 {
+            assert!((eq.x[i] - cf[i]).abs() < 1e-12, "state {i}: {} vs {}", eq.x[i], cf[i]);
+        }
+        let f = m.field_f64(&eq.x, 0.0);
+        assert!(f.iter().all(|v| v.abs() < 1e-12), "{f:?}");
+    }
+}
+
+/// A small deterministic generator for test states.
+struct Lcg(u64);
+impl Lcg {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+#[test]
+fn nondimensional_model_agrees_with_the_dimensional_one() {
+    let m = model(SagittalParams::K_FD_PRINTED);
+    let eq = m.equilibrium().unwrap();
+    let s = Scaling::new(&m, &eq);
+    let mut g = Lcg(42);
+    for _ in 0..1000 {
+        let z = [g.uniform(-0.5, 0.5), g.uniform(-0.5, 0.5), g.uniform(-0.2, 0.2), g.uniform(-0.5, 0.5)];
+        let u = g.uniform(-0.3, 0.3);
+        let nd = s.field(&z, u);
+        let x = s.to_dim(&z);
+        let dim = s.rate_to_nondim(&m.field_f64(&x, u));
+        for i in 0..4 {
+            // 1e-12 relative to the size of the rate (the bound): both sides are the
+            // same physics in different units, so only rounding separates them.
+            let scale = nd[i].abs().max(dim[i].abs()).max(1.0);
+            assert!((nd[i] - dim[i]).abs() <= 1e-12 * scale, "z = {z:?}, u = {u}, component {i}: {} vs {}", nd[i], dim[i]);
+        }
+        let back = s.to_nondim(&x);
+        for i in 0..4 {
+            assert!((back[i] - z[i]).abs() < 1e-14);
+        }
+    }
+    // the scales themselves
+    assert!((s.t_s - 10.0 / (s.k_de * eq.x[0])).abs() < 1e-12);
+    assert!(s.mu == s.eps2 && s.eps1 < s.eps2, "eps1 {} eps2 {}", s.eps1, s.eps2);
+}
+
+#[test]
+fn printed_jacobian_632_equals_the_ad_jacobian() {
+    for k_fd in [SagittalParams::K_FD_PRINTED, SagittalParams::K_FD_DECIMAL_VARIANT] {
+        let m = model(k_fd);
+        let eq = m.equilibrium().unwrap();
+        let s = Scaling::new(&m, &eq);
+        for k_c in KC {
+            let d = passivity_design(&m, &eq, k_c).unwrap();
+            let ad = nondim_jacobian(&s, &d);
+            let pr = printed_jacobian_632(&s, k_c);
+            for i in 0..4 {
+                for j in 0..4 {
+                    // the printed entries are exact derivatives at the equilibrium: agreement
+                    // to rounding (entries are up to ~230, so 1e-12 relative to the largest)
+                    assert!((ad[(i, j)] - pr[(i, j)]).abs() < 1e-12 * 231.0, "K_Fδ {k_fd}, K_C {k_c}, a{}{}: AD {} printed {}", i + 1, j + 1, ad[(i, j)], pr[(i, j)]);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn printed_observer_a0_equals_the_ad_linearisation() {
+    let m = model(SagittalParams::K_FD_PRINTED);
+    let eq = m.equilibrium().unwrap();
+    let (a, b) = m.linearise(&eq.x, 0.0);
+    let pr = printed_observer_a0(&m.p, &eq);
+    assert!((a - pr).norm() < 1e-12 * a.norm(), "{a}\n{pr}");
+    // the input acts through F_s and the moment (6.5): ∂ω̇2/∂u_δ = −K_M V²/J2
+    assert!((b[3] + m.p.k_m * eq.x[0] * eq.x[0] / m.p.j2).abs() < 1e-12);
+}
+
+/// The verdicts found for the full closed loop with the 10 ms actuator, and the largest real
+/// part (1/s), kept as a regression to 1e-6 relative.
+#[test]
+fn closed_loop_eigenvalue_verdicts() {
+    // K_Fδ = 29.5 as printed: unstable for K_C = 1, 2, 3, 5; stable for 10; the block tests
+    // of §6.2.2 pass for all five, so the time-scale argument misleads for the first four.
+    let printed = [(1.0, 0.984430651619), (2.0, 0.643671663642), (3.0, 0.399346455285), (5.0, 0.0839514532947), (10.0, -0.142789278075)];
+    for (k_c, abscissa) in printed {
+        let a = analyse_passivity(&SagittalParams::CHAPTER6, k_c).unwrap();
+        assert!(a.blocks_hurwitz(), "K_C {k_c}: blocks");
+        assert_eq!(a.with_actuator.stable, k_c > 5.0, "K_C {k_c}: {:?}", a.with_actuator.eigenvalues);
+        assert_eq!(a.without_actuator.stable, k_c > 5.0, "K_C {k_c} without actuator");
+        assert_eq!(a.block_argument_misleads(), k_c < 10.0);
+        assert_eq!(a.with_actuator.eigenvalues.len(), 5);
+        let got = a.with_actuator.spectral_abscissa;
+        assert!((got - abscissa).abs() < 1e-6 * abscissa.abs(), "K_C {k_c}: abscissa {got}");
+    }
+    // K_Fδ = 2.95: stable for all five.
+    let variant = SagittalParams::CHAPTER6.with_k_fd(SagittalParams::K_FD_DECIMAL_VARIANT);
+    let expect = [(1.0, -0.141408806150), (2.0, -0.152947806639), (3.0, -0.165017586282), (5.0, -0.191737493951), (10.0, -0.315459996284)];
+    for (k_c, abscissa) in expect {
+        let a = analyse_passivity(&variant, k_c).unwrap();
+        assert!(a.with_actuator.stable && a.without_actuator.stable && a.blocks_hurwitz(), "K_C {k_c}");
+        assert!(!a.block_argument_misleads());
+        let got = a.with_actuator.spectral_abscissa;
+        assert!((got - abscissa).abs() < 1e-6 * abscissa.abs(), "K_C {k_c}: abscissa {got}");
+    }
+}
+
+#[test]
+fn stability_boundaries_in_kc_and_kfd() {
+    let printed = SagittalParams::CHAPTER6;
+    let b = kc_boundaries(&printed, Criterion::WithActuator, 1.0, 10.0, 40).unwrap();
+    assert_eq!(b.len(), 1, "{b:?}");
+    assert!(b[0].stable_above && (b[0].value - 5.746913).abs() < 1e-5, "{b:?}");
+    let b = kc_boundaries(&printed, Criterion::WithoutActuator, 1.0, 10.0, 40).unwrap();
+    assert!(b.len() == 1 && b[0].stable_above && (b[0].value - 5.246605).abs() < 1e-5, "{b:?}");
+    // the block tests never change verdict
+    assert!(kc_boundaries(&printed, Criterion::Blocks, 0.01, 1000.0, 100).unwrap().is_empty());
+    // the variant: no boundary in the claimed range (1, 10); the loop loses stability only
+    // below K_C ≈ 0.617
+    let variant = printed.with_k_fd(SagittalParams::K_FD_DECIMAL_VARIANT);
+    assert!(kc_boundaries(&variant, Criterion::WithActuator, 1.0, 10.0, 40).unwrap().is_empty());
+    let b = kc_boundaries(&variant, Criterion::WithActuator, 0.1, 10.0, 60).unwrap();
+    assert!(b.len() == 1 && b[0].stable_above && (b[0].value - 0.617456).abs() < 1e-5, "{b:?}");
+    // in K_Fδ at K_C = 2: stable below the boundary, unstable above; 2.95 and 29.5 on opposite sides
+    let b = kfd_boundaries(&printed, 2.0, Criterion::WithActuator, 1.0, 40.0, 60).unwrap();
+    assert_eq!(b.len(), 1, "{b:?}");
+    assert!(!b[0].stable_above && b[0].value > 2.95 && b[0].value < 29.5, "{b:?}");
+    // P law in K_p
+    let b = kp_boundaries(&variant, Criterion::WithActuator, 0.05, 5.0, 60).unwrap();
+    assert!(b.len() == 1 && !b[0].stable_above && b[0].value > 1.0 && b[0].value < 1.5, "{b:?}");
+}
+
+fn run(m: &SagittalModel, c: &mut dyn GlideController, s: &RunSettings) -> glidefish::sagittal::simulate::Run {
+    let eq = m.equilibrium().unwrap();
+    simulate(m, &eq, c, s).unwrap()
+}
+
+#[test]
+fn closed_loop_settles_faster_and_smaller_kc_costs_more_effort() {
+    let m = model(SagittalParams::K_FD_DECIMAL_VARIANT);
+    let eq = m.equilibrium().unwrap();
+    let s = RunSettings::dissertation();
+    let open = run(&m, &mut OpenLoop { u_delta: 0.0 }, &s);
+    let t_open = open.metrics.settling_time.expect("open loop settles within 60 s");
+    assert_eq!(open.metrics.peak_command, 0.0);
+    let mut peaks = Vec::new();
+    for k_c in KC {
+        let mut c = PassivityController::new(passivity_design(&m, &eq, k_c).unwrap());
+        let r = run(&m, &mut c, &s);
+        let t = r.metrics.settling_time.expect("closed loop settles");
+        // several times faster: every K_C settles in less than a third of the open-loop time
+        assert!(t < t_open / 3.0, "K_C {k_c}: {t} s vs open loop {t_open} s");
+        assert!(r.metrics.iae < open.metrics.iae / 3.0);
+        // the command respects the bound π/(2K_C) of the arctan law
+        assert!(r.metrics.peak_command < std::f64::consts::FRAC_PI_2 / k_c);
+        assert!(r.metrics.peak_actual <= r.metrics.peak_command + 1e-12);
+        assert!(r.metrics.final_error.abs() < 1e-4);
+        peaks.push(r.metrics.peak_command);
+    }
+    for w in peaks.windows(2) {
+        assert!(w[0] > w[1], "peak control effort must fall as K_C grows: {peaks:?}");
+    }
+    // P and PI (defaults) are stable and settle too
+    for g in [PiGains::default(), PiGains::default_pi()] {
+        let mut c = PiController::new(g, eq.x[1]).unwrap();
+        let r = run(&m, &mut c, &s);
+        assert!(r.metrics.settling_time.is_some_and(|t| t < t_open), "{}", r.controller);
+    }
+}
+
+#[test]
+fn printed_kfd_does_not_settle_at_kc_2() {
+    // The linear verdict shows in simulation: with K_Fδ = 29.5 and K_C = 2 the glide angle
+    // keeps oscillating (bounded by the arctan saturation) instead of settling.
+    let m = model(SagittalParams::K_FD_PRINTED);
+    let eq = m.equilibrium().unwrap();
+    let mut c = PassivityController::new(passivity_design(&m, &eq, 2.0).unwrap());
+    let r = run(&m, &mut c, &RunSettings::dissertation());
+    assert!(r.metrics.settling_time.is_none());
+    let late = r.samples.iter().filter(|s| s.t > 50.0).map(|s| (s.x[1] - eq.x[1]).abs()).fold(0.0, f64::max);
+    assert!(late > 5f64.to_radians(), "late glide-angle error {}°", late.to_degrees());
+    // K_C = 10 is stable with the printed value and settles
+    let mut c = PassivityController::new(passivity_design(&m, &eq, 10.0).unwrap());
+    assert!(run(&m, &mut c, &RunSettings::dissertation()).metrics.settling_time.is_some());
+}
+
+#[test]
+fn observer_design_solves_the_filter_riccati_equation() {
+    let m = model(SagittalParams::K_FD_PRINTED);
+    let eq = m.equilibrium().unwrap();
+    let o = ObserverSettings::default();
+    let d = design(&m, &eq, &o).unwrap();
+    assert!(d.observability.is_full());
+    assert!(d.residual.relative < 1e-10, "{:?}", d.residual);
+    // (6.36) by hand
+    let q = nalgebra::SMatrix::<f64, 4, 4>::from_diagonal(&nalgebra::SVector::from(o.q));
+    let c = nalgebra::SMatrix::<f64, 1, 4>::from_row_slice(&C0);
+    let res = d.a0 * d.p + d.p * d.a0.transpose() + q - d.p * c.transpose() * c * d.p / o.r;
+    assert!(res.norm() < 1e-10 * (d.a0 * d.p).norm(), "{res}");
+    // P symmetric positive definite; H0 = P C0ᵀ / R (6.37)
+    assert!((d.p - d.p.transpose()).norm() < 1e-14 * d.p.norm());
+    assert!(d.p.symmetric_eigenvalues().iter().all(|&l| l > 0.0));
+    let h = d.p * c.transpose() / o.r;
+    for i in 0..4 {
+        assert!((h[i] - d.gain[i]).abs() < 1e-12 * h.norm());
+    }
+    assert!(d.eig_error.iter().all(|z| z.re < 0.0));
+    // the designed error dynamics are faster than the plant's phugoid
+    let slow_plant = d.eig_plant.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    let slow_err = d.eig_error.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    assert!(slow_err < 2.0 * slow_plant, "plant {slow_plant}, error {slow_err}");
+    // bad settings are errors, not panics
+    assert!(design(&m, &eq, &ObserverSettings { r: 0.0, ..o }).is_err());
+    assert!(design(&m, &eq, &ObserverSettings { q: [1.0, -1.0, 0.0, 0.0], ..o }).is_err());
+}
+
+#[test]
+fn observer_tracks_the_glide_angle_with_and_without_noise() {
+    let m = model(SagittalParams::K_FD_DECIMAL_VARIANT);
+    let eq = m.equilibrium().unwrap();
+    let mut s = RunSettings::dissertation();
+    s.observer = Some(ObserverSettings::default());
+    let mut rms = Vec::new();
+    // noise-free; σ² = 0.1 deg²; σ² = 0.1 rad² (the two readings of "R = 0.1" in §6.3)
+    for std in [0.0, 0.1f64.sqrt().to_radians(), 0.1f64.sqrt()] {
+        s.noise_std = std;
+        for fb in [Feedback::TrueState, Feedback::Observer] {
+            s.feedback = fb;
+            let mut c = PassivityController::new(passivity_design(&m, &eq, 2.0).unwrap());
+            let r = run(&m, &mut c, &s);
+            let o = r.observer_metrics.unwrap();
+            assert_eq!(o.samples, 2501);
+            if std > 0.0 {
+                // the drawn noise has the asked size (2 % = 3.5 standard errors of 2501 samples)
+                assert!((o.rms_noise / std - 1.0).abs() < 0.05, "noise rms {} vs σ {std}", o.rms_noise);
+            }
+            if fb == Feedback::TrueState {
+                rms.push(o.rms_glide_angle);
+            } else {
+                // observer-based feedback still stabilises the glide
+                assert!(r.metrics.final_error.abs() < 2f64.to_radians(), "{}", r.metrics.final_error);
+            }
+        }
+    }
+    // measured: 0.0078°, 0.025°, 1.35° (see docs/chapter6.md); bounds at about twice that
+    assert!(rms[0] < 0.02f64.to_radians(), "noise-free RMS {}°", rms[0].to_degrees());
+    assert!(rms[1] < 0.05f64.to_radians(), "0.1 deg² RMS {}°", rms[1].to_degrees());
+    assert!(rms[2] < 2.5f64.to_radians(), "0.1 rad² RMS {}°", rms[2].to_degrees());
+    assert!(rms[0] < rms[1] && rms[1] < rms[2]);
+}
+
+#[test]
+fn settling_time_and_overshoot_from_samples() {
+    // error −1, −0.5, 0.1, 0.3, 0.01, 0.0 at t = 0..5: band 0.02 relative = 0.02
+    let errs = [-1.0, -0.5, 0.1, 0.3, 0.01, 0.0];
+    let samples: Vec<RunSample> = errs
+        .iter()
+        .enumerate()
+        .map(|(i, &e)| RunSample { t: i as f64, x: [0.2, e, 0.0, 0.0], u_command: -(i as f64), u_actual: 0.5, pitch_measured: 0.0, estimate: None })
+        .collect();
+    let m = metrics(&samples, 0.0, SettleBand::Relative(0.02), 1.5);
+    assert!((m.band - 0.02).abs() < 1e-15);
+    // last outside at t = 3 (0.3), inside at t = 4 (0.01): crossing at 3 + (0.3 − 0.02)/0.29
+    assert!((m.settling_time.unwrap() - (3.0 + 0.28 / 0.29)).abs() < 1e-12);
+    assert!((m.overshoot - 0.3).abs() < 1e-15 && (m.overshoot_percent - 30.0).abs() < 1e-12);
+    assert_eq!(m.peak_command, 5.0);
+    assert_eq!(m.iae, 1.5);
+    let m = metrics(&samples[..4], 0.0, SettleBand::Absolute(0.2), 0.0);
+    assert!(m.settling_time.is_none());
+}
+
+#[test]
+fn passivity_law_sign_and_bound() {
+    let m = model(SagittalParams::K_FD_DECIMAL_VARIANT);
+    let eq = m.equilibrium().unwrap();
+    let d = passivity_design(&m, &eq, 2.0).unwrap();
+    // zero at the equilibrium; positive (nose up) for a glide steeper than θ_ge
+    assert!(d.command(eq.x[0], eq.x[1]).abs() < 1e-15);
+    assert!(d.command(eq.x[0], eq.x[1] - 0.1) > 0.0);
+    assert!(d.command(100.0f64, -1.5).abs() < d.max_command());
+    assert!(passivity_design(&m, &eq, 0.0).is_err());
+    assert!(passivity_design(&m, &eq, f64::NAN).is_err());
+}
