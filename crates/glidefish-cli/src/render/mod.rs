@@ -6,6 +6,7 @@ pub mod heatmap;
 pub mod parquet;
 pub mod plot;
 pub mod record;
+pub mod timeseries;
 pub mod xy;
 
 use std::path::Path;

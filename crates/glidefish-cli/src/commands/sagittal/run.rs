@@ -1,0 +1,485 @@
+//! `glidefish sagittal run`: closed-loop runs of the Chapter 6 model with metrics, CSV and
+//! figures (Figs 6.2–6.6, P/PI comparisons).
+
+use std::fmt::Write;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use glidefish::control::glide::GlideController;
+use glidefish::control::passivity::PassivityController;
+use glidefish::control::pid::{OpenLoop, PiController, PiGains, ProportionalLaw};
+use glidefish::sagittal::closed_loop::{analyse, passivity_design};
+use glidefish::sagittal::simulate::{simulate, Feedback, Run, RunSettings, SettleBand};
+use glidefish::sagittal::{Equilibrium, SagittalModel};
+use glidefish::units::Dimension;
+
+use super::{map_sagittal, solve, ModelArgs, ObserverWeights};
+use crate::commands::args::quantity;
+use crate::error::{CliError, CliResult};
+use crate::render::record::{csv_header, csv_row, to_json, Format, Record};
+use crate::render::timeseries::{time_figure, Curve, Panel};
+use crate::render::write_atomic;
+
+/// Preset runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Scenario {
+    /// Fig. 6.2: open loop against passivity control (K_C = 2).
+    #[value(name = "fig-6.2")]
+    Fig62,
+    /// Figs 6.3–6.4: passivity control for several K_C (--kc, default 1,2,3,5,10): command and glide angle.
+    #[value(name = "fig-6.3-6.4", alias = "fig-6.3", alias = "fig-6.4")]
+    Fig6364,
+    /// Figs 6.5–6.6: passivity control (K_C = 2, full-state feedback) with noisy pitch (variance 0.1 rad² per sample unless --noise-var) and the observer beside it.
+    #[value(name = "fig-6.5-6.6", alias = "fig-6.5", alias = "fig-6.6")]
+    Fig6566,
+    /// Open loop, passivity (K_C = 2), P and PI side by side.
+    #[value(name = "p-pi")]
+    PPi,
+    /// The controllers of --controllers.
+    Custom,
+}
+
+/// What the controller is fed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FeedbackArg {
+    /// The true speed and glide angle (full-state feedback).
+    TrueState,
+    /// The observer's estimates (needs the observer; implied --observer).
+    Observer,
+}
+
+/// Closed-loop runs of the sagittal model (6.6)–(6.9) with the first-order actuator,
+/// sampled measurements and the controllers of Chapter 6, from V = 0.2 m/s, θ_g = −35°,
+/// α = 1°, ω2 = 0 over 60 s by default (§6.2.3).
+///
+/// Prints per run: settling time of the glide angle (band: --settle-band, default 2 % of the
+/// initial error), overshoot, peak control effort |u_δ|, integrated absolute error
+/// ∫|θ_g − θ_ge| dt, the linear verdict of the full closed loop, and with the observer its
+/// glide-angle RMS error after --transient. --csv writes every sample of every run (long
+/// format, one row per run and time), --plot a figure (.svg or .png).
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Preset runs (they set --controllers, --kc, noise and observer defaults).
+    #[arg(long, value_enum, default_value = "custom")]
+    pub scenario: Scenario,
+    /// Controllers for --scenario custom, comma-separated: open, passivity (one run per --kc), p, pi.
+    #[arg(long, default_value = "open,passivity")]
+    pub controllers: String,
+    /// Passivity gains K_C, comma-separated [default: 2; 1,2,3,5,10 for fig-6.3-6.4].
+    #[arg(long)]
+    pub kc: Option<String>,
+    /// P/PI proportional gain K_p (rad of u_δ per rad of glide-angle error).
+    #[arg(long, default_value_t = 0.5)]
+    pub kp: f64,
+    /// PI integral gain K_i, e.g. 0.1/s.
+    #[arg(long, default_value = "0.1/s")]
+    pub ki: String,
+    /// P/PI saturation |u_δ| ≤ u_max, e.g. 45deg.
+    #[arg(long, default_value = "45deg")]
+    pub u_max: String,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Initial speed.
+    #[arg(long, default_value = "0.2m/s")]
+    pub v0: String,
+    /// Initial glide angle (positive gliding up).
+    #[arg(long, allow_hyphen_values = true, default_value = "-35deg")]
+    pub theta_g0: String,
+    /// Initial angle of attack.
+    #[arg(long, allow_hyphen_values = true, default_value = "1deg")]
+    pub alpha0: String,
+    /// Initial pitch rate.
+    #[arg(long = "omega2-0", allow_hyphen_values = true, default_value = "0rad/s")]
+    pub omega2_0: String,
+    /// Duration.
+    #[arg(long, default_value = "60s")]
+    pub duration: String,
+    /// Sample period of measurement, observer and controller (50 Hz: the robot's rate, §6.4.1).
+    #[arg(long, default_value = "20ms")]
+    pub sample_period: String,
+    /// Variance of the Gaussian noise added to each pitch sample, with its unit: 0.1rad^2 or 0.1deg^2 [default: none; 0.1rad^2 for fig-6.5-6.6].
+    #[arg(long)]
+    pub noise_var: Option<String>,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run the observer of §6.3 beside the controller (implied by fig-6.5-6.6 and --feedback observer).
+    #[arg(long)]
+    pub observer: bool,
+    /// What the controller is fed.
+    #[arg(long, value_enum, default_value = "true-state")]
+    pub feedback: FeedbackArg,
+    #[command(flatten)]
+    pub weights: ObserverWeights,
+    /// Settling band on |θ_g − θ_ge|: a percentage of the initial error (2%) or an angle (0.25deg).
+    #[arg(long, default_value = "2%")]
+    pub settle_band: String,
+    /// Observer errors are summarised after this time.
+    #[arg(long, default_value = "10s")]
+    pub transient: String,
+    /// Write every sample of every run to this CSV file.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write a figure (.svg or .png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Format of the metrics printed on standard output.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+}
+
+/// A variance with its unit, returned as a standard deviation in rad.
+fn noise_std(text: &str) -> CliResult<f64> {
+    let t = text.trim();
+    for u in ["rad^2", "rad2", "rad²", "deg^2", "deg2", "deg²"] {
+        if let Some(num) = t.strip_suffix(u) {
+            let v: f64 = num
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite() && *v >= 0.0)
+                .ok_or_else(|| CliError::bad(format!("--noise-var: \"{text}\" is not a non-negative number with its unit")))?;
+            let sd = v.sqrt();
+            return Ok(if u.starts_with("deg") { sd.to_radians() } else { sd });
+        }
+    }
+    Err(CliError::bad(format!("--noise-var: \"{text}\" needs a unit: a variance in rad^2 or deg^2, e.g. 0.1rad^2")))
+}
+
+fn per_second(what: &str, text: &str) -> CliResult<f64> {
+    let t = text.trim();
+    // "0.1/s" or "0.1 1/s"
+    let num = t.strip_suffix("/s").ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" needs its unit 1/s, e.g. 0.1/s")))?;
+    let num = num.trim_end();
+    let num = num.strip_suffix(" 1").unwrap_or(num);
+    num.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v >= 0.0)
+        .ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" is not a non-negative number per second")))
+}
+
+fn settle_band(text: &str) -> CliResult<SettleBand> {
+    let t = text.trim();
+    if let Some(p) = t.strip_suffix('%') {
+        let v: f64 = p.trim().parse().map_err(|_| CliError::bad(format!("--settle-band: \"{text}\" is not a percentage")))?;
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(CliError::bad(format!("--settle-band: {v}% must be positive")));
+        }
+        return Ok(SettleBand::Relative(v / 100.0));
+    }
+    let b = quantity("--settle-band", t, Dimension::Angle)?;
+    if !(b > 0.0) {
+        return Err(CliError::bad("--settle-band: the band must be positive"));
+    }
+    Ok(SettleBand::Absolute(b))
+}
+
+enum Spec {
+    Open,
+    Passivity(f64),
+    P,
+    Pi,
+}
+
+fn specs(a: &RunArgs) -> CliResult<Vec<Spec>> {
+    let kcs = |default: &str| -> CliResult<Vec<f64>> {
+        let t = a.kc.clone().unwrap_or_else(|| default.to_string());
+        t.split(',')
+            .map(|p| {
+                p.trim().parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0).ok_or_else(|| CliError::bad(format!("--kc: \"{}\" is not a positive number", p.trim())))
+            })
+            .collect()
+    };
+    Ok(match a.scenario {
+        Scenario::Fig62 => vec![Spec::Open, Spec::Passivity(kcs("2")?[0])],
+        Scenario::Fig6364 => kcs("1,2,3,5,10")?.into_iter().map(Spec::Passivity).collect(),
+        Scenario::Fig6566 => kcs("2")?.into_iter().map(Spec::Passivity).collect(),
+        Scenario::PPi => vec![Spec::Open, Spec::Passivity(kcs("2")?[0]), Spec::P, Spec::Pi],
+        Scenario::Custom => {
+            let mut out = Vec::new();
+            for name in a.controllers.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+                match name {
+                    "open" => out.push(Spec::Open),
+                    "passivity" => out.extend(kcs("2")?.into_iter().map(Spec::Passivity)),
+                    "p" => out.push(Spec::P),
+                    "pi" => out.push(Spec::Pi),
+                    other => return Err(CliError::bad(format!("--controllers: unknown controller \"{other}\" (allowed: open, passivity, p, pi)"))),
+                }
+            }
+            if out.is_empty() {
+                return Err(CliError::bad("--controllers: name at least one of open, passivity, p, pi"));
+            }
+            out
+        }
+    })
+}
+
+/// The linear verdict of the full closed loop (with actuator) for memoryless laws.
+fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains) -> CliResult<Option<(bool, f64)>> {
+    let st = match spec {
+        Spec::Open => analyse(m, eq, &OpenLoop { u_delta: 0.0 }, "").with_actuator,
+        Spec::Passivity(k) => analyse(m, eq, &passivity_design(m, eq, *k).map_err(map_sagittal)?, "").with_actuator,
+        Spec::P => analyse(m, eq, &ProportionalLaw { k_p: gains.k_p, u_max: f64::INFINITY, reference: eq.x[1] }, "").with_actuator,
+        Spec::Pi => return Ok(None),
+    };
+    Ok(Some((st.stable, st.spectral_abscissa)))
+}
+
+pub fn run(a: RunArgs) -> CliResult {
+    let fmt = a.format;
+    run_inner(a).map_err(|e| super::report_json_error(fmt, e))
+}
+
+fn run_inner(a: RunArgs) -> CliResult {
+    let p = a.model.params()?;
+    let (model, eq) = solve(&p)?;
+    let specs = specs(&a)?;
+    let gains = PiGains { k_p: a.kp, k_i: per_second("--ki", &a.ki)?, u_max: quantity("--u-max", &a.u_max, Dimension::Angle)? };
+    gains.validate().map_err(|e| CliError::bad(e.to_string()))?;
+    let mut s = RunSettings::dissertation();
+    s.initial = [
+        quantity("--v0", &a.v0, Dimension::Speed)?,
+        quantity("--theta-g0", &a.theta_g0, Dimension::Angle)?,
+        quantity("--alpha0", &a.alpha0, Dimension::Angle)?,
+        quantity("--omega2-0", &a.omega2_0, Dimension::AngularRate)?,
+    ];
+    s.duration = quantity("--duration", &a.duration, Dimension::Time)?;
+    s.sample_period = quantity("--sample-period", &a.sample_period, Dimension::Time)?;
+    s.transient = quantity("--transient", &a.transient, Dimension::Time)?;
+    s.settle_band = settle_band(&a.settle_band)?;
+    s.seed = a.seed;
+    let noise_default = if a.scenario == Scenario::Fig6566 { Some("0.1rad^2".to_string()) } else { None };
+    s.noise_std = match a.noise_var.clone().or(noise_default) {
+        Some(t) => noise_std(&t)?,
+        None => 0.0,
+    };
+    s.feedback = match a.feedback {
+        FeedbackArg::TrueState => Feedback::TrueState,
+        FeedbackArg::Observer => Feedback::Observer,
+    };
+    let with_observer = a.observer || a.scenario == Scenario::Fig6566 || s.feedback == Feedback::Observer;
+    if with_observer {
+        s.observer = Some(a.weights.settings()?);
+    } else if a.weights.observer_q.is_some() || a.weights.observer_r.is_some() {
+        return Err(CliError::bad("--observer-q/--observer-r need the observer: add --observer"));
+    }
+    s.validate().map_err(map_sagittal)?;
+    if let Some(path) = &a.plot {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("svg") | Some("png")) {
+            return Err(CliError::bad(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", path.display())));
+        }
+    }
+    if let Some(path) = &a.csv {
+        if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
+            return Err(CliError::bad(format!("--csv {}: the file name must end in .csv", path.display())));
+        }
+    }
+
+    let mut runs: Vec<(Run, Option<(bool, f64)>)> = Vec::new();
+    for spec in &specs {
+        let mut c: Box<dyn GlideController> = match spec {
+            Spec::Open => Box::new(OpenLoop { u_delta: 0.0 }),
+            Spec::Passivity(k) => Box::new(PassivityController::new(passivity_design(&model, &eq, *k).map_err(map_sagittal)?)),
+            Spec::P => Box::new(PiController::new(PiGains { k_i: 0.0, ..gains }, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
+            Spec::Pi => Box::new(PiController::new(gains, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
+        };
+        let lin = linear(&model, &eq, spec, &gains)?;
+        let r = simulate(&model, &eq, c.as_mut(), &s).map_err(|e| CliError::failed(format!("{}: {e}", c.name())))?;
+        if let Some((false, ab)) = lin {
+            eprintln!(
+                "note: {} with K_Fδ = {} kg/m/rad: the full closed loop is not locally stable (largest Re λ = {ab:.4} 1/s){}",
+                r.controller,
+                p.k_fd,
+                if (p.k_fd - 29.5).abs() < 1e-9 { "; the K_Fδ = 2.95 variant (--k-fd 2.95kg/m/rad) makes K_C ∈ (1, 10) stable" } else { "" }
+            );
+        }
+        runs.push((r, lin));
+    }
+
+    let scenario = a.scenario.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default();
+    let records: Vec<Record> = runs.iter().map(|(r, lin)| metrics_record(&scenario, p.k_fd, r, *lin)).collect();
+    let out = match a.format {
+        Format::Table => table(&scenario, &p, &eq, &s, &runs),
+        Format::Json => format!("[\n{}\n]\n", records.iter().map(to_json).collect::<Vec<_>>().join(",\n")),
+        Format::Csv => {
+            let mut t = csv_header(&records[0]) + "\n";
+            for r in &records {
+                t += &csv_row(r);
+                t.push('\n');
+            }
+            t
+        }
+    };
+    print!("{out}");
+    if let Some(path) = &a.csv {
+        write_atomic(path, samples_csv(&runs).as_bytes())?;
+    }
+    if let Some(path) = &a.plot {
+        figure(path, &scenario, &p, &eq, &s, &runs).map_err(CliError::failed)?;
+    }
+    Ok(())
+}
+
+fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: Option<(bool, f64)>) -> Record {
+    let m = &r.metrics;
+    let s = &r.settings;
+    let mut rec = Record::new();
+    rec.text("scenario", "scenario", scenario);
+    rec.text("controller", "controller", r.controller.clone());
+    rec.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", k_fd);
+    rec.num("settling_time_s", "settling time (s)", m.settling_time.unwrap_or(f64::NAN));
+    rec.flag("settled", "settled within the run", m.settling_time.is_some());
+    rec.num("settle_band_deg", "settling band (deg)", m.band.to_degrees());
+    rec.num("overshoot_deg", "overshoot (deg)", m.overshoot.to_degrees());
+    rec.num("overshoot_percent", "overshoot (% of initial error)", m.overshoot_percent);
+    rec.num("peak_command_deg", "peak |u_δ| commanded (deg)", m.peak_command.to_degrees());
+    rec.num("peak_actuator_deg", "peak |δ| of the actuator (deg)", m.peak_actual.to_degrees());
+    rec.num("iae_deg_s", "∫|θ_g − θ_ge| dt (deg·s)", m.iae.to_degrees());
+    rec.num("initial_error_deg", "θ_g(0) − θ_ge (deg)", m.initial_error.to_degrees());
+    rec.num("final_error_deg", "θ_g(end) − θ_ge (deg)", m.final_error.to_degrees());
+    match lin {
+        Some((st, ab)) => {
+            rec.flag("linear_stable", "full closed loop (with actuator) locally stable", st);
+            rec.num("abscissa_1_s", "largest Re λ of the full closed loop (1/s)", ab);
+        }
+        None => {
+            rec.text("linear_stable", "full closed loop locally stable", "not computed (dynamic law)");
+            rec.num("abscissa_1_s", "largest Re λ (1/s)", f64::NAN);
+        }
+    }
+    rec.text("feedback", "feedback", if s.feedback == Feedback::Observer { "observer" } else { "true-state" });
+    rec.num("sample_period_s", "sample period (s)", s.sample_period);
+    rec.num("noise_std_deg", "pitch noise σ (deg)", s.noise_std.to_degrees());
+    rec.num("noise_var_rad2", "pitch noise variance (rad²)", s.noise_std * s.noise_std);
+    if let Some(o) = &r.observer_metrics {
+        rec.num("transient_s", "observer errors after (s)", o.transient);
+        rec.num("observer_rms_theta_g_deg", "observer RMS error of θ_g (deg)", o.rms_glide_angle.to_degrees());
+        rec.num("observer_max_theta_g_deg", "observer max |error| of θ_g (deg)", o.max_glide_angle.to_degrees());
+        rec.num("observer_rms_V_m_s", "observer RMS error of V (m/s)", o.rms_speed);
+        rec.num("noise_rms_deg", "RMS of the drawn pitch noise (deg)", o.rms_noise.to_degrees());
+    }
+    rec
+}
+
+fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Option<(bool, f64)>)]) -> String {
+    let mut t = String::new();
+    let band = match s.settle_band {
+        SettleBand::Relative(r) => format!("{}% of the initial error", r * 100.0),
+        SettleBand::Absolute(b) => format!("{:.4}°", b.to_degrees()),
+    };
+    let _ = writeln!(
+        t,
+        "scenario {scenario}: K_Fδ = {} kg/m/rad, actuator τ = {} s; from V = {} m/s, θ_g = {:.4}°, α = {:.4}°, ω2 = {} rad/s for {} s, samples every {} s",
+        p.k_fd,
+        p.actuator_tau,
+        s.initial[0],
+        s.initial[1].to_degrees(),
+        s.initial[2].to_degrees(),
+        s.initial[3],
+        s.duration,
+        s.sample_period
+    );
+    let _ = writeln!(
+        t,
+        "equilibrium θ_ge = {:.6}°; settling band: |θ_g − θ_ge| ≤ {band}; pitch noise σ = {:.6}° (variance {:.6} rad²), feedback: {}",
+        eq.x[1].to_degrees(),
+        s.noise_std.to_degrees(),
+        s.noise_std * s.noise_std,
+        if s.feedback == Feedback::Observer { "observer estimate" } else { "true state" }
+    );
+    let obs = runs.iter().any(|(r, _)| r.observer_metrics.is_some());
+    let _ = write!(t, "{:<30} {:>11} {:>10} {:>9} {:>11} {:>11} {:>13}", "controller", "settle (s)", "overshoot", "(%)", "peak u (°)", "IAE (°·s)", "linear loop");
+    if obs {
+        let _ = write!(t, " {:>16} {:>14}", "obs. RMS θ_g (°)", "obs. max (°)");
+    }
+    t.push('\n');
+    for (r, lin) in runs {
+        let m = &r.metrics;
+        let settle = m.settling_time.map_or("not settled".to_string(), |v| format!("{v:.3}"));
+        let verdict = match lin {
+            Some((true, _)) => "stable",
+            Some((false, _)) => "UNSTABLE",
+            None => "n/a",
+        };
+        let _ = write!(
+            t,
+            "{:<30} {:>11} {:>9.3}° {:>9.2} {:>11.4} {:>11.3} {:>13}",
+            r.controller,
+            settle,
+            m.overshoot.to_degrees(),
+            m.overshoot_percent,
+            m.peak_command.to_degrees(),
+            m.iae.to_degrees(),
+            verdict
+        );
+        if let Some(o) = &r.observer_metrics {
+            let _ = write!(t, " {:>16.5} {:>14.5}", o.rms_glide_angle.to_degrees(), o.max_glide_angle.to_degrees());
+        }
+        t.push('\n');
+    }
+    if obs {
+        let _ = writeln!(t, "observer errors over t ≥ {} s", s.transient);
+    }
+    t
+}
+
+fn samples_csv(runs: &[(Run, Option<(bool, f64)>)]) -> String {
+    let mut t = String::from(
+        "run,controller,t_s,V_m_s,theta_g_deg,alpha_deg,omega2_deg_s,pitch_deg,u_command_deg,u_actuator_deg,pitch_measured_deg,V_est_m_s,theta_g_est_deg,alpha_est_deg,omega2_est_deg_s\n",
+    );
+    for (i, (r, _)) in runs.iter().enumerate() {
+        let name = if r.controller.contains(',') { format!("\"{}\"", r.controller) } else { r.controller.clone() };
+        for smp in &r.samples {
+            let x = smp.x;
+            let _ = write!(
+                t,
+                "{i},{name},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+                smp.t,
+                x[0],
+                x[1].to_degrees(),
+                x[2].to_degrees(),
+                x[3].to_degrees(),
+                (x[1] + x[2]).to_degrees(),
+                smp.u_command.to_degrees(),
+                smp.u_actual.to_degrees(),
+                smp.pitch_measured.to_degrees()
+            );
+            match smp.estimate {
+                Some(e) => {
+                    let _ = writeln!(t, ",{:?},{:?},{:?},{:?}", e[0], e[1].to_degrees(), e[2].to_degrees(), e[3].to_degrees());
+                }
+                None => t.push_str(",,,,\n"),
+            }
+        }
+    }
+    t
+}
+
+fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Option<(bool, f64)>)]) -> Result<(), String> {
+    let series = |r: &Run, f: &dyn Fn(&glidefish::sagittal::simulate::RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
+    let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), curves: Vec::new() };
+    let mut command = Panel { y_label: "u_δ command (deg)".into(), curves: Vec::new() };
+    let mut pitch = Panel { y_label: "pitch θ (deg)".into(), curves: Vec::new() };
+    for (r, _) in runs {
+        glide.curves.push(Curve { label: format!("{} (true)", r.controller), points: series(r, &|x| x.x[1].to_degrees()) });
+        if r.observer_metrics.is_some() {
+            glide.curves.push(Curve { label: format!("{} (observer estimate)", r.controller), points: series(r, &|x| x.estimate.map_or(f64::NAN, |e| e[1].to_degrees())) });
+        }
+        command.curves.push(Curve { label: r.controller.clone(), points: series(r, &|x| x.u_command.to_degrees()) });
+        if s.noise_std > 0.0 {
+            pitch.curves.push(Curve { label: format!("{} measured", r.controller), points: series(r, &|x| x.pitch_measured.to_degrees()) });
+            pitch.curves.push(Curve { label: format!("{} true", r.controller), points: series(r, &|x| (x.x[1] + x.x[2]).to_degrees()) });
+        }
+    }
+    glide.curves.push(Curve { label: "equilibrium θ_ge".into(), points: vec![(0.0, eq.x[1].to_degrees()), (s.duration, eq.x[1].to_degrees())] });
+    let mut panels = Vec::new();
+    if s.noise_std > 0.0 {
+        panels.push(pitch);
+    }
+    panels.push(glide);
+    panels.push(command);
+    let title = format!("sagittal {scenario}: K_Fδ = {} kg/m/rad, τ = {} s, samples every {} s", p.k_fd, p.actuator_tau, s.sample_period);
+    time_figure(path, &title, s.duration, &panels)
+}
