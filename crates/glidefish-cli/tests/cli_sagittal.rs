@@ -1,0 +1,207 @@
+//! `glidefish sagittal` end to end: the equilibrium, stability verdicts, the observer design,
+//! closed-loop runs with CSV and figures, and exit codes.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_glidefish")).args(args).output().unwrap()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&o.stdout)))
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glidefish-cli-sagittal-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn equilibrium_is_printed_unrounded_beside_the_quoted_values() {
+    let o = run(&["sagittal", "equilibrium", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    // tolerances of the issue: the printed rounding of §6.2.3
+    assert!((v["V_e_m_s"].as_f64().unwrap() - 0.24).abs() < 0.01);
+    assert!((v["theta_ge_deg"].as_f64().unwrap() + 22.5).abs() < 0.1);
+    assert!((v["alpha_e_deg"].as_f64().unwrap() - 1.52).abs() < 0.01);
+    assert_eq!(v["omega2e_rad_s"].as_f64().unwrap(), 0.0);
+    assert_eq!(v["k_fd_kg_m_rad"].as_f64().unwrap(), 29.5);
+    for k in ["T_s_s", "eps1", "eps2", "mu", "K_De_kg_m", "eigenvalues_open_loop", "quoted_theta_ge_deg"] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    // the table shows the unrounded value (shortest round-trip form)
+    let t = run(&["sagittal", "equilibrium"]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    let theta = v["theta_ge_deg"].as_f64().unwrap();
+    assert!(text.contains(&format!("{theta:?}")), "{text}");
+    // the variant, in kg/m
+    let o = run(&["sagittal", "equilibrium", "--k-fd", "2.95kg/m", "--format", "csv"]);
+    assert!(o.status.success());
+    let csv = String::from_utf8_lossy(&o.stdout);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header.iter().position(|h| *h == "k_fd_kg_m_rad").unwrap();
+    assert_eq!(lines.next().unwrap().split(',').nth(i).unwrap(), "2.95");
+}
+
+#[test]
+fn stability_shows_the_block_argument_misleading_with_the_printed_kfd() {
+    let o = run(&["sagittal", "stability", "--k-fd", "29.5kg/m/rad,2.95kg/m/rad", "--scan-points", "40", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 10);
+    for r in rows {
+        let kfd = r["k_fd_kg_m_rad"].as_f64().unwrap();
+        let kc = r["k_c"].as_f64().unwrap();
+        let stable = r["stable_with_actuator"].as_bool().unwrap();
+        let expect = kfd < 10.0 || kc > 5.0;
+        assert_eq!(stable, expect, "K_Fδ {kfd}, K_C {kc}");
+        assert_eq!(r["blocks_hurwitz"].as_bool(), Some(true));
+        assert_eq!(r["block_argument_misleads"].as_bool(), Some(!expect));
+        assert_eq!(r["eig_with_actuator"].as_array().unwrap().len(), 5);
+        assert!(r["printed_632_max_rel_deviation"].as_f64().unwrap() < 1e-12);
+    }
+    let b = v["boundaries"].as_array().unwrap();
+    let printed = b[0]["kc_boundaries_with_actuator"].as_str().unwrap();
+    // "0.0359…:stable_below;5.7469…:stable_above"
+    let upper: f64 = printed.split(';').last().unwrap().split(':').next().unwrap().parse().unwrap();
+    assert!((upper - 5.7469).abs() < 1e-3, "{printed}");
+    assert_eq!(b[0]["kc_boundaries_blocks"].as_str(), Some(""));
+    // table and CSV render
+    let t = run(&["sagittal", "stability", "--kc", "2", "--scan-points", "20"]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    assert!(text.contains("MISLEADS") && text.contains("K_C boundary"), "{text}");
+    let c = run(&["sagittal", "stability", "--kc", "2,10", "--scan-points", "20", "--format", "csv"]);
+    assert_eq!(String::from_utf8_lossy(&c.stdout).lines().count(), 3);
+}
+
+#[test]
+fn observer_design_reports_gain_and_error_dynamics() {
+    let o = run(&["sagittal", "observer", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    assert_eq!(v["observable"].as_bool(), Some(true));
+    assert_eq!(v["observability_rank"].as_u64(), Some(4));
+    assert!(v["riccati_relative_residual"].as_f64().unwrap() < 1e-10);
+    assert!(v["A0_printed_max_abs_deviation"].as_f64().unwrap() < 1e-12);
+    assert!(v["eig_error"].as_array().unwrap().iter().all(|z| z["re"].as_f64().unwrap() < 0.0));
+    assert!(v["H0_theta_g_1_s"].as_f64().unwrap() > 0.0);
+    // other weights change the gain; bad weights are exit 2
+    let w = json(&run(&["sagittal", "observer", "--observer-q", "1e-2,1e-1,1e-1,1", "--observer-r", "0.1", "--format", "json"]));
+    assert!(w["H0_theta_g_1_s"].as_f64().unwrap() > v["H0_theta_g_1_s"].as_f64().unwrap());
+    assert_eq!(run(&["sagittal", "observer", "--observer-q", "1,2,3"]).status.code(), Some(2));
+    assert_eq!(run(&["sagittal", "observer", "--observer-r", "-1"]).status.code(), Some(2));
+}
+
+#[test]
+fn fig_6_2_run_writes_csv_and_figure_and_metrics() {
+    let d = tmpdir("fig62");
+    let (csv, svg) = (d.join("fig62.csv"), d.join("fig62.svg"));
+    let o = Command::new(env!("CARGO_BIN_EXE_glidefish"))
+        .args(["sagittal", "run", "--scenario", "fig-6.2", "--k-fd", "2.95kg/m/rad", "--format", "json", "--csv"])
+        .arg(&csv)
+        .arg("--plot")
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let runs = v.as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    let open = &runs[0];
+    let pas = &runs[1];
+    assert_eq!(open["controller"].as_str(), Some("open loop"));
+    let (t0, t1) = (open["settling_time_s"].as_f64().unwrap(), pas["settling_time_s"].as_f64().unwrap());
+    assert!(t1 < t0 / 3.0, "passivity {t1} s vs open loop {t0} s");
+    assert!(pas["peak_command_deg"].as_f64().unwrap() > 0.0 && pas["peak_command_deg"].as_f64().unwrap() < 45.0);
+    for k in ["overshoot_deg", "overshoot_percent", "iae_deg_s", "settle_band_deg", "linear_stable", "abscissa_1_s"] {
+        assert!(pas.get(k).is_some(), "missing {k}");
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in ["run", "controller", "t_s", "V_m_s", "theta_g_deg", "alpha_deg", "u_command_deg", "u_actuator_deg", "pitch_measured_deg", "theta_g_est_deg"] {
+        assert!(header.contains(&col), "missing column {col}");
+    }
+    // 60 s at 50 Hz, both ends: 3001 samples per run
+    assert_eq!(lines.count(), 2 * 3001);
+    let fig = std::fs::read_to_string(&svg).unwrap();
+    assert!(fig.starts_with("<svg") || fig.contains("<svg"));
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn printed_kfd_run_is_flagged_unstable_and_does_not_settle() {
+    let o = run(&["sagittal", "run", "--scenario", "fig-6.2", "--duration", "30s", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let pas = &v.as_array().unwrap()[1];
+    assert_eq!(pas["linear_stable"].as_bool(), Some(false));
+    assert_eq!(pas["settled"].as_bool(), Some(false));
+    assert!(pas["settling_time_s"].is_null());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not locally stable"));
+}
+
+#[test]
+fn kc_comparison_costs_more_effort_for_smaller_kc() {
+    let o = run(&["sagittal", "run", "--scenario", "fig-6.3-6.4", "--k-fd", "2.95kg/m/rad", "--format", "csv"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header.iter().position(|h| *h == "peak_command_deg").unwrap();
+    // controller names contain no commas, so splitting the rows on commas is safe here
+    let peaks: Vec<f64> = lines.map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect();
+    assert_eq!(peaks.len(), 5);
+    assert!(peaks.windows(2).all(|w| w[0] > w[1]), "{peaks:?}");
+}
+
+#[test]
+fn observer_scenario_reports_rms_error_with_stated_noise() {
+    let o = run(&["sagittal", "run", "--scenario", "fig-6.5-6.6", "--k-fd", "2.95kg/m/rad", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let r = &v.as_array().unwrap()[0];
+    assert!((r["noise_var_rad2"].as_f64().unwrap() - 0.1).abs() < 1e-12);
+    assert_eq!(r["sample_period_s"].as_f64(), Some(0.02));
+    let rms = r["observer_rms_theta_g_deg"].as_f64().unwrap();
+    assert!(rms > 0.0 && rms < 2.5, "{rms}");
+    // without noise the estimate is much better; observer feedback also works
+    let o = run(&["sagittal", "run", "--scenario", "fig-6.5-6.6", "--k-fd", "2.95kg/m/rad", "--noise-var", "0rad^2", "--feedback", "observer", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let w = json(&o);
+    let r = &w.as_array().unwrap()[0];
+    assert!(r["observer_rms_theta_g_deg"].as_f64().unwrap() < rms / 10.0);
+    assert_eq!(r["feedback"].as_str(), Some("observer"));
+    assert_eq!(r["settled"].as_bool(), Some(true));
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message() {
+    for args in [
+        &["sagittal", "equilibrium", "--k-fd", "29.5"][..],
+        &["sagittal", "equilibrium", "--k-fd", "29.5m"],
+        &["sagittal", "equilibrium", "--actuator-tau", "-1ms"],
+        &["sagittal", "stability", "--kc", "0"],
+        &["sagittal", "stability", "--kc-range", "10..1"],
+        &["sagittal", "run", "--controllers", "pid"],
+        &["sagittal", "run", "--noise-var", "0.1"],
+        &["sagittal", "run", "--ki", "0.1"],
+        &["sagittal", "run", "--sample-period", "0s"],
+        &["sagittal", "run", "--settle-band", "-2%"],
+        &["sagittal", "run", "--v0", "0m/s"],
+        &["sagittal", "run", "--plot", "x.pdf"],
+        &["sagittal", "run", "--observer-r", "0.1"],
+    ] {
+        let o = run(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(!o.stderr.is_empty());
+    }
+    // JSON errors are JSON too
+    let o = run(&["sagittal", "run", "--controllers", "pid", "--format", "json"]);
+    assert_eq!(json(&o)["kind"].as_str(), Some("bad_input"));
+}
