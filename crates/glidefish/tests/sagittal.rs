@@ -314,3 +314,49 @@ fn passivity_law_sign_and_bound() {
     assert!(passivity_design(&m, &eq, 0.0).is_err());
     assert!(passivity_design(&m, &eq, f64::NAN).is_err());
 }
+
+#[test]
+fn reduced_models_lyapunov_function_and_passive_output() {
+    let m = model(SagittalParams::K_FD_DECIMAL_VARIANT);
+    let eq = m.equilibrium().unwrap();
+    let s = Scaling::new(&m, &eq);
+    let d = passivity_design(&m, &eq, 2.0).unwrap();
+    // the origin is an equilibrium of both reduced models (6.20) at u_δ = 0
+    for f in [s.reduced_field::<f64>(&[0.0, 0.0], 0.0), s.approximated_reduced_field::<f64>(&[0.0, 0.0], 0.0)] {
+        assert!(f.iter().all(|v| v.abs() < 1e-12), "{f:?}");
+    }
+    let mut g = Lcg(7);
+    for _ in 0..200 {
+        let xi = [g.uniform(-0.3, 0.3), g.uniform(-0.3, 0.3)];
+        // Φ (6.21) positive off the origin, its gradient (6.25) equal to finite differences
+        assert!(s.lyapunov(&xi) > 0.0);
+        let grad = s.lyapunov_gradient(&xi);
+        for i in 0..2 {
+            let h = 1e-6;
+            let (mut a, mut b) = (xi, xi);
+            a[i] += h;
+            b[i] -= h;
+            let fd = (s.lyapunov(&a) - s.lyapunov(&b)) / (2.0 * h);
+            assert!((fd - grad[i]).abs() < 1e-8, "{fd} vs {}", grad[i]);
+        }
+        // the approximated reduced model is affine in u_δ with g_r of (6.23)
+        let u = g.uniform(-0.2, 0.2);
+        let f0 = s.approximated_reduced_field(&xi, 0.0);
+        let fu = s.approximated_reduced_field(&xi, u);
+        let gr = s.g_r(&xi);
+        for i in 0..2 {
+            assert!((fu[i] - f0[i] - gr[i] * u).abs() < 1e-12, "component {i}");
+        }
+        // y_r of (6.24) is what the law (6.30) saturates
+        let y = s.passivity_output(&xi);
+        let x = s.to_dim(&[xi[0], xi[1], 0.0, 0.0]);
+        assert!((d.passive_output(x[0], x[1]) - y).abs() < 1e-12 * y.abs().max(1.0));
+        assert!((d.command(x[0], x[1]) + y.atan() / 2.0).abs() < 1e-14);
+        // passivity (6.26): dΦ/dt_s = ∂Φ/∂ξ f(ξ,0,0) + y_r u_δ, and the first term is ≤ 0
+        // near the origin (the open-loop reduced model is exponentially stable)
+        let dphi_u = grad[0] * fu[0] + grad[1] * fu[1];
+        let dphi_0 = grad[0] * f0[0] + grad[1] * f0[1];
+        assert!((dphi_u - dphi_0 - y * u).abs() < 1e-12);
+        assert!(dphi_0 <= 1e-15, "dΦ/dt at u = 0 is {dphi_0} at {xi:?}");
+    }
+}
