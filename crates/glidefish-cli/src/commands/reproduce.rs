@@ -17,6 +17,8 @@ use glidefish::vehicle::builtin;
 use glidefish::Vehicle;
 
 use super::args::quantity;
+use super::datafile::DataCsv as Csv;
+use super::identify::{self, DataSpec, Summary};
 use crate::error::{CliError, CliResult};
 use crate::render::record::Format;
 use crate::render::write_atomic;
@@ -142,70 +144,6 @@ fn check_reference_dir(dir: &Path) -> CliResult<PathBuf> {
     )))
 }
 
-/// A reference CSV: `#` lines are comments, the first other line is the header.
-struct Csv {
-    path: PathBuf,
-    header: Vec<String>,
-    rows: Vec<(usize, Vec<String>)>,
-}
-
-impl Csv {
-    fn read(dir: &Path, file: &str) -> CliResult<Csv> {
-        let path = dir.join(file);
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| CliError::bad(format!("cannot read the reference table {}: {e}", path.display())))?;
-        let mut header = None;
-        let mut rows = Vec::new();
-        for (i, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let cells: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
-            match header {
-                None => header = Some(cells),
-                Some(ref h) => {
-                    if cells.len() != h.len() {
-                        return Err(CliError::bad(format!(
-                            "{}:{}: {} cells, the header has {}",
-                            path.display(),
-                            i + 1,
-                            cells.len(),
-                            h.len()
-                        )));
-                    }
-                    rows.push((i + 1, cells));
-                }
-            }
-        }
-        let header = header.ok_or_else(|| CliError::bad(format!("{}: no header line", path.display())))?;
-        if rows.is_empty() {
-            return Err(CliError::bad(format!("{}: no data rows", path.display())));
-        }
-        Ok(Csv { path, header, rows })
-    }
-
-    fn col(&self, name: &str) -> CliResult<usize> {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| CliError::bad(format!("{}: no column \"{name}\" (columns: {})", self.path.display(), self.header.join(", "))))
-    }
-
-    fn num(&self, row: &(usize, Vec<String>), name: &str) -> CliResult<f64> {
-        let c = self.col(name)?;
-        let s = &row.1[c];
-        s.parse::<f64>()
-            .ok()
-            .filter(|x| x.is_finite())
-            .ok_or_else(|| CliError::bad(format!("{}:{}: column {name}: \"{s}\" is not a number", self.path.display(), row.0)))
-    }
-
-    fn text<'a>(&self, row: &'a (usize, Vec<String>), name: &str) -> CliResult<&'a str> {
-        Ok(&row.1[self.col(name)?])
-    }
-}
-
 fn builtin_vehicle(name: &str) -> CliResult<Vehicle> {
     builtin::load(name)
         .ok_or_else(|| CliError::failed(format!("built-in vehicle {name} is missing")))?
@@ -219,6 +157,29 @@ fn reference_area(v: &Vehicle) -> CliResult<f64> {
         .find(|f| f.path == "hydrodynamics.S")
         .map(|f| f.si_value)
         .ok_or_else(|| CliError::failed(format!("{}: no characteristic area S (dimensional hydrodynamics)", v.name)))
+}
+
+/// Fit `fit` to a reference table with `glidefish identify`'s code and summarise it; the
+/// equivalent command is part of the summary.
+fn identification(csv: &Csv, vehicle: &Vehicle, vehicle_arg: &str, fit: &[&str], select: Option<(&str, &str)>, zcg_mass: Option<f64>) -> CliResult<Summary> {
+    let mut command = format!("glidefish identify {}", csv.path.display());
+    if let Some((c, v)) = select {
+        command.push_str(&format!(" --select {c}={v}"));
+    }
+    if vehicle_arg != "miniature-glider" {
+        command.push_str(&format!(" --vehicle {vehicle_arg}"));
+    }
+    for f in fit {
+        command.push_str(&format!(" --fit {f}"));
+    }
+    if let Some(m) = zcg_mass {
+        command.push_str(&format!(" --zcg-mass {}kg", glidefish::units::format_number(m)));
+    }
+    let spec = DataSpec { select: select.map(|(c, v)| vec![(c.to_string(), v.to_string())]).unwrap_or_default(), ..Default::default() };
+    let fit: Vec<String> = fit.iter().map(|f| f.to_string()).collect();
+    let outcome = identify::identify(identify::Request { vehicle, data: csv, fit: &fit, spec, zcg_mass, options: Default::default() })
+        .map_err(|e| CliError::failed(format!("{command}: {e}")))?;
+    Ok(identify::summary(&outcome, &command))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -258,6 +219,8 @@ struct Table {
     flagged: Vec<bool>,
     notes: Vec<String>,
     failures: Vec<String>,
+    /// What `glidefish identify` infers from the table (printed after the groups).
+    identification: Vec<Summary>,
 }
 
 struct TableBuilder {
@@ -279,6 +242,7 @@ impl TableBuilder {
                 flagged: Vec::new(),
                 notes: Vec::new(),
                 failures: Vec::new(),
+                identification: Vec::new(),
             },
             group_start: 0,
             group_title: None,
@@ -396,7 +360,9 @@ fn render_table_text(t: &Table) -> String {
         for r in &t.rows {
             lines.push(cols.iter().map(|&c| cell_text(&r[c])).collect());
         }
-        for (label, skip) in &summaries {
+        // a group without difference columns has no summary lines
+        let group_summaries: &[(&str, bool)] = if cols.iter().any(|&c| t.columns[c].diff) { &summaries } else { &[] };
+        for (label, skip) in group_summaries {
             let mut line: Vec<String> = Vec::new();
             for (i, &c) in cols.iter().enumerate() {
                 if i == 0 {
@@ -410,7 +376,7 @@ fn render_table_text(t: &Table) -> String {
             lines.push(line);
         }
         let n = cols.len();
-        let nsum = summaries.len();
+        let nsum = group_summaries.len();
         let ndata = lines.len() - nsum;
         let mut w = vec![0usize; n];
         for (li, l) in lines.iter().enumerate() {
@@ -453,6 +419,14 @@ fn render_table_text(t: &Table) -> String {
                 i += 1;
             }
             let _ = writeln!(s, "{}", out.trim_end());
+        }
+    }
+    if !t.identification.is_empty() {
+        let _ = writeln!(s, "\n-- identification: what the table implies (glidefish identify)");
+        for id in &t.identification {
+            for (i, l) in id.lines.iter().enumerate() {
+                let _ = writeln!(s, "{}{l}", if i == 0 { "   " } else { "     " });
+            }
         }
     }
     if !t.failures.is_empty() {
@@ -501,7 +475,9 @@ fn render_table_json(t: &Table) -> String {
         }
     }
     s.push_str(&parts.join(", "));
-    s.push_str("}, \"failures\": [");
+    s.push_str("}, \"identification\": [");
+    s.push_str(&t.identification.iter().map(|i| i.json.to_string()).collect::<Vec<_>>().join(", "));
+    s.push_str("], \"failures\": [");
     s.push_str(&t.failures.iter().map(|f| key(f)).collect::<Vec<_>>().join(", "));
     s.push_str("]}");
     s
@@ -517,7 +493,8 @@ fn csv_cell(c: &Cell) -> String {
 }
 
 /// CSV: a header, one line per row, and summary lines whose first cell names them
-/// (`max_abs_diff`, `max_abs_diff_without_flagged`) with values in the difference columns.
+/// (`max_abs_diff`, `max_abs_diff_without_flagged`) with values in the difference columns,
+/// then the identification results as `# identification: ...` comment lines.
 fn render_table_csv(t: &Table) -> String {
     let mut s = String::new();
     let mut header: Vec<&str> = t.columns.iter().map(|c| c.key.as_str()).collect();
@@ -545,6 +522,12 @@ fn render_table_csv(t: &Table) -> String {
         }
         cells.push(String::new());
         let _ = writeln!(s, "{}", cells.join(","));
+    }
+    // what identification infers, as comment lines (CSV readers that skip `#` ignore them)
+    for id in &t.identification {
+        for l in &id.lines {
+            let _ = writeln!(s, "# identification: {l}");
+        }
     }
     s
 }
@@ -732,6 +715,15 @@ fn table_4_1(dir: &Path, zcg_mass: f64) -> CliResult<Table> {
         cells.extend(c);
         t.push(cells, flagged);
     }
+    // What the table implies: C_D0 with the pitch balance's free constants (the mass M of
+    // eq 4.10 and C_MP^α), one wing set at a time.
+    for (wings, name) in [("large", "miniature-glider"), ("small", "miniature-glider-small-wings")] {
+        let v = builtin_vehicle(name)?;
+        match identification(&csv, &v, name, &["CD0", "zcg_mass", "CMP_alpha"], Some(("wings", wings)), Some(zcg_mass)) {
+            Ok(s) => t.identification.push(s),
+            Err(e) => t.failures.push(e.to_string()),
+        }
+    }
     Ok(t)
 }
 
@@ -915,6 +907,14 @@ fn table_5_2(dir: &Path) -> CliResult<Table> {
         .diff("dR_dissertation_m", "Δ diss")
         .col("start", "start used")
         .col("note", "note");
+    b.group("C. local stability (§5.2.3): true linearisation of the 8 states (φ, θ, v, ω), and the recipe (5.24) as printed (not a true Jacobian)")
+        .col("stable", "stable (true)")
+        .col("max_re_eigenvalue_per_s", "max Re λ 1/s")
+        .col("fastest_eigenvalue_per_s", "min Re λ 1/s")
+        .col("slowest_time_constant_s", "slowest τ s")
+        .col("stable_as_printed", "stable (5.24)")
+        .col("max_re_eigenvalue_as_printed_per_s", "max Re λ (5.24)")
+        .col("fastest_eigenvalue_as_printed_per_s", "min Re λ (5.24)");
     let mut t = b.finish();
     t.notes.push("Angles in degrees, ω3 in rad/s, V and V_vert in m/s, R in m. 'diss' = the body velocity projected without its v2 component, as Table 5.2 was computed (PARAMETERS.md).".into());
     t.notes.push("The row (25 g, 0.7 cm, 45°) is flagged: its V_vertical and R are inconsistent with its own states (a typo in the table).".into());
@@ -930,6 +930,8 @@ fn table_5_2(dir: &Path) -> CliResult<Table> {
         let r_t = csv.num(r, "R_m")?;
         let flagged = (m0 - 0.025).abs() < 1e-9 && (rp - 0.007).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9;
         let mut cells = vec![num(m0 * 1e3, 0), num(rp * 1e2, 1), num(delta / DEG, 0)];
+        let mut stability = None;
+        let mut printed = None;
         match spiral::solve(&model, Controls { m0, r_p1: rp, tail: delta }, None, &opts) {
             Ok(sp) => {
                 let comp = [sp.theta / DEG, sp.phi / DEG, sp.w3, sp.speed, sp.alpha / DEG, sp.beta / DEG];
@@ -949,6 +951,20 @@ fn table_5_2(dir: &Path) -> CliResult<Table> {
                     num(sp.radius_dissertation - r_t, 4),
                     text(sp.start.to_string()),
                 ]);
+                let st = sp.stability(&model);
+                let min_re = |ev: &[nalgebra::Complex<f64>]| ev.iter().map(|z| z.re).fold(f64::INFINITY, f64::min);
+                stability = Some((st.stable, st.spectral_abscissa, min_re(&st.eigenvalues), st.slowest_time_constant));
+                match sp.stability_as_printed(&model) {
+                    Ok(p) => printed = Some((p.stable, p.spectral_abscissa, min_re(&p.eigenvalues))),
+                    Err(e) => t.failures.push(format!("{}g {}cm {}deg, recipe (5.24): {e}", m0 * 1e3, rp * 1e2, delta / DEG)),
+                }
+                if (m0 - 0.025).abs() < 1e-9 && (rp - 0.003).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9 {
+                    let p = sp.stability_as_printed(&model).map(|p| eigen_list(&p.eigenvalues)).unwrap_or_else(|e| e.to_string());
+                    t.notes.push(format!(
+                        "Eigenvalues at (25 g, 0.3 cm, 45°): §5.2.3 quotes −6.69, −2.09, −0.91±5.02i, −0.42±0.090i (recipe 5.24); the recipe here gives {p}; the true linearisation (8 states) gives {}.",
+                        eigen_list(&st.eigenvalues)
+                    ));
+                }
             }
             Err(e) => {
                 t.failures.push(format!("{}g {}cm {}deg: {e}", m0 * 1e3, rp * 1e2, delta / DEG));
@@ -960,9 +976,32 @@ fn table_5_2(dir: &Path) -> CliResult<Table> {
             }
         }
         cells.push(text(if flagged { "typo in the table (V_vert, R)" } else { "" }));
+        let yes_no = |b: bool| text(if b { "yes" } else { "NO" });
+        match stability {
+            Some((stable, abscissa, fastest, tau)) => cells.extend([yes_no(stable), num(abscissa, 4), num(fastest, 3), num(tau, 1)]),
+            None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3), num(f64::NAN, 1)]),
+        }
+        match printed {
+            Some((stable, abscissa, fastest)) => cells.extend([yes_no(stable), num(abscissa, 4), num(fastest, 3)]),
+            None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3)]),
+        }
         t.push(cells, flagged);
     }
+    match identification(&csv, &v, "miniature-glider", &["mw_rw3"], None, None) {
+        Ok(s) => t.identification.push(s),
+        Err(e) => t.failures.push(e.to_string()),
+    }
     Ok(t)
+}
+
+/// Eigenvalues for a note: "−6.377, −1.127±4.136i, …" (conjugate pairs once).
+fn eigen_list(ev: &[nalgebra::Complex<f64>]) -> String {
+    ev.iter()
+        .filter(|z| z.im >= 0.0)
+        .map(|z| if z.im.abs() < 1e-12 { format!("{:.3}", z.re) } else { format!("{:.3}±{:.3}i", z.re, z.im) })
+        .collect::<Vec<_>>()
+        .join(", ")
+        .replace('-', "−")
 }
 
 // ---------------------------------------------------------------------------------------

@@ -28,10 +28,16 @@ pub fn resolve(name_or_path: &str) -> CliResult<Vehicle> {
 
 /// Like [`resolve`], keeping the file header and the origin used in messages.
 fn resolve_document(name_or_path: &str) -> CliResult<(VehicleDocument, String)> {
+    let (source, origin) = read_source(name_or_path)?;
+    let doc = parse_vehicle_document(&source, &origin)?;
+    Ok((doc, origin))
+}
+
+/// The text of a built-in vehicle or of a vehicle file, and its origin for messages
+/// (`builtin:NAME` or the path).
+pub fn read_source(name_or_path: &str) -> CliResult<(String, String)> {
     if let Some(source) = builtin::source(name_or_path) {
-        let origin = builtin::origin(name_or_path);
-        let doc = parse_vehicle_document(source, &origin)?;
-        return Ok((doc, origin));
+        return Ok((source.to_string(), builtin::origin(name_or_path)));
     }
     let bytes = std::fs::read(name_or_path).map_err(|e| {
         let builtins = builtin::names().join(", ");
@@ -51,8 +57,7 @@ fn resolve_document(name_or_path: &str) -> CliResult<(VehicleDocument, String)> 
             e.utf8_error().valid_up_to()
         ))
     })?;
-    let doc = parse_vehicle_document(&source, name_or_path)?;
-    Ok((doc, name_or_path.to_string()))
+    Ok((source, name_or_path.to_string()))
 }
 
 fn list() -> CliResult<String> {

@@ -1,0 +1,501 @@
+//! The report of `glidefish identify` as a table for people, JSON or CSV.
+//!
+//! Parameters are in the SI unit of their name (`mw_rw3` in kg*m, `KD0` in kg/m, `CD0`
+//! dimensionless). Residuals are predicted − observed in the display unit of the output
+//! (angles in degrees, ω3 in rad/s, speeds in m/s, lengths in m), named with it
+//! (`theta_deg`), and normalised by σ.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use glidefish::identify::{Convergence, MotionKind, Output};
+use glidefish::units::{format_number, Dimension};
+use serde_json::{json, Value};
+
+use super::Outcome;
+use crate::render::record::Format;
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// (factor from SI, key suffix, unit for people) of an output.
+pub fn display_unit(o: Output) -> (f64, &'static str, &'static str) {
+    match o.dimension() {
+        Dimension::Angle => (DEG, "deg", "deg"),
+        Dimension::AngularRate => (1.0, "rad_s", "rad/s"),
+        Dimension::Speed => (1.0, "m_s", "m/s"),
+        _ => (1.0, "m", "m"),
+    }
+}
+
+/// `theta_deg`, `w3_rad_s`, ...
+pub fn output_key(o: Output) -> String {
+    format!("{}_{}", o.name(), display_unit(o).1)
+}
+
+/// A short code of the convergence reason.
+pub fn convergence_code(c: Convergence) -> &'static str {
+    match c {
+        Convergence::Gradient => "gradient",
+        Convergence::Step => "step",
+        Convergence::ChiSquare => "chi_square",
+        Convergence::ExactFit => "exact_fit",
+    }
+}
+
+/// `value` with the digits its standard error justifies (two significant digits of the error).
+pub fn with_error(value: f64, se: f64) -> String {
+    if !(se > 0.0 && se.is_finite()) {
+        return format_number(value);
+    }
+    let d = (1 - se.log10().floor() as i32).clamp(0, 15) as usize;
+    format!("{value:.d$}")
+}
+
+fn sci(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.2e}")
+    } else {
+        "—".into()
+    }
+}
+
+/// Three significant digits.
+fn sig3(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format_number(x);
+    }
+    let e = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&e) {
+        let d = (2 - e).max(0) as usize;
+        format!("{x:.d$}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+fn num(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+fn unit_or_dash(u: &str) -> &str {
+    if u.is_empty() {
+        "-"
+    } else {
+        u
+    }
+}
+
+pub fn render(o: &Outcome, f: Format, written: Option<&Path>) -> String {
+    match f {
+        Format::Table => table(o, written),
+        Format::Json => serde_json::to_string_pretty(&to_json(o, written)).unwrap_or_default() + "\n",
+        Format::Csv => csv(o, written),
+    }
+}
+
+fn aligned(lines: &[Vec<String>], right: &[bool]) -> String {
+    let n = lines.iter().map(Vec::len).max().unwrap_or(0);
+    let mut w = vec![0usize; n];
+    for l in lines {
+        for (i, c) in l.iter().enumerate() {
+            w[i] = w[i].max(c.chars().count());
+        }
+    }
+    let mut s = String::new();
+    for l in lines {
+        let mut out = String::new();
+        for (i, c) in l.iter().enumerate() {
+            if i > 0 {
+                out.push_str("  ");
+            }
+            let pad = w[i] - c.chars().count();
+            if right.get(i).copied().unwrap_or(false) {
+                out.push_str(&" ".repeat(pad));
+                out.push_str(c);
+            } else {
+                out.push_str(c);
+                out.push_str(&" ".repeat(pad));
+            }
+        }
+        let _ = writeln!(s, "{}", out.trim_end());
+    }
+    s
+}
+
+fn table(o: &Outcome, written: Option<&Path>) -> String {
+    let fit = &o.fit;
+    let ds = &o.dataset;
+    let mut s = String::new();
+    let kind = match ds.kind {
+        MotionKind::Spiral => "steady spirals",
+        MotionKind::Glide => "steady glides",
+    };
+    let rows = if ds.observations.len() == ds.total_rows {
+        format!("all {} rows", ds.total_rows)
+    } else {
+        format!("{} of {} rows", ds.observations.len(), ds.total_rows)
+    };
+    let _ = writeln!(s, "identify: {} {kind} from {} ({rows}), vehicle {}", ds.observations.len(), o.data_path.display(), o.vehicle_name);
+    let cols: Vec<&str> = ds.fitted.iter().map(|(_, c)| c.as_str()).collect();
+    let _ = writeln!(s, "fitted outputs: {} ({} residuals)", cols.join(", "), fit.residuals.len());
+    if ds.sigma_sources.iter().all(|x| x.ends_with("half a unit of each cell's last printed digit")) {
+        let _ = writeln!(s, "σ: half a unit of each cell's last printed digit (its rounding)");
+    } else {
+        let _ = writeln!(s, "σ: {}", ds.sigma_sources.join("; "));
+    }
+    if !ds.not_fitted.is_empty() {
+        let _ = writeln!(s, "not fitted: {} (derived; name them with --outputs)", ds.not_fitted.join(", "));
+    }
+    if ds.has_zcg {
+        let m = fit.zcg_mass.map(format_number).unwrap_or_default();
+        let how = if o.problem.parameters.iter().any(|p| p.name == "zcg_mass") { "fitted" } else { "given" };
+        let _ = writeln!(s, "m_w·r_w3 = z_cg × M row by row (eq 4.10), M = {m} kg ({how})");
+    }
+
+    // parameters
+    let mut lines = vec![["parameter", "unit", "vehicle", "start", "fitted", "s.e.", "s.e. (σ as given)", "(fitted − vehicle)/s.e.", "what"]
+        .map(String::from)
+        .to_vec()];
+    for (p, v) in fit.parameters.iter().zip(&o.vehicle_values) {
+        lines.push(vec![
+            p.name.clone(),
+            unit_or_dash(p.unit).to_string(),
+            format_number(*v),
+            format_number(p.initial),
+            with_error(p.value, p.standard_error),
+            sci(p.standard_error),
+            sci(p.standard_error_unscaled),
+            if p.standard_error > 0.0 { format!("{:.1}", (p.value - v) / p.standard_error) } else { "—".into() },
+            p.description.to_string(),
+        ]);
+    }
+    s.push('\n');
+    s.push_str(&aligned(&lines, &[false, false, true, true, true, true, true, true, false]));
+
+    // diagnostics
+    let _ = writeln!(
+        s,
+        "\nconverged: {} after {} Levenberg–Marquardt steps ({} accepted), {} equilibrium solves",
+        fit.convergence, fit.iterations, fit.accepted_steps, fit.equilibrium_solves
+    );
+    let _ = writeln!(
+        s,
+        "chi-square {} (at the start {}), {} degrees of freedom, reduced chi-square s² = {}",
+        format_number(fit.chi_square),
+        format_number(fit.initial_chi_square),
+        fit.degrees_of_freedom,
+        format_number(fit.reduced_chi_square)
+    );
+    let _ = writeln!(
+        s,
+        "s.e. = √(s²·C_ii) with C = (JᵀJ)⁻¹ of the σ-weighted residuals; \"σ as given\": √C_ii (σ taken as the true standard deviations); condition of the scaled JᵀJ {}",
+        sci(fit.condition)
+    );
+    if fit.parameters.len() > 1 {
+        let mut lines = vec![std::iter::once("correlation".to_string()).chain(fit.parameters.iter().map(|p| p.name.clone())).collect::<Vec<_>>()];
+        for (i, p) in fit.parameters.iter().enumerate() {
+            lines.push(std::iter::once(p.name.clone()).chain(fit.correlation[i].iter().map(|c| format!("{c:+.4}"))).collect());
+        }
+        s.push('\n');
+        let right: Vec<bool> = (0..=fit.parameters.len()).map(|i| i > 0).collect();
+        s.push_str(&aligned(&lines, &right));
+    }
+    if let Some(w) = written {
+        let _ = writeln!(s, "\nwrote {} (fitted fields with provenance \"identified\")", w.display());
+    }
+
+    // residuals, one line per row
+    let spiral = ds.kind == MotionKind::Spiral;
+    let mut head = vec!["line".to_string(), "m0 g".into(), "r_p1 cm".into()];
+    if spiral {
+        head.push("δ deg".into());
+    }
+    if ds.has_zcg {
+        head.push("z_cg cm".into());
+    }
+    let outputs: Vec<Output> = ds.fitted.iter().map(|(o, _)| *o).collect();
+    for out in &outputs {
+        head.push(format!("Δ{} {}", out.name(), display_unit(*out).2));
+    }
+    head.push("max |Δ/σ|".into());
+    // decimals per output: one more than the smallest σ shows
+    let decimals: Vec<usize> = outputs
+        .iter()
+        .map(|out| {
+            let f = display_unit(*out).0;
+            let smin = fit.residuals.iter().filter(|r| r.output == *out).map(|r| r.sigma * f).fold(f64::INFINITY, f64::min);
+            if smin.is_finite() && smin > 0.0 {
+                (1 - smin.log10().floor() as i32).clamp(0, 12) as usize
+            } else {
+                4
+            }
+        })
+        .collect();
+    let mut lines = vec![head];
+    for (i, obs) in ds.observations.iter().enumerate() {
+        let u = obs.controls;
+        let mut l = vec![ds.lines[i].to_string(), format_number(u.m0 * 1e3), format_number(u.r_p1 * 1e2)];
+        if spiral {
+            l.push(format_number(u.tail * DEG));
+        }
+        if ds.has_zcg {
+            l.push(obs.z_cg.map(|z| format_number(z * 1e2)).unwrap_or_default());
+        }
+        let mut worst = 0.0f64;
+        for (k, out) in outputs.iter().enumerate() {
+            match fit.residuals.iter().find(|r| r.observation == i && r.output == *out) {
+                Some(r) => {
+                    let d = decimals[k];
+                    l.push(format!("{:+.d$}", r.normalised * r.sigma * display_unit(*out).0));
+                    worst = worst.max(r.normalised.abs());
+                }
+                None => l.push("—".into()),
+            }
+        }
+        l.push(format!("{worst:.2}"));
+        lines.push(l);
+    }
+    let _ = writeln!(s, "\nresiduals (predicted − observed, in the unit shown; |Δ/σ| the largest of the row):");
+    let right: Vec<bool> = (0..lines[0].len()).map(|_| true).collect();
+    s.push_str(&aligned(&lines, &right));
+    s
+}
+
+fn residual_rows(o: &Outcome) -> Vec<(usize, String, [f64; 4], Option<f64>, Output, f64, f64, f64, f64, f64)> {
+    o.fit
+        .residuals
+        .iter()
+        .map(|r| {
+            let obs = &o.dataset.observations[r.observation];
+            let f = display_unit(r.output).0;
+            (
+                o.dataset.lines[r.observation],
+                r.label.clone(),
+                [obs.controls.m0, obs.controls.r_p1, obs.controls.tail * DEG, 0.0],
+                obs.z_cg,
+                r.output,
+                r.observed * f,
+                r.predicted * f,
+                r.normalised * r.sigma * f,
+                r.sigma * f,
+                r.normalised,
+            )
+        })
+        .collect()
+}
+
+fn to_json(o: &Outcome, written: Option<&Path>) -> Value {
+    let fit = &o.fit;
+    let ds = &o.dataset;
+    let parameters: Vec<Value> = fit
+        .parameters
+        .iter()
+        .zip(&o.vehicle_values)
+        .map(|(p, v)| {
+            json!({
+                "name": p.name, "unit": p.unit, "description": p.description,
+                "vehicle_value": num(*v), "start": num(p.initial), "value": num(p.value),
+                "standard_error": num(p.standard_error), "standard_error_unscaled": num(p.standard_error_unscaled),
+            })
+        })
+        .collect();
+    let residuals: Vec<Value> = residual_rows(o)
+        .into_iter()
+        .map(|(line, label, u, z, out, obs, pred, res, sigma, norm)| {
+            let mut r = json!({
+                "line": line, "label": label, "m0_kg": u[0], "r_p1_m": u[1],
+                "output": output_key(out), "unit": display_unit(out).2,
+                "observed": num(obs), "predicted": num(pred), "residual": num(res), "sigma": num(sigma), "normalised": num(norm),
+            });
+            if ds.kind == MotionKind::Spiral {
+                r["tail_deg"] = json!(u[2]);
+            }
+            if let Some(z) = z {
+                r["z_cg_m"] = json!(z);
+            }
+            r
+        })
+        .collect();
+    let mut v = json!({
+        "data": o.data_path.display().to_string(),
+        "vehicle": o.vehicle_name,
+        "kind": ds.kind.as_str(),
+        "rows": ds.observations.len(),
+        "rows_in_file": ds.total_rows,
+        "fitted_outputs": ds.fitted.iter().map(|(o, _)| output_key(*o)).collect::<Vec<_>>(),
+        "fitted_columns": ds.fitted.iter().map(|(_, c)| c.clone()).collect::<Vec<_>>(),
+        "not_fitted_columns": ds.not_fitted,
+        "sigma": ds.sigma_sources,
+        "parameters": parameters,
+        "correlation": fit.correlation,
+        "condition": num(fit.condition),
+        "chi_square": num(fit.chi_square),
+        "initial_chi_square": num(fit.initial_chi_square),
+        "degrees_of_freedom": fit.degrees_of_freedom,
+        "reduced_chi_square": num(fit.reduced_chi_square),
+        "iterations": fit.iterations,
+        "accepted_steps": fit.accepted_steps,
+        "equilibrium_solves": fit.equilibrium_solves,
+        "convergence": convergence_code(fit.convergence),
+        "convergence_reason": fit.convergence.to_string(),
+        "residuals": residuals,
+        "written_vehicle": written.map(|p| p.display().to_string()),
+    });
+    if ds.has_zcg {
+        v["zcg_mass_kg"] = json!(fit.zcg_mass);
+    }
+    v
+}
+
+fn csv_text(t: &str) -> String {
+    if t.contains(',') || t.contains('"') {
+        format!("\"{}\"", t.replace('"', "\"\""))
+    } else {
+        t.to_string()
+    }
+}
+
+fn csv_num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:?}")
+    } else {
+        String::new()
+    }
+}
+
+/// Three sections, each `# name`, a header and rows, separated by a blank line.
+fn csv(o: &Outcome, written: Option<&Path>) -> String {
+    let fit = &o.fit;
+    let mut s = String::from("# parameters\nname,unit,vehicle_value,start,value,standard_error,standard_error_unscaled\n");
+    for (p, v) in fit.parameters.iter().zip(&o.vehicle_values) {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{}",
+            p.name,
+            csv_text(p.unit),
+            csv_num(*v),
+            csv_num(p.initial),
+            csv_num(p.value),
+            csv_num(p.standard_error),
+            csv_num(p.standard_error_unscaled)
+        );
+    }
+    s.push_str("\n# fit\nrows,residuals,chi_square,initial_chi_square,degrees_of_freedom,reduced_chi_square,iterations,accepted_steps,equilibrium_solves,convergence,condition,written_vehicle\n");
+    let _ = writeln!(
+        s,
+        "{},{},{},{},{},{},{},{},{},{},{},{}",
+        o.dataset.observations.len(),
+        fit.residuals.len(),
+        csv_num(fit.chi_square),
+        csv_num(fit.initial_chi_square),
+        fit.degrees_of_freedom,
+        csv_num(fit.reduced_chi_square),
+        fit.iterations,
+        fit.accepted_steps,
+        fit.equilibrium_solves,
+        convergence_code(fit.convergence),
+        csv_num(fit.condition),
+        written.map(|p| csv_text(&p.display().to_string())).unwrap_or_default()
+    );
+    s.push_str("\n# residuals\nline,label,m0_kg,r_p1_m,tail_deg,z_cg_m,output,observed,predicted,residual,sigma,normalised\n");
+    let spiral = o.dataset.kind == MotionKind::Spiral;
+    for (line, label, u, z, out, obs, pred, res, sigma, norm) in residual_rows(o) {
+        let _ = writeln!(
+            s,
+            "{line},{},{},{},{},{},{},{},{},{},{},{}",
+            csv_text(&label),
+            csv_num(u[0]),
+            csv_num(u[1]),
+            if spiral { csv_num(u[2]) } else { String::new() },
+            z.map(csv_num).unwrap_or_default(),
+            output_key(out),
+            csv_num(obs),
+            csv_num(pred),
+            csv_num(res),
+            csv_num(sigma),
+            csv_num(norm)
+        );
+    }
+    s
+}
+
+/// A short account of a fit, for `glidefish reproduce`: the equivalent command, the fitted
+/// values beside the vehicle's, the reduced chi-square and the largest residual per output.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    pub lines: Vec<String>,
+    pub json: Value,
+}
+
+pub fn summary(o: &Outcome, command: &str) -> Summary {
+    let fit = &o.fit;
+    let ds = &o.dataset;
+    let mut lines = vec![format!("$ {command}")];
+    let cols: Vec<&str> = ds.fitted.iter().map(|(_, c)| c.as_str()).collect();
+    lines.push(format!(
+        "fitted to {} of {} rows ({} steady {}s), outputs {}; σ = half a unit of each cell's last printed digit",
+        ds.observations.len(),
+        ds.total_rows,
+        ds.observations.len(),
+        ds.kind.as_str(),
+        cols.join(", ")
+    ));
+    let mut params = Vec::new();
+    for (p, v) in fit.parameters.iter().zip(&o.vehicle_values) {
+        let unit = if p.unit.is_empty() { String::new() } else { format!(" {}", p.unit) };
+        let apart = if p.standard_error > 0.0 { format!("; {:.1} s.e. apart", (p.value - v) / p.standard_error) } else { String::new() };
+        lines.push(format!(
+            "{} = {} ± {}{unit} (vehicle {}: {}{unit}{apart})",
+            p.name,
+            with_error(p.value, p.standard_error),
+            sci(p.standard_error),
+            o.vehicle_name,
+            format_number(*v),
+        ));
+        params.push(json!({
+            "name": p.name, "unit": p.unit, "vehicle_value": num(*v), "value": num(p.value),
+            "standard_error": num(p.standard_error), "standard_error_unscaled": num(p.standard_error_unscaled),
+        }));
+    }
+    let mut worst = serde_json::Map::new();
+    let mut parts = Vec::new();
+    for (out, _) in &ds.fitted {
+        let (f, _, unit) = display_unit(*out);
+        let m = fit.residuals.iter().filter(|r| r.output == *out).map(|r| (r.normalised * r.sigma * f).abs()).fold(0.0, f64::max);
+        worst.insert(format!("max_abs_residual_{}", output_key(*out)), num(m));
+        parts.push(format!("{} {} {unit}", out.name(), sig3(m)));
+    }
+    let max_norm = fit.residuals.iter().map(|r| r.normalised.abs()).fold(0.0, f64::max);
+    lines.push(format!(
+        "reduced chi-square {} ({} degrees of freedom); largest |predicted − observed|: {} (largest {} σ)",
+        sig3(fit.reduced_chi_square),
+        fit.degrees_of_freedom,
+        parts.join(", "),
+        sig3(max_norm)
+    ));
+    lines.push(format!(
+        "converged ({}) after {} Levenberg–Marquardt steps, {} equilibrium solves",
+        convergence_code(fit.convergence),
+        fit.iterations,
+        fit.equilibrium_solves
+    ));
+    let mut json = json!({
+        "command": command,
+        "rows": ds.observations.len(),
+        "fitted_outputs": ds.fitted.iter().map(|(o, _)| output_key(*o)).collect::<Vec<_>>(),
+        "parameters": params,
+        "reduced_chi_square": num(fit.reduced_chi_square),
+        "degrees_of_freedom": fit.degrees_of_freedom,
+        "max_abs_normalised_residual": num(max_norm),
+        "convergence": convergence_code(fit.convergence),
+        "iterations": fit.iterations,
+    });
+    if let Value::Object(ref mut m) = json {
+        m.extend(worst);
+    }
+    Summary { lines, json }
+}
