@@ -189,6 +189,8 @@ fn identification(csv: &Csv, vehicle: &Vehicle, vehicle_arg: &str, fit: &[&str],
 enum Cell {
     Num(f64, usize),
     Text(String),
+    /// yes/no in the table, true/false in JSON and CSV.
+    Flag(bool),
 }
 
 #[derive(Debug, Clone)]
@@ -342,6 +344,7 @@ fn cell_text(c: &Cell) -> String {
     match c {
         Cell::Num(x, d) => fmt_num(*x, *d),
         Cell::Text(t) => t.clone(),
+        Cell::Flag(b) => if *b { "yes" } else { "NO" }.to_string(),
     }
 }
 
@@ -443,6 +446,7 @@ fn json_value(c: &Cell) -> String {
         Cell::Num(x, _) if x.is_finite() => format!("{x:?}"),
         Cell::Num(..) => "null".into(),
         Cell::Text(t) => serde_json::to_string(t).unwrap_or_default(),
+        Cell::Flag(b) => b.to_string(),
     }
 }
 
@@ -489,6 +493,7 @@ fn csv_cell(c: &Cell) -> String {
         Cell::Num(..) => String::new(),
         Cell::Text(t) if t.contains(',') || t.contains('"') => format!("\"{}\"", t.replace('"', "\"\"")),
         Cell::Text(t) => t.clone(),
+        Cell::Flag(b) => b.to_string(),
     }
 }
 
@@ -976,7 +981,7 @@ fn table_5_2(dir: &Path) -> CliResult<Table> {
             }
         }
         cells.push(text(if flagged { "typo in the table (V_vert, R)" } else { "" }));
-        let yes_no = |b: bool| text(if b { "yes" } else { "NO" });
+        let yes_no = Cell::Flag;
         match stability {
             Some((stable, abscissa, fastest, tau)) => cells.extend([yes_no(stable), num(abscissa, 4), num(fastest, 3), num(tau, 1)]),
             None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3), num(f64::NAN, 1)]),

@@ -18,7 +18,7 @@ pub use report::{summary, Summary};
 
 use super::args::quantity;
 use super::datafile::DataCsv;
-use super::steady::report_json_error;
+use super::steady::{check_range, report_json_error};
 use super::vehicle::{read_source, resolve};
 use crate::error::{CliError, CliResult};
 use crate::render::record::Format;
@@ -140,6 +140,15 @@ pub fn identify(req: Request) -> CliResult<Outcome> {
         )));
     }
     let dataset = data::observations(req.data, &req.spec)?;
+    // every row's controls inside the vehicle's actuator ranges, as for `spiral` and `glide`
+    for (o, line) in dataset.observations.iter().zip(&dataset.lines) {
+        let at = |e: CliError| CliError::bad(format!("{}:{line}: {e}", req.data.path.display()));
+        check_range(req.vehicle, "m0", o.controls.m0).map_err(at)?;
+        check_range(req.vehicle, "r_p1", o.controls.r_p1).map_err(at)?;
+        if o.kind == glidefish::identify::MotionKind::Spiral {
+            check_range(req.vehicle, "tail", o.controls.tail).map_err(at)?;
+        }
+    }
     let mut parameters = Vec::new();
     let mut starts = Vec::new();
     for f in req.fit {
@@ -265,24 +274,33 @@ fn updated_vehicle(src: &str, origin: &str, vehicle: &Vehicle, o: &Outcome) -> C
     let mut updates = Vec::new();
     for (i, (p, fp)) in o.problem.parameters.iter().zip(&o.fit.parameters).enumerate() {
         let Some((path, file_value)) = p.file_field(fp.value, vehicle) else {
-            eprintln!("note: {} = {} {} is not a vehicle-file field and is not written", fp.name, fp.value, fp.unit);
+            eprintln!("note: {} = {} {} is not a vehicle-file field and is not written", fp.name, glidefish::units::format_number(fp.value), fp.unit);
             continue;
         };
         // the field's value is linear in the parameter: the same factor converts the error
         let factor = if fp.value != 0.0 { file_value / fp.value } else { 1.0 };
         let se = (fp.standard_error * factor).abs();
         let si_value = round_to_error(file_value, se);
+        let unit = vehicle.fields.iter().find(|f| f.path == path).map(|f| f.si_unit).unwrap_or("");
+        let with_unit = |x: f64| {
+            let n = if x.is_finite() && x != 0.0 { format!("{x:.2e}") } else { glidefish::units::format_number(x) };
+            if unit.is_empty() { n } else { format!("{n} {unit}") }
+        };
         let note = format!(
-            "glidefish identify: fitted to {file} ({} {}s; outputs {}), standard error {} (was {})",
+            "glidefish identify: fitted to {file} ({} {}s; outputs {}); standard error {}; before: {}",
             o.dataset.observations.len(),
             o.dataset.kind.as_str(),
             outputs.join(" "),
-            glidefish::units::format_number(se),
-            glidefish::units::format_number(o.vehicle_values[i] * factor),
+            with_unit(se),
+            glidefish::units::format_si(o.vehicle_values[i] * factor, dimension_of(unit)),
         );
         updates.push(FieldUpdate { path, si_value, note });
     }
     update_vehicle_source(src, origin, &updates).map_err(|e| CliError::failed(format!("cannot update the vehicle file: {e}")))
+}
+
+fn dimension_of(si_unit: &str) -> Dimension {
+    Dimension::ALL.iter().copied().find(|d| d.si_unit() == si_unit).unwrap_or(Dimension::Dimensionless)
 }
 
 #[cfg(test)]
