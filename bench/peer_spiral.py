@@ -346,7 +346,11 @@ def main():
                 tm = median_time(lambda: fsolve(fm, guess, xtol=1e-12, full_output=True), a.row_repeats)
                 sc = f"ok {nfev:3d} evals, {tm*1e6:6.0f} us, dev {dev(xs):4.2f}"
                 if full["converged"]:
-                    sc += f", |x - ours| {max(abs(xs[i] - full['solution']['x'][i]) for i in range(6)):.0e}"
+                    agree = max(abs(xs[i] - full['solution']['x'][i]) for i in range(6))
+                    sc += f", |x - ours| {agree:.0e}"
+                    if agree > 1e-8:  # both physical spirals of the same controls: must be the same
+                        notes.append(f"{name}: scipy and glidefish reach different spirals (max |dx| = {agree:.1e})")
+                        bad = True
             else:
                 sc = "FAILS (see below)"
                 notes.append(f"{name} scipy: {why}")
