@@ -46,8 +46,6 @@ fn basin_target_is_the_newton_solution_and_starting_there_converges_at_time_zero
 fn the_dissertation_start_converges_in_a_finite_time() {
     let (m, u, s) = setup();
     let sp = spec(&m, u, &s);
-    let k = [10f64.to_radians().sin(), 0.0, 0.0];
-    let _ = k;
     let phi: f64 = -10.0 * DEG;
     let theta: f64 = -10.0 * DEG;
     let kb = [-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()];
@@ -97,4 +95,98 @@ fn ensemble_results_do_not_depend_on_threads_or_chunking() {
     assert_eq!(serial, one);
     assert_eq!(serial, two);
     assert_eq!(serial, chunked);
+}
+
+/// Mean convergence time (s) of the converged starts, and how many did not converge.
+fn mean_time(sp: &BasinSpec, starts: &[[f64; 9]]) -> (f64, usize) {
+    let o: Vec<_> = map_range(0..starts.len() as u64, |i| {
+        let s = starts[i as usize];
+        basin::run(sp, s[0], s[1], s[2], [s[3], s[4], s[5]], [s[6], s[7], s[8]])
+    });
+    let conv: Vec<f64> = o.iter().filter(|o| o.ending == Ending::Converged).map(|o| o.time).collect();
+    (conv.iter().sum::<f64>() / conv.len() as f64, o.len() - conv.len())
+}
+
+/// Fig 5.2 and its text: "when the pitch angle and roll angle are negative, and the speed is
+/// neither too high nor too low, the convergence time is relatively short". A coarse version
+/// of the (φ, θ, v1) map: the quadrant φ, θ < 0 converges faster on average than φ, θ > 0,
+/// and a moderate initial speed (0.3 m/s) faster than a low (0.1) or high (0.5) one.
+/// (On the 100³ map the quadrant means are 32 s and 48 s; see the issue note.)
+#[test]
+fn negative_pitch_and_roll_and_moderate_speed_converge_fastest() {
+    let (m, u, s) = setup();
+    let sp = spec(&m, u, &s);
+    let t = sp.target;
+    let start = |phi: f64, theta: f64, v1: f64| [phi * DEG, theta * DEG, 0.0, v1, t[3], t[4], t[5], t[6], t[7]];
+    let quadrant = |sign: f64| -> Vec<[f64; 9]> {
+        let mut v = Vec::new();
+        for a in [20.0, 40.0, 60.0] {
+            for b in [20.0, 40.0, 60.0] {
+                v.push(start(sign * a, sign * b, 0.3));
+            }
+        }
+        v
+    };
+    let (neg, _) = mean_time(&sp, &quadrant(-1.0));
+    let (pos, _) = mean_time(&sp, &quadrant(1.0));
+    eprintln!("mean convergence time: φ, θ < 0 {neg:.1} s, φ, θ > 0 {pos:.1} s");
+    assert!(neg + 5.0 < pos, "mean convergence time: φ, θ < 0 {neg:.1} s, φ, θ > 0 {pos:.1} s");
+    let speeds = |v1: f64| -> Vec<[f64; 9]> {
+        let mut v = Vec::new();
+        for a in [-60.0, -30.0, 0.0, 30.0, 60.0] {
+            for b in [-60.0, -30.0, 0.0, 30.0, 60.0] {
+                v.push(start(a, b, v1));
+            }
+        }
+        v
+    };
+    // a start that has not converged by the time limit counts as the time limit
+    let charged = |v1: f64| {
+        let starts = speeds(v1);
+        let (mean, failed) = mean_time(&sp, &starts);
+        let n = starts.len() as f64;
+        (mean * (n - failed as f64) + sp.max_time * failed as f64) / n
+    };
+    let (slow, mid, fast) = (charged(0.1), charged(0.3), charged(0.5));
+    eprintln!("mean convergence time (time limit if not converged) at v1 = 0.1, 0.3, 0.5 m/s: {slow:.1}, {mid:.1}, {fast:.1} s");
+    assert!(mid + 5.0 < slow && mid + 5.0 < fast, "at v1 = 0.1, 0.3, 0.5 m/s: {slow:.1}, {mid:.1}, {fast:.1} s");
+}
+
+/// Fig 5.3 and its text: "among all three angular velocity states, only the initial condition
+/// of ω1 takes a noticeable influence on the convergence time". Over initial body rates
+/// ω_i up to 0.8 rad/s (attitude and velocity those of the spiral), the spread of the mean convergence time across the ω1
+/// values is more than three times that across ω2 or ω3 (ω1 over {−0.8, −0.4, 0, 0.4, 0.8},
+/// the other two over {−0.8, 0, 0.8}).
+#[test]
+fn only_the_initial_roll_rate_changes_convergence_time_noticeably() {
+    let (m, u, s) = setup();
+    let sp = spec(&m, u, &s);
+    let t = sp.target;
+    let values = [-0.8, 0.0, 0.8];
+    let spread = |axis: usize| -> f64 {
+        let means: Vec<f64> = [-0.8, -0.4, 0.0, 0.4, 0.8]
+            .iter()
+            .map(|&w| {
+                let mut starts = Vec::new();
+                for a in values {
+                    for b in values {
+                        let dw = [a, b];
+                        let mut x = [t[0], t[1], 0.0, t[2], t[3], t[4], t[5], t[6], t[7]];
+                        let others: Vec<usize> = (0..3).filter(|&k| k != axis).collect();
+                        x[6 + axis] = w;
+                        x[6 + others[0]] = dw[0];
+                        x[6 + others[1]] = dw[1];
+                        starts.push(x);
+                    }
+                }
+                let (mean, failed) = mean_time(&sp, &starts);
+                assert_eq!(failed, 0, "every start with |ω| ≤ 0.8 rad/s converges");
+                mean
+            })
+            .collect();
+        means.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - means.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
+    let (s1, s2, s3) = (spread(0), spread(1), spread(2));
+    eprintln!("spread of the mean convergence time over ω1, ω2, ω3: {s1:.1}, {s2:.1}, {s3:.1} s");
+    assert!(s1 > 3.0 * s2 && s1 > 3.0 * s3, "spread of the mean convergence time over ω1, ω2, ω3: {s1:.1}, {s2:.1}, {s3:.1} s");
 }
