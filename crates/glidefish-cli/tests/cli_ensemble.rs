@@ -117,3 +117,48 @@ fn newton_region_marks_the_default_guess_as_target() {
     let o = bin().args(["newton-region", "--vary", "gamma=1deg..2deg:2", "--out"]).arg(d.join("x.csv")).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn parquet_output_with_a_heat_map_or_a_clear_refusal_before_any_work() {
+    let d = dir("parquet");
+    let out = d.join("basin.parquet");
+    let plot = d.join("basin.png");
+    let o = basin(&out, &["--plot", plot.to_str().unwrap()], "2");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    let left: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    if cfg!(feature = "parquet") {
+        assert!(o.status.success(), "{err}");
+        let bytes = std::fs::read(&out).unwrap();
+        assert!(bytes.starts_with(b"PAR1") && bytes.ends_with(b"PAR1"), "not a Parquet file");
+        for col in ["phi0_deg", "theta0_deg", "v10_m_s", "converged", "time_s", "final_w3_rad_s"] {
+            assert!(bytes.windows(col.len()).any(|w| w == col.as_bytes()), "column {col} missing");
+        }
+        // the heat map is drawn from the results before the CSV they were converted from is removed
+        assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+        let mut left = left;
+        left.sort();
+        assert_eq!(left, vec!["basin.parquet", "basin.png"], "no partial, checkpoint or temporary file remains");
+    } else {
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("`parquet` feature"), "{err}");
+        assert!(left.is_empty(), "nothing may be written: {left:?}");
+    }
+}
+
+#[test]
+fn a_plot_that_cannot_be_drawn_is_refused_before_the_run() {
+    let d = dir("badplot");
+    let out = d.join("b.csv");
+    for (extra, needle) in [
+        (vec!["--plot", "x.pdf"], "unsupported figure format"),
+        (vec!["--random", "10", "--plot", "x.png"], "heat maps need a grid"),
+    ] {
+        let o = basin(&out, &extra, "1");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "{err}");
+    }
+    let left: Vec<_> = std::fs::read_dir(&d).unwrap().collect();
+    assert!(left.is_empty(), "nothing may be written");
+}

@@ -149,6 +149,9 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     let r = resolve_controls(&a.controls)?;
     let comps = guess_components();
     let axes = parse_vary(&a.vary, &comps)?;
+    if let Some(p) = &a.plot {
+        crate::render::heatmap::check_path(p).map_err(CliError::bad)?;
+    }
     let idx: Vec<usize> = axes.iter().map(|(ax, _, _)| comps.iter().position(|c| c.0 == ax.name).unwrap()).collect();
     let grid = Sampling::Grid(axes.iter().map(|(ax, _, _)| ax.clone()).collect());
     let methods: Vec<(&str, Damping)> = match a.method {
@@ -201,15 +204,14 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
         }
         cells.join(",")
     };
-    report(ensemble_run::run(&job, &a.run, "newton-region", eval)?, &a.run, &job)?;
-    if let Some(p) = &a.plot {
-        let cols: Vec<String> = methods.iter().map(|(m, _)| format!("{m}_outcome")).collect();
-        crate::render::heatmap::from_csv(&a.run.out, p, &axes_meta(&axes), &cols, "outcome: 0 target, 1 other physical root, 2 non-physical root, 3 failed", &format!(
-            "{}: Newton convergence region, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail
-        ))
-        .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
-    }
-    Ok(())
+    let cols: Vec<String> = methods.iter().map(|(m, _)| format!("{m}_outcome")).collect();
+    let title = format!("{}: Newton convergence region, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
+    let finish = |csv: &std::path::Path| match &a.plot {
+        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "outcome: 0 target, 1 other physical root, 2 non-physical root, 3 failed", &title)
+            .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
+        None => Ok(()),
+    };
+    report(ensemble_run::run(&job, &a.run, "newton-region", eval, finish)?, &a.run, &job)
 }
 
 fn axes_meta(axes: &[(Axis, &'static str, f64)]) -> Vec<(String, Vec<f64>)> {
@@ -327,6 +329,12 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
             Sampling::Random { names: axes.iter().map(|(ax, _, _)| ax.name.clone()).collect(), lo, hi, n, seed: a.seed }
         }
     };
+    if let Some(p) = &a.plot {
+        if a.random.is_some() {
+            return Err(CliError::bad("--plot: heat maps need a grid; drop --random"));
+        }
+        crate::render::heatmap::check_path(p).map_err(CliError::bad)?;
+    }
     let max_time = quantity("--max-time", &a.max_time, Dimension::Time)?;
     let dwell = quantity("--dwell", &a.dwell, Dimension::Time)?;
     let check = quantity("--check-interval", &a.check_interval, Dimension::Time)?;
@@ -386,15 +394,11 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         cells.push(o.steps.to_string());
         cells.join(",")
     };
-    report(ensemble_run::run(&job, &a.run, "basin", eval)?, &a.run, &job)?;
-    if let Some(p) = &a.plot {
-        if a.random.is_some() {
-            return Err(CliError::bad("--plot: heat maps need a grid; drop --random"));
-        }
-        crate::render::heatmap::from_csv(&a.run.out, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged", &format!(
-            "{}: basin of the steady spiral, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail
-        ))
-        .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
-    }
-    Ok(())
+    let title = format!("{}: basin of the steady spiral, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
+    let finish = |csv: &std::path::Path| match &a.plot {
+        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged", &title)
+            .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
+        None => Ok(()),
+    };
+    report(ensemble_run::run(&job, &a.run, "basin", eval, finish)?, &a.run, &job)
 }

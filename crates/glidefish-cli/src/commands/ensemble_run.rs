@@ -100,9 +100,13 @@ pub enum Finished {
 }
 
 /// Run `eval` for every row index and stream the CSV lines it returns (without newline).
-pub fn run<F>(job: &Job, a: &RunArgs, what: &str, eval: F) -> CliResult<Finished>
+/// When every row is written, `finish` is given the complete results as CSV (the output
+/// itself, or for Parquet output the CSV it is converted from, before conversion) — for
+/// figures drawn from the results.
+pub fn run<F, G>(job: &Job, a: &RunArgs, what: &str, eval: F, finish: G) -> CliResult<Finished>
 where
     F: Fn(u64) -> String + Sync + Send,
+    G: FnOnce(&Path) -> CliResult,
 {
     let ext = a.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if ext != "csv" && ext != "parquet" {
@@ -193,10 +197,12 @@ where
     bar.finish_and_clear();
     drop(file);
     if ext == "parquet" {
+        finish(&partial)?;
         finish_parquet(&partial, &a.out)?;
         let _ = std::fs::remove_file(&partial);
     } else {
         std::fs::rename(&partial, &a.out).map_err(|e| CliError::failed(format!("cannot rename {} to {}: {e}", partial.display(), a.out.display())))?;
+        finish(&a.out)?;
     }
     let _ = std::fs::remove_file(&ckpt);
     Ok(Finished::Complete)

@@ -103,6 +103,14 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
     draw(out, title, value_label, &ps)
 }
 
+/// Check, before any work, that a heat map can be written to `out` (.svg or .png).
+pub fn check_path(out: &Path) -> Result<(), String> {
+    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("svg") | Some("png") => Ok(()),
+        _ => Err(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", out.display())),
+    }
+}
+
 /// A column name `NAME_UNIT` (`phi_deg`, `v1_m_s`) as its symbol and unit: ("φ", "deg").
 fn split_unit(col: &str) -> (String, String) {
     const UNITS: [(&str, &str); 6] = [("_rad_s", "rad/s"), ("_m_s", "m/s"), ("_deg", "deg"), ("_kg", "kg"), ("_s", "s"), ("_m", "m")];
