@@ -360,3 +360,136 @@ fn reduced_models_lyapunov_function_and_passive_output() {
         assert!(dphi_0 <= 1e-15, "dΦ/dt at u = 0 is {dphi_0} at {xi:?}");
     }
 }
+
+// ------------------------------------------------------------- the PI loop (sagittal::pi_loop)
+
+/// Central differences of a closed-loop field at `y0`, step 1e-6 scaled to each state.
+fn fd_jacobian<const N: usize>(f: impl Fn(&[f64; N]) -> [f64; N], y0: &[f64; N]) -> nalgebra::SMatrix<f64, N, N> {
+    let mut j = nalgebra::SMatrix::<f64, N, N>::zeros();
+    for k in 0..N {
+        let h = 1e-6 * y0[k].abs().max(1.0);
+        let (mut a, mut b) = (*y0, *y0);
+        a[k] += h;
+        b[k] -= h;
+        let (fa, fb) = (f(&a), f(&b));
+        for i in 0..N {
+            j[(i, k)] = (fa[i] - fb[i]) / (2.0 * h);
+        }
+    }
+    j
+}
+
+/// Every eigenvalue of `got` has one of `want` within `rel` of its modulus.
+fn same_spectrum(got: &[nalgebra::Complex<f64>], want: &[nalgebra::Complex<f64>], rel: f64) -> Result<(), String> {
+    if got.len() != want.len() {
+        return Err(format!("{} vs {} eigenvalues", got.len(), want.len()));
+    }
+    for z in want {
+        let d = got.iter().map(|w| (w - z).norm()).fold(f64::INFINITY, f64::min);
+        if d > rel * z.norm() {
+            return Err(format!("eigenvalue {z} has no match within {rel} relative in {got:?} (nearest {d})"));
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn pi_loop_eigenvalues_agree_with_finite_differences_of_the_closed_loop_field() {
+    use glidefish::sagittal::pi_loop;
+    use glidefish::stability::assess;
+    for k_fd in [SagittalParams::K_FD_PRINTED, SagittalParams::K_FD_DECIMAL_VARIANT] {
+        let m = model(k_fd);
+        let eq = m.equilibrium().unwrap();
+        let tau = m.p.actuator_tau;
+        // the default, a gain past the K_i boundary, and a stiffer K_p
+        for (k_p, k_i) in [(0.5, 0.1), (0.5, 1.2), (1.0, 0.3)] {
+            let a = pi_loop::analyse(&m, &eq, k_p, k_i).unwrap();
+            let law = pi_loop::law_at(&eq, k_p, k_i);
+            let y6 = pi_loop::equilibrium_with_actuator(&eq, &law);
+            let j6 = fd_jacobian(|y| pi_loop::field_with_actuator(&m, &law, tau, y), &y6);
+            let y5 = pi_loop::equilibrium_without_actuator(&eq, &law);
+            let j5 = fd_jacobian(|y| pi_loop::field_without_actuator(&m, &law, y), &y5);
+            // 1e-6 relative: central differences with h = 1e-6 are accurate to ~1e-10 here
+            // (truncation h², rounding ε/h), so 1e-6 leaves room but catches a wrong term.
+            same_spectrum(&assess(&j6).eigenvalues, &a.with_actuator.eigenvalues, 1e-6).unwrap_or_else(|e| panic!("K_Fδ {k_fd}, K_p {k_p}, K_i {k_i}, with actuator: {e}"));
+            same_spectrum(&assess(&j5).eigenvalues, &a.without_actuator.eigenvalues, 1e-6).unwrap_or_else(|e| panic!("K_Fδ {k_fd}, K_p {k_p}, K_i {k_i}, no actuator: {e}"));
+            assert_eq!(a.with_actuator.eigenvalues.len(), 6);
+            assert_eq!(a.without_actuator.eigenvalues.len(), 5);
+        }
+    }
+}
+
+/// The default PI baseline (K_p = 0.5, K_i = 0.1 1/s) is locally stable with either K_Fδ;
+/// the largest real part and the oscillatory pair are kept as a regression to 1e-6 relative.
+#[test]
+fn pi_loop_verdicts_for_the_default_gains() {
+    use glidefish::sagittal::pi_loop::analyse_params;
+    let g = PiGains::default_pi();
+    // (K_Fδ, largest Re λ, Re and Im of the oscillatory pair), full loop with actuator (1/s)
+    for (k_fd, abscissa, re, im) in [(29.5, -0.1173076320231504, -0.4992289846618507, 2.3074027956023784), (2.95, -0.11444234119933633, -0.5284853523846754, 2.262312241246421)] {
+        let a = analyse_params(&SagittalParams::CHAPTER6.with_k_fd(k_fd), g.k_p, g.k_i).unwrap();
+        assert!(a.with_actuator.stable && a.without_actuator.stable, "K_Fδ {k_fd}: {:?}", a.with_actuator.eigenvalues);
+        let got = a.with_actuator.spectral_abscissa;
+        assert!((got - abscissa).abs() < 1e-6 * abscissa.abs(), "K_Fδ {k_fd}: abscissa {got}");
+        let pair = a.with_actuator.eigenvalues.iter().find(|z| z.im > 0.0).unwrap();
+        assert!((pair.re - re).abs() < 1e-6 * re.abs() && (pair.im - im).abs() < 1e-6 * im, "K_Fδ {k_fd}: pair {pair}");
+    }
+}
+
+#[test]
+fn pi_loop_ki_boundary_is_where_the_eigenvalues_cross() {
+    use glidefish::sagittal::pi_loop::{analyse_params, ki_boundaries, kp_boundaries};
+    // (K_Fδ, K_i boundary at K_p = 0.5 (1/s), K_p boundaries at K_i = 0.1 1/s)
+    for (k_fd, ki_b, kp_lo, kp_hi) in [(29.5, 0.5903460906, 0.0478917577, 1.4501869701), (2.95, 0.5930326050, 0.0468215409, 1.3574325987)] {
+        let p = SagittalParams::CHAPTER6.with_k_fd(k_fd);
+        let b = ki_boundaries(&p, 0.5, Criterion::WithActuator, 0.01, 10.0, 60).unwrap();
+        assert_eq!(b.len(), 1, "K_Fδ {k_fd}: {b:?}");
+        assert!(!b[0].stable_above && (b[0].value - ki_b).abs() < 1e-6, "K_Fδ {k_fd}: {b:?}");
+        // both sides by the eigenvalues: an oscillatory pair (ω ≈ 2.2 rad/s) crosses
+        let below = analyse_params(&p, 0.5, b[0].value * (1.0 - 1e-4)).unwrap().with_actuator;
+        let above = analyse_params(&p, 0.5, b[0].value * (1.0 + 1e-4)).unwrap().with_actuator;
+        assert!(below.stable && !above.stable, "below {:?} above {:?}", below.eigenvalues, above.eigenvalues);
+        let crossing = above.eigenvalues.iter().find(|z| z.re > 0.0).unwrap();
+        assert!(crossing.re < 1e-3 && (crossing.im.abs() - 2.2).abs() < 0.1, "{crossing}");
+        // in K_p at K_i = 0.1: unstable for too little K_p and for too much
+        let b = kp_boundaries(&p, 0.1, Criterion::WithActuator, 0.01, 10.0, 60).unwrap();
+        assert_eq!(b.len(), 2, "K_Fδ {k_fd}: {b:?}");
+        assert!(b[0].stable_above && (b[0].value - kp_lo).abs() < 1e-6, "{b:?}");
+        assert!(!b[1].stable_above && (b[1].value - kp_hi).abs() < 1e-6, "{b:?}");
+        assert!(!analyse_params(&p, b[0].value * 0.99, 0.1).unwrap().with_actuator.stable);
+        assert!(analyse_params(&p, b[0].value * 1.01, 0.1).unwrap().with_actuator.stable);
+        assert!(!analyse_params(&p, b[1].value * 1.01, 0.1).unwrap().with_actuator.stable);
+    }
+    // the block tests are not a PI criterion
+    assert!(ki_boundaries(&SagittalParams::CHAPTER6, 0.5, Criterion::Blocks, 0.01, 10.0, 10).is_err());
+}
+
+/// The linear verdict shows in the sampled nonlinear loop: from 1° off the equilibrium,
+/// K_i at half the boundary settles and K_i at twice the boundary does not. (Near the
+/// boundary the 50 Hz sampling matters: the sampled loop loses stability between
+/// K_i = 0.55 and 0.57 1/s, before the continuous 0.590, so the test stays a factor 2 away.)
+#[test]
+fn pi_loop_verdicts_show_in_simulation() {
+    use glidefish::sagittal::pi_loop::analyse;
+    for k_fd in [SagittalParams::K_FD_PRINTED, SagittalParams::K_FD_DECIMAL_VARIANT] {
+        let m = model(k_fd);
+        let eq = m.equilibrium().unwrap();
+        let mut s = RunSettings::dissertation();
+        s.initial = [eq.x[0], eq.x[1] - 1f64.to_radians(), eq.x[2], 0.0];
+        for (k_i, stable) in [(0.3, true), (1.2, false)] {
+            assert_eq!(analyse(&m, &eq, 0.5, k_i).unwrap().with_actuator.stable, stable);
+            let mut c = PiController::new(PiGains { k_p: 0.5, k_i, ..PiGains::default() }, eq.x[1]).unwrap();
+            let r = run(&m, &mut c, &s);
+            let late = r.samples.iter().filter(|x| x.t > 50.0).map(|x| (x.x[1] - eq.x[1]).abs()).fold(0.0, f64::max);
+            if stable {
+                assert!(r.metrics.settling_time.is_some_and(|t| t < 30.0), "K_Fδ {k_fd}, K_i {k_i}: {:?}", r.metrics);
+                assert!(late < 1e-3 * 1f64.to_radians(), "late error {}°", late.to_degrees());
+            } else {
+                // the 1° error grows until the ±45° saturation bounds it
+                assert!(r.metrics.settling_time.is_none(), "K_Fδ {k_fd}, K_i {k_i}");
+                assert!(late > 10f64.to_radians(), "late error {}°", late.to_degrees());
+                assert!((r.metrics.peak_command - 45f64.to_radians()).abs() < 1e-12);
+            }
+        }
+    }
+}

@@ -90,6 +90,32 @@ impl SmoothLaw for ProportionalLaw {
     }
 }
 
+/// The PI law without its limits, `u_δ = −K_p (θ_g − θ_g,ref) − K_i z` with the integrator
+/// state `z = ∫(θ_g − θ_g,ref) dt`, generic over the scalar: [`PiController`] evaluates it at
+/// every sample, and `sagittal::pi_loop` differentiates it (by AD) to linearise the closed
+/// loop with the integrator as a state. Saturation and anti-windup are not part of it: they
+/// are inactive about an equilibrium inside ±u_max.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PiLaw {
+    /// K_p (rad/rad).
+    pub k_p: f64,
+    /// K_i (1/s).
+    pub k_i: f64,
+    /// θ_g,ref (rad).
+    pub reference: f64,
+}
+
+impl PiLaw {
+    /// ż = e = θ_g − θ_g,ref (rad), what the integrator integrates.
+    pub fn error<T: Scalar>(&self, theta_g: T) -> T {
+        theta_g - self.reference
+    }
+    /// The unsaturated command −K_p e − K_i z (rad) for the integrator state `z` (rad·s).
+    pub fn command<T: Scalar>(&self, theta_g: T, z: T) -> T {
+        -(self.error(theta_g) * self.k_p + z * self.k_i)
+    }
+}
+
 /// P or PI controller on the glide-angle error, sampled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PiController {
@@ -115,10 +141,11 @@ impl PiController {
 impl GlideController for PiController {
     fn update(&mut self, m: &GlideMeasurement, t: f64) -> f64 {
         let g = self.gains;
-        let e = m.glide_angle - self.reference;
+        let law = PiLaw { k_p: g.k_p, k_i: g.k_i, reference: self.reference };
+        let e = law.error(m.glide_angle);
         let dt = self.last_t.map_or(0.0, |t0| (t - t0).max(0.0));
         self.last_t = Some(t);
-        let unsat = |i: f64| -(g.k_p * e + g.k_i * i);
+        let unsat = |i: f64| law.command(m.glide_angle, i);
         let candidate = self.integral + e * dt;
         let u_new = unsat(candidate);
         // conditional integration: do not integrate further into saturation

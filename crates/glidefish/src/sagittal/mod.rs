@@ -12,6 +12,8 @@
 //! * [`closed_loop`]: the linearisation of the **full** closed loop with the actuator lag
 //!   (5 states) beside the two 2×2 block tests of §6.2.2, K_C / K_Fδ sweeps and stability
 //!   boundaries, and sample-and-hold closed-loop simulation with metrics.
+//! * [`pi_loop`]: the same for the PI baseline, whose integrator is a state of the loop
+//!   (plant, actuator, integrator: 6 states), with K_i and K_p boundaries.
 //! * [`observer`]: the design of the nonlinear observer of §6.3 (A0, C0, the filter Riccati
 //!   equation (6.36), H0 (6.37), observability) and the model the observer runs.
 //! * [`simulate`]: the closed loop in time — plant with actuator lag, sampled (noisy) pitch,
@@ -31,6 +33,7 @@ pub mod model;
 pub mod noise;
 pub mod nondim;
 pub mod observer;
+pub mod pi_loop;
 pub mod simulate;
 
 pub use model::{Equilibrium, SagittalModel, SagittalParams};
