@@ -80,6 +80,65 @@ fn stability_shows_the_block_argument_misleading_with_the_printed_kfd() {
 }
 
 #[test]
+fn stability_analyses_the_pi_loop_with_its_integrator_state() {
+    let o = run(&["sagittal", "stability", "--k-fd", "29.5kg/m/rad,2.95kg/m/rad", "--kc", "2", "--kp", "0.5", "--ki", "0.1/s,1.2/s", "--scan-points", "40", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let rows = v["rows"].as_array().unwrap();
+    let pi: Vec<&serde_json::Value> = rows.iter().filter(|r| r["law"].as_str() == Some("PI")).collect();
+    let p: Vec<&serde_json::Value> = rows.iter().filter(|r| r["law"].as_str() == Some("P")).collect();
+    assert_eq!((pi.len(), p.len()), (4, 2));
+    for r in &pi {
+        let k_i = r["k_i_1_s"].as_f64().unwrap();
+        // plant 4 + actuator + integrator; the default K_i is stable, 1.2/s (twice the boundary) is not
+        assert_eq!(r["eig_with_actuator"].as_array().unwrap().len(), 6);
+        assert_eq!(r["eig_without_actuator"].as_array().unwrap().len(), 5);
+        assert_eq!(r["stable_with_actuator"].as_bool(), Some(k_i < 0.5), "K_i {k_i}");
+        assert_eq!(r["blocks_hurwitz"].as_str(), Some("n/a (integrator state)"));
+        // "0.5903…:stable_below" at K_p = 0.5 (0.5930… for K_Fδ = 2.95)
+        let b = r["ki_boundaries_1_s"].as_str().unwrap();
+        let (val, side) = b.split_once(':').unwrap();
+        let val: f64 = val.parse().unwrap();
+        let want = if r["k_fd_kg_m_rad"].as_f64() == Some(29.5) { 0.590346 } else { 0.593033 };
+        assert!((val - want).abs() < 1e-5 && side == "stable_below", "{b}");
+    }
+    // P and PI rows have the same keys
+    let keys = |r: &serde_json::Value| r.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(p[0]), keys(pi[0]));
+    // CSV, per K_Fδ: the passivity header, then one header shared by the P and PI rows
+    // (4 headers in all; P and PI rows of different shape would make 6)
+    let c = run(&["sagittal", "stability", "--k-fd", "29.5kg/m/rad,2.95kg/m/rad", "--kc", "2", "--kp", "0.5", "--ki", "0.1/s", "--scan-points", "20", "--format", "csv"]);
+    let text = String::from_utf8_lossy(&c.stdout);
+    let headers = text.lines().filter(|l| l.starts_with("k_fd_kg_m_rad")).count();
+    assert!(headers == 4 && text.contains(",PI,0.5,0.1,"), "{text}");
+    // the table names the PI rows and the K_i boundary; --ki alone uses K_p = 0.5
+    let t = run(&["sagittal", "stability", "--kc", "2", "--ki", "0.1/s", "--scan-points", "20"]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    assert!(text.contains("PI law K_p = 0.5, K_i = 0.1 1/s") && text.contains("K_i boundary of the PI law at K_p = 0.5"), "{text}");
+    assert!(!text.contains("P law K_p"), "{text}");
+}
+
+#[test]
+fn pi_runs_print_their_linear_verdict() {
+    let o = run(&["sagittal", "run", "--controllers", "p,pi", "--duration", "20s", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    for r in v.as_array().unwrap() {
+        assert_eq!(r["linear_stable"].as_bool(), Some(true), "{r}");
+        assert!(r["abscissa_1_s"].as_f64().unwrap() < 0.0);
+    }
+    let o = run(&["sagittal", "run", "--controllers", "pi", "--ki", "1.2/s", "--duration", "20s", "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = &json(&o)[0];
+    assert_eq!(r["linear_stable"].as_bool(), Some(false));
+    assert!((r["abscissa_1_s"].as_f64().unwrap() - 0.40069).abs() < 1e-4);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not locally stable"));
+    let t = run(&["sagittal", "run", "--controllers", "pi", "--duration", "5s"]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    assert!(!text.contains("n/a") && text.contains("stable"), "{text}");
+}
+
+#[test]
 fn observer_design_reports_gain_and_error_dynamics() {
     let o = run(&["sagittal", "observer", "--format", "json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -188,6 +247,9 @@ fn bad_input_exits_2_with_a_message() {
         &["sagittal", "equilibrium", "--actuator-tau", "-1ms"],
         &["sagittal", "stability", "--kc", "0"],
         &["sagittal", "stability", "--kc-range", "10..1"],
+        &["sagittal", "stability", "--ki", "0.1"],
+        &["sagittal", "stability", "--ki", "0/s"],
+        &["sagittal", "stability", "--ki-range", "1/s..0.1/s"],
         &["sagittal", "run", "--controllers", "pid"],
         &["sagittal", "run", "--noise-var", "0.1"],
         &["sagittal", "run", "--ki", "0.1"],

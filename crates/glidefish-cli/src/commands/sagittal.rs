@@ -9,7 +9,10 @@ use std::fmt::Write;
 use clap::{Args, Subcommand};
 use glidefish::lti::eigenvalues;
 use glidefish::sagittal::closed_loop::{analyse, analyse_passivity, kc_boundaries, kfd_boundaries, kp_boundaries, Boundary, ClosedLoopAnalysis, Criterion};
+use glidefish::control::pid::PiGains;
 use glidefish::sagittal::nondim::printed_jacobian_632;
+use glidefish::sagittal::pi_loop::{self, PiLoopAnalysis};
+use glidefish::stability::Stability;
 use glidefish::sagittal::observer::{design, ObserverDesign, ObserverSettings, C0};
 use glidefish::sagittal::{Equilibrium, SagittalError, SagittalModel, SagittalParams, Scaling};
 use glidefish::units::Dimension;
@@ -223,12 +226,47 @@ pub struct StabilityArgs {
     /// and search its K_p boundary over 0.01..100.
     #[arg(long)]
     pub kp: Option<String>,
+    /// Also analyse the PI law u_δ = −K_p e − K_i∫e dt (e = θ_g − θ_ge; the integrator is a
+    /// state of the loop) at these K_i, e.g. 0.05/s,0.1/s, for every --kp (default K_p 0.5);
+    /// each PI row carries its K_i boundary (over --ki-range) and K_p boundary (0.01..100).
+    #[arg(long)]
+    pub ki: Option<String>,
+    /// Range searched for the K_i boundary, FROM..TO in 1/s (log-spaced scan, then bisection).
+    #[arg(long, default_value = "0.001/s..100/s")]
+    pub ki_range: String,
     /// Points of the scan before bisection.
     #[arg(long, default_value_t = 120)]
     pub scan_points: usize,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
+}
+
+/// A rate in 1/s written with its unit, "0.1/s" or "0.1 1/s" (≥ 0).
+pub(crate) fn per_second(what: &str, text: &str) -> CliResult<f64> {
+    let t = text.trim();
+    let num = t.strip_suffix("/s").ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" needs its unit 1/s, e.g. 0.1/s")))?;
+    let num = num.trim_end();
+    let num = num.strip_suffix(" 1").unwrap_or(num);
+    num.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v >= 0.0)
+        .ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" is not a non-negative number per second")))
+}
+
+/// Integral gains for the PI analysis: positive rates in 1/s, comma-separated.
+fn integral_gains(what: &str, text: &str) -> CliResult<Vec<f64>> {
+    text.split(',')
+        .map(|p| {
+            let k = per_second(what, p)?;
+            if k > 0.0 {
+                Ok(k)
+            } else {
+                Err(CliError::bad(format!("{what}: \"{}\" must be positive (K_i = 0 is the P law: use --kp)", p.trim())))
+            }
+        })
+        .collect()
 }
 
 fn numbers(what: &str, text: &str) -> CliResult<Vec<f64>> {
@@ -267,13 +305,17 @@ fn boundary_values(b: &[Boundary]) -> Value {
     Value::Text(b.iter().map(|x| format!("{:?}:{}", x.value, if x.stable_above { "stable_above" } else { "stable_below" })).collect::<Vec<_>>().join(";"))
 }
 
+fn full_loop_record(r: &mut Record, with: &Stability, without: &Stability) {
+    r.flag("stable_with_actuator", "full closed loop with actuator: stable", with.stable);
+    r.num("abscissa_with_actuator_1_s", "  largest Re λ (1/s)", with.spectral_abscissa);
+    r.eigen("eig_with_actuator", "  eigenvalues (1/s)", &with.eigenvalues);
+    r.flag("stable_without_actuator", "full closed loop, ideal actuator: stable", without.stable);
+    r.num("abscissa_without_actuator_1_s", "  largest Re λ (1/s)", without.spectral_abscissa);
+    r.eigen("eig_without_actuator", "  eigenvalues (1/s)", &without.eigenvalues);
+}
+
 fn analysis_record(r: &mut Record, a: &ClosedLoopAnalysis) {
-    r.flag("stable_with_actuator", "full closed loop with actuator: stable", a.with_actuator.stable);
-    r.num("abscissa_with_actuator_1_s", "  largest Re λ (1/s)", a.with_actuator.spectral_abscissa);
-    r.eigen("eig_with_actuator", "  eigenvalues (1/s)", &a.with_actuator.eigenvalues);
-    r.flag("stable_without_actuator", "full closed loop, ideal actuator: stable", a.without_actuator.stable);
-    r.num("abscissa_without_actuator_1_s", "  largest Re λ (1/s)", a.without_actuator.spectral_abscissa);
-    r.eigen("eig_without_actuator", "  eigenvalues (1/s)", &a.without_actuator.eigenvalues);
+    full_loop_record(r, &a.with_actuator, &a.without_actuator);
     match &a.blocks {
         Some(b) => {
             r.flag("fast_block_hurwitz", "block test A22 (fast α, ω2): Hurwitz", b.fast.stable);
@@ -289,12 +331,34 @@ fn analysis_record(r: &mut Record, a: &ClosedLoopAnalysis) {
     r.flag("block_argument_misleads", "block argument says stable, full loop is not", a.block_argument_misleads());
 }
 
+/// A PI row: the same keys as a P row; the block tests of §6.2.2 concern the 4-state
+/// memoryless loop and are "n/a" here.
+fn pi_analysis_record(r: &mut Record, a: &PiLoopAnalysis) {
+    full_loop_record(r, &a.with_actuator, &a.without_actuator);
+    const NA: &str = "n/a (integrator state)";
+    r.text("fast_block_hurwitz", "block test A22 (fast α, ω2)", NA);
+    r.eigen("eig_fast_block", "  eigenvalues /T_s (1/s)", &[]);
+    r.text("slow_block_hurwitz", "block test A11 − A12 A22⁻¹ A21 (slow V, θ_g)", NA);
+    r.eigen("eig_slow_block", "  eigenvalues /T_s (1/s)", &[]);
+    r.text("blocks_hurwitz", "§6.2.2 block argument says stable", NA);
+    r.text("block_argument_misleads", "block argument says stable, full loop is not", NA);
+}
+
+/// The boundaries every P and PI row carries: in K_i at the row's K_p, in K_p at the row's
+/// K_i (for a P row, the P law's own K_p boundary).
+fn gain_boundaries(r: &mut Record, ki_b: &[Boundary], kp_b: &[Boundary]) {
+    r.fields.push(("ki_boundaries_1_s".into(), "K_i boundaries at this K_p (1/s)".into(), boundary_values(ki_b)));
+    r.fields.push(("kp_boundaries".into(), "K_p boundaries at this K_i".into(), boundary_values(kp_b)));
+}
+
 fn stability(a: StabilityArgs) -> CliResult<String> {
     let params = a.model.params_list()?;
     let kcs = numbers("--kc", &a.kc)?;
     let (kc_lo, kc_hi) = span("--kc-range", &a.kc_range, |t| numbers("--kc-range", t).map(|v| v[0]))?;
     let (kfd_lo, kfd_hi) = span("--kfd-range", &a.kfd_range, |t| parse_kfd("--kfd-range", t))?;
     let kps = a.kp.as_deref().map(|t| numbers("--kp", t)).transpose()?;
+    let kis = a.ki.as_deref().map(|t| integral_gains("--ki", t)).transpose()?;
+    let (ki_lo, ki_hi) = span("--ki-range", &a.ki_range, |t| per_second("--ki-range", t))?;
     if a.scan_points < 2 || a.scan_points > 100_000 {
         return Err(CliError::bad(format!("--scan-points: {} is outside 2..100000", a.scan_points)));
     }
@@ -324,12 +388,12 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             sc.mu
         );
         let _ = writeln!(table, "{:>6}  {:>8} {:>13}  {:>8} {:>13}  {:>10} {:>10}  {}", "K_C", "full", "max Re (1/s)", "no act.", "max Re (1/s)", "fast block", "slow block", "block argument");
+        let verdict = |s: bool| if s { "stable" } else { "UNSTABLE" };
         for &k_c in &kcs {
             let an = analyse_passivity(p, k_c).map_err(map_sagittal)?;
             let pj = printed_jacobian_632(&an.scaling, k_c);
             let dev = (an.nondim_jacobian - pj).abs().max() / an.nondim_jacobian.abs().max();
             let kfd_b = kfd_boundaries(p, k_c, Criterion::WithActuator, kfd_lo, kfd_hi, n).map_err(map_sagittal)?;
-            let verdict = |s: bool| if s { "stable" } else { "UNSTABLE" };
             let (fast, slow) = an.blocks.as_ref().map_or(("singular", "singular"), |b| (verdict(b.fast.stable), verdict(b.slow.stable)));
             let _ = writeln!(
                 table,
@@ -372,29 +436,65 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             };
             s.fields.push((key.into(), c.name().into(), boundary_values(b)));
         }
+        let ki_boundaries_at = |k_p: f64| pi_loop::ki_boundaries(p, k_p, Criterion::WithActuator, ki_lo, ki_hi, n).map_err(map_sagittal);
         if let Some(kps) = &kps {
+            let kp_b = kp_boundaries(p, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
             for &k_p in kps {
                 let law = glidefish::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] };
                 let an = analyse(&m, &eq, &law, format!("P (K_p = {k_p})"));
                 let _ = writeln!(
                     table,
-                    "P law K_p = {k_p}: full loop {} (max Re {:.6} 1/s), blocks {}; eigenvalues {}",
-                    if an.with_actuator.stable { "stable" } else { "UNSTABLE" },
+                    "P law K_p = {k_p}: full loop {} (max Re {:.6} 1/s), no actuator {} (max Re {:.6} 1/s), blocks {}; eigenvalues {}",
+                    verdict(an.with_actuator.stable),
                     an.with_actuator.spectral_abscissa,
+                    verdict(an.without_actuator.stable),
+                    an.without_actuator.spectral_abscissa,
                     if an.blocks_hurwitz() { "Hurwitz" } else { "not Hurwitz" },
                     eigen_text(&an.with_actuator.eigenvalues)
                 );
+                let ki_b = ki_boundaries_at(k_p)?;
                 let mut r = Record::new();
                 r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
                 r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
                 r.text("law", "law", "P");
                 r.num("k_p", "K_p (rad/rad)", k_p);
+                r.num("k_i_1_s", "K_i (1/s)", 0.0);
                 analysis_record(&mut r, &an);
+                gain_boundaries(&mut r, &ki_b, &kp_b);
                 rows.push(r);
             }
-            let b = kp_boundaries(p, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
-            let _ = writeln!(table, "K_p boundary (full model with actuator) in [0.01, 100]: {}", boundary_text(&b));
-            s.fields.push(("kp_boundaries_with_actuator".into(), "K_p boundaries".into(), boundary_values(&b)));
+            let _ = writeln!(table, "K_p boundary of the P law (full model with actuator) in [0.01, 100]: {}", boundary_text(&kp_b));
+            s.fields.push(("kp_boundaries_with_actuator".into(), "K_p boundaries".into(), boundary_values(&kp_b)));
+        }
+        if let Some(kis) = &kis {
+            let pi_kps = kps.clone().unwrap_or_else(|| vec![PiGains::default().k_p]);
+            for &k_p in &pi_kps {
+                let ki_b = ki_boundaries_at(k_p)?;
+                for &k_i in kis {
+                    let an = pi_loop::analyse(&m, &eq, k_p, k_i).map_err(map_sagittal)?;
+                    let kp_b = pi_loop::kp_boundaries(p, k_i, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
+                    let _ = writeln!(
+                        table,
+                        "PI law K_p = {k_p}, K_i = {k_i} 1/s (integrator as a state): full loop {} (max Re {:.6} 1/s), no actuator {} (max Re {:.6} 1/s), blocks n/a; eigenvalues {}",
+                        verdict(an.with_actuator.stable),
+                        an.with_actuator.spectral_abscissa,
+                        verdict(an.without_actuator.stable),
+                        an.without_actuator.spectral_abscissa,
+                        eigen_text(&an.with_actuator.eigenvalues)
+                    );
+                    let _ = writeln!(table, "        K_p boundary of the PI law at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(&kp_b));
+                    let mut r = Record::new();
+                    r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
+                    r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
+                    r.text("law", "law", "PI");
+                    r.num("k_p", "K_p (rad/rad)", k_p);
+                    r.num("k_i_1_s", "K_i (1/s)", k_i);
+                    pi_analysis_record(&mut r, &an);
+                    gain_boundaries(&mut r, &ki_b, &kp_b);
+                    rows.push(r);
+                }
+                let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (full model with actuator) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(&ki_b));
+            }
         }
         summaries.push(s);
         table.push('\n');
@@ -407,7 +507,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             summaries.iter().map(to_json).collect::<Vec<_>>().join(",\n")
         ),
         Format::Csv => {
-            // passivity rows only share one shape; P rows follow with their own header
+            // passivity rows share one shape; P and PI rows follow with their own header
             let mut s = String::new();
             let mut last_header = String::new();
             for r in &rows {

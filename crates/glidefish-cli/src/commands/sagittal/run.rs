@@ -9,11 +9,12 @@ use glidefish::control::glide::GlideController;
 use glidefish::control::passivity::PassivityController;
 use glidefish::control::pid::{OpenLoop, PiController, PiGains, ProportionalLaw};
 use glidefish::sagittal::closed_loop::{analyse, passivity_design};
+use glidefish::sagittal::pi_loop;
 use glidefish::sagittal::simulate::{simulate, Feedback, Run, RunSettings, SettleBand};
 use glidefish::sagittal::{Equilibrium, SagittalModel};
 use glidefish::units::Dimension;
 
-use super::{map_sagittal, solve, ModelArgs, ObserverWeights};
+use super::{map_sagittal, per_second, solve, ModelArgs, ObserverWeights};
 use crate::commands::args::quantity;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{csv_header, csv_row, to_json, Format, Record};
@@ -146,19 +147,6 @@ fn noise_std(text: &str) -> CliResult<f64> {
     Err(CliError::bad(format!("--noise-var: \"{text}\" needs a unit: a variance in rad^2 or deg^2, e.g. 0.1rad^2")))
 }
 
-fn per_second(what: &str, text: &str) -> CliResult<f64> {
-    let t = text.trim();
-    // "0.1/s" or "0.1 1/s"
-    let num = t.strip_suffix("/s").ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" needs its unit 1/s, e.g. 0.1/s")))?;
-    let num = num.trim_end();
-    let num = num.strip_suffix(" 1").unwrap_or(num);
-    num.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite() && *v >= 0.0)
-        .ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" is not a non-negative number per second")))
-}
-
 fn settle_band(text: &str) -> CliResult<SettleBand> {
     let t = text.trim();
     if let Some(p) = t.strip_suffix('%') {
@@ -215,15 +203,17 @@ fn specs(a: &RunArgs) -> CliResult<Vec<Spec>> {
     })
 }
 
-/// The linear verdict of the full closed loop (with actuator) for memoryless laws.
-fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains) -> CliResult<Option<(bool, f64)>> {
+/// The linear verdict of the full closed loop with actuator (the PI law with its integrator
+/// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law).
+fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains) -> CliResult<(bool, f64)> {
+    let p_law = ProportionalLaw { k_p: gains.k_p, u_max: f64::INFINITY, reference: eq.x[1] };
     let st = match spec {
         Spec::Open => analyse(m, eq, &OpenLoop { u_delta: 0.0 }, "").with_actuator,
         Spec::Passivity(k) => analyse(m, eq, &passivity_design(m, eq, *k).map_err(map_sagittal)?, "").with_actuator,
-        Spec::P => analyse(m, eq, &ProportionalLaw { k_p: gains.k_p, u_max: f64::INFINITY, reference: eq.x[1] }, "").with_actuator,
-        Spec::Pi => return Ok(None),
+        Spec::Pi if gains.k_i > 0.0 => pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator,
+        Spec::P | Spec::Pi => analyse(m, eq, &p_law, "").with_actuator,
     };
-    Ok(Some((st.stable, st.spectral_abscissa)))
+    Ok((st.stable, st.spectral_abscissa))
 }
 
 pub fn run(a: RunArgs) -> CliResult {
@@ -277,7 +267,7 @@ fn run_inner(a: RunArgs) -> CliResult {
         }
     }
 
-    let mut runs: Vec<(Run, Option<(bool, f64)>)> = Vec::new();
+    let mut runs: Vec<(Run, (bool, f64))> = Vec::new();
     for spec in &specs {
         let mut c: Box<dyn GlideController> = match spec {
             Spec::Open => Box::new(OpenLoop { u_delta: 0.0 }),
@@ -287,13 +277,13 @@ fn run_inner(a: RunArgs) -> CliResult {
         };
         let lin = linear(&model, &eq, spec, &gains)?;
         let r = simulate(&model, &eq, c.as_mut(), &s).map_err(|e| CliError::failed(format!("{}: {e}", c.name())))?;
-        if let Some((false, ab)) = lin {
-            eprintln!(
-                "note: {} with K_Fδ = {} kg/m/rad: the full closed loop is not locally stable (largest Re λ = {ab:.4} 1/s){}",
-                r.controller,
-                p.k_fd,
-                if (p.k_fd - 29.5).abs() < 1e-9 { "; the K_Fδ = 2.95 variant (--k-fd 2.95kg/m/rad) makes K_C ∈ (1, 10) stable" } else { "" }
-            );
+        if let (false, ab) = lin {
+            let hint = match spec {
+                Spec::Passivity(_) if (p.k_fd - 29.5).abs() < 1e-9 => "; the K_Fδ = 2.95 variant (--k-fd 2.95kg/m/rad) makes K_C ∈ (1, 10) stable",
+                Spec::Pi if gains.k_i > 0.0 => "; see `glidefish sagittal stability --kp K_p --ki K_i` for the K_i and K_p boundaries",
+                _ => "",
+            };
+            eprintln!("note: {} with K_Fδ = {} kg/m/rad: the full closed loop is not locally stable (largest Re λ = {ab:.4} 1/s){hint}", r.controller, p.k_fd);
         }
         runs.push((r, lin));
     }
@@ -322,7 +312,7 @@ fn run_inner(a: RunArgs) -> CliResult {
     Ok(())
 }
 
-fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: Option<(bool, f64)>) -> Record {
+fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: (bool, f64)) -> Record {
     let m = &r.metrics;
     let s = &r.settings;
     let mut rec = Record::new();
@@ -339,16 +329,8 @@ fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: Option<(bool, f64)>) 
     rec.num("iae_deg_s", "∫|θ_g − θ_ge| dt (deg·s)", m.iae.to_degrees());
     rec.num("initial_error_deg", "θ_g(0) − θ_ge (deg)", m.initial_error.to_degrees());
     rec.num("final_error_deg", "θ_g(end) − θ_ge (deg)", m.final_error.to_degrees());
-    match lin {
-        Some((st, ab)) => {
-            rec.flag("linear_stable", "full closed loop (with actuator) locally stable", st);
-            rec.num("abscissa_1_s", "largest Re λ of the full closed loop (1/s)", ab);
-        }
-        None => {
-            rec.text("linear_stable", "full closed loop locally stable", "not computed (dynamic law)");
-            rec.num("abscissa_1_s", "largest Re λ (1/s)", f64::NAN);
-        }
-    }
+    rec.flag("linear_stable", "full closed loop (with actuator) locally stable", lin.0);
+    rec.num("abscissa_1_s", "largest Re λ of the full closed loop (1/s)", lin.1);
     rec.text("feedback", "feedback", if s.feedback == Feedback::Observer { "observer" } else { "true-state" });
     rec.num("sample_period_s", "sample period (s)", s.sample_period);
     rec.num("noise_std_deg", "pitch noise σ (deg)", s.noise_std.to_degrees());
@@ -363,7 +345,7 @@ fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: Option<(bool, f64)>) 
     rec
 }
 
-fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Option<(bool, f64)>)]) -> String {
+fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, (bool, f64))]) -> String {
     let mut t = String::new();
     let band = match s.settle_band {
         SettleBand::Relative(r) => format!("{}% of the initial error", r * 100.0),
@@ -398,11 +380,7 @@ fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibri
     for (r, lin) in runs {
         let m = &r.metrics;
         let settle = m.settling_time.map_or("not settled".to_string(), |v| format!("{v:.3}"));
-        let verdict = match lin {
-            Some((true, _)) => "stable",
-            Some((false, _)) => "UNSTABLE",
-            None => "n/a",
-        };
+        let verdict = if lin.0 { "stable" } else { "UNSTABLE" };
         let _ = write!(
             t,
             "{:<30} {:>11} {:>9.3}° {:>9.2} {:>11.4} {:>11.3} {:>13}",
@@ -425,7 +403,7 @@ fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibri
     t
 }
 
-fn samples_csv(runs: &[(Run, Option<(bool, f64)>)]) -> String {
+fn samples_csv(runs: &[(Run, (bool, f64))]) -> String {
     let mut t = String::from(
         "run,controller,t_s,V_m_s,theta_g_deg,alpha_deg,omega2_deg_s,pitch_deg,u_command_deg,u_actuator_deg,pitch_measured_deg,V_est_m_s,theta_g_est_deg,alpha_est_deg,omega2_est_deg_s\n",
     );
@@ -457,7 +435,7 @@ fn samples_csv(runs: &[(Run, Option<(bool, f64)>)]) -> String {
     t
 }
 
-fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Option<(bool, f64)>)]) -> Result<(), String> {
+fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, (bool, f64))]) -> Result<(), String> {
     let series = |r: &Run, f: &dyn Fn(&glidefish::sagittal::simulate::RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
     let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), curves: Vec::new() };
     let mut command = Panel { y_label: "u_δ command (deg)".into(), curves: Vec::new() };
