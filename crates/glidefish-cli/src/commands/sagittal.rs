@@ -30,7 +30,8 @@ pub enum SagittalCmd {
     Equilibrium(EquilibriumArgs),
     /// Closed-loop eigenvalues of the passivity law (6.30) on the FULL model (with and without
     /// the actuator lag) beside the 2×2 block tests of §6.2.2, and the stability boundaries
-    /// in K_C, K_Fδ (and K_p for the P law).
+    /// in K_C, K_Fδ (and K_p for the P law; K_i and K_p for the PI law, whose integrator is a
+    /// state of the linearised loop).
     Stability(StabilityArgs),
     /// The observer of §6.3: A0 (exact and as printed), C0, the filter Riccati equation (6.36),
     /// the gain H0 (6.37), observability and the error dynamics.
@@ -208,7 +209,8 @@ fn equilibrium(a: EquilibriumArgs) -> CliResult<String> {
 /// full closed loop with the actuator (5 states) and without it (4 states), the two 2×2
 /// block tests of §6.2.2, the verdicts side by side, and whether the block argument
 /// misleads (blocks Hurwitz, full loop not). Then the stability boundaries in K_C (over
-/// --kc-range), in K_Fδ at each K_C (over --kfd-range), and optionally the P law.
+/// --kc-range), in K_Fδ at each K_C (over --kfd-range), and optionally the P law (--kp)
+/// and the PI law (--ki; plant, actuator and integrator: 6 states).
 #[derive(Debug, Args)]
 pub struct StabilityArgs {
     #[command(flatten)]
