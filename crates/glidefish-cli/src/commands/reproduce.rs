@@ -1,9 +1,12 @@
-//! `glidefish reproduce`: the dissertation's tables beside the computed ones.
+//! `glidefish reproduce`: the dissertation's tables beside the computed ones, and its figures.
 //!
 //! Each table reads its reference CSV (`../shared/reference` by default), computes every
 //! row with the library, and prints the printed value, the computed value and their
 //! difference, with a summary of the largest |difference| per column. What does and does
-//! not reproduce, and why, is in `docs/discrepancies.md`.
+//! not reproduce, and why, is in `docs/discrepancies.md`. `reproduce figures` (and
+//! `reproduce all --out DIR`) writes every figure with its data and an index (`figures.rs`).
+
+mod figures;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -23,13 +26,16 @@ use crate::error::{CliError, CliResult};
 use crate::render::record::Format;
 use crate::render::write_atomic;
 
-/// Reproduce a table of the dissertation beside the computed one.
+/// Reproduce the dissertation's tables beside the computed ones, and its figures.
 ///
 /// table-4.1: steady glides in the sagittal plane (both wing sets); table-4.2: the scaling
-/// study (and, with --plot, Figs 4.1–4.2); table-5.2: steady spirals; all: the three.
+/// study (and, with --plot DIR, Figs 4.1–4.2); table-5.2: steady spirals; figures: every
+/// figure — Figs 4.1–4.2, 5.1–5.3, 5.5–5.6, 6.2–6.6, 8.1–8.3 — as SVG with its CSV data and
+/// an index DIR/README.md (needs --out DIR); all: the three tables, and with --out DIR
+/// (or --plot DIR) every figure too.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
-    /// Which table.
+    /// Which table, or figures.
     #[arg(value_enum)]
     pub what: What,
     /// Output format.
@@ -38,9 +44,21 @@ pub struct ReproduceArgs {
     /// Directory holding the reference CSVs (table_4_1_steady_glide.csv, …).
     #[arg(long, default_value = "../shared/reference")]
     pub reference: PathBuf,
-    /// Write the figures of table-4.2 (Figs 4.1 and 4.2) as SVG into this directory.
-    #[arg(long)]
+    /// Directory for figures: with table-4.2 Figs 4.1–4.2; with figures or all every figure,
+    /// its CSV data and the index README.md (--out and --plot are the same option).
+    #[arg(long, visible_alias = "out", value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    /// Density of the figures' maps and sweeps: quick (seconds in all), default (Fig 5.2:
+    /// 21×21×10 starts, Fig 5.3: 11×11×11), fine (twice as dense along every axis).
+    #[arg(long, value_enum, default_value = "default")]
+    pub resolution: figures::Resolution,
+    /// Only these figures, comma-separated, e.g. 5.1,5.5,6.2 (ids: 4.1-4.2, 5.1a, 5.1b, 5.2,
+    /// 5.3, 5.5, 5.6, 6.2, 6.3-6.4, 6.5-6.6, 8.1, 8.2, 8.3; 5.1 = both panels).
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// No progress lines (one per figure, with its time) on standard error.
+    #[arg(long, short)]
+    pub quiet: bool,
     /// Scaling law of table-4.2: as the table's columns show (masses ∝ scale, S fixed) or
     /// geometric similarity (masses ∝ scale³, S ∝ scale²).
     #[arg(long, value_enum, default_value = "table-4.2")]
@@ -59,6 +77,8 @@ pub enum What {
     Table42,
     #[value(name = "table-5.2")]
     Table52,
+    /// Every figure (needs --out DIR).
+    Figures,
     All,
 }
 
@@ -98,8 +118,24 @@ pub fn run(a: ReproduceArgs) -> CliResult {
     if !(zcg_mass > 0.0) {
         return Err(CliError::bad(format!("--zcg-mass: must be positive (got {})", a.zcg_mass)));
     }
+    let with_figures = matches!(a.what, What::Figures | What::All) && a.plot.is_some();
+    if a.what == What::Figures && a.plot.is_none() {
+        return Err(CliError::bad("reproduce figures: give the output directory, --out DIR"));
+    }
+    if !a.only.is_empty() && !with_figures {
+        return Err(CliError::bad("--only: selects figures; use it with `reproduce figures --out DIR` or `reproduce all --out DIR`"));
+    }
+    let request = match (&a.plot, with_figures) {
+        (Some(p), true) => {
+            let figures = figures::select(&a.only)?;
+            figures::prepare_dir(p)?;
+            Some(figures::Request { dir: p, reference: &dir, resolution: a.resolution, figures, quiet: a.quiet, scaling: a.scaling })
+        }
+        _ => None,
+    };
     let which: Vec<What> = match a.what {
         What::All => vec![What::Table41, What::Table42, What::Table52],
+        What::Figures => vec![],
         w => vec![w],
     };
     let mut tables = Vec::new();
@@ -109,18 +145,26 @@ pub fn run(a: ReproduceArgs) -> CliResult {
             What::Table41 => table_4_1(&dir, zcg_mass)?,
             What::Table42 => {
                 let (t, curves) = table_4_2(&dir, a.scaling)?;
-                if let Some(p) = &a.plot {
-                    figures(p, &t, &curves, a.scaling)?;
+                if let (Some(p), What::Table42) = (&a.plot, a.what) {
+                    let (files, _) = scaling_figures(p, &t, &curves, a.scaling)?;
+                    if !a.quiet {
+                        eprintln!("wrote {}", files.iter().map(|f| p.join(f).display().to_string()).collect::<Vec<_>>().join(", "));
+                    }
                 }
                 t
             }
             What::Table52 => table_5_2(&dir)?,
-            What::All => unreachable!("expanded above"),
+            What::All | What::Figures => unreachable!("expanded above"),
         };
         failures.extend(t.failures.iter().map(|f| format!("{}: {f}", t.name)));
         tables.push(t);
     }
-    print!("{}", render_all(&tables, a.format));
+    if !tables.is_empty() {
+        print!("{}", render_all(&tables, a.format));
+    }
+    if let Some(r) = &request {
+        figures::write(r)?;
+    }
     if !failures.is_empty() {
         return Err(CliError::failed(format!("{} row(s) could not be computed: {}", failures.len(), failures.join("; "))));
     }
@@ -1012,11 +1056,14 @@ fn eigen_list(ev: &[nalgebra::Complex<f64>]) -> String {
 // ---------------------------------------------------------------------------------------
 // Figures 4.1 and 4.2
 
-fn figures(dir: &Path, t: &Table, c: &Curves, law: Law) -> CliResult {
-    std::fs::create_dir_all(dir).map_err(|e| CliError::failed(format!("cannot create the plot directory {}: {e}", dir.display())))?;
+/// Write Figs 4.1 and 4.2 (SVG) and the data behind them (CSV) into `dir`; return the file
+/// names and a one-line caption with the key numbers.
+fn scaling_figures(dir: &Path, t: &Table, c: &Curves, law: Law) -> CliResult<(Vec<String>, String)> {
+    std::fs::create_dir_all(dir).map_err(|e| CliError::bad(format!("cannot create the plot directory {}: {e}", dir.display())))?;
     crate::render::plot::ensure_font().map_err(CliError::failed)?;
-    let col = |k: &str| t.columns.iter().position(|c| c.key == k).expect("column exists");
-    let (cs, ci, cv) = (col("scale"), col("cost_index_table_per_kg"), col("V_h_table_m_s"));
+    let col = |k: &str| t.columns.iter().position(|c| c.key == k).ok_or_else(|| CliError::failed(format!("table-4.2 has no column {k}")));
+    let (cs, ci, cv) = (col("scale")?, col("cost_index_table_per_kg")?, col("V_h_table_m_s")?);
+    let (cci, ccv) = (col("cost_index_per_kg")?, col("V_h_m_s")?);
     let val = |r: &Vec<Cell>, i: usize| match r[i] {
         Cell::Num(x, _) => x,
         _ => f64::NAN,
@@ -1032,7 +1079,6 @@ fn figures(dir: &Path, t: &Table, c: &Curves, law: Law) -> CliResult {
         (format!("{law_label}: V/(V_v·m0)"), c.points.iter().map(|p| (p.0, p.3)).collect()),
     ];
     let vh_curves = vec![(law_label.to_string(), c.points.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>())];
-    let f1 = dir.join("fig_4_1_cost_index.svg");
     let svg = chart_svg(
         "Fig. 4.1: cost performance index against scale",
         "cost performance index (1/kg)",
@@ -1040,12 +1086,37 @@ fn figures(dir: &Path, t: &Table, c: &Curves, law: Law) -> CliResult {
         &table_idx,
         &idx_curves,
     )?;
-    write_atomic(&f1, svg.as_bytes())?;
-    let f2 = dir.join("fig_4_2_horizontal_speed.svg");
+    let f1 = "fig_4_1_cost_index";
+    write_atomic(&dir.join(format!("{f1}.svg")), svg.as_bytes())?;
     let svg = chart_svg("Fig. 4.2: horizontal speed against scale", "horizontal speed V_h (m/s)", false, &table_vh, &vh_curves)?;
-    write_atomic(&f2, svg.as_bytes())?;
-    eprintln!("wrote {} and {}", f1.display(), f2.display());
-    Ok(())
+    let f2 = "fig_4_2_horizontal_speed";
+    write_atomic(&dir.join(format!("{f2}.svg")), svg.as_bytes())?;
+    // the data: the table's points, then the computed curve
+    let mut csv1 = String::from("source,scale,cost_index_per_kg,cost_index_V_over_Vv_m0_per_kg\n");
+    let mut csv2 = String::from("source,scale,V_h_m_s\n");
+    for (&(s, i), &(_, v)) in table_idx.iter().zip(&table_vh) {
+        csv1 += &format!("table-4.2,{s:?},{i:?},\n");
+        csv2 += &format!("table-4.2,{s:?},{v:?}\n");
+    }
+    for p in &c.points {
+        csv1 += &format!("computed,{:?},{:?},{:?}\n", p.0, p.2, p.3);
+        csv2 += &format!("computed,{:?},{:?}\n", p.0, p.1);
+    }
+    write_atomic(&dir.join(format!("{f1}.csv")), csv1.as_bytes())?;
+    write_atomic(&dir.join(format!("{f2}.csv")), csv2.as_bytes())?;
+    let one = t.rows.iter().find(|r| (val(r, cs) - 1.0).abs() < 1e-9);
+    let caption = match one {
+        Some(r) => format!(
+            "at scale 1: cost index {:.3} 1/kg computed by eq (4.14) against {:.3} 1/kg printed; V_h {:.4} m/s computed against {:.4} m/s printed",
+            val(r, cci),
+            val(r, ci),
+            val(r, ccv),
+            val(r, cv)
+        ),
+        None => format!("{} scales of Table 4.2 beside the computed curve", t.rows.len()),
+    };
+    let files = [f1, f2].iter().flat_map(|f| [format!("{f}.svg"), format!("{f}.csv")]).collect();
+    Ok((files, caption))
 }
 
 fn chart_svg(title: &str, y_label: &str, log_y: bool, points: &[(f64, f64)], curves: &[(String, Vec<(f64, f64)>)]) -> CliResult<String> {

@@ -2,7 +2,7 @@
 //! non-dimensional form, the stability of controller designs on the full closed loop, the
 //! observer of §6.3, and closed-loop runs reproducing Figs 6.2–6.6 (in `sagittal/run.rs`).
 
-mod run;
+pub mod run;
 
 use std::fmt::Write;
 

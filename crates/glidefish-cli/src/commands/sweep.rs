@@ -12,7 +12,7 @@ use super::steady::{check_range, glide_record, spiral_record, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{csv_header, csv_row, to_json, Format, Record, Value};
-use crate::render::xy::{line_chart, Series};
+use crate::render::xy::{stacked_charts, Panel, Series};
 
 #[derive(Debug, Subcommand)]
 pub enum SweepCmd {
@@ -37,7 +37,8 @@ pub struct SweepOutput {
     /// Horizontal axis of the plot: an input key (m0_kg, r_p1_m, tail_deg) [default: the input with most values].
     #[arg(long)]
     pub x: Option<String>,
-    /// Vertical axis of the plot: any output key, e.g. R_m, V_m_s, curvature_per_m, torsion_per_m, theta_deg.
+    /// Vertical axis of the plot: any output key, e.g. R_m, V_m_s, curvature_per_m, torsion_per_m, theta_deg;
+    /// several keys, comma-separated, give charts stacked over the same horizontal axis.
     #[arg(long)]
     pub y: Option<String>,
 }
@@ -79,10 +80,22 @@ pub struct SweepGlideArgs {
 }
 
 pub fn run(cmd: SweepCmd) -> CliResult {
-    match cmd {
-        SweepCmd::Spiral(a) => run_spiral(a),
-        SweepCmd::Glide(a) => run_glide(a),
+    let (kind, c) = match cmd {
+        SweepCmd::Spiral(a) => ("spiral", run_spiral(a)?),
+        SweepCmd::Glide(a) => ("glide", run_glide(a)?),
+    };
+    eprintln!("{kind} sweep: {} points, {} solved, {} failed", c.points, c.points - c.failures, c.failures);
+    if c.failures > 0 {
+        return Err(CliError::failed(format!("{} of {} points could not be solved; see the `error` column", c.failures, c.points)));
     }
+    Ok(())
+}
+
+/// How many points a sweep had and how many could not be solved (their rows say why).
+#[derive(Debug, Clone, Copy)]
+pub struct Counts {
+    pub points: usize,
+    pub failures: usize,
 }
 
 fn grid_size(lens: &[usize]) -> CliResult<usize> {
@@ -93,7 +106,8 @@ fn grid_size(lens: &[usize]) -> CliResult<usize> {
     Ok(n)
 }
 
-fn run_spiral(a: SweepSpiralArgs) -> CliResult {
+/// Run a spiral sweep and write its output; failed points are in the output, not an error.
+pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
     let vehicle = resolve(&a.vehicle)?;
     let model = Model::new(&vehicle);
     let opts = a.solver.options()?;
@@ -136,7 +150,8 @@ fn run_spiral(a: SweepSpiralArgs) -> CliResult {
     finish(&vehicle.name, "spiral", &axes, recs, template, failures, &a.output, "R_m")
 }
 
-fn run_glide(a: SweepGlideArgs) -> CliResult {
+/// Run a glide sweep and write its output; failed points are in the output, not an error.
+pub fn run_glide(a: SweepGlideArgs) -> CliResult<Counts> {
     let vehicle = resolve(&a.vehicle)?;
     let model = Model::new(&vehicle);
     let opts = a.solver.options()?;
@@ -215,7 +230,7 @@ fn value_of(r: &Record, key: &str) -> Option<f64> {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, template: Option<Record>, failures: usize, o: &SweepOutput, default_y: &str) -> CliResult {
+fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, template: Option<Record>, failures: usize, o: &SweepOutput, default_y: &str) -> CliResult<Counts> {
     let keys: Vec<&str> = axes.iter().map(|a| a.0).collect();
     let recs: Vec<Record> = rows
         .into_iter()
@@ -245,40 +260,45 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
         let xi = keys.iter().position(|k| *k == x).ok_or_else(|| {
             CliError::bad(format!("--x {x}: not a swept input; choose one of {}", keys.join(", ")))
         })?;
-        let y = o.y.clone().unwrap_or_else(|| default_y.to_string());
-        if recs.iter().all(|r| value_of(r, &y).is_none()) {
-            return Err(CliError::bad(format!(
-                "--y {y}: not an output of this sweep; numeric keys: {}",
-                template.as_ref().map(|t| t.fields.iter().filter(|f| matches!(f.2, Value::Num(_))).map(|f| f.0.as_str()).collect::<Vec<_>>().join(", ")).unwrap_or_default()
-            )));
-        }
-        // one series per combination of the other inputs
-        let mut series: Vec<Series> = Vec::new();
-        for r in &recs {
-            let label: Vec<String> = keys
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| *i != xi)
-                .map(|(_, k)| format!("{k} = {}", super::steady::round(value_of(r, k).unwrap_or(f64::NAN))))
-                .collect();
-            let label = label.join(", ");
-            let pt = (value_of(r, &x).unwrap_or(f64::NAN), value_of(r, &y).unwrap_or(f64::NAN));
-            match series.iter_mut().find(|s| s.label == label) {
-                Some(s) => s.points.push(pt),
-                None => series.push(Series { label, points: vec![pt] }),
+        let ys: Vec<String> = o.y.as_deref().unwrap_or(default_y).split(',').map(|y| y.trim().to_string()).collect();
+        let mut panels = Vec::new();
+        for y in &ys {
+            if recs.iter().all(|r| value_of(r, y).is_none()) {
+                return Err(CliError::bad(format!(
+                    "--y {y}: not an output of this sweep; numeric keys: {}",
+                    template.as_ref().map(|t| t.fields.iter().filter(|f| matches!(f.2, Value::Num(_))).map(|f| f.0.as_str()).collect::<Vec<_>>().join(", ")).unwrap_or_default()
+                )));
             }
+            panels.push(Panel { y_label: y.clone(), series: series_against(&recs, &keys, xi, y) });
         }
-        for s in &mut series {
-            s.points.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+        let title = format!("{vehicle}: steady {kind}s, {} against {x}", ys.join(", "));
+        stacked_charts(p, &title, &x, &panels).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+    }
+    Ok(Counts { points: recs.len(), failures })
+}
+
+/// The points (x = input `keys[xi]`, y = output `y`) as one series per combination of the
+/// other inputs, sorted by x.
+fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str) -> Vec<Series> {
+    let mut series: Vec<Series> = Vec::new();
+    for r in recs {
+        let label: Vec<String> = keys
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != xi)
+            .map(|(_, k)| format!("{k} = {}", super::steady::round(value_of(r, k).unwrap_or(f64::NAN))))
+            .collect();
+        let label = label.join(", ");
+        let pt = (value_of(r, keys[xi]).unwrap_or(f64::NAN), value_of(r, y).unwrap_or(f64::NAN));
+        match series.iter_mut().find(|s| s.label == label) {
+            Some(s) => s.points.push(pt),
+            None => series.push(Series { label, points: vec![pt] }),
         }
-        let title = format!("{vehicle}: steady {kind}s, {y} against {x}");
-        line_chart(p, &title, &x, &y, &series).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
-    eprintln!("{kind} sweep: {} points, {} solved, {failures} failed", recs.len(), recs.len() - failures);
-    if failures > 0 {
-        return Err(CliError::failed(format!("{failures} of {} points could not be solved; see the `error` column", recs.len())));
+    for s in &mut series {
+        s.points.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
     }
-    Ok(())
+    series
 }
 
 fn table(recs: &[Record], kind: &str) -> String {

@@ -67,7 +67,13 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
                 None => vc.clone(),
                 Some(k) => {
                     let (name, unit) = split_unit(&axes[k].0);
-                    format!("slice {name} = {:.4} {unit}", axes[k].1[mid[k]])
+                    let slice = format!("slice {name} = {:.4} {unit}", axes[k].1[mid[k]]);
+                    // several value columns: say which one each row of slices shows
+                    if value_cols.len() > 1 {
+                        format!("{vc}: {slice}")
+                    } else {
+                        slice
+                    }
                 }
             };
             panels.push((

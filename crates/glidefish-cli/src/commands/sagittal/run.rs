@@ -228,10 +228,14 @@ fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains) -> 
 
 pub fn run(a: RunArgs) -> CliResult {
     let fmt = a.format;
-    run_inner(a).map_err(|e| super::report_json_error(fmt, e))
+    let out = execute(a).map_err(|e| super::report_json_error(fmt, e))?;
+    print!("{out}");
+    Ok(())
 }
 
-fn run_inner(a: RunArgs) -> CliResult {
+/// Run the scenario, write its --csv and --plot files, and return the metrics in --format
+/// (what `run` prints); `glidefish reproduce figures` calls this for Figs 6.2–6.6.
+pub fn execute(a: RunArgs) -> CliResult<String> {
     let p = a.model.params()?;
     let (model, eq) = solve(&p)?;
     let specs = specs(&a)?;
@@ -312,14 +316,13 @@ fn run_inner(a: RunArgs) -> CliResult {
             t
         }
     };
-    print!("{out}");
     if let Some(path) = &a.csv {
         write_atomic(path, samples_csv(&runs).as_bytes())?;
     }
     if let Some(path) = &a.plot {
         figure(path, &scenario, &p, &eq, &s, &runs).map_err(CliError::failed)?;
     }
-    Ok(())
+    Ok(out)
 }
 
 fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: Option<(bool, f64)>) -> Record {
