@@ -36,7 +36,7 @@ pub enum Command {
     NewtonRegion(crate::commands::ensemble::NewtonRegionArgs),
     /// Map the basin of attraction of a steady spiral with convergence times (§5.2.4, Figs 5.2–5.3).
     Basin(crate::commands::ensemble::BasinArgs),
-    /// Reproduce a table of the dissertation and print it beside the computed one.
+    /// Reproduce the dissertation: its tables beside the computed ones, its figures as SVG + CSV with an index.
     Reproduce(crate::commands::reproduce::ReproduceArgs),
     /// Fit vehicle parameters to observed steady motions (least squares).
     Identify(crate::commands::identify::IdentifyArgs),

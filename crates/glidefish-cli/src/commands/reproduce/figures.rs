@@ -21,11 +21,11 @@ use crate::render::write_atomic;
 /// How dense the maps and sweeps are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Resolution {
-    /// Coarse grids (a second or two in all; for tests and a first look).
+    /// Coarse grids (under a second in all; for tests and a first look).
     Quick,
     /// The grids of the index (Fig 5.2: 21×21×10 starts, Fig 5.3: 11×11×11): seconds on 2 cores.
     Default,
-    /// About twice as dense along every axis (eight times the starts of the 3-D maps): minutes.
+    /// About twice as dense along every axis (eight times the starts of the 3-D maps): tens of seconds.
     Fine,
 }
 
@@ -135,7 +135,7 @@ pub fn write(r: &Request) -> CliResult {
             Ok(mut e) => {
                 e.seconds = t.elapsed().as_secs_f64();
                 if !r.quiet {
-                    eprintln!("[{}/{n}] {:<13} {:>6.2} s  {}", k + 1, e.title, e.seconds, e.files.iter().map(|f| r.dir.join(f).display().to_string()).collect::<Vec<_>>().join(", "));
+                    eprintln!("[{}/{n}] {:<13} {:>7.3} s  {}", k + 1, e.title, e.seconds, e.files.iter().map(|f| r.dir.join(f).display().to_string()).collect::<Vec<_>>().join(", "));
                 }
                 entries.push(e);
             }
