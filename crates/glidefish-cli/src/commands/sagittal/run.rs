@@ -454,7 +454,8 @@ fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::Sagit
             pitch.curves.push(Curve { label: format!("{} true", r.controller), points: series(r, &|x| (x.x[1] + x.x[2]).to_degrees()) });
         }
     }
-    glide.curves.push(Curve { label: "equilibrium θ_ge".into(), points: vec![(0.0, eq.x[1].to_degrees()), (s.duration, eq.x[1].to_degrees())] });
+    // the reference line first, so that the runs are drawn over it once they settle on it
+    glide.curves.insert(0, Curve { label: "equilibrium θ_ge".into(), points: vec![(0.0, eq.x[1].to_degrees()), (s.duration, eq.x[1].to_degrees())] });
     let mut panels = Vec::new();
     if s.noise_std > 0.0 {
         panels.push(pitch);
