@@ -23,7 +23,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 #[derive(Debug, Args, Clone)]
 pub struct SpiralControls {
     /// Built-in vehicle name or vehicle file.
-    #[arg(long, default_value = "miniature-glider")]
+    #[arg(long, allow_hyphen_values = true, default_value = "miniature-glider")]
     pub vehicle: String,
     /// Excess mass, e.g. 30g.
     #[arg(long, allow_hyphen_values = true, default_value = "30g")]
@@ -259,22 +259,22 @@ pub struct BasinArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Time limit per trajectory, e.g. 200s.
-    #[arg(long, default_value = "200s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "200s")]
     pub max_time: String,
     /// Time the state must stay in the band, e.g. 5s.
-    #[arg(long, default_value = "5s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "5s")]
     pub dwell: String,
     /// Band half-widths: angle, speed, rate, e.g. 0.5deg,0.005m/s,0.01rad/s.
-    #[arg(long, default_value = "0.5deg,0.005m/s,0.01rad/s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.5deg,0.005m/s,0.01rad/s")]
     pub band: String,
     /// Interval of the band checks (the convergence time's resolution), e.g. 0.1s.
-    #[arg(long, default_value = "0.1s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.1s")]
     pub check_interval: String,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value = "1e-6")]
+    #[arg(long, allow_hyphen_values = true, default_value = "1e-6")]
     pub rtol: String,
     /// Absolute tolerance of the integrator.
-    #[arg(long, default_value = "1e-9")]
+    #[arg(long, allow_hyphen_values = true, default_value = "1e-9")]
     pub atol: String,
     /// Heat map of the convergence time (.svg or .png; 2-D grids, or the middle slices of a 3-D grid).
     #[arg(long)]

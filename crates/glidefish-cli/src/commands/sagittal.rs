@@ -73,7 +73,7 @@ pub struct ModelArgs {
     #[arg(long = "k-fd", allow_hyphen_values = true, default_value = "29.5kg/m/rad")]
     pub k_fd: String,
     /// Time constant of the first-order control-surface actuator, e.g. 10ms (0s: ideal).
-    #[arg(long, default_value = "10ms")]
+    #[arg(long, allow_hyphen_values = true, default_value = "10ms")]
     pub actuator_tau: String,
 }
 
@@ -216,25 +216,25 @@ pub struct StabilityArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// Passivity gains K_C (dimensionless), comma-separated.
-    #[arg(long, default_value = "1,2,3,5,10")]
+    #[arg(long, allow_hyphen_values = true, default_value = "1,2,3,5,10")]
     pub kc: String,
     /// Range searched for the K_C boundary, FROM..TO (log-spaced scan, then bisection).
-    #[arg(long, default_value = "0.01..1000")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.01..1000")]
     pub kc_range: String,
     /// Range searched for the K_Fδ boundary at each K_C, FROM..TO with units.
-    #[arg(long, default_value = "0.1kg/m/rad..300kg/m/rad")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.1kg/m/rad..300kg/m/rad")]
     pub kfd_range: String,
     /// Also analyse the P law u_δ = −K_p(θ_g − θ_ge) at these K_p (rad/rad), comma-separated,
     /// and search its K_p boundary over 0.01..100.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kp: Option<String>,
     /// Also analyse the PI law u_δ = −K_p e − K_i∫e dt (e = θ_g − θ_ge; the integrator is a
     /// state of the loop) at these K_i, e.g. 0.05/s,0.1/s, for every --kp (default K_p 0.5);
     /// each PI row carries its K_i boundary (over --ki-range) and K_p boundary (0.01..100).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub ki: Option<String>,
     /// Range searched for the K_i boundary, FROM..TO in 1/s (log-spaced scan, then bisection).
-    #[arg(long, default_value = "0.001/s..100/s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.001/s..100/s")]
     pub ki_range: String,
     /// Points of the scan before bisection.
     #[arg(long, default_value_t = 120)]
@@ -550,7 +550,7 @@ pub struct ObserverWeights {
     /// Diagonal of Q: process-noise intensities of (V, θ_g, α, ω2) in SI,
     /// ((m/s)²/s, rad²/s, rad²/s, (rad/s)²/s), four comma-separated numbers
     /// [default: 1e-3,1e-2,1e-2,1e-1, this project's choice; the dissertation prints no Q].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub observer_q: Option<String>,
     /// R: intensity of the pitch measurement noise (rad²·s) [default: 0.1, the R of §6.3].
     #[arg(long)]

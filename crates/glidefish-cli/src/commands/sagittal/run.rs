@@ -64,24 +64,24 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value = "custom")]
     pub scenario: Scenario,
     /// Controllers for --scenario custom, comma-separated: open, passivity (one run per --kc), p, pi.
-    #[arg(long, default_value = "open,passivity")]
+    #[arg(long, allow_hyphen_values = true, default_value = "open,passivity")]
     pub controllers: String,
     /// Passivity gains K_C, comma-separated [default: 2; 1,2,3,5,10 for fig-6.3-6.4].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kc: Option<String>,
     /// P/PI proportional gain K_p (rad of u_δ per rad of glide-angle error).
     #[arg(long, default_value_t = 0.5)]
     pub kp: f64,
     /// PI integral gain K_i, e.g. 0.1/s.
-    #[arg(long, default_value = "0.1/s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.1/s")]
     pub ki: String,
     /// P/PI saturation |u_δ| ≤ u_max, e.g. 45deg.
-    #[arg(long, default_value = "45deg")]
+    #[arg(long, allow_hyphen_values = true, default_value = "45deg")]
     pub u_max: String,
     #[command(flatten)]
     pub model: ModelArgs,
     /// Initial speed.
-    #[arg(long, default_value = "0.2m/s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.2m/s")]
     pub v0: String,
     /// Initial glide angle (positive gliding up).
     #[arg(long, allow_hyphen_values = true, default_value = "-35deg")]
@@ -93,13 +93,13 @@ pub struct RunArgs {
     #[arg(long = "omega2-0", allow_hyphen_values = true, default_value = "0rad/s")]
     pub omega2_0: String,
     /// Duration.
-    #[arg(long, default_value = "60s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "60s")]
     pub duration: String,
     /// Sample period of measurement, observer and controller (50 Hz: the robot's rate, §6.4.1).
-    #[arg(long, default_value = "20ms")]
+    #[arg(long, allow_hyphen_values = true, default_value = "20ms")]
     pub sample_period: String,
     /// Variance of the Gaussian noise added to each pitch sample, with its unit: 0.1rad^2 or 0.1deg^2 [default: none; 0.1rad^2 for fig-6.5-6.6].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub noise_var: Option<String>,
     /// Seed of the noise.
     #[arg(long, default_value_t = 1)]
@@ -113,10 +113,10 @@ pub struct RunArgs {
     #[command(flatten)]
     pub weights: ObserverWeights,
     /// Settling band on |θ_g − θ_ge|: a percentage of the initial error (2%) or an angle (0.25deg).
-    #[arg(long, default_value = "2%")]
+    #[arg(long, allow_hyphen_values = true, default_value = "2%")]
     pub settle_band: String,
     /// Observer errors are summarised after this time.
-    #[arg(long, default_value = "10s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "10s")]
     pub transient: String,
     /// Write every sample of every run to this CSV file.
     #[arg(long)]
