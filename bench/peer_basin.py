@@ -183,9 +183,9 @@ def main():
           f"rtol {p['rtol']:g}, atol {p['atol']:g}")
     print(f"glidefish (Rust DOPRI5, 1 thread): {ours * 1e3:8.3f} ms per trajectory (best of {p['repeats']}); "
           f"{conv}/{a.n} converged; {p['steps'] / a.n:.0f} steps and {p['evaluations'] / a.n:.0f} field "
-          f"evaluations per trajectory; one evaluation {p['field_eval_s'] * 1e9:.0f} ns in a tight loop; "
-          f"time outside the evaluations {p['integrator_overhead'] * 100:.0f}% of the time in them "
-          f"(integrator + convergence checks)")
+          f"evaluations per trajectory; one evaluation {p['field_eval_s'] * 1e9:.0f} ns in a tight loop "
+          f"(with that figure the time outside the evaluations would be {p['integrator_overhead'] * 100:.0f}% of the "
+          f"time in them; a rough upper bound: the field costs more in place — use perf for the split)")
 
     rhs = make_rhs(p)
     ns = a.n if a.scipy_n is None else min(a.scipy_n, a.n)
