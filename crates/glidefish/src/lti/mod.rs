@@ -11,6 +11,7 @@
 //!   real Schur forms.
 //! - [`controllability_rank`], [`observability_rank`] (Kalman rank tests by SVD),
 //!   [`is_stabilisable`], [`is_detectable`], [`uncontrollable_modes`] (PBH tests).
+//! - [`expm`]: the matrix exponential (scaling and squaring, Padé [13/13]).
 //!
 //! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
 //! Errors are one enum, [`LtiError`].
@@ -18,6 +19,7 @@
 mod care;
 mod check;
 mod error;
+mod expm;
 mod lyapunov;
 mod structure;
 #[cfg(test)]
@@ -25,6 +27,7 @@ pub(crate) mod test_systems;
 
 pub use care::{care, care_filter, care_filter_with_params, care_with_params, CareParams, CareSolution, Residual};
 pub use error::LtiError;
+pub use expm::expm;
 pub use lyapunov::{lyapunov, sylvester};
 pub use structure::{
     controllability_matrix, controllability_rank, is_controllable, is_detectable, is_observable, is_stabilisable,
