@@ -136,6 +136,15 @@ impl PiController {
     pub fn integral(&self) -> f64 {
         self.integral
     }
+
+    /// Put the controller in a given state: the integral (rad·s) and the time of the last
+    /// update (s; `None`: the next update is the first, which does not integrate). With
+    /// `last_t = Some(t − T)` the next update at t integrates e·T, as every update after the
+    /// first does.
+    pub fn set_state(&mut self, integral: f64, last_t: Option<f64>) {
+        self.integral = integral;
+        self.last_t = last_t;
+    }
 }
 
 impl GlideController for PiController {

@@ -14,6 +14,9 @@
 //!   boundaries, and sample-and-hold closed-loop simulation with metrics.
 //! * [`pi_loop`]: the same for the PI baseline, whose integrator is a state of the loop
 //!   (plant, actuator, integrator: 6 states), with K_i and K_p boundaries.
+//! * [`sampled`]: the exact linearised one-period map of the loop as [`simulate`] samples
+//!   it (zero-order hold by the matrix exponential, the controllers' discrete updates), its
+//!   spectral radius and boundaries in K_C, K_p and K_i at a sample period.
 //! * [`observer`]: the design of the nonlinear observer of §6.3 (A0, C0, the filter Riccati
 //!   equation (6.36), H0 (6.37), observability) and the model the observer runs.
 //! * [`simulate`]: the closed loop in time — plant with actuator lag, sampled (noisy) pitch,
@@ -34,6 +37,7 @@ pub mod noise;
 pub mod nondim;
 pub mod observer;
 pub mod pi_loop;
+pub mod sampled;
 pub mod simulate;
 
 pub use model::{Equilibrium, SagittalModel, SagittalParams};
@@ -72,6 +76,8 @@ pub enum SagittalError {
     Control(#[from] crate::control::glide::ControlError),
     #[error("the speed fell to {speed} m/s at t = {t} s: the glider stalled (the model (6.7) divides by V)")]
     Stalled { t: f64, speed: f64 },
+    #[error("zero-order-hold discretisation failed: {0}")]
+    Discretisation(String),
     #[error("no stability change of the full closed loop in {what} ∈ [{lo}, {hi}]")]
     NoBoundary { what: &'static str, lo: f64, hi: f64 },
 }

@@ -250,26 +250,12 @@ pub fn simulate(model: &SagittalModel, eq: &Equilibrium, controller: &mut dyn Gl
             (Feedback::Observer, Some(e)) => GlideMeasurement { speed: e[0], glide_angle: e[1] },
             _ => GlideMeasurement { speed: x[0], glide_angle: x[1] },
         };
-        let u = controller.update(&meas, t);
-        if !u.is_finite() {
-            return Err(SagittalError::InvalidSetting { field: "controller output", value: u, allowed: "must be finite" });
-        }
-        if tau == 0.0 {
-            ig.project(|y, _| y[4] = u);
-        }
+        let u = command(controller, &meas, t, tau, &mut ig)?;
         samples.push(RunSample { t, x, u_command: u, u_actual: ig.y()[4], pitch_measured: pitch, estimate });
         if k == n {
             break;
         }
-        let f = |_t: f64, y: &SVector<f64, 6>| plant(model, tau, u, theta_ge, y);
-        ig.project(|y, dy| *dy = f(t, y));
-        let t_next = (k + 1) as f64 * dt;
-        while ig.t() < t_next {
-            ig.step(&f, t_next)?;
-        }
-        if !(ig.y()[0] > 1e-6) {
-            return Err(SagittalError::Stalled { t: ig.t(), speed: ig.y()[0] });
-        }
+        hold(model, tau, theta_ge, u, t, (k + 1) as f64 * dt, &mut ig)?;
         u_prev = u;
     }
     let iae = ig.y()[5];
@@ -285,6 +271,72 @@ pub fn simulate(model: &SagittalModel, eq: &Equilibrium, controller: &mut dyn Gl
         observer_metrics,
         steps: ig.stats.accepted,
     })
+}
+
+/// Step 3 of a sample: the controller's command u_k from `meas` at t_k; with an ideal
+/// actuator (τ = 0) the surface takes it at once.
+fn command(controller: &mut dyn GlideController, meas: &GlideMeasurement, t: f64, tau: f64, ig: &mut Dopri5<6>) -> Result<f64, SagittalError> {
+    let u = controller.update(meas, t);
+    if !u.is_finite() {
+        return Err(SagittalError::InvalidSetting { field: "controller output", value: u, allowed: "must be finite" });
+    }
+    if tau == 0.0 {
+        ig.project(|y, _| y[4] = u);
+    }
+    Ok(u)
+}
+
+/// Step 4 of a sample: plant and actuator integrated from t_k to t_{k+1} with u_k held
+/// (zero-order hold).
+fn hold(model: &SagittalModel, tau: f64, theta_ge: f64, u: f64, t: f64, t_next: f64, ig: &mut Dopri5<6>) -> Result<(), SagittalError> {
+    let f = |_t: f64, y: &SVector<f64, 6>| plant(model, tau, u, theta_ge, y);
+    ig.project(|y, dy| *dy = f(t, y));
+    while ig.t() < t_next {
+        ig.step(&f, t_next)?;
+    }
+    if !(ig.y()[0] > 1e-6) {
+        return Err(SagittalError::Stalled { t: ig.t(), speed: ig.y()[0] });
+    }
+    Ok(())
+}
+
+/// The state of the sampled loop at a sample time t_k, before the sample: the plant x_k
+/// (V, θ_g, α, ω2) and the actuator's output δ_k (rad). A controller's own memory (the PI
+/// integral) stays in the controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleState {
+    pub x: [f64; 4],
+    pub delta: f64,
+}
+
+/// One sample period of [`simulate`] with true-state feedback and no noise, from `state` at
+/// t_k = `t`: the controller (in whatever state it is) is given the true (V, θ_g) at t_k,
+/// its command u_k is held while plant and actuator are integrated to t_k + `period` —
+/// the same steps 3–4, by the same code, as every sample of [`simulate`]. Returns the
+/// state at t_{k+1} and u_k. This is the map `sagittal::sampled` linearises; its tests
+/// differentiate this function numerically.
+pub fn one_period(
+    model: &SagittalModel,
+    eq: &Equilibrium,
+    controller: &mut dyn GlideController,
+    state: &SampleState,
+    t: f64,
+    period: f64,
+    integrator: DopriOptions,
+) -> Result<(SampleState, f64), SagittalError> {
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(SagittalError::InvalidSetting { field: "sample_period", value: period, allowed: "must be positive and finite (s)" });
+    }
+    let tau = model.p.actuator_tau;
+    let theta_ge = eq.x[1];
+    let x = state.x;
+    let y0 = SVector::from([x[0], x[1], x[2], x[3], state.delta, 0.0]);
+    let f0 = |_t: f64, y: &SVector<f64, 6>| plant(model, tau, 0.0, theta_ge, y);
+    let mut ig = Dopri5::new(&f0, t, y0, integrator)?;
+    let u = command(controller, &GlideMeasurement { speed: x[0], glide_angle: x[1] }, t, tau, &mut ig)?;
+    hold(model, tau, theta_ge, u, t, t + period, &mut ig)?;
+    let y = ig.y();
+    Ok((SampleState { x: [y[0], y[1], y[2], y[3]], delta: y[4] }, u))
 }
 
 /// Settling time, overshoot, peak effort and IAE from the samples.

@@ -1,0 +1,247 @@
+//! Local stability of the closed loop **as the simulator samples it**: the exact linearised
+//! one-period map of [`super::simulate`] at a sample period T, its eigenvalues, spectral
+//! radius and stability boundaries.
+//!
+//! [`super::closed_loop`] and [`super::pi_loop`] linearise the continuous loop, in which the
+//! law acts at every instant. [`super::simulate`] does not: at t_k = kT it measures the true
+//! (V, θ_g), the controller returns u_k, and u_k is held over [t_k, t_{k+1}) while plant and
+//! actuator δ̇ = (u_k − δ)/τ are integrated ([`super::simulate::one_period`]). Linearised
+//! about the equilibrium this is, exactly (zero-order hold),
+//!
+//! ```text
+//! y = (x, δ) (or x if τ = 0):   ẏ = F y + G u,    [Φ Γ; 0 1] = exp([F G; 0 0]·T),
+//! y_{k+1} = Φ y_k + Γ u_k
+//! ```
+//!
+//! with F, G the AD Jacobians of (6.6)–(6.9) and the actuator (the same field the simulator
+//! integrates), and the matrix exponential of [`crate::lti::expm`]. The controller's update
+//! is taken as [`PiController`](crate::control::pid::PiController) and
+//! [`PassivityController`](crate::control::passivity::PassivityController) execute it:
+//!
+//! * memoryless laws (passivity (6.30), P): u_k = k(V_k, θ_g,k), no delay — the command
+//!   computed from the sample at t_k acts from t_k on: M = Φ + Γ ∂k/∂y;
+//! * PI: the integral is updated *before* the command, with the sample's own error and the
+//!   elapsed time T (rectangle rule on the right end point): z_k = z_{k−1} + T e_k,
+//!   u_k = −K_p e_k − K_i z_k, e_k = θ_g,k − θ_ge. The discrete state is w_k = (y_k, z_{k−1}):
+//!   ```text
+//!   M = [ Φ + Γ ∂u/∂y   Γ ∂u/∂z ]     ∂u/∂y = −(K_p + K_i T) e_θᵀ,  ∂u/∂z = −K_i,
+//!       [   T e_θᵀ          1   ]
+//!   ```
+//!   (the very first update integrates nothing, dt = 0: a one-off difference in the initial
+//!   condition, not in the recurrence). Saturation and anti-windup are inactive about the
+//!   equilibrium, as in [`super::pi_loop`].
+//!
+//! The loop is stable at T when the spectral radius ρ(M) < 1. The equivalent continuous
+//! rates ln z / T (1/s) compare with the continuous eigenvalues; as T → 0 they tend to them
+//! (first order in T). Only true-state feedback without noise is modelled: the observer's
+//! own sampled dynamics are not in M.
+
+use nalgebra::{Complex, DMatrix, DVector, SVector};
+use num_dual::{jacobian, DualSVec64};
+
+use super::closed_loop::{boundaries, passivity_design, Boundary, SmoothLaw};
+use super::model::{Equilibrium, SagittalModel, SagittalParams};
+use super::pi_loop::law_at;
+use super::SagittalError;
+use crate::lti::expm;
+
+/// The linearised plant with its actuator over one sample period with the command held.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldPlant {
+    /// Sample period T (s).
+    pub period: f64,
+    /// Continuous Jacobian F = ∂ẏ/∂y (1/s), y = (V, θ_g, α, ω2, δ), or (V, θ_g, α, ω2) if τ = 0.
+    pub f: DMatrix<f64>,
+    /// Continuous input column G = ∂ẏ/∂u.
+    pub g: DVector<f64>,
+    /// Φ = e^{FT}.
+    pub phi: DMatrix<f64>,
+    /// Γ = ∫₀ᵀ e^{Fs} ds G.
+    pub gamma: DVector<f64>,
+}
+
+fn check_period(period: f64) -> Result<(), SagittalError> {
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(SagittalError::InvalidSetting { field: "sample_period", value: period, allowed: "must be positive and finite (s)" });
+    }
+    Ok(())
+}
+
+/// The continuous Jacobians (F, G) of plant (6.6)–(6.9) and actuator δ̇ = (u − δ)/τ at the
+/// equilibrium `eq` (δ_e = u_δe); with τ = 0 the surface follows the command at once and
+/// y = x, F = ∂f/∂x, G = ∂f/∂u_δ.
+pub fn continuous_plant(model: &SagittalModel, eq: &Equilibrium) -> (DMatrix<f64>, DVector<f64>) {
+    let (a, b) = model.linearise(&eq.x, eq.u_delta);
+    let tau = model.p.actuator_tau;
+    if tau > 0.0 {
+        let mut f = DMatrix::zeros(5, 5);
+        f.view_mut((0, 0), (4, 4)).copy_from(&a);
+        f.view_mut((0, 4), (4, 1)).copy_from(&b);
+        f[(4, 4)] = -1.0 / tau;
+        let mut g = DVector::zeros(5);
+        g[4] = 1.0 / tau;
+        (f, g)
+    } else {
+        (DMatrix::from_fn(4, 4, |i, j| a[(i, j)]), DVector::from_fn(4, |i, _| b[i]))
+    }
+}
+
+/// Exact zero-order-hold discretisation: [Φ Γ; 0 1] = exp([F G; 0 0] T).
+pub fn hold_discretisation(f: &DMatrix<f64>, g: &DVector<f64>, period: f64) -> Result<(DMatrix<f64>, DVector<f64>), SagittalError> {
+    check_period(period)?;
+    let n = f.nrows();
+    let mut aug = DMatrix::zeros(n + 1, n + 1);
+    aug.view_mut((0, 0), (n, n)).copy_from(&(f * period));
+    aug.view_mut((0, n), (n, 1)).copy_from(&(g * period));
+    let e = expm(&aug).map_err(|e| SagittalError::Discretisation(e.to_string()))?;
+    Ok((e.view((0, 0), (n, n)).into_owned(), e.view((0, n), (n, 1)).column(0).into_owned()))
+}
+
+/// [`continuous_plant`] discretised with the command held over `period` (s).
+pub fn held_plant(model: &SagittalModel, eq: &Equilibrium, period: f64) -> Result<HeldPlant, SagittalError> {
+    let (f, g) = continuous_plant(model, eq);
+    let (phi, gamma) = hold_discretisation(&f, &g, period)?;
+    Ok(HeldPlant { period, f, g, phi, gamma })
+}
+
+/// The sampled closed loop linearised about the equilibrium: its one-period map and verdict.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledLoop {
+    /// Which law.
+    pub law: String,
+    /// Sample period T (s).
+    pub period: f64,
+    /// Names of the discrete states, in the order of `matrix`.
+    pub states: Vec<&'static str>,
+    /// The one-period map M: w_{k+1} = M w_k (deviations from the equilibrium).
+    pub matrix: DMatrix<f64>,
+    /// Eigenvalues z of M, by decreasing |z| (then imaginary part).
+    pub eigenvalues: Vec<Complex<f64>>,
+    /// Equivalent continuous rates ln z / T (1/s, principal logarithm), in the same order.
+    pub rates: Vec<Complex<f64>>,
+    /// ρ(M) = max |z|.
+    pub spectral_radius: f64,
+    /// ln ρ / T (1/s): the sampled counterpart of the continuous spectral abscissa.
+    pub max_rate: f64,
+    /// ρ(M) < 1.
+    pub stable: bool,
+}
+
+impl SampledLoop {
+    fn new(law: String, period: f64, states: Vec<&'static str>, matrix: DMatrix<f64>) -> Self {
+        let mut ev: Vec<Complex<f64>> = matrix.complex_eigenvalues().iter().copied().collect();
+        ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
+        let rho = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let rates = ev.iter().map(|z| Complex::new(z.norm().ln(), z.im.atan2(z.re)) / period).collect();
+        SampledLoop { law, period, states, matrix, eigenvalues: ev, rates, spectral_radius: rho, max_rate: rho.ln() / period, stable: rho < 1.0 }
+    }
+}
+
+fn plant_states(tau: f64) -> Vec<&'static str> {
+    let mut s = vec!["V", "theta_g", "alpha", "omega2"];
+    if tau > 0.0 {
+        s.push("delta");
+    }
+    s
+}
+
+/// The sampled loop with a memoryless law u_k = k(V_k, θ_g,k) (passivity (6.30), P, open
+/// loop) at sample period `period` (s), about `eq`.
+pub fn analyse_memoryless<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
+    let h = held_plant(model, eq, period)?;
+    let (_, k) = jacobian(
+        |vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]),
+        &SVector::from([eq.x[0], eq.x[1]]),
+    );
+    let n = h.phi.nrows();
+    let mut kr = DMatrix::zeros(1, n);
+    kr[(0, 0)] = k[(0, 0)];
+    kr[(0, 1)] = k[(0, 1)];
+    let m = &h.phi + &h.gamma * kr;
+    Ok(SampledLoop::new(name.into(), period, plant_states(model.p.actuator_tau), m))
+}
+
+/// The sampled loop with the PI law (gains `k_p` rad/rad, `k_i` 1/s, reference θ_ge) as
+/// [`PiController`](crate::control::pid::PiController) runs it, at `period` (s). The
+/// discrete state is (y_k, z_{k−1}): the integral before the sample's update.
+pub fn analyse_pi(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64, period: f64) -> Result<SampledLoop, SagittalError> {
+    // the gain checks of the continuous analysis (K_i > 0, K_p ≥ 0)
+    super::pi_loop::analyse(model, eq, k_p, k_i)?;
+    let h = held_plant(model, eq, period)?;
+    let law = law_at(eq, k_p, k_i);
+    let z_e = -eq.u_delta / k_i;
+    // u_k as a function of (θ_g,k, z_{k−1}): z_k = z_{k−1} + T e_k, u_k = −K_p e_k − K_i z_k
+    let (_, du) = jacobian(
+        |v: SVector<DualSVec64<2>, 2>| SVector::from([law.command(v[0], v[1] + law.error(v[0]) * period)]),
+        &SVector::from([eq.x[1], z_e]),
+    );
+    let (du_dtheta, du_dz) = (du[(0, 0)], du[(0, 1)]);
+    let de_dtheta = law.error(num_dual::Dual64::new(eq.x[1], 1.0)).eps;
+    let n = h.phi.nrows();
+    let mut m = DMatrix::zeros(n + 1, n + 1);
+    m.view_mut((0, 0), (n, n)).copy_from(&h.phi);
+    for i in 0..n {
+        m[(i, 1)] += h.gamma[i] * du_dtheta;
+        m[(i, n)] = h.gamma[i] * du_dz;
+    }
+    m[(n, 1)] = period * de_dtheta;
+    m[(n, n)] = 1.0;
+    let mut states = plant_states(model.p.actuator_tau);
+    states.push("z_prev");
+    Ok(SampledLoop::new(format!("PI (K_p = {k_p}, K_i = {k_i} 1/s)"), period, states, m))
+}
+
+/// The passivity law (6.30) with gain `k_c` on `params`, sampled at `period` (s).
+pub fn analyse_passivity(params: &SagittalParams, k_c: f64, period: f64) -> Result<SampledLoop, SagittalError> {
+    let model = SagittalModel::new(*params)?;
+    let eq = model.equilibrium()?;
+    let d = passivity_design(&model, &eq, k_c)?;
+    analyse_memoryless(&model, &eq, &d, period, format!("passivity (K_C = {k_c})"))
+}
+
+/// The P law u_δ = −K_p(θ_g − θ_ge) (the saturation is inactive about the equilibrium).
+pub fn p_law(eq: &Equilibrium, k_p: f64) -> crate::control::pid::ProportionalLaw {
+    crate::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] }
+}
+
+/// Where ρ(M) − 1 changes sign for the passivity law in K_C ∈ [lo, hi] at `period` (log scan
+/// of `n` points, bisection to 1e-10 relative).
+pub fn kc_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+    let model = SagittalModel::new(*params)?;
+    let eq = model.equilibrium()?;
+    boundaries(
+        |k_c| Ok(analyse_memoryless(&model, &eq, &passivity_design(&model, &eq, k_c)?, period, "")?.spectral_radius - 1.0),
+        lo,
+        hi,
+        n,
+        true,
+        1e-10,
+    )
+}
+
+/// The same for the P law in K_p ∈ [lo, hi].
+pub fn kp_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+    let model = SagittalModel::new(*params)?;
+    let eq = model.equilibrium()?;
+    boundaries(|k_p| Ok(analyse_memoryless(&model, &eq, &p_law(&eq, k_p), period, "")?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
+}
+
+/// The PI law's boundaries in K_i ∈ [lo, hi] (1/s, log scan) at proportional gain `k_p`.
+pub fn pi_ki_boundaries(params: &SagittalParams, k_p: f64, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return Err(SagittalError::InvalidSetting { field: "K_i range", value: lo, allowed: "need 0 < lo < hi < ∞ (log-spaced scan)" });
+    }
+    let model = SagittalModel::new(*params)?;
+    let eq = model.equilibrium()?;
+    boundaries(|k_i| Ok(analyse_pi(&model, &eq, k_p, k_i, period)?.spectral_radius - 1.0), lo, hi, n, true, 1e-10)
+}
+
+/// The PI law's boundaries in K_p ∈ [lo, hi] at integral gain `k_i` (1/s).
+pub fn pi_kp_boundaries(params: &SagittalParams, k_i: f64, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+    if !(lo >= 0.0 && hi > lo && hi.is_finite()) {
+        return Err(SagittalError::InvalidSetting { field: "K_p range", value: lo, allowed: "need 0 ≤ lo < hi < ∞" });
+    }
+    let model = SagittalModel::new(*params)?;
+    let eq = model.equilibrium()?;
+    boundaries(|k_p| Ok(analyse_pi(&model, &eq, k_p, k_i, period)?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
+}
