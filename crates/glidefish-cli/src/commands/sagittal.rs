@@ -12,6 +12,7 @@ use glidefish::sagittal::closed_loop::{analyse, analyse_passivity, kc_boundaries
 use glidefish::control::pid::PiGains;
 use glidefish::sagittal::nondim::printed_jacobian_632;
 use glidefish::sagittal::pi_loop::{self, PiLoopAnalysis};
+use glidefish::sagittal::sampled::{self, SampledLoop};
 use glidefish::stability::Stability;
 use glidefish::sagittal::observer::{design, ObserverDesign, ObserverSettings, C0};
 use glidefish::sagittal::{Equilibrium, SagittalError, SagittalModel, SagittalParams, Scaling};
@@ -236,6 +237,12 @@ pub struct StabilityArgs {
     /// Range searched for the K_i boundary, FROM..TO in 1/s (log-spaced scan, then bisection).
     #[arg(long, allow_hyphen_values = true, default_value = "0.001/s..100/s")]
     pub ki_range: String,
+    /// Also analyse the loop as `sagittal run` samples it, at this period (e.g. 20ms for
+    /// 50 Hz): the exact one-period map (zero-order hold, the controllers' discrete updates),
+    /// its spectral radius and verdict, and the boundaries in K_C, K_p and K_i at this period
+    /// [default: the continuous loop only].
+    #[arg(long, allow_hyphen_values = true)]
+    pub sample_period: Option<String>,
     /// Points of the scan before bisection.
     #[arg(long, default_value_t = 120)]
     pub scan_points: usize,
@@ -346,11 +353,38 @@ fn pi_analysis_record(r: &mut Record, a: &PiLoopAnalysis) {
     r.text("block_argument_misleads", "block argument says stable, full loop is not", NA);
 }
 
+/// The sampled loop's verdict (columns added with --sample-period).
+fn sampled_record(r: &mut Record, s: &SampledLoop) {
+    r.num("sample_period_s", "sample period T (s)", s.period);
+    r.flag("sampled_stable", "sampled loop (ZOH, discrete controller): stable", s.stable);
+    r.num("sampled_spectral_radius", "  spectral radius ρ of the one-period map", s.spectral_radius);
+    r.num("sampled_max_rate_1_s", "  ln ρ / T (1/s)", s.max_rate);
+    r.eigen("eig_sampled", "  eigenvalues z of the one-period map", &s.eigenvalues);
+    r.eigen("sampled_rates_1_s", "  equivalent rates ln z / T (1/s)", &s.rates);
+}
+
+fn sampled_text(s: &SampledLoop) -> String {
+    format!(
+        "sampled at T = {} s: {} (ρ = {:.9}, ln ρ/T = {:.6} 1/s); ln z/T: {}",
+        s.period,
+        if s.stable { "stable" } else { "UNSTABLE" },
+        s.spectral_radius,
+        s.max_rate,
+        eigen_text(&s.rates)
+    )
+}
+
 /// The boundaries every P and PI row carries: in K_i at the row's K_p, in K_p at the row's
 /// K_i (for a P row, the P law's own K_p boundary).
 fn gain_boundaries(r: &mut Record, ki_b: &[Boundary], kp_b: &[Boundary]) {
     r.fields.push(("ki_boundaries_1_s".into(), "K_i boundaries at this K_p (1/s)".into(), boundary_values(ki_b)));
     r.fields.push(("kp_boundaries".into(), "K_p boundaries at this K_i".into(), boundary_values(kp_b)));
+}
+
+/// The sampled loop's boundaries on a P or PI row.
+fn sampled_boundaries(r: &mut Record, ki_b: &[Boundary], kp_b: &[Boundary]) {
+    r.fields.push(("ki_boundaries_sampled_1_s".into(), "K_i boundaries at this K_p, sampled loop (1/s)".into(), boundary_values(ki_b)));
+    r.fields.push(("kp_boundaries_sampled".into(), "K_p boundaries at this K_i, sampled loop".into(), boundary_values(kp_b)));
 }
 
 fn stability(a: StabilityArgs) -> CliResult<String> {
@@ -364,6 +398,16 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
     if a.scan_points < 2 || a.scan_points > 100_000 {
         return Err(CliError::bad(format!("--scan-points: {} is outside 2..100000", a.scan_points)));
     }
+    let period = match &a.sample_period {
+        Some(t) => {
+            let v = quantity("--sample-period", t, Dimension::Time)?;
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(CliError::bad(format!("--sample-period: \"{t}\" must be a positive time, e.g. 20ms")));
+            }
+            Some(v)
+        }
+        None => None,
+    };
     let n = a.scan_points;
     let mut rows: Vec<Record> = Vec::new();
     let mut table = String::new();
@@ -414,6 +458,10 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 let _ = writeln!(table, "        fast block: {};  slow block: {}", eigen_text(&b.fast.eigenvalues), eigen_text(&b.slow.eigenvalues));
             }
             let _ = writeln!(table, "        K_Fδ boundary at this K_C in [{kfd_lo}, {kfd_hi}] kg/m/rad: {}", boundary_text(&kfd_b));
+            let samp = period.map(|t| sampled::analyse_passivity(p, k_c, t)).transpose().map_err(map_sagittal)?;
+            if let Some(sl) = &samp {
+                let _ = writeln!(table, "        {}", sampled_text(sl));
+            }
             let mut r = Record::new();
             r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
             r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
@@ -423,10 +471,17 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             r.num("printed_632_max_rel_deviation", "(6.32) as printed vs AD Jacobian, max relative deviation", dev);
             r.fields.push(("kfd_boundaries_kg_m_rad".into(), "K_Fδ boundaries (kg/m/rad)".into(), boundary_values(&kfd_b)));
             r.num("mu", "μ", sc.mu);
+            if let Some(sl) = &samp {
+                sampled_record(&mut r, sl);
+            }
             rows.push(r);
         }
         for (c, b) in &kc_b {
             let _ = writeln!(table, "K_C boundary ({}) in [{kc_lo}, {kc_hi}]: {}", c.name(), boundary_text(b));
+        }
+        let kc_sampled = period.map(|t| sampled::kc_boundaries(p, t, kc_lo, kc_hi, n)).transpose().map_err(map_sagittal)?;
+        if let (Some(t), Some(b)) = (period, &kc_sampled) {
+            let _ = writeln!(table, "K_C boundary (sampled loop, T = {t} s) in [{kc_lo}, {kc_hi}]: {}", boundary_text(b));
         }
         let mut s = Record::new();
         s.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
@@ -438,9 +493,15 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             };
             s.fields.push((key.into(), c.name().into(), boundary_values(b)));
         }
+        if let (Some(t), Some(b)) = (period, &kc_sampled) {
+            s.num("sample_period_s", "sample period T (s)", t);
+            s.fields.push(("kc_boundaries_sampled".into(), "sampled loop at T".into(), boundary_values(b)));
+        }
+        let ki_sampled_at = |k_p: f64| period.map(|t| sampled::pi_ki_boundaries(p, k_p, t, ki_lo, ki_hi, n)).transpose().map_err(map_sagittal);
         let ki_boundaries_at = |k_p: f64| pi_loop::ki_boundaries(p, k_p, Criterion::WithActuator, ki_lo, ki_hi, n).map_err(map_sagittal);
         if let Some(kps) = &kps {
             let kp_b = kp_boundaries(p, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
+            let kp_sampled = period.map(|t| sampled::kp_boundaries(p, t, 0.01, 100.0, n)).transpose().map_err(map_sagittal)?;
             for &k_p in kps {
                 let law = glidefish::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] };
                 let an = analyse(&m, &eq, &law, format!("P (K_p = {k_p})"));
@@ -455,6 +516,11 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                     eigen_text(&an.with_actuator.eigenvalues)
                 );
                 let ki_b = ki_boundaries_at(k_p)?;
+                let samp = period.map(|t| sampled::analyse_memoryless(&m, &eq, &sampled::p_law(&eq, k_p), t, "")).transpose().map_err(map_sagittal)?;
+                if let Some(sl) = &samp {
+                    let _ = writeln!(table, "        {}", sampled_text(sl));
+                }
+                let ki_s = ki_sampled_at(k_p)?;
                 let mut r = Record::new();
                 r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
                 r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
@@ -463,15 +529,24 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 r.num("k_i_1_s", "K_i (1/s)", 0.0);
                 analysis_record(&mut r, &an);
                 gain_boundaries(&mut r, &ki_b, &kp_b);
+                if let (Some(sl), Some(ki_s), Some(kp_s)) = (&samp, &ki_s, &kp_sampled) {
+                    sampled_record(&mut r, sl);
+                    sampled_boundaries(&mut r, ki_s, kp_s);
+                }
                 rows.push(r);
             }
             let _ = writeln!(table, "K_p boundary of the P law (full model with actuator) in [0.01, 100]: {}", boundary_text(&kp_b));
+            if let (Some(t), Some(b)) = (period, &kp_sampled) {
+                let _ = writeln!(table, "K_p boundary of the P law (sampled loop, T = {t} s) in [0.01, 100]: {}", boundary_text(b));
+                s.fields.push(("kp_boundaries_sampled".into(), "K_p boundaries, sampled loop at T".into(), boundary_values(b)));
+            }
             s.fields.push(("kp_boundaries_with_actuator".into(), "K_p boundaries".into(), boundary_values(&kp_b)));
         }
         if let Some(kis) = &kis {
             let pi_kps = kps.clone().unwrap_or_else(|| vec![PiGains::default().k_p]);
             for &k_p in &pi_kps {
                 let ki_b = ki_boundaries_at(k_p)?;
+                let ki_s = ki_sampled_at(k_p)?;
                 for &k_i in kis {
                     let an = pi_loop::analyse(&m, &eq, k_p, k_i).map_err(map_sagittal)?;
                     let kp_b = pi_loop::kp_boundaries(p, k_i, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
@@ -485,6 +560,12 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                         eigen_text(&an.with_actuator.eigenvalues)
                     );
                     let _ = writeln!(table, "        K_p boundary of the PI law at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(&kp_b));
+                    let samp = period.map(|t| sampled::analyse_pi(&m, &eq, k_p, k_i, t)).transpose().map_err(map_sagittal)?;
+                    let kp_s = period.map(|t| sampled::pi_kp_boundaries(p, k_i, t, 0.01, 100.0, n)).transpose().map_err(map_sagittal)?;
+                    if let (Some(sl), Some(b)) = (&samp, &kp_s) {
+                        let _ = writeln!(table, "        {}", sampled_text(sl));
+                        let _ = writeln!(table, "        K_p boundary of the sampled PI loop at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(b));
+                    }
                     let mut r = Record::new();
                     r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
                     r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
@@ -493,9 +574,16 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                     r.num("k_i_1_s", "K_i (1/s)", k_i);
                     pi_analysis_record(&mut r, &an);
                     gain_boundaries(&mut r, &ki_b, &kp_b);
+                    if let (Some(sl), Some(ki_s), Some(kp_s)) = (&samp, &ki_s, &kp_s) {
+                        sampled_record(&mut r, sl);
+                        sampled_boundaries(&mut r, ki_s, kp_s);
+                    }
                     rows.push(r);
                 }
                 let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (full model with actuator) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(&ki_b));
+                if let (Some(t), Some(b)) = (period, &ki_s) {
+                    let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (sampled loop, T = {t} s) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(b));
+                }
             }
         }
         summaries.push(s);

@@ -9,7 +9,7 @@ use glidefish::control::glide::GlideController;
 use glidefish::control::passivity::PassivityController;
 use glidefish::control::pid::{OpenLoop, PiController, PiGains, ProportionalLaw};
 use glidefish::sagittal::closed_loop::{analyse, passivity_design};
-use glidefish::sagittal::pi_loop;
+use glidefish::sagittal::{pi_loop, sampled};
 use glidefish::sagittal::simulate::{simulate, Feedback, Run, RunSettings, SettleBand};
 use glidefish::sagittal::{Equilibrium, SagittalModel};
 use glidefish::units::Dimension;
@@ -203,17 +203,42 @@ fn specs(a: &RunArgs) -> CliResult<Vec<Spec>> {
     })
 }
 
+/// The linear verdicts of a run's loop: continuous, and sampled at the run's period.
+#[derive(Debug, Clone, Copy)]
+struct Linear {
+    /// The continuous full closed loop with actuator is stable.
+    stable: bool,
+    /// Its largest Re λ (1/s).
+    abscissa: f64,
+    /// The loop as sampled (`sagittal::sampled`, true-state feedback): ρ < 1.
+    sampled_stable: bool,
+    /// Spectral radius of its one-period map.
+    sampled_radius: f64,
+    /// ln ρ / T (1/s).
+    sampled_rate: f64,
+}
+
 /// The linear verdict of the full closed loop with actuator (the PI law with its integrator
-/// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law).
-fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains) -> CliResult<(bool, f64)> {
+/// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law), continuous and sampled at
+/// `period` (`sagittal::sampled`).
+fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, period: f64) -> CliResult<Linear> {
     let p_law = ProportionalLaw { k_p: gains.k_p, u_max: f64::INFINITY, reference: eq.x[1] };
-    let st = match spec {
-        Spec::Open => analyse(m, eq, &OpenLoop { u_delta: 0.0 }, "").with_actuator,
-        Spec::Passivity(k) => analyse(m, eq, &passivity_design(m, eq, *k).map_err(map_sagittal)?, "").with_actuator,
-        Spec::Pi if gains.k_i > 0.0 => pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator,
-        Spec::P | Spec::Pi => analyse(m, eq, &p_law, "").with_actuator,
+    let (st, sl) = match spec {
+        Spec::Open => {
+            let law = OpenLoop { u_delta: 0.0 };
+            (analyse(m, eq, &law, "").with_actuator, sampled::analyse_memoryless(m, eq, &law, period, ""))
+        }
+        Spec::Passivity(k) => {
+            let d = passivity_design(m, eq, *k).map_err(map_sagittal)?;
+            (analyse(m, eq, &d, "").with_actuator, sampled::analyse_memoryless(m, eq, &d, period, ""))
+        }
+        Spec::Pi if gains.k_i > 0.0 => {
+            (pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator, sampled::analyse_pi(m, eq, gains.k_p, gains.k_i, period))
+        }
+        Spec::P | Spec::Pi => (analyse(m, eq, &p_law, "").with_actuator, sampled::analyse_memoryless(m, eq, &p_law, period, "")),
     };
-    Ok((st.stable, st.spectral_abscissa))
+    let sl = sl.map_err(map_sagittal)?;
+    Ok(Linear { stable: st.stable, abscissa: st.spectral_abscissa, sampled_stable: sl.stable, sampled_radius: sl.spectral_radius, sampled_rate: sl.max_rate })
 }
 
 pub fn run(a: RunArgs) -> CliResult {
@@ -271,7 +296,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
         }
     }
 
-    let mut runs: Vec<(Run, (bool, f64))> = Vec::new();
+    let mut runs: Vec<(Run, Linear)> = Vec::new();
     for spec in &specs {
         let mut c: Box<dyn GlideController> = match spec {
             Spec::Open => Box::new(OpenLoop { u_delta: 0.0 }),
@@ -279,15 +304,21 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
             Spec::P => Box::new(PiController::new(PiGains { k_i: 0.0, ..gains }, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
             Spec::Pi => Box::new(PiController::new(gains, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
         };
-        let lin = linear(&model, &eq, spec, &gains)?;
+        let lin = linear(&model, &eq, spec, &gains, s.sample_period)?;
         let r = simulate(&model, &eq, c.as_mut(), &s).map_err(|e| CliError::failed(format!("{}: {e}", c.name())))?;
-        if let (false, ab) = lin {
+        if !lin.stable {
+            let ab = lin.abscissa;
             let hint = match spec {
                 Spec::Passivity(_) if (p.k_fd - 29.5).abs() < 1e-9 => "; the K_Fδ = 2.95 variant (--k-fd 2.95kg/m/rad) makes K_C ∈ (1, 10) stable",
                 Spec::Pi if gains.k_i > 0.0 => "; see `glidefish sagittal stability --kp K_p --ki K_i` for the K_i and K_p boundaries",
                 _ => "",
             };
             eprintln!("note: {} with K_Fδ = {} kg/m/rad: the full closed loop is not locally stable (largest Re λ = {ab:.4} 1/s){hint}", r.controller, p.k_fd);
+        } else if !lin.sampled_stable {
+            eprintln!(
+                "note: {} with K_Fδ = {} kg/m/rad: the continuous loop is stable, but sampled every {} s it is not (spectral radius {:.6}, ln ρ/T = {:.4} 1/s); see `glidefish sagittal stability --sample-period`",
+                r.controller, p.k_fd, s.sample_period, lin.sampled_radius, lin.sampled_rate
+            );
         }
         runs.push((r, lin));
     }
@@ -315,7 +346,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
     Ok(out)
 }
 
-fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: (bool, f64)) -> Record {
+fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: Linear) -> Record {
     let m = &r.metrics;
     let s = &r.settings;
     let mut rec = Record::new();
@@ -332,8 +363,11 @@ fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: (bool, f64)) -> Recor
     rec.num("iae_deg_s", "∫|θ_g − θ_ge| dt (deg·s)", m.iae.to_degrees());
     rec.num("initial_error_deg", "θ_g(0) − θ_ge (deg)", m.initial_error.to_degrees());
     rec.num("final_error_deg", "θ_g(end) − θ_ge (deg)", m.final_error.to_degrees());
-    rec.flag("linear_stable", "full closed loop (with actuator) locally stable", lin.0);
-    rec.num("abscissa_1_s", "largest Re λ of the full closed loop (1/s)", lin.1);
+    rec.flag("linear_stable", "full closed loop (with actuator) locally stable", lin.stable);
+    rec.num("abscissa_1_s", "largest Re λ of the full closed loop (1/s)", lin.abscissa);
+    rec.flag("sampled_stable", "the loop sampled at the run's period: locally stable", lin.sampled_stable);
+    rec.num("sampled_spectral_radius", "spectral radius of its one-period map", lin.sampled_radius);
+    rec.num("sampled_max_rate_1_s", "ln ρ / T (1/s)", lin.sampled_rate);
     rec.text("feedback", "feedback", if s.feedback == Feedback::Observer { "observer" } else { "true-state" });
     rec.num("sample_period_s", "sample period (s)", s.sample_period);
     rec.num("noise_std_deg", "pitch noise σ (deg)", s.noise_std.to_degrees());
@@ -348,7 +382,7 @@ fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: (bool, f64)) -> Recor
     rec
 }
 
-fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, (bool, f64))]) -> String {
+fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Linear)]) -> String {
     let mut t = String::new();
     let band = match s.settle_band {
         SettleBand::Relative(r) => format!("{}% of the initial error", r * 100.0),
@@ -375,7 +409,7 @@ fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibri
         if s.feedback == Feedback::Observer { "observer estimate" } else { "true state" }
     );
     let obs = runs.iter().any(|(r, _)| r.observer_metrics.is_some());
-    let _ = write!(t, "{:<30} {:>11} {:>10} {:>9} {:>11} {:>11} {:>13}", "controller", "settle (s)", "overshoot", "(%)", "peak u (°)", "IAE (°·s)", "linear loop");
+    let _ = write!(t, "{:<30} {:>11} {:>10} {:>9} {:>11} {:>11} {:>13} {:>13}", "controller", "settle (s)", "overshoot", "(%)", "peak u (°)", "IAE (°·s)", "linear loop", "sampled loop");
     if obs {
         let _ = write!(t, " {:>16} {:>14}", "obs. RMS θ_g (°)", "obs. max (°)");
     }
@@ -383,17 +417,19 @@ fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibri
     for (r, lin) in runs {
         let m = &r.metrics;
         let settle = m.settling_time.map_or("not settled".to_string(), |v| format!("{v:.3}"));
-        let verdict = if lin.0 { "stable" } else { "UNSTABLE" };
+        let verdict = if lin.stable { "stable" } else { "UNSTABLE" };
+        let sampled_verdict = if lin.sampled_stable { "stable" } else { "UNSTABLE" };
         let _ = write!(
             t,
-            "{:<30} {:>11} {:>9.3}° {:>9.2} {:>11.4} {:>11.3} {:>13}",
+            "{:<30} {:>11} {:>9.3}° {:>9.2} {:>11.4} {:>11.3} {:>13} {:>13}",
             r.controller,
             settle,
             m.overshoot.to_degrees(),
             m.overshoot_percent,
             m.peak_command.to_degrees(),
             m.iae.to_degrees(),
-            verdict
+            verdict,
+            sampled_verdict
         );
         if let Some(o) = &r.observer_metrics {
             let _ = write!(t, " {:>16.5} {:>14.5}", o.rms_glide_angle.to_degrees(), o.max_glide_angle.to_degrees());
@@ -406,7 +442,7 @@ fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibri
     t
 }
 
-fn samples_csv(runs: &[(Run, (bool, f64))]) -> String {
+fn samples_csv(runs: &[(Run, Linear)]) -> String {
     let mut t = String::from(
         "run,controller,t_s,V_m_s,theta_g_deg,alpha_deg,omega2_deg_s,pitch_deg,u_command_deg,u_actuator_deg,pitch_measured_deg,V_est_m_s,theta_g_est_deg,alpha_est_deg,omega2_est_deg_s\n",
     );
@@ -438,7 +474,7 @@ fn samples_csv(runs: &[(Run, (bool, f64))]) -> String {
     t
 }
 
-fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, (bool, f64))]) -> Result<(), String> {
+fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Linear)]) -> Result<(), String> {
     let series = |r: &Run, f: &dyn Fn(&glidefish::sagittal::simulate::RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
     let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), curves: Vec::new() };
     let mut command = Panel { y_label: "u_δ command (deg)".into(), curves: Vec::new() };
