@@ -239,6 +239,93 @@ fn observer_scenario_reports_rms_error_with_stated_noise() {
     assert_eq!(r["settled"].as_bool(), Some(true));
 }
 
+fn boundary(cell: &serde_json::Value) -> Vec<(f64, String)> {
+    let t = cell.as_str().unwrap();
+    if t.is_empty() {
+        return vec![];
+    }
+    t.split(';').map(|b| { let (v, s) = b.split_once(':').unwrap(); (v.parse().unwrap(), s.to_string()) }).collect()
+}
+
+#[test]
+fn stability_at_a_sample_period_adds_the_sampled_verdicts_and_boundaries() {
+    let args = ["sagittal", "stability", "--k-fd", "29.5kg/m/rad,2.95kg/m/rad", "--kp", "0.5", "--ki", "0.1/s,0.575/s", "--scan-points", "40", "--format", "json"];
+    let plain = json(&run(&args));
+    let o = run(&[&args[..], &["--sample-period", "20ms"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    let rows = v["rows"].as_array().unwrap();
+    // the continuous keys are all still there, with the same values
+    for (a, b) in plain["rows"].as_array().unwrap().iter().zip(rows) {
+        for (k, val) in a.as_object().unwrap() {
+            assert_eq!(&b[k], val, "{k}");
+        }
+    }
+    for r in rows {
+        assert_eq!(r["sample_period_s"].as_f64(), Some(0.02));
+        let rho = r["sampled_spectral_radius"].as_f64().unwrap();
+        assert_eq!(r["sampled_stable"].as_bool(), Some(rho < 1.0));
+        assert!((r["sampled_max_rate_1_s"].as_f64().unwrap() - rho.ln() / 0.02).abs() < 1e-9);
+        let n = r["eig_with_actuator"].as_array().unwrap().len();
+        assert_eq!(r["eig_sampled"].as_array().unwrap().len(), n);
+        let kfd = r["k_fd_kg_m_rad"].as_f64().unwrap();
+        match r["law"].as_str().unwrap() {
+            // the continuous verdicts hold at 50 Hz for these K_C (docs/chapter6.md)
+            "passivity" => assert_eq!(r["sampled_stable"], r["stable_with_actuator"], "{r}"),
+            "PI" => {
+                let k_i = r["k_i_1_s"].as_f64().unwrap();
+                // K_i = 0.575/s: stable continuously (boundary 0.590), not at 50 Hz (0.565)
+                if k_i > 0.5 && kfd == 29.5 {
+                    assert_eq!((r["stable_with_actuator"].as_bool(), r["sampled_stable"].as_bool()), (Some(true), Some(false)));
+                }
+                let b = boundary(&r["ki_boundaries_sampled_1_s"]);
+                let want = if kfd == 29.5 { 0.564917 } else { 0.568778 };
+                assert!(b.len() == 1 && (b[0].0 - want).abs() < 1e-5 && b[0].1 == "stable_below", "{b:?}");
+            }
+            "P" => {
+                let b = boundary(&r["kp_boundaries_sampled"]);
+                let want = if kfd == 29.5 { 1.395068 } else { 1.318560 };
+                assert!(b.len() == 1 && (b[0].0 - want).abs() < 1e-5, "{b:?}");
+            }
+            l => panic!("{l}"),
+        }
+    }
+    // K_C boundaries at T: with the printed K_Fδ the sampled loop needs K_C > 6.24 (5.75
+    // continuously), and the continuous low-gain window K_C < 0.036 closes
+    let sums = v["boundaries"].as_array().unwrap();
+    let b = boundary(&sums[0]["kc_boundaries_sampled"]);
+    assert!(b.len() == 1 && (b[0].0 - 6.241988).abs() < 1e-5 && b[0].1 == "stable_above", "{b:?}");
+    assert_eq!(boundary(&sums[0]["kc_boundaries_with_actuator"]).len(), 2);
+    let b = boundary(&sums[1]["kc_boundaries_sampled"]);
+    assert!(b.len() == 1 && (b[0].0 - 0.662294).abs() < 1e-5, "{b:?}");
+    // the table says it
+    let t = run(&["sagittal", "stability", "--kc", "2", "--ki", "0.1/s", "--scan-points", "20", "--sample-period", "20ms"]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    assert!(text.contains("sampled at T = 0.02 s: UNSTABLE") && text.contains("K_i boundary of the PI law at K_p = 0.5 (sampled loop, T = 0.02 s)"), "{text}");
+    // without --sample-period nothing sampled is printed
+    let t = run(&["sagittal", "stability", "--kc", "2", "--scan-points", "20"]);
+    assert!(!String::from_utf8_lossy(&t.stdout).contains("sampled"));
+}
+
+#[test]
+fn runs_report_the_sampled_verdict_next_to_the_continuous_one() {
+    // K_i = 0.575/s at K_p = 0.5: continuously stable, unstable at 50 Hz, stable at 500 Hz
+    let base = ["sagittal", "run", "--controllers", "pi", "--ki", "0.575/s", "--duration", "5s", "--format", "json"];
+    let o = run(&base);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = &json(&o)[0];
+    assert_eq!((r["linear_stable"].as_bool(), r["sampled_stable"].as_bool()), (Some(true), Some(false)), "{r}");
+    assert!(r["sampled_spectral_radius"].as_f64().unwrap() > 1.0);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("sampled every 0.02 s it is not"));
+    let o = run(&[&base[..], &["--sample-period", "2ms"]].concat());
+    let r = &json(&o)[0];
+    assert_eq!(r["sampled_stable"].as_bool(), Some(true), "{r}");
+    assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t = run(&["sagittal", "run", "--controllers", "pi", "--ki", "0.575/s", "--duration", "5s"]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    assert!(text.contains("sampled loop") && text.contains("stable      UNSTABLE"), "{text}");
+}
+
 #[test]
 fn bad_input_exits_2_with_a_message() {
     for args in [
@@ -258,6 +345,9 @@ fn bad_input_exits_2_with_a_message() {
         &["sagittal", "run", "--v0", "0m/s"],
         &["sagittal", "run", "--plot", "x.pdf"],
         &["sagittal", "run", "--observer-r", "0.1"],
+        &["sagittal", "stability", "--sample-period", "0s"],
+        &["sagittal", "stability", "--sample-period", "20"],
+        &["sagittal", "stability", "--sample-period", "-20ms"],
     ] {
         let o = run(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
