@@ -150,6 +150,7 @@ fn as_the_period_shrinks_the_sampled_rates_tend_to_the_continuous_eigenvalues() 
         ("PI 0.5, 0.1/s", &cont_pi, Box::new(|t: f64| analyse_pi(&m, &eq, 0.5, 0.1, t).unwrap())),
     ] {
         let errs: Vec<f64> = [4e-4, 2e-4, 1e-4].iter().map(|&t| rate_error(&f(t).rates, cont)).collect();
+        eprintln!("{name}: relative rate errors at T = 0.4, 0.2, 0.1 ms: {errs:?}");
         for w in errs.windows(2) {
             let ratio = w[1] / w[0];
             assert!((0.45..0.55).contains(&ratio), "{name}: not first order, errors {errs:?}");

@@ -21,8 +21,9 @@
 //! are inactive in a neighbourhood of the equilibrium (u_δe = 0 lies strictly inside ±u_max,
 //! and the integral is frozen only while the output is saturated), so they do not change
 //! the local verdict; they do bound the motion far from it. The law is continuous here;
-//! the simulated controller samples it (50 Hz by default), which the linearisation ignores,
-//! as [`super::closed_loop`] does for the memoryless laws. K_i must be positive: with K_i = 0
+//! the simulated controller samples it (50 Hz by default), which this linearisation ignores,
+//! as [`super::closed_loop`] does for the memoryless laws; [`super::sampled`] linearises the
+//! sampled loop exactly. K_i must be positive: with K_i = 0
 //! the integrator does not feed back and adds an eigenvalue 0 (analyse the P law instead).
 
 use nalgebra::{SMatrix, SVector};
