@@ -11,6 +11,20 @@ pub mod xy;
 
 use std::path::Path;
 
+use plotters::style::RGBColor;
+
+/// Line colours of every chart: the Okabe–Ito colour-blind-safe set, with grey last.
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(150, 150, 150),
+];
+
 use crate::error::{CliError, CliResult};
 
 /// Check that `path` names an output format this build can write (by extension, any case):

@@ -24,17 +24,6 @@ pub struct Panel {
     pub curves: Vec<Curve>,
 }
 
-const COLORS: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-    RGBColor(150, 150, 150),
-];
-
 fn thin(p: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let p: Vec<(f64, f64)> = p.iter().copied().filter(|q| q.0.is_finite() && q.1.is_finite()).collect();
     if p.len() <= MAX_POINTS {
@@ -106,7 +95,7 @@ where
             .draw()
             .map_err(|x| e(&x))?;
         for (i, c) in panel.curves.iter().enumerate() {
-            let col = COLORS[i % COLORS.len()];
+            let col = super::PALETTE[i % super::PALETTE.len()];
             // width 1: plotters joins thicker polylines with mitres, which shoot far past
             // the data at the sharp corners of a noisy signal
             chart

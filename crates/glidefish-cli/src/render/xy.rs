@@ -12,17 +12,6 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-const COLORS: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-    RGBColor(240, 228, 66),
-];
-
 fn padded(lo: f64, hi: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (0.0, 1.0);
@@ -110,7 +99,7 @@ where
         .draw()
         .map_err(|x| e(&x))?;
     for (i, s) in series.iter().enumerate() {
-        let c = COLORS[i % COLORS.len()];
+        let c = super::PALETTE[i % super::PALETTE.len()];
         let p: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
         chart
             .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
