@@ -271,7 +271,8 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
             }
             panels.push(Panel { y_label: y.clone(), series: series_against(&recs, &keys, xi, y) });
         }
-        let title = format!("{vehicle}: steady {kind}s, {} against {x}", ys.join(", "));
+        let names: Vec<String> = ys.iter().map(|y| crate::render::split_unit(y).0).collect();
+        let title = format!("{vehicle}: steady {kind}s, {} against {}", names.join(", "), crate::render::split_unit(&x).0);
         stacked_charts(p, &title, &x, &panels).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
     Ok(Counts { points: recs.len(), failures })
@@ -286,7 +287,10 @@ fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str) -> Vec<Ser
             .iter()
             .enumerate()
             .filter(|(i, _)| *i != xi)
-            .map(|(_, k)| format!("{k} = {}", super::steady::round(value_of(r, k).unwrap_or(f64::NAN))))
+            .map(|(_, k)| {
+                let (name, unit) = crate::render::split_unit(k);
+                format!("{name} = {} {unit}", super::steady::round(value_of(r, k).unwrap_or(f64::NAN))).trim_end().to_string()
+            })
             .collect();
         let label = label.join(", ");
         let pt = (value_of(r, keys[xi]).unwrap_or(f64::NAN), value_of(r, y).unwrap_or(f64::NAN));

@@ -66,7 +66,7 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
             let t = match fx {
                 None => vc.clone(),
                 Some(k) => {
-                    let (name, unit) = split_unit(&axes[k].0);
+                    let (name, unit) = super::split_unit(&axes[k].0);
                     let slice = format!("slice {name} = {:.4} {unit}", axes[k].1[mid[k]]);
                     // several value columns: say which one each row of slices shows
                     if value_cols.len() > 1 {
@@ -79,7 +79,7 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
             panels.push((
                 vi,
                 fx,
-                Panel { title: t, xl: pretty(&axes[xa].0), yl: pretty(&axes[ya].0), xs: axes[xa].1.clone(), ys: axes[ya].1.clone(), values: vec![f64::NAN; lens[xa] * lens[ya]] },
+                Panel { title: t, xl: super::axis_label(&axes[xa].0), yl: super::axis_label(&axes[ya].0), xs: axes[xa].1.clone(), ys: axes[ya].1.clone(), values: vec![f64::NAN; lens[xa] * lens[ya]] },
             ));
         }
     }
@@ -114,33 +114,6 @@ pub fn check_path(out: &Path) -> Result<(), String> {
     match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("svg") | Some("png") => Ok(()),
         _ => Err(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", out.display())),
-    }
-}
-
-/// A column name `NAME_UNIT` (`phi_deg`, `v1_m_s`) as its symbol and unit: ("φ", "deg").
-fn split_unit(col: &str) -> (String, String) {
-    const UNITS: [(&str, &str); 6] = [("_rad_s", "rad/s"), ("_m_s", "m/s"), ("_deg", "deg"), ("_kg", "kg"), ("_s", "s"), ("_m", "m")];
-    let (name, unit) = UNITS
-        .iter()
-        .find_map(|(suffix, unit)| col.strip_suffix(suffix).map(|n| (n, *unit)))
-        .unwrap_or((col, ""));
-    let symbol = match name {
-        "phi" => "φ".to_string(),
-        "theta" => "θ".to_string(),
-        "psi" => "ψ".to_string(),
-        "alpha" => "α".to_string(),
-        "beta" => "β".to_string(),
-        n if n.starts_with('w') && n.len() == 2 => format!("ω{}", &n[1..]),
-        n => n.to_string(),
-    };
-    (symbol, unit.to_string())
-}
-
-/// An axis label with its unit: `phi_deg` → `φ (deg)`.
-fn pretty(col: &str) -> String {
-    match split_unit(col) {
-        (name, unit) if unit.is_empty() => name,
-        (name, unit) => format!("{name} ({unit})"),
     }
 }
 

@@ -27,6 +27,48 @@ pub const PALETTE: [RGBColor; 8] = [
 
 use crate::error::{CliError, CliResult};
 
+/// A column name `NAME_UNIT` (`phi_deg`, `v1_m_s`, `curvature_per_m`) as its symbol and unit:
+/// ("φ", "deg"). A name without a known unit suffix comes back whole, with an empty unit.
+pub fn split_unit(col: &str) -> (String, String) {
+    // longest suffixes first
+    const UNITS: [(&str, &str); 11] = [
+        ("_rad_s", "rad/s"),
+        ("_per_m", "1/m"),
+        ("_kg_m", "kg·m"),
+        ("_m_s", "m/s"),
+        ("_deg", "deg"),
+        ("_rad", "rad"),
+        ("_kg", "kg"),
+        ("_cm", "cm"),
+        ("_s", "s"),
+        ("_m", "m"),
+        ("_g", "g"),
+    ];
+    let (name, unit) = UNITS.iter().find_map(|(suffix, unit)| col.strip_suffix(suffix).map(|n| (n, *unit))).unwrap_or((col, ""));
+    let symbol = match name {
+        "phi" => "φ".to_string(),
+        "theta" => "θ".to_string(),
+        "psi" => "ψ".to_string(),
+        "alpha" => "α".to_string(),
+        "beta" => "β".to_string(),
+        "tail" | "delta" => "tail angle δ".to_string(),
+        "curvature" => "curvature κ".to_string(),
+        "torsion" => "torsion τ".to_string(),
+        n if n.starts_with('w') && n.len() == 2 => format!("ω{}", &n[1..]),
+        n => n.to_string(),
+    };
+    (symbol, unit.to_string())
+}
+
+/// An axis label with its unit: `phi_deg` → `φ (deg)`, `R_m` → `R (m)`; a label that is
+/// already written for people (no unit suffix) is kept as it is.
+pub fn axis_label(col: &str) -> String {
+    match split_unit(col) {
+        (name, unit) if unit.is_empty() => name,
+        (name, unit) => format!("{name} ({unit})"),
+    }
+}
+
 /// Check that `path` names an output format this build can write (by extension, any case):
 /// .csv always, .parquet with the `parquet` feature. Called before any work is done, so that
 /// a bad name costs nothing and writes nothing.

@@ -92,8 +92,8 @@ where
         .map_err(|x| e(&x))?;
     chart
         .configure_mesh()
-        .x_desc(xl)
-        .y_desc(yl)
+        .x_desc(super::axis_label(xl))
+        .y_desc(super::axis_label(yl))
         .label_style(("sans-serif", 16))
         .axis_desc_style(("sans-serif", 18))
         .draw()
