@@ -110,7 +110,9 @@ fn sweep_writes_every_point_and_a_plot() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(text.lines().count(), 1 + 49);
-    assert!(std::fs::read_to_string(&svg).unwrap().contains("R_m"));
+    // the chart labels its axes with symbol and unit
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.contains("R (m)") && svg_text.contains("tail angle δ (deg)"), "axis labels missing");
     let o = run(&["sweep", "glide", "--m0", "10g..50g:20g", "--rp1", "0.3cm..0.7cm:3", "--format", "json"]);
     assert!(o.status.success());
     assert_eq!(json(&o).as_array().unwrap().len(), 9);
