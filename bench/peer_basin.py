@@ -151,16 +151,22 @@ def jax_ensemble(p, x0s):
     return verdicts, times, compile_s, run_s
 
 
-def compare(name, ref, verdicts, times):
+def compare(name, ref, verdicts, times, check_interval):
+    """Print how far the peer agrees with glidefish; True when it agrees.
+
+    The two integrators take different steps, so a start whose state grazes the band's edge
+    can come out differently; we ask for 97 % equal verdicts, and for 95 % of the shared
+    convergence times to agree to one check interval."""
     agree = sum(r["converged"] == v for r, v in zip(ref, verdicts))
-    dts = [abs(r["time_s"] - t) for r, v, t in zip(ref, verdicts, times) if r["converged"] and v]
+    dts = np.array([abs(r["time_s"] - t) for r, v, t in zip(ref, verdicts, times) if r["converged"] and v])
     line = f"{name}: verdicts agree on {agree}/{len(verdicts)}"
-    if dts:
-        dts = np.array(dts)
+    within = 1.0
+    if dts.size:
+        within = float(np.mean(dts <= check_interval * (1 + 1e-9)))
         line += (f"; |convergence-time difference| median {np.median(dts):.2f} s, "
-                 f"{np.mean(dts <= 0.1 + 1e-9) * 100:.0f}% within one check interval, max {dts.max():.1f} s")
+                 f"{within * 100:.0f}% within one check interval, max {dts.max():.1f} s")
     print(line)
-    return agree
+    return agree >= 0.97 * len(verdicts) and within >= 0.95
 
 
 def main():
@@ -183,9 +189,7 @@ def main():
           f"rtol {p['rtol']:g}, atol {p['atol']:g}")
     print(f"glidefish (Rust DOPRI5, 1 thread): {ours * 1e3:8.3f} ms per trajectory (best of {p['repeats']}); "
           f"{conv}/{a.n} converged; {p['steps'] / a.n:.0f} steps and {p['evaluations'] / a.n:.0f} field "
-          f"evaluations per trajectory; one evaluation {p['field_eval_s'] * 1e9:.0f} ns in a tight loop "
-          f"(with that figure the time outside the evaluations would be {p['integrator_overhead'] * 100:.0f}% of the "
-          f"time in them; a rough upper bound: the field costs more in place — use perf for the split)")
+          f"evaluations per trajectory")
 
     rhs = make_rhs(p)
     ns = a.n if a.scipy_n is None else min(a.scipy_n, a.n)
@@ -195,9 +199,9 @@ def main():
     per = (time.perf_counter() - t0) / ns
     print(f"scipy RK45 (same rule, early stop):  {per * 1e3:8.3f} ms per trajectory over {ns}; "
           f"{sum(c for c, _ in res)}/{ns} converged")
-    ok = compare("  scipy vs glidefish", runs[:ns], [c for c, _ in res], [t for _, t in res])
+    ok = compare("  scipy vs glidefish", runs[:ns], [c for c, _ in res], [t for _, t in res], p["check_interval_s"])
     print(f"  speed-up over scipy: {per / ours:.0f}x per trajectory")
-    failed = ok < 0.97 * ns
+    failed = not ok
 
     if not a.no_jax:
         try:
@@ -209,11 +213,12 @@ def main():
             v, t, comp, run = jax_ensemble(p, x0s)
             print(f"jax.vmap + diffrax Dopri5 (CPU, all {a.n} to {p['max_time_s']:g} s): {run / a.n * 1e3:8.3f} ms per "
                   f"trajectory ({run:.2f} s for the ensemble; jit compile {comp:.1f} s excluded); {sum(v)}/{a.n} converged")
-            ok = compare("  diffrax vs glidefish", runs, v, t)
+            ok = compare("  diffrax vs glidefish", runs, v, t, p["check_interval_s"])
             print(f"  speed-up over diffrax: {run / a.n / ours:.0f}x per trajectory")
-            failed = failed or ok < 0.97 * a.n
+            failed = failed or not ok
     if failed:
-        sys.exit("the verdicts disagree on more than 3% of the starts: the models or rules differ")
+        sys.exit("the peers disagree with glidefish (verdicts on more than 3% of the starts, or convergence "
+                 "times on more than 5%): the models or rules differ")
 
 
 if __name__ == "__main__":

@@ -2,15 +2,15 @@
 //! uniformly, as `glidefish basin --random N --seed S`) in the (φ, θ, v1) box of Fig 5.2,
 //! each simulated with the basin convergence rule of [`glidefish::ensemble::basin`] on one
 //! thread. Prints JSON with the model's parameters, the target spiral, the rule, the initial
-//! states, every outcome, the per-trajectory time, and the integrator's overhead: the time
-//! not spent in vector-field evaluations, relative to the time that is.
+//! states, every outcome and the per-trajectory time. (How the time divides between the
+//! vector field and the integrator is measured with a profiler: see bench/README.md.)
 //!
-//! `cargo run --release -p glidefish --example basin_timing -- [n] [seed] [repeats] [max_time_s] [field_reps]`
+//! `cargo run --release -p glidefish --example basin_timing -- [n] [seed] [repeats] [max_time_s]`
 
 use std::hint::black_box;
 use std::time::Instant;
 
-use glidefish::dynamics::{self, Controls, Model};
+use glidefish::dynamics::{Controls, Model};
 use glidefish::ensemble::basin::{self, BasinSpec, Band, Ending};
 use glidefish::ensemble::Sampling;
 use glidefish::equilibrium::newton::NewtonOptions;
@@ -73,25 +73,6 @@ fn main() {
     let evaluations: u64 = outcomes.iter().map(|o| o.evaluations).sum();
     let steps: u64 = outcomes.iter().map(|o| o.steps).sum();
 
-    // the cost of one vector-field evaluation, at the states the ensemble visits
-    let states: Vec<_> = outcomes
-        .iter()
-        .map(|o| {
-            let f = o.final_state;
-            dynamics::state_from_euler([0.0; 3], f[0], f[1], 0.0, [f[2], f[3], f[4]], [f[5], f[6], f[7]])
-        })
-        .collect();
-    let reps = (num(4, 20_000.0) as usize).max(1);
-    let t0 = Instant::now();
-    for _ in 0..reps {
-        for x in &states {
-            black_box(model.field(black_box(x), black_box(&u)));
-        }
-    }
-    let t_field = t0.elapsed().as_secs_f64() / (reps * states.len()) as f64;
-    let t_in_field = evaluations as f64 * t_field;
-    let overhead = (best - t_in_field) / t_in_field;
-
     let rows: Vec<String> = outcomes
         .iter()
         .zip(&starts)
@@ -114,7 +95,7 @@ fn main() {
          \"hydro\": {{\"k_d0\": {:e}, \"k_d_alpha\": {:e}, \"k_d_delta\": {:e}, \"k_s_beta\": {:e}, \"k_s_delta\": {:e}, \"k_l0\": {:e}, \"k_l_alpha\": {:e}, \"k_mr_beta\": {:e}, \"k_m0\": {:e}, \"k_mp_alpha\": {:e}, \"k_my_beta\": {:e}, \"k_my_delta\": {:e}, \"k_q\": {}}},\n \
          \"controls\": [{:e}, {:e}, {:e}],\n \"target\": {}, \"band\": [{:e}, {:e}, {:e}], \"dwell_s\": {:e}, \"max_time_s\": {:e}, \"check_interval_s\": {:e}, \"rtol\": {:e}, \"atol\": {:e},\n \
          \"n\": {n}, \"seed\": {seed}, \"repeats\": {repeats}, \"total_s\": {best:e}, \"per_trajectory_s\": {:e}, \"steps\": {steps}, \"evaluations\": {evaluations},\n \
-         \"field_eval_s\": {t_field:e}, \"integrator_overhead\": {overhead:e},\n \"runs\": [\n  {}\n ]}}",
+         \"runs\": [\n  {}\n ]}}",
         list(&m.m), list(&m.j), m.movable, list(&m.rp_fixed), list(&m.mw_rw), m.g,
         h.k_d0, h.k_d_alpha, h.k_d_delta, h.k_s_beta, h.k_s_delta, h.k_l0, h.k_l_alpha, h.k_mr_beta, h.k_m0, h.k_mp_alpha, h.k_my_beta, h.k_my_delta, list(&h.k_q),
         u.m0, u.r_p1, u.tail,

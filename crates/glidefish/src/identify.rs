@@ -991,7 +991,7 @@ pub fn fit(problem: &Problem, initial: Option<&[f64]>, opts: &FitOptions) -> Res
     let initial_chi_square = chi2(&eval.residuals);
     let mut f = initial_chi_square;
     let mut d = DVector::<f64>::zeros(n);
-    let mut mu = 0.0;
+    let mut mu = 1e-3; // relative to D = diag(JᵀJ): dimensionless
     let mut nu = 2.0;
     let mut iterations = 0;
     let mut accepted = 0;
@@ -1002,9 +1002,6 @@ pub fn fit(problem: &Problem, initial: Option<&[f64]>, opts: &FitOptions) -> Res
         let g = jac.transpose() * &r;
         for c in 0..n {
             d[c] = d[c].max(a[(c, c)]);
-        }
-        if accepted == 0 && iterations == 0 {
-            mu = 1e-3; // relative to D = diag(JᵀJ): dimensionless
         }
         // rms residual below 1e-10 σ: the equilibria's own solve tolerance is the floor
         if f <= 1e-20 * m as f64 {

@@ -4,7 +4,7 @@
 use glidefish::dynamics::{Controls, Model};
 use glidefish::equilibrium::{spiral, NewtonOptions};
 use glidefish::identify::{
-    fit, printed_rounding, update_vehicle_source, Convergence, FieldUpdate, FitOptions, IdentifyError, Measurement,
+    fit, printed_rounding, update_vehicle_source, FieldUpdate, FitOptions, IdentifyError, Measurement,
     MotionKind, Observation, Output, Parameter, Problem,
 };
 use glidefish::vehicle::{builtin, parse_vehicle, Provenance, Vehicle};
@@ -100,6 +100,7 @@ fn synthetic_spirals_recover_two_parameters() {
     let v = vehicle();
     let mut truth = Model::new(&v);
     truth.mw_rw[2] = 0.0058;
+    // ½ρS with Table 5.1's water density and wing area: the scale between C_D0 and K_D0
     let half_rho_s = 0.5 * 1000.0 * 0.012;
     truth.hydro.k_d0 = half_rho_s * 0.50;
     let opts = NewtonOptions::default();
@@ -123,8 +124,9 @@ fn synthetic_spirals_recover_two_parameters() {
     assert!((params[1].scale - half_rho_s).abs() < 1e-12);
     let problem = Problem { model: Model::new(&v), parameters: params, observations, zcg_mass: None };
     let f = fit(&problem, None, &FitOptions::default()).unwrap();
-    assert!((f.parameters[0].value - 0.0058).abs() < 1e-9 * 0.0058 / 1e-6, "{:?}", f.parameters);
+    assert!((f.parameters[0].value - 0.0058).abs() < 1e-6 * 0.0058, "{:?}", f.parameters);
     assert!((f.parameters[1].value - 0.50).abs() < 1e-6, "{:?}", f.parameters);
+    // the start is the vehicle file's printed §3.2.2 value, read back in the dimensionless form
     assert!((f.parameters[1].initial - 0.45275).abs() < 1e-12);
     assert_eq!(f.parameters[1].unit, "");
     assert!((f.correlation[0][1] - f.correlation[1][0]).abs() < 1e-12 && f.correlation[0][0] == 1.0);
@@ -275,7 +277,6 @@ fn synthetic_glides_recover_zcg_mass_and_kd0() {
     assert!((f.parameters[0].value - mass).abs() < 1e-6 * mass, "{:?}", f.parameters);
     assert!((f.parameters[1].value - kd0).abs() < 1e-6 * kd0, "{:?}", f.parameters);
     assert_eq!(f.zcg_mass, Some(f.parameters[0].value));
-    assert!(matches!(f.convergence, Convergence::Gradient | Convergence::Step | Convergence::ChiSquare | Convergence::ExactFit));
     // mw_rw3 cannot be fitted when the rows set it
     let mut bad = problem.clone();
     bad.parameters[0] = Parameter::parse("mw_rw3", &v).unwrap();

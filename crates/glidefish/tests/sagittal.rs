@@ -72,8 +72,10 @@ fn nondimensional_model_agrees_with_the_dimensional_one() {
             assert!((back[i] - z[i]).abs() < 1e-14);
         }
     }
-    // the scales themselves
-    assert!((s.t_s - 10.0 / (s.k_de * eq.x[0])).abs() < 1e-12);
+    // the slow time scale is the speed's own: ∂V̇/∂V at the equilibrium is −2 K_De V_e / m
+    // = −2 / T_s (lift, weight and, at u_δ = 0, the control force do not depend on V there)
+    let (a, _) = m.linearise(&eq.x, 0.0);
+    assert!((a[(0, 0)] + 2.0 / s.t_s).abs() < 1e-12 * a[(0, 0)].abs(), "∂V̇/∂V = {}, −2/T_s = {}", a[(0, 0)], -2.0 / s.t_s);
     assert!(s.mu == s.eps2 && s.eps1 < s.eps2, "eps1 {} eps2 {}", s.eps1, s.eps2);
 }
 
@@ -90,8 +92,8 @@ fn printed_jacobian_632_equals_the_ad_jacobian() {
             for i in 0..4 {
                 for j in 0..4 {
                     // the printed entries are exact derivatives at the equilibrium: agreement
-                    // to rounding (entries are up to ~230, so 1e-12 relative to the largest)
-                    assert!((ad[(i, j)] - pr[(i, j)]).abs() < 1e-12 * 231.0, "K_Fδ {k_fd}, K_C {k_c}, a{}{}: AD {} printed {}", i + 1, j + 1, ad[(i, j)], pr[(i, j)]);
+                    // to rounding, 1e-12 relative to the largest entry
+                    assert!((ad[(i, j)] - pr[(i, j)]).abs() < 1e-12 * pr.amax(), "K_Fδ {k_fd}, K_C {k_c}, a{}{}: AD {} printed {}", i + 1, j + 1, ad[(i, j)], pr[(i, j)]);
                 }
             }
         }

@@ -150,7 +150,7 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     let comps = guess_components();
     let axes = parse_vary(&a.vary, &comps)?;
     if let Some(p) = &a.plot {
-        crate::render::heatmap::check_path(p).map_err(CliError::bad)?;
+        crate::render::check_figure_path(p)?;
     }
     let idx: Vec<usize> = axes.iter().map(|(ax, _, _)| comps.iter().position(|c| c.0 == ax.name).unwrap()).collect();
     let grid = Sampling::Grid(axes.iter().map(|(ax, _, _)| ax.clone()).collect());
@@ -333,7 +333,7 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         if a.random.is_some() {
             return Err(CliError::bad("--plot: heat maps need a grid; drop --random"));
         }
-        crate::render::heatmap::check_path(p).map_err(CliError::bad)?;
+        crate::render::check_figure_path(p)?;
     }
     let max_time = quantity("--max-time", &a.max_time, Dimension::Time)?;
     let dwell = quantity("--dwell", &a.dwell, Dimension::Time)?;

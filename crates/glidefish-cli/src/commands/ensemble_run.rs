@@ -60,20 +60,10 @@ fn sibling(out: &Path, suffix: &str) -> PathBuf {
     dir.join(format!(".{name}.{suffix}"))
 }
 
-fn fnv(s: &str) -> String {
-    let mut h: u64 = 0xcbf29ce484222325;
-    for b in s.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x100000001b3);
-    }
-    format!("{h:016x}")
-}
-
 fn write_checkpoint(path: &Path, fingerprint: &str, rows: u64, bytes: u64) -> CliResult {
     let text = format!(
-        "{{\"fingerprint\": {}, \"fingerprint_hash\": \"{}\", \"rows\": {rows}, \"bytes\": {bytes}}}\n",
-        serde_json::to_string(fingerprint).unwrap_or_default(),
-        fnv(fingerprint)
+        "{{\"fingerprint\": {}, \"rows\": {rows}, \"bytes\": {bytes}}}\n",
+        serde_json::to_string(fingerprint).unwrap_or_default()
     );
     crate::render::write_atomic(path, text.as_bytes())
 }
@@ -108,16 +98,8 @@ where
     F: Fn(u64) -> String + Sync + Send,
     G: FnOnce(&Path) -> CliResult,
 {
+    crate::render::check_output_path(&a.out)?;
     let ext = a.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    if ext != "csv" && ext != "parquet" {
-        return Err(CliError::bad(format!("--out {}: unsupported extension '.{ext}' (accepted: .csv, .parquet)", a.out.display())));
-    }
-    if ext == "parquet" && !cfg!(feature = "parquet") {
-        return Err(CliError::bad(format!(
-            "--out {}: Parquet output needs the `parquet` feature: cargo build --release -p glidefish-cli --features parquet",
-            a.out.display()
-        )));
-    }
     if a.block == 0 {
         return Err(CliError::bad("--block: must be at least 1"));
     }

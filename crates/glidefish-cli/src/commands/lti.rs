@@ -12,7 +12,7 @@ use nalgebra::{Complex, DMatrix};
 use serde_json::{Map, Value};
 
 use crate::error::{CliError, CliResult};
-use crate::render::record::error_json;
+use crate::render::record::{error_json, json_num};
 
 #[derive(Debug, Subcommand)]
 pub enum LtiCmd {
@@ -170,14 +170,6 @@ fn gain_key(mode: Mode) -> &'static str {
     match mode {
         Mode::Control => "K",
         Mode::Filter => "H",
-    }
-}
-
-fn json_num(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:?}")
-    } else {
-        "null".into()
     }
 }
 

@@ -1003,12 +1003,13 @@ fn table_5_2(dir: &Path) -> CliResult<Table> {
                 let st = sp.stability(&model);
                 let min_re = |ev: &[nalgebra::Complex<f64>]| ev.iter().map(|z| z.re).fold(f64::INFINITY, f64::min);
                 stability = Some((st.stable, st.spectral_abscissa, min_re(&st.eigenvalues), st.slowest_time_constant));
-                match sp.stability_as_printed(&model) {
+                let as_printed = sp.stability_as_printed(&model);
+                match &as_printed {
                     Ok(p) => printed = Some((p.stable, p.spectral_abscissa, min_re(&p.eigenvalues))),
                     Err(e) => t.failures.push(format!("{}g {}cm {}deg, recipe (5.24): {e}", m0 * 1e3, rp * 1e2, delta / DEG)),
                 }
                 if (m0 - 0.025).abs() < 1e-9 && (rp - 0.003).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9 {
-                    let p = sp.stability_as_printed(&model).map(|p| eigen_list(&p.eigenvalues)).unwrap_or_else(|e| e.to_string());
+                    let p = as_printed.as_ref().map(|p| eigen_list(&p.eigenvalues)).unwrap_or_else(|e| e.to_string());
                     t.notes.push(format!(
                         "Eigenvalues at (25 g, 0.3 cm, 45°): §5.2.3 quotes −6.69, −2.09, −0.91±5.02i, −0.42±0.090i (recipe 5.24); the recipe here gives {p}; the true linearisation (8 states) gives {}.",
                         eigen_list(&st.eigenvalues)

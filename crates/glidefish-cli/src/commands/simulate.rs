@@ -188,7 +188,7 @@ fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
 pub fn run(a: SimulateArgs) -> CliResult {
     let run = resolve_run(&a)?;
     if let Some(p) = run.out.as_deref().filter(|p| p.as_os_str() != "-") {
-        render::check_trajectory_path(p)?;
+        render::check_output_path(p)?;
     }
     let sim = Simulator::new(&run.vehicle);
     let traj = sim

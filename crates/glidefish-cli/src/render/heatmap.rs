@@ -109,14 +109,6 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
     draw(out, title, value_label, &ps)
 }
 
-/// Check, before any work, that a heat map can be written to `out` (.svg or .png).
-pub fn check_path(out: &Path) -> Result<(), String> {
-    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("svg") | Some("png") => Ok(()),
-        _ => Err(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", out.display())),
-    }
-}
-
 fn draw(out: &Path, title: &str, value_label: &str, panels: &[Panel]) -> Result<(), String> {
     super::plot::ensure_font()?;
     let n = panels.len();

@@ -27,6 +27,14 @@ pub const PALETTE: [RGBColor; 8] = [
 
 use crate::error::{CliError, CliResult};
 
+/// Check, before any work, that a figure can be written to `out` (.svg or .png, any case).
+pub fn check_figure_path(out: &Path) -> CliResult {
+    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("svg") | Some("png") => Ok(()),
+        _ => Err(CliError::bad(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", out.display()))),
+    }
+}
+
 /// A column name `NAME_UNIT` (`phi_deg`, `v1_m_s`, `curvature_per_m`) as its symbol and unit:
 /// ("φ", "deg"). A name without a known unit suffix comes back whole, with an empty unit.
 pub fn split_unit(col: &str) -> (String, String) {
@@ -72,7 +80,7 @@ pub fn axis_label(col: &str) -> String {
 /// Check that `path` names an output format this build can write (by extension, any case):
 /// .csv always, .parquet with the `parquet` feature. Called before any work is done, so that
 /// a bad name costs nothing and writes nothing.
-pub fn check_trajectory_path(path: &Path) -> CliResult {
+pub fn check_output_path(path: &Path) -> CliResult {
     let ext = path.extension().map(|e| e.to_string_lossy());
     match ext.as_deref().map(str::to_ascii_lowercase).as_deref() {
         Some("csv") => Ok(()),
@@ -96,7 +104,7 @@ pub fn check_trajectory_path(path: &Path) -> CliResult {
 
 /// Write a trajectory to `path`, choosing the format by extension: .csv, .parquet (feature `parquet`).
 pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliResult {
-    check_trajectory_path(path)?;
+    check_output_path(path)?;
     #[cfg(feature = "parquet")]
     if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet")) {
         return parquet::write_trajectory(traj, path).map_err(CliError::failed);

@@ -408,21 +408,4 @@ mod tests {
         let (names, cols, groups) = read_back(&path);
         assert_eq!((names, cols, groups), (vec!["a_m".to_string()], vec![vec![]], vec![]));
     }
-
-    #[test]
-    #[ignore]
-    fn tmp_memory_probe() {
-        let n: usize = std::env::var("PQ_ROWS").unwrap().parse().unwrap();
-        let path = std::env::temp_dir().join("pq-mem-probe.parquet");
-        let cols: Vec<String> = (0..29).map(|j| format!("c{j}")).collect();
-        let names: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
-        let mut sink = ParquetSink::create(&path, &names, 65_536).unwrap();
-        let mut row = [0.0; 29];
-        for k in 0..n {
-            for (j, r) in row.iter_mut().enumerate() { *r = (k as f64 * 1e-3 + j as f64).sin(); }
-            sink.write_row(&row).unwrap();
-        }
-        sink.finish().unwrap();
-        eprintln!("size {}", std::fs::metadata(&path).unwrap().len());
-    }
 }

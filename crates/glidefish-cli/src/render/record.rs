@@ -62,7 +62,8 @@ impl Record {
     }
 }
 
-fn json_num(v: f64) -> String {
+/// A number as JSON: its shortest round-trip form, or `null` when not finite.
+pub fn json_num(v: f64) -> String {
     if v.is_finite() {
         format!("{v:?}")
     } else {

@@ -85,18 +85,27 @@ pub struct BasinOutcome {
     pub evaluations: u64,
 }
 
+/// Roll and pitch of a full state, from the third row of its rotation matrix (R³ᵀ = Rᵀk, the
+/// same numbers as [`frames::euler_from_rotation`] without forming R or the heading).
+fn roll_pitch(x: &State) -> (f64, f64) {
+    let k = frames::gravity_direction_body([x[3], x[4], x[5], x[6]]);
+    (k[1].atan2(k[2]), -k[0].clamp(-1.0, 1.0).asin())
+}
+
 /// The reduced state (φ, θ, v, ω) of a full state.
 pub fn reduced(x: &State) -> [f64; 8] {
-    let r = frames::rotation_from_quaternion([x[3], x[4], x[5], x[6]]);
-    let (phi, theta, _) = frames::euler_from_rotation(&r);
+    let (phi, theta) = roll_pitch(x);
     [phi, theta, x[7], x[8], x[9], x[10], x[11], x[12]]
 }
 
-fn in_band(s: &[f64; 8], t: &[f64; 8], b: &Band) -> bool {
-    wrap_angle(s[0] - t[0]).abs() <= b.angle
-        && (s[1] - t[1]).abs() <= b.angle
-        && (2..5).all(|i| (s[i] - t[i]).abs() <= b.speed)
-        && (5..8).all(|i| (s[i] - t[i]).abs() <= b.rate)
+/// Is the full state `x` in the band around `t`? The velocities and rates are tested first,
+/// so that the trigonometry of the attitude is paid only near the target.
+fn in_band(x: &State, t: &[f64; 8], b: &Band) -> bool {
+    if !((0..3).all(|i| (x[7 + i] - t[2 + i]).abs() <= b.speed) && (0..3).all(|i| (x[10 + i] - t[5 + i]).abs() <= b.rate)) {
+        return false;
+    }
+    let (phi, theta) = roll_pitch(x);
+    wrap_angle(phi - t[0]).abs() <= b.angle && (theta - t[1]).abs() <= b.angle
 }
 
 /// Simulate from the initial attitude (φ, θ, ψ), body velocity and rate.
@@ -116,17 +125,16 @@ pub fn run(spec: &BasinSpec, phi: f64, theta: f64, psi: f64, v: [f64; 3], w: [f6
         while (k as f64) * spec.check_interval <= s.t() {
             let tc = k as f64 * spec.check_interval;
             let y = if tc >= s.t() { *s.y() } else { s.dense(tc) };
-            let r = reduced(&y);
-            if in_band(&r, &spec.target, &spec.band) {
+            if in_band(&y, &spec.target, &spec.band) {
                 let t0 = *entered.get_or_insert(tc);
                 if tc - t0 >= spec.dwell {
-                    return BasinOutcome { ending: Ending::Converged, time: t0, final_time: tc, final_state: r, steps: s.stats.accepted, evaluations: s.stats.evaluations };
+                    return BasinOutcome { ending: Ending::Converged, time: t0, final_time: tc, final_state: reduced(&y), steps: s.stats.accepted, evaluations: s.stats.evaluations };
                 }
             } else {
                 entered = None;
             }
             if tc >= spec.max_time {
-                return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: tc, final_state: r, steps: s.stats.accepted, evaluations: s.stats.evaluations };
+                return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: tc, final_state: reduced(&y), steps: s.stats.accepted, evaluations: s.stats.evaluations };
             }
             k += 1;
         }

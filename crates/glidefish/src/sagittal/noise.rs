@@ -15,10 +15,7 @@ impl GaussianNoise {
     /// A generator of N(0, σ²) samples from `seed` (any value; 0 is remapped).
     pub fn new(seed: u64, sigma: f64) -> Self {
         // splitmix64 of the seed, so that nearby seeds give unrelated streams and 0 is valid.
-        let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
+        let z = crate::ensemble::splitmix64(seed);
         GaussianNoise { state: if z == 0 { 0x2545_F491_4F6C_DD1D } else { z }, sigma, spare: None }
     }
 

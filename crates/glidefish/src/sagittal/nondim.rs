@@ -45,8 +45,7 @@ impl Scaling {
     pub fn new(model: &SagittalModel, eq: &Equilibrium) -> Self {
         let p = model.p;
         let (v_e, theta_ge, alpha_e) = (eq.x[0], eq.x[1], eq.x[2]);
-        let k_de = p.k_d0 + p.k_d * alpha_e * alpha_e;
-        let k_le = p.k_l0 + p.k_l * alpha_e;
+        let (k_de, k_le) = (eq.k_de, eq.k_le);
         let t_s = p.m / (k_de * v_e);
         let eps1 = p.k_q / (p.k_m * t_s);
         let eps2 = -p.j2 / (p.k_q * v_e * v_e * t_s);

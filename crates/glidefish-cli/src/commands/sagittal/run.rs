@@ -285,10 +285,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
     }
     s.validate().map_err(map_sagittal)?;
     if let Some(path) = &a.plot {
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        if !matches!(ext.as_deref(), Some("svg") | Some("png")) {
-            return Err(CliError::bad(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", path.display())));
-        }
+        crate::render::check_figure_path(path)?;
     }
     if let Some(path) = &a.csv {
         if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
