@@ -2,9 +2,10 @@
 //! (`../shared/reference/*.csv`) and observation files of `glidefish identify`.
 //!
 //! Lines starting with `#` and blank lines are comments; the first other line is the header;
-//! every data line must have as many cells as the header. Cells are trimmed; quoting is not
-//! supported (the files hold numbers and short labels). Every row keeps its 1-based line
-//! number, so that a message can name `file:line`.
+//! every data line must have as many cells as the header. Cells are trimmed; a cell may be
+//! double-quoted to hold commas (a quote inside doubled), as the commands write labels such as
+//! `PI (K_p = 0.5, K_i = 0.1 1/s)`. Every row keeps its 1-based line number, so that a
+//! message can name `file:line`.
 
 use std::path::{Path, PathBuf};
 
@@ -41,7 +42,7 @@ impl DataCsv {
             if line.is_empty() || line.starts_with('#') {
                 continue;
             }
-            let cells: Vec<String> = line.split(',').map(|c| c.trim().to_string()).collect();
+            let cells: Vec<String> = split_cells(line).into_iter().map(|c| c.trim().to_string()).collect();
             match header {
                 None => header = Some(cells),
                 Some(ref h) => {
@@ -93,6 +94,47 @@ impl DataCsv {
     pub fn text<'a>(&self, row: &'a (usize, Vec<String>), name: &str) -> CliResult<&'a str> {
         Ok(&row.1[self.col(name)?])
     }
+
+    /// Column `name` as numbers, NaN where a cell is not a finite number (results files,
+    /// where an empty or NaN cell means "not computed").
+    pub fn nums(&self, name: &str) -> CliResult<Vec<f64>> {
+        let c = self.col(name)?;
+        Ok(self.rows.iter().map(|r| parse_number(&r.1[c]).unwrap_or(f64::NAN)).collect())
+    }
+
+    /// Column `name` as text.
+    pub fn texts(&self, name: &str) -> CliResult<Vec<String>> {
+        let c = self.col(name)?;
+        Ok(self.rows.iter().map(|r| r.1[c].clone()).collect())
+    }
+
+    /// The index of the first row whose columns equal the values (to 1e-6).
+    pub fn find(&self, at: &[(&str, f64)]) -> CliResult<Option<usize>> {
+        let cols: Vec<(Vec<f64>, f64)> = at.iter().map(|(c, v)| self.nums(c).map(|n| (n, *v))).collect::<CliResult<_>>()?;
+        Ok((0..self.rows.len()).find(|&i| cols.iter().all(|(n, v)| (n[i] - v).abs() < 1e-6)))
+    }
+}
+
+/// The cells of one CSV line: commas separate, double quotes protect commas, `""` inside
+/// quotes is a quote.
+pub fn split_cells(line: &str) -> Vec<String> {
+    let mut cells = Vec::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    let mut cell = String::new();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                cell.push('"');
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => cells.push(std::mem::take(&mut cell)),
+            (c, _) => cell.push(c),
+        }
+    }
+    cells.push(cell);
+    cells
 }
 
 /// A finite decimal number (a Unicode minus sign is accepted).

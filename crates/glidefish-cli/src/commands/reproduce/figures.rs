@@ -13,6 +13,7 @@ use std::time::Instant;
 use clap::{Parser, ValueEnum};
 
 use crate::cli::{Cli, Command};
+use crate::commands::datafile::DataCsv;
 use crate::commands::sagittal::SagittalCmd;
 use crate::commands::sweep::SweepCmd;
 use crate::error::{CliError, CliResult};
@@ -248,67 +249,14 @@ fn run_sagittal(argv: &[String]) -> CliResult<String> {
 // ---------------------------------------------------------------------------------------
 // Reading a figure's CSV back for its caption
 
-/// A CSV as written by the commands (double-quoted cells may hold commas).
-struct Data {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
+/// A figure's own CSV, read back for its caption: a problem there is a failure of ours (exit 1),
+/// not bad input.
+fn read_data(path: &Path) -> CliResult<DataCsv> {
+    DataCsv::read_path(path).map_err(|e| CliError::failed(e.to_string()))
 }
 
-fn split_csv(line: &str) -> Vec<String> {
-    let mut cells = vec![String::new()];
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                chars.next();
-                if let Some(l) = cells.last_mut() {
-                    l.push('"');
-                }
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => cells.push(String::new()),
-            (c, _) => {
-                if let Some(l) = cells.last_mut() {
-                    l.push(c);
-                }
-            }
-        }
-    }
-    cells
-}
-
-impl Data {
-    fn parse(text: &str, what: &str) -> CliResult<Data> {
-        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-        let header = split_csv(lines.next().ok_or_else(|| CliError::failed(format!("{what}: empty CSV")))?);
-        let rows: Vec<Vec<String>> = lines.map(split_csv).collect();
-        if let Some(r) = rows.iter().find(|r| r.len() != header.len()) {
-            return Err(CliError::failed(format!("{what}: a row has {} cells, the header {}", r.len(), header.len())));
-        }
-        Ok(Data { header, rows })
-    }
-    fn read(path: &Path) -> CliResult<Data> {
-        let text = std::fs::read_to_string(path).map_err(|e| CliError::failed(format!("cannot read {}: {e}", path.display())))?;
-        Self::parse(&text, &path.display().to_string())
-    }
-    fn col(&self, name: &str) -> CliResult<usize> {
-        self.header.iter().position(|h| h == name).ok_or_else(|| CliError::failed(format!("no column {name} in the figure data")))
-    }
-    /// Column `name` as numbers (NaN where a cell is not a number).
-    fn nums(&self, name: &str) -> CliResult<Vec<f64>> {
-        let c = self.col(name)?;
-        Ok(self.rows.iter().map(|r| r[c].parse::<f64>().unwrap_or(f64::NAN)).collect())
-    }
-    fn texts(&self, name: &str) -> CliResult<Vec<String>> {
-        let c = self.col(name)?;
-        Ok(self.rows.iter().map(|r| r[c].clone()).collect())
-    }
-    /// The first row whose columns equal the values (to 1e-6).
-    fn find(&self, at: &[(&str, f64)]) -> CliResult<Option<usize>> {
-        let cols: Vec<(Vec<f64>, f64)> = at.iter().map(|(c, v)| self.nums(c).map(|n| (n, *v))).collect::<CliResult<_>>()?;
-        Ok((0..self.rows.len()).find(|&i| cols.iter().all(|(n, v)| (n[i] - v).abs() < 1e-6)))
-    }
+fn parse_data(text: &str, what: &str) -> CliResult<DataCsv> {
+    DataCsv::parse(text, Path::new(what)).map_err(|e| CliError::failed(e.to_string()))
 }
 
 fn percent(k: usize, n: usize) -> f64 {
@@ -370,7 +318,7 @@ fn figure(r: &Request, id: &'static str) -> CliResult<Entry> {
             }
             a.extend(argv(&["--method", "both", "--out", &path(&csv), "--plot", &path(&svg), "--fresh", "--quiet"]));
             run_ensemble(&a)?;
-            let d = Data::read(&r.dir.join(&csv))?;
+            let d = read_data(&r.dir.join(&csv))?;
             let (plain, damped) = (d.nums("plain_outcome")?, d.nums("damped_outcome")?);
             let n = plain.len();
             let hit = |v: &[f64]| v.iter().filter(|o| **o == 0.0).count();
@@ -431,7 +379,7 @@ fn figure(r: &Request, id: &'static str) -> CliResult<Entry> {
             }
             a.extend(argv(&["--max-time", "200s", "--out", &path(&csv), "--plot", &path(&svg), "--fresh", "--quiet"]));
             run_ensemble(&a)?;
-            let d = Data::read(&r.dir.join(&csv))?;
+            let d = read_data(&r.dir.join(&csv))?;
             let conv = d.nums("converged")?;
             let time = d.nums("time_s")?;
             let n = conv.len();
@@ -546,7 +494,7 @@ fn sweep_figure(r: &Request, id: &'static str, entry: impl Fn(Vec<String>, Strin
     let (pc, ps) = (r.dir.join(&csv).display().to_string(), r.dir.join(&svg).display().to_string());
     let a = argv(&["sweep", "spiral", "--vehicle", vehicle, "--m0", &m0, "--rp1", &rp1, "--tail", &tail, "--format", "csv", "--out", &pc, "--plot", &ps, "--x", x, "--y", ys]);
     run_sweep(&a)?;
-    let d = Data::read(&r.dir.join(&csv))?;
+    let d = read_data(&r.dir.join(&csv))?;
     let xs = d.nums(x)?;
     let (x_unit, x_scale, x_sym) = match x {
         "tail_deg" => ("°", 1.0, "δ"),
@@ -590,7 +538,7 @@ fn sagittal_figure(r: &Request, id: &'static str, entry: impl Fn(Vec<String>, St
     let (csv, svg) = (format!("{name}.csv"), format!("{name}.svg"));
     let (pc, ps) = (r.dir.join(&csv).display().to_string(), r.dir.join(&svg).display().to_string());
     let a = argv(&["sagittal", "run", "--scenario", scenario, "--k-fd", "2.95kg/m/rad", "--csv", &pc, "--plot", &ps, "--format", "csv"]);
-    let metrics = Data::parse(&run_sagittal(&a)?, "sagittal run metrics")?;
+    let metrics = parse_data(&run_sagittal(&a)?, "sagittal run metrics")?;
     let ctrl = metrics.texts("controller")?;
     let settle = metrics.nums("settling_time_s")?;
     let peak = metrics.nums("peak_command_deg")?;
@@ -636,7 +584,7 @@ mod tests {
         assert_eq!(select(&["5.1".into()]).unwrap(), ["5.1a", "5.1b"]);
         assert_eq!(select(&["fig-6.2".into(), "4.1-4.2".into()]).unwrap(), ["4.1-4.2", "6.2"]);
         assert!(select(&["5.4".into()]).unwrap_err().to_string().contains("no such figure"));
-        let d = Data::parse("a,b,c\n1,\"x, y\",NaN\n2,z,3\n", "t").unwrap();
+        let d = parse_data("a,b,c\n1,\"x, y\",NaN\n2,z,3\n", "t").unwrap();
         assert_eq!(d.texts("b").unwrap(), ["x, y", "z"]);
         assert!(d.nums("c").unwrap()[0].is_nan());
         assert_eq!(d.find(&[("a", 2.0)]).unwrap(), Some(1));
