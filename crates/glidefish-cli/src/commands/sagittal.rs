@@ -8,7 +8,7 @@ use std::fmt::Write;
 
 use clap::{Args, Subcommand};
 use glidefish::lti::eigenvalues;
-use glidefish::sagittal::closed_loop::{analyse, analyse_passivity, kc_boundaries, kfd_boundaries, kp_boundaries, Boundary, ClosedLoopAnalysis, Criterion};
+use glidefish::sagittal::closed_loop::{analyse, kc_boundaries, passivity_design, kfd_boundaries, kp_boundaries, Boundary, ClosedLoopAnalysis, Criterion};
 use glidefish::control::pid::PiGains;
 use glidefish::sagittal::nondim::printed_jacobian_632;
 use glidefish::sagittal::pi_loop::{self, PiLoopAnalysis};
@@ -436,7 +436,10 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
         let _ = writeln!(table, "{:>6}  {:>8} {:>13}  {:>8} {:>13}  {:>10} {:>10}  {}", "K_C", "full", "max Re (1/s)", "no act.", "max Re (1/s)", "fast block", "slow block", "block argument");
         let verdict = |s: bool| if s { "stable" } else { "UNSTABLE" };
         for &k_c in &kcs {
-            let an = analyse_passivity(p, k_c).map_err(map_sagittal)?;
+            // the model and equilibrium solved above, not again per K_C
+            let design = passivity_design(&m, &eq, k_c).map_err(map_sagittal)?;
+            let name = format!("passivity (K_C = {k_c})");
+            let an = analyse(&m, &eq, &design, name.clone());
             let pj = printed_jacobian_632(&an.scaling, k_c);
             let dev = (an.nondim_jacobian - pj).abs().max() / an.nondim_jacobian.abs().max();
             let kfd_b = kfd_boundaries(p, k_c, Criterion::WithActuator, kfd_lo, kfd_hi, n).map_err(map_sagittal)?;
@@ -458,7 +461,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 let _ = writeln!(table, "        fast block: {};  slow block: {}", eigen_text(&b.fast.eigenvalues), eigen_text(&b.slow.eigenvalues));
             }
             let _ = writeln!(table, "        K_Fδ boundary at this K_C in [{kfd_lo}, {kfd_hi}] kg/m/rad: {}", boundary_text(&kfd_b));
-            let samp = period.map(|t| sampled::analyse_passivity(p, k_c, t)).transpose().map_err(map_sagittal)?;
+            let samp = period.map(|t| sampled::analyse_memoryless(&m, &eq, &design, t, name.clone())).transpose().map_err(map_sagittal)?;
             if let Some(sl) = &samp {
                 let _ = writeln!(table, "        {}", sampled_text(sl));
             }
@@ -497,13 +500,27 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             s.num("sample_period_s", "sample period T (s)", t);
             s.fields.push(("kc_boundaries_sampled".into(), "sampled loop at T".into(), boundary_values(b)));
         }
-        let ki_sampled_at = |k_p: f64| period.map(|t| sampled::pi_ki_boundaries(p, k_p, t, ki_lo, ki_hi, n)).transpose().map_err(map_sagittal);
-        let ki_boundaries_at = |k_p: f64| pi_loop::ki_boundaries(p, k_p, Criterion::WithActuator, ki_lo, ki_hi, n).map_err(map_sagittal);
+        // the K_p values whose K_i boundaries are reported (the P rows' and the PI rows'), each
+        // searched once: continuous, and sampled when a period is given
+        let gain_kps: Vec<f64> = match (&kps, &kis) {
+            (Some(kps), _) => kps.clone(),
+            (None, Some(_)) => vec![PiGains::default().k_p],
+            (None, None) => Vec::new(),
+        };
+        let ki_bounds: Vec<(Vec<Boundary>, Option<Vec<Boundary>>)> = gain_kps
+            .iter()
+            .map(|&k_p| {
+                let continuous = pi_loop::ki_boundaries(p, k_p, Criterion::WithActuator, ki_lo, ki_hi, n)?;
+                let at_period = period.map(|t| sampled::pi_ki_boundaries(p, k_p, t, ki_lo, ki_hi, n)).transpose()?;
+                Ok((continuous, at_period))
+            })
+            .collect::<Result<_, SagittalError>>()
+            .map_err(map_sagittal)?;
         if let Some(kps) = &kps {
             let kp_b = kp_boundaries(p, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
             let kp_sampled = period.map(|t| sampled::kp_boundaries(p, t, 0.01, 100.0, n)).transpose().map_err(map_sagittal)?;
-            for &k_p in kps {
-                let law = glidefish::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] };
+            for (j, &k_p) in kps.iter().enumerate() {
+                let law = sampled::p_law(&eq, k_p);
                 let an = analyse(&m, &eq, &law, format!("P (K_p = {k_p})"));
                 let _ = writeln!(
                     table,
@@ -515,12 +532,11 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                     if an.blocks_hurwitz() { "Hurwitz" } else { "not Hurwitz" },
                     eigen_text(&an.with_actuator.eigenvalues)
                 );
-                let ki_b = ki_boundaries_at(k_p)?;
-                let samp = period.map(|t| sampled::analyse_memoryless(&m, &eq, &sampled::p_law(&eq, k_p), t, "")).transpose().map_err(map_sagittal)?;
+                let (ki_b, ki_s) = &ki_bounds[j];
+                let samp = period.map(|t| sampled::analyse_memoryless(&m, &eq, &law, t, "")).transpose().map_err(map_sagittal)?;
                 if let Some(sl) = &samp {
                     let _ = writeln!(table, "        {}", sampled_text(sl));
                 }
-                let ki_s = ki_sampled_at(k_p)?;
                 let mut r = Record::new();
                 r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
                 r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
@@ -528,8 +544,8 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 r.num("k_p", "K_p (rad/rad)", k_p);
                 r.num("k_i_1_s", "K_i (1/s)", 0.0);
                 analysis_record(&mut r, &an);
-                gain_boundaries(&mut r, &ki_b, &kp_b);
-                if let (Some(sl), Some(ki_s), Some(kp_s)) = (&samp, &ki_s, &kp_sampled) {
+                gain_boundaries(&mut r, ki_b, &kp_b);
+                if let (Some(sl), Some(ki_s), Some(kp_s)) = (&samp, ki_s, &kp_sampled) {
                     sampled_record(&mut r, sl);
                     sampled_boundaries(&mut r, ki_s, kp_s);
                 }
@@ -543,13 +559,21 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             s.fields.push(("kp_boundaries_with_actuator".into(), "K_p boundaries".into(), boundary_values(&kp_b)));
         }
         if let Some(kis) = &kis {
-            let pi_kps = kps.clone().unwrap_or_else(|| vec![PiGains::default().k_p]);
-            for &k_p in &pi_kps {
-                let ki_b = ki_boundaries_at(k_p)?;
-                let ki_s = ki_sampled_at(k_p)?;
-                for &k_i in kis {
+            // the K_p boundaries of the PI law depend on K_i only: once per K_i
+            let kp_bounds: Vec<(Vec<Boundary>, Option<Vec<Boundary>>)> = kis
+                .iter()
+                .map(|&k_i| {
+                    let continuous = pi_loop::kp_boundaries(p, k_i, Criterion::WithActuator, 0.01, 100.0, n)?;
+                    let at_period = period.map(|t| sampled::pi_kp_boundaries(p, k_i, t, 0.01, 100.0, n)).transpose()?;
+                    Ok((continuous, at_period))
+                })
+                .collect::<Result<_, SagittalError>>()
+                .map_err(map_sagittal)?;
+            for (j, &k_p) in gain_kps.iter().enumerate() {
+                let (ki_b, ki_s) = &ki_bounds[j];
+                for (i, &k_i) in kis.iter().enumerate() {
                     let an = pi_loop::analyse(&m, &eq, k_p, k_i).map_err(map_sagittal)?;
-                    let kp_b = pi_loop::kp_boundaries(p, k_i, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
+                    let (kp_b, kp_s) = &kp_bounds[i];
                     let _ = writeln!(
                         table,
                         "PI law K_p = {k_p}, K_i = {k_i} 1/s (integrator as a state): full loop {} (max Re {:.6} 1/s), no actuator {} (max Re {:.6} 1/s), blocks n/a; eigenvalues {}",
@@ -559,10 +583,9 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                         an.without_actuator.spectral_abscissa,
                         eigen_text(&an.with_actuator.eigenvalues)
                     );
-                    let _ = writeln!(table, "        K_p boundary of the PI law at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(&kp_b));
+                    let _ = writeln!(table, "        K_p boundary of the PI law at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(kp_b));
                     let samp = period.map(|t| sampled::analyse_pi(&m, &eq, k_p, k_i, t)).transpose().map_err(map_sagittal)?;
-                    let kp_s = period.map(|t| sampled::pi_kp_boundaries(p, k_i, t, 0.01, 100.0, n)).transpose().map_err(map_sagittal)?;
-                    if let (Some(sl), Some(b)) = (&samp, &kp_s) {
+                    if let (Some(sl), Some(b)) = (&samp, kp_s) {
                         let _ = writeln!(table, "        {}", sampled_text(sl));
                         let _ = writeln!(table, "        K_p boundary of the sampled PI loop at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(b));
                     }
@@ -573,15 +596,15 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                     r.num("k_p", "K_p (rad/rad)", k_p);
                     r.num("k_i_1_s", "K_i (1/s)", k_i);
                     pi_analysis_record(&mut r, &an);
-                    gain_boundaries(&mut r, &ki_b, &kp_b);
-                    if let (Some(sl), Some(ki_s), Some(kp_s)) = (&samp, &ki_s, &kp_s) {
+                    gain_boundaries(&mut r, ki_b, kp_b);
+                    if let (Some(sl), Some(ki_s), Some(kp_s)) = (&samp, ki_s, kp_s) {
                         sampled_record(&mut r, sl);
                         sampled_boundaries(&mut r, ki_s, kp_s);
                     }
                     rows.push(r);
                 }
-                let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (full model with actuator) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(&ki_b));
-                if let (Some(t), Some(b)) = (period, &ki_s) {
+                let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (full model with actuator) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(ki_b));
+                if let (Some(t), Some(b)) = (period, ki_s) {
                     let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (sampled loop, T = {t} s) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(b));
                 }
             }

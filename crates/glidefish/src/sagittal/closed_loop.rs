@@ -188,6 +188,12 @@ pub fn analyse_passivity(params: &SagittalParams, k_c: f64) -> Result<ClosedLoop
     Ok(analyse(&model, &eq, &d, format!("passivity (K_C = {k_c})")))
 }
 
+/// The P law u_δ = −K_p(θ_g − θ_ge) about `eq`, for linearisation (the saturation is
+/// inactive about the equilibrium).
+pub fn p_law(eq: &Equilibrium, k_p: f64) -> crate::control::pid::ProportionalLaw {
+    crate::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] }
+}
+
 /// Which verdict a boundary search follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Criterion {
@@ -295,7 +301,7 @@ pub fn kp_boundaries(params: &SagittalParams, criterion: Criterion, lo: f64, hi:
     let eq = model.equilibrium()?;
     boundaries(
         |k_p| {
-            let law = crate::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] };
+            let law = p_law(&eq, k_p);
             Ok(criterion.abscissa(&analyse(&model, &eq, &law, "")))
         },
         lo,

@@ -120,7 +120,7 @@ impl PiLoopAnalysis {
     }
 }
 
-fn check_gains(k_p: f64, k_i: f64) -> Result<(), SagittalError> {
+pub(super) fn check_gains(k_p: f64, k_i: f64) -> Result<(), SagittalError> {
     if !(k_p.is_finite() && k_p >= 0.0) {
         return Err(SagittalError::InvalidSetting { field: "k_p", value: k_p, allowed: "must be finite and ≥ 0 (rad/rad)" });
     }
@@ -179,7 +179,7 @@ pub fn kp_boundaries(params: &SagittalParams, k_i: f64, criterion: Criterion, lo
     boundaries(|k_p| analyse(&model, &eq, k_p, k_i)?.abscissa(criterion), lo, hi, n, lo > 0.0, 1e-10)
 }
 
-fn check_range(field: &'static str, lo: f64, hi: f64) -> Result<(), SagittalError> {
+pub(super) fn check_range(field: &'static str, lo: f64, hi: f64) -> Result<(), SagittalError> {
     if !(lo > 0.0 && hi > lo && hi.is_finite()) {
         return Err(SagittalError::InvalidSetting { field, value: lo, allowed: "need 0 < lo < hi < ∞ (log-spaced scan)" });
     }

@@ -148,7 +148,12 @@ fn plant_states(tau: f64) -> Vec<&'static str> {
 /// The sampled loop with a memoryless law u_k = k(V_k, θ_g,k) (passivity (6.30), P, open
 /// loop) at sample period `period` (s), about `eq`.
 pub fn analyse_memoryless<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
-    let h = held_plant(model, eq, period)?;
+    Ok(memoryless_loop(model, eq, &held_plant(model, eq, period)?, law, name))
+}
+
+/// [`analyse_memoryless`] on an already discretised plant (it does not depend on the law, so
+/// a gain scan discretises once).
+fn memoryless_loop<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, h: &HeldPlant, law: &L, name: impl Into<String>) -> SampledLoop {
     let (_, k) = jacobian(
         |vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]),
         &SVector::from([eq.x[0], eq.x[1]]),
@@ -158,16 +163,21 @@ pub fn analyse_memoryless<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium,
     kr[(0, 0)] = k[(0, 0)];
     kr[(0, 1)] = k[(0, 1)];
     let m = &h.phi + &h.gamma * kr;
-    Ok(SampledLoop::new(name.into(), period, plant_states(model.p.actuator_tau), m))
+    SampledLoop::new(name.into(), h.period, plant_states(model.p.actuator_tau), m)
 }
 
 /// The sampled loop with the PI law (gains `k_p` rad/rad, `k_i` 1/s, reference θ_ge) as
 /// [`PiController`](crate::control::pid::PiController) runs it, at `period` (s). The
 /// discrete state is (y_k, z_{k−1}): the integral before the sample's update.
 pub fn analyse_pi(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64, period: f64) -> Result<SampledLoop, SagittalError> {
+    pi_sampled_loop(model, eq, &held_plant(model, eq, period)?, k_p, k_i)
+}
+
+/// [`analyse_pi`] on an already discretised plant.
+fn pi_sampled_loop(model: &SagittalModel, eq: &Equilibrium, h: &HeldPlant, k_p: f64, k_i: f64) -> Result<SampledLoop, SagittalError> {
     // the gain checks of the continuous analysis (K_i > 0, K_p ≥ 0)
-    super::pi_loop::analyse(model, eq, k_p, k_i)?;
-    let h = held_plant(model, eq, period)?;
+    super::pi_loop::check_gains(k_p, k_i)?;
+    let period = h.period;
     let law = law_at(eq, k_p, k_i);
     let z_e = -eq.u_delta / k_i;
     // u_k as a function of (θ_g,k, z_{k−1}): z_k = z_{k−1} + T e_k, u_k = −K_p e_k − K_i z_k
@@ -199,18 +209,16 @@ pub fn analyse_passivity(params: &SagittalParams, k_c: f64, period: f64) -> Resu
     analyse_memoryless(&model, &eq, &d, period, format!("passivity (K_C = {k_c})"))
 }
 
-/// The P law u_δ = −K_p(θ_g − θ_ge) (the saturation is inactive about the equilibrium).
-pub fn p_law(eq: &Equilibrium, k_p: f64) -> crate::control::pid::ProportionalLaw {
-    crate::control::pid::ProportionalLaw { k_p, u_max: f64::INFINITY, reference: eq.x[1] }
-}
+pub use super::closed_loop::p_law;
 
 /// Where ρ(M) − 1 changes sign for the passivity law in K_C ∈ [lo, hi] at `period` (log scan
 /// of `n` points, bisection to 1e-10 relative).
 pub fn kc_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
+    let h = held_plant(&model, &eq, period)?;
     boundaries(
-        |k_c| Ok(analyse_memoryless(&model, &eq, &passivity_design(&model, &eq, k_c)?, period, "")?.spectral_radius - 1.0),
+        |k_c| Ok(memoryless_loop(&model, &eq, &h, &passivity_design(&model, &eq, k_c)?, "").spectral_radius - 1.0),
         lo,
         hi,
         n,
@@ -223,17 +231,17 @@ pub fn kc_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: 
 pub fn kp_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    boundaries(|k_p| Ok(analyse_memoryless(&model, &eq, &p_law(&eq, k_p), period, "")?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
+    let h = held_plant(&model, &eq, period)?;
+    boundaries(|k_p| Ok(memoryless_loop(&model, &eq, &h, &p_law(&eq, k_p), "").spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
 }
 
 /// The PI law's boundaries in K_i ∈ [lo, hi] (1/s, log scan) at proportional gain `k_p`.
 pub fn pi_ki_boundaries(params: &SagittalParams, k_p: f64, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
-    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
-        return Err(SagittalError::InvalidSetting { field: "K_i range", value: lo, allowed: "need 0 < lo < hi < ∞ (log-spaced scan)" });
-    }
+    super::pi_loop::check_range("K_i range", lo, hi)?;
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    boundaries(|k_i| Ok(analyse_pi(&model, &eq, k_p, k_i, period)?.spectral_radius - 1.0), lo, hi, n, true, 1e-10)
+    let h = held_plant(&model, &eq, period)?;
+    boundaries(|k_i| Ok(pi_sampled_loop(&model, &eq, &h, k_p, k_i)?.spectral_radius - 1.0), lo, hi, n, true, 1e-10)
 }
 
 /// The PI law's boundaries in K_p ∈ [lo, hi] at integral gain `k_i` (1/s).
@@ -243,5 +251,6 @@ pub fn pi_kp_boundaries(params: &SagittalParams, k_i: f64, period: f64, lo: f64,
     }
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    boundaries(|k_p| Ok(analyse_pi(&model, &eq, k_p, k_i, period)?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
+    let h = held_plant(&model, &eq, period)?;
+    boundaries(|k_p| Ok(pi_sampled_loop(&model, &eq, &h, k_p, k_i)?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
 }

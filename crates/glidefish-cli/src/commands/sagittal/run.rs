@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use glidefish::control::glide::GlideController;
 use glidefish::control::passivity::PassivityController;
-use glidefish::control::pid::{OpenLoop, PiController, PiGains, ProportionalLaw};
+use glidefish::control::pid::{OpenLoop, PiController, PiGains};
 use glidefish::sagittal::closed_loop::{analyse, passivity_design};
 use glidefish::sagittal::{pi_loop, sampled};
 use glidefish::sagittal::simulate::{simulate, Feedback, Run, RunSettings, SettleBand};
@@ -222,7 +222,7 @@ struct Linear {
 /// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law), continuous and sampled at
 /// `period` (`sagittal::sampled`).
 fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, period: f64) -> CliResult<Linear> {
-    let p_law = ProportionalLaw { k_p: gains.k_p, u_max: f64::INFINITY, reference: eq.x[1] };
+    let p_law = glidefish::sagittal::closed_loop::p_law(&eq, gains.k_p);
     let (st, sl) = match spec {
         Spec::Open => {
             let law = OpenLoop { u_delta: 0.0 };
