@@ -83,8 +83,6 @@ use crate::units::{parse_quantity, Dimension};
 use crate::vehicle::file::{field_value_span, parse_vehicle_document};
 use crate::vehicle::{Hydrodynamics, Vehicle, VehicleError};
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
 // ---------------------------------------------------------------------------------------
 // Observations.
 
@@ -922,17 +920,9 @@ fn solve_spiral(model: &Model, controls: Controls, warm: Option<&Vec<f64>>, opts
 /// checked as physical), else by [`glide::solve`]'s guesses.
 fn solve_glide(model: &Model, controls: Controls, warm: Option<&Vec<f64>>, opts: &NewtonOptions) -> Result<[f64; 3], EquilibriumError> {
     let guess: Option<[f64; 3]> = warm.and_then(|w| w.as_slice().try_into().ok());
-    if let Some(g) = guess {
-        let eqs = GlideEquations { model, m0: controls.m0, r_p1: controls.r_p1 };
-        if let Ok(r) = newton::solve(&eqs, g, opts) {
-            let [theta, speed, alpha] = r.x;
-            let gamma = theta - alpha;
-            if speed > 1e-6 && alpha.abs() <= 45.0 * DEG && gamma * controls.m0 < 0.0 {
-                return Ok(r.x);
-            }
-        }
-    }
-    glide::solve(model, controls.m0, controls.r_p1, opts).map(|g| [g.theta, g.speed, g.alpha])
+    // from the warm start when it gives a physical glide, else from the default start
+    let warm_solved = guess.and_then(|g| glide::solve_from(model, controls.m0, controls.r_p1, g, opts).ok());
+    warm_solved.map_or_else(|| glide::solve(model, controls.m0, controls.r_p1, opts), Ok).map(|g| [g.theta, g.speed, g.alpha])
 }
 
 // ---------------------------------------------------------------------------------------

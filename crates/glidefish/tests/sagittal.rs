@@ -40,12 +40,18 @@ fn equilibrium_matches_the_quoted_one() {
     }
 }
 
-/// A small deterministic generator for test states.
-struct Lcg(u64);
-impl Lcg {
+/// Deterministic test states: the library's counter-based uniform numbers, drawn in turn.
+struct Draws {
+    seed: u64,
+    next: u64,
+}
+impl Draws {
+    fn new(seed: u64) -> Self {
+        Draws { seed, next: 0 }
+    }
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+        self.next += 1;
+        lo + (hi - lo) * glidefish::ensemble::uniform(self.seed, self.next, 0)
     }
 }
 
@@ -54,7 +60,7 @@ fn nondimensional_model_agrees_with_the_dimensional_one() {
     let m = model(SagittalParams::K_FD_PRINTED);
     let eq = m.equilibrium().unwrap();
     let s = Scaling::new(&m, &eq);
-    let mut g = Lcg(42);
+    let mut g = Draws::new(42);
     for _ in 0..1000 {
         let z = [g.uniform(-0.5, 0.5), g.uniform(-0.5, 0.5), g.uniform(-0.2, 0.2), g.uniform(-0.5, 0.5)];
         let u = g.uniform(-0.3, 0.3);
@@ -327,7 +333,7 @@ fn reduced_models_lyapunov_function_and_passive_output() {
     for f in [s.reduced_field::<f64>(&[0.0, 0.0], 0.0), s.approximated_reduced_field::<f64>(&[0.0, 0.0], 0.0)] {
         assert!(f.iter().all(|v| v.abs() < 1e-12), "{f:?}");
     }
-    let mut g = Lcg(7);
+    let mut g = Draws::new(7);
     for _ in 0..200 {
         let xi = [g.uniform(-0.3, 0.3), g.uniform(-0.3, 0.3)];
         // Φ (6.21) positive off the origin, its gradient (6.25) equal to finite differences

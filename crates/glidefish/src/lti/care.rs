@@ -355,7 +355,8 @@ fn sign_function(h: &DMatrix<f64>, params: &CareParams) -> Result<(DMatrix<f64>,
     })
 }
 
-fn norm1(m: &DMatrix<f64>) -> f64 {
+/// The 1-norm (largest column sum of magnitudes).
+pub(crate) fn norm1(m: &DMatrix<f64>) -> f64 {
     m.column_iter().map(|c| c.iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
 }
 

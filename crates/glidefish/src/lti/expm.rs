@@ -9,6 +9,7 @@
 
 use nalgebra::DMatrix;
 
+use super::care::norm1;
 use super::check;
 use super::LtiError;
 
@@ -32,10 +33,6 @@ const B13: [f64; 14] = [
 
 /// θ13 of Higham 2005 (Table 2.3): the largest ‖A‖₁ for which r13 meets the unit roundoff.
 const THETA13: f64 = 5.371_920_351_148_152;
-
-fn norm1(a: &DMatrix<f64>) -> f64 {
-    (0..a.ncols()).map(|j| a.column(j).iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
-}
 
 /// e^A for a real square matrix A (finite entries).
 ///

@@ -277,8 +277,9 @@ fn updated_vehicle(src: &str, origin: &str, vehicle: &Vehicle, o: &Outcome) -> C
             eprintln!("note: {} = {} {} is not a vehicle-file field and is not written", fp.name, glidefish::units::format_number(fp.value), fp.unit);
             continue;
         };
-        // the field's value is linear in the parameter: the same factor converts the error
-        let factor = if fp.value != 0.0 { file_value / fp.value } else { 1.0 };
+        // the field's value is linear in the parameter: the field of a unit value is the factor
+        // that converts the error too (also when the fitted value is 0)
+        let factor = p.file_field(1.0, vehicle).map_or(1.0, |(_, f)| f);
         let se = (fp.standard_error * factor).abs();
         let si_value = round_to_error(file_value, se);
         let unit = vehicle.fields.iter().find(|f| f.path == path).map(|f| f.si_unit).unwrap_or("");
