@@ -377,11 +377,7 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         for (k, (_, _, f)) in axes.iter().enumerate() {
             cells.push(fmt(p[k] * f));
         }
-        let code = match o.ending {
-            Ending::Converged => 0,
-            Ending::TimeLimit => 1,
-            Ending::Failed => 2,
-        };
+        let code = o.ending.code();
         cells.push(((o.ending == Ending::Converged) as u8).to_string());
         cells.push(code.to_string());
         cells.push(fmt(o.time));

@@ -60,6 +60,14 @@ pub enum Ending {
 }
 
 impl Ending {
+    /// A stable numeric code for tabular outputs: 0 converged, 1 time limit, 2 failed.
+    pub fn code(self) -> u8 {
+        match self {
+            Ending::Converged => 0,
+            Ending::TimeLimit => 1,
+            Ending::Failed => 2,
+        }
+    }
     pub fn as_str(self) -> &'static str {
         match self {
             Ending::Converged => "converged",
