@@ -185,6 +185,21 @@ impl Model {
     }
 }
 
+/// Put the quaternion of a simulated state (slots `idx::QUAT..idx::QUAT + 4` of `y`, which may
+/// be longer than the model's state) back on the unit sphere, and scale the same slots of its
+/// derivative `dy` by the same factor. The field depends on q only through q/|q| except
+/// q̇ = ½q⊗ω (3.3), which is linear in q; so the scaled derivative is exactly the field at the
+/// projected state and need not be re-evaluated. Used after each accepted integrator step.
+#[inline]
+pub fn project_quaternion<const M: usize>(y: &mut SVector<f64, M>, dy: &mut SVector<f64, M>) {
+    let q = idx::QUAT;
+    let inv = 1.0 / (y[q] * y[q] + y[q + 1] * y[q + 1] + y[q + 2] * y[q + 2] + y[q + 3] * y[q + 3]).sqrt();
+    for i in q..q + 4 {
+        y[i] *= inv;
+        dy[i] *= inv;
+    }
+}
+
 /// Build a state from position (m), Euler angles (rad), body velocity (m/s), body rate (rad/s).
 pub fn state_from_euler(pos: [f64; 3], phi: f64, theta: f64, psi: f64, v: [f64; 3], w: [f64; 3]) -> State {
     let q = frames::quaternion_from_euler(phi, theta, psi);

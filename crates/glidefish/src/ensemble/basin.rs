@@ -120,9 +120,19 @@ fn in_band(x: &State, t: &[f64; 8], b: &Band) -> bool {
 pub fn run(spec: &BasinSpec, phi: f64, theta: f64, psi: f64, v: [f64; 3], w: [f64; 3]) -> BasinOutcome {
     let x0 = dynamics::state_from_euler([0.0; 3], phi, theta, psi, v, w);
     let u = spec.controls;
-    let f = |_t: f64, y: &SVector<f64, 13>| spec.model.field(y, &u);
+    run_with_field(spec, &|_t: f64, y: &SVector<f64, 13>| spec.model.field(y, &u), x0)
+}
+
+/// [`run`] from a full initial state `x0`, with the vector field supplied by the caller
+/// instead of `spec.model` at `spec.controls` (the rule, the target and the integrator
+/// settings still come from `spec`). For instrumented or modified fields, e.g. the
+/// benchmark that separates the integrator's cost from the field's.
+pub fn run_with_field<F>(spec: &BasinSpec, f: &F, x0: State) -> BasinOutcome
+where
+    F: Fn(f64, &SVector<f64, 13>) -> SVector<f64, 13>,
+{
     let fail = |t: f64, y: &State| BasinOutcome { ending: Ending::Failed, time: f64::NAN, final_time: t, final_state: reduced(y), steps: 0, evaluations: 0 };
-    let mut s = match Dopri5::new(&f, 0.0, x0, spec.integrator) {
+    let mut s = match Dopri5::new(f, 0.0, x0, spec.integrator) {
         Ok(s) => s,
         Err(_) => return fail(0.0, &x0),
     };
@@ -151,19 +161,12 @@ pub fn run(spec: &BasinSpec, phi: f64, theta: f64, psi: f64, v: [f64; 3], w: [f6
             return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: s.t(), final_state: r, steps: s.stats.accepted, evaluations: s.stats.evaluations };
         }
         let t_next = spec.max_time.min((k as f64 + 64.0) * spec.check_interval);
-        if s.step(&f, t_next).is_err() {
+        if s.step_projected(f, t_next, &dynamics::project_quaternion).is_err() {
             let y = *s.y();
             let mut o = fail(s.t(), &y);
             o.steps = s.stats.accepted;
             o.evaluations = s.stats.evaluations;
             return o;
         }
-        s.project(|y, dy| {
-            let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
-            for i in 3..7 {
-                y[i] /= n;
-                dy[i] /= n;
-            }
-        });
     }
 }

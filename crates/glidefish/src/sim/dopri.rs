@@ -7,6 +7,17 @@
 //! larger dependency tree for implicit methods we do not need here (diffsol); on stack
 //! vectors it allocates nothing per step. It is tested against closed-form solutions in
 //! this file and in `tests/integrator.rs`.
+//!
+//! Cost. An ensemble of basin trajectories spends most of its time in the vector field, and
+//! the step is written so that the rest stays small (`examples/integrator_overhead.rs`
+//! measures the split): the stage sums are whole-vector operations with the coefficients
+//! pre-multiplied by h; the error norm uses weights computed before the last stage, so no
+//! division or square root lies between the last evaluation and the next step; the PI
+//! controller works in logarithms (one `ln`, one `exp` per step); a projection of the
+//! accepted state ([`Dopri5::step_projected`]) is applied inside the step; and on x86-64
+//! with AVX2 the step runs from a copy compiled for AVX2. None of these changes the method:
+//! the same tableau, error estimate, controller and continuous extension, and the AVX2 and
+//! baseline copies give the same bits.
 
 use nalgebra::SVector;
 
@@ -92,11 +103,15 @@ const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
 // Step-size controller (Hairer's defaults).
-const SAFE: f64 = 0.9;
+// SAFE = 0.9 enters as its logarithm LN_SAFE below.
 const FAC_MIN: f64 = 0.2; // largest decrease 1/5
 const FAC_MAX: f64 = 10.0; // largest increase
 const BETA: f64 = 0.04; // PI stabilisation
 const EXPO1: f64 = 0.2 - BETA * 0.75;
+/// ln 1e-4, the smallest fac_old.
+const LN_FAC_OLD_MIN: f64 = -9.210340371976182;
+/// ln SAFE.
+const LN_SAFE: f64 = -0.10536051565782628;
 
 /// A Dormand–Prince integrator positioned at (t, y), advancing one accepted step at a time.
 ///
@@ -116,7 +131,8 @@ pub struct Dopri5<const N: usize> {
     y: SVector<f64, N>,
     k1: SVector<f64, N>,
     h: f64,
-    fac_old: f64,
+    /// ln(SAFE·fac_old^β) of the PI controller (fac_old = max(err, 1e-4) of the last accepted step).
+    ln_safe_fac_old_beta: f64,
     last_rejected: bool,
     // Dense output of the last accepted step [t_old, t].
     t_old: f64,
@@ -125,14 +141,40 @@ pub struct Dopri5<const N: usize> {
     pub stats: DopriStats,
 }
 
-fn rms_norm<const N: usize>(e: &SVector<f64, N>, y0: &SVector<f64, N>, y1: &SVector<f64, N>, o: &DopriOptions) -> f64 {
-    let mut s = 0.0;
-    for i in 0..N {
-        let sk = o.atol + o.rtol * y0[i].abs().max(y1[i].abs());
-        let r = e[i] / sk;
-        s += r * r;
+/// Hairer's error weights 1 / (atol + rtol·max(|y0|, |y1|)), each divided by √N so that the
+/// sum of the squared weighted errors is the squared RMS norm. They depend only on the step's
+/// end points, so they are ready before the last stage: the norm then needs no division
+/// on the step's critical path.
+#[inline(always)]
+fn inverse_weights<const N: usize>(y0: &SVector<f64, N>, y1: &SVector<f64, N>, o: &DopriOptions) -> SVector<f64, N> {
+    let sqrt_n = (N as f64).sqrt();
+    y0.zip_map(y1, |a, b| 1.0 / (sqrt_n * (o.atol + o.rtol * a.abs().max(b.abs()))))
+}
+
+/// The squared RMS norm Σ (eᵢwᵢ)² of the error estimate, summed four elements at a time into
+/// two sets of partial sums (even and odd blocks of four), in a fixed order, so that it
+/// vectorises and the additions form a short tree; infinite if y1 or k7 is not finite.
+#[inline(always)]
+fn rms_norm_squared<const N: usize>(e: &SVector<f64, N>, w: &SVector<f64, N>, y1: &SVector<f64, N>, k7: &SVector<f64, N>) -> f64 {
+    let r = e.component_mul(w);
+    let mut acc = [[0.0f64; 4]; 2];
+    for (b, c) in r.as_slice().chunks(4).enumerate() {
+        for (a, v) in acc[b % 2].iter_mut().zip(c) {
+            *a += v * v;
+        }
     }
-    (s / N as f64).sqrt()
+    // 0·x is 0 for finite x and NaN otherwise: a branch-free finiteness test
+    let mut z = [0.0f64; 4];
+    for (c, d) in y1.as_slice().chunks(4).zip(k7.as_slice().chunks(4)) {
+        for ((a, v), w) in z.iter_mut().zip(c).zip(d) {
+            *a += 0.0 * v + 0.0 * w;
+        }
+    }
+    if ((z[0] + z[1]) + (z[2] + z[3])).is_nan() {
+        return f64::INFINITY;
+    }
+    let l: [f64; 4] = std::array::from_fn(|i| acc[0][i] + acc[1][i]);
+    (l[0] + l[1]) + (l[2] + l[3])
 }
 
 fn all_finite<const N: usize>(y: &SVector<f64, N>) -> bool {
@@ -167,7 +209,7 @@ impl<const N: usize> Dopri5<N> {
             y: y0,
             k1,
             h: 0.0,
-            fac_old: 1e-4,
+            ln_safe_fac_old_beta: LN_SAFE + BETA * LN_FAC_OLD_MIN,
             last_rejected: false,
             t_old: t0,
             h_old: 0.0,
@@ -257,9 +299,65 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Advance by one accepted step, never beyond `t_limit`. Returns the new time.
+    ///
+    /// On x86-64 processors with AVX2 this runs a copy of the step compiled for AVX2;
+    /// otherwise the baseline build. Both compute the same IEEE operations in the same order
+    /// (no fused multiply–adds, no reassociation), so the results are bit-identical on either
+    /// path (tested in this module).
+    #[inline]
     pub fn step<F>(&mut self, f: &F, t_limit: f64) -> Result<f64, DopriError>
     where
         F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
+        self.step_projected(f, t_limit, &|_: &mut SVector<f64, N>, _: &mut SVector<f64, N>| {})
+    }
+
+    /// [`Dopri5::step`], then `project(y, dy)` on the accepted state and its derivative, as
+    /// [`Dopri5::project`] would do after the step, with the same result; inside the step
+    /// it costs less, since it works on values the step has at hand. The dense output of
+    /// the step is the unprojected one.
+    #[inline]
+    pub fn step_projected<F, P>(&mut self, f: &F, t_limit: f64, project: &P) -> Result<f64, DopriError>
+    where
+        F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        P: Fn(&mut SVector<f64, N>, &mut SVector<f64, N>),
+    {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor supports AVX2 (checked just above).
+                return unsafe { self.step_avx2(f, t_limit, project) };
+            }
+        }
+        self.step_body(f, t_limit, project)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn step_avx2<F, P>(&mut self, f: &F, t_limit: f64, project: &P) -> Result<f64, DopriError>
+    where
+        F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        P: Fn(&mut SVector<f64, N>, &mut SVector<f64, N>),
+    {
+        self.step_body(f, t_limit, project)
+    }
+
+    /// [`Dopri5::step_projected`] in the baseline build for the target, whatever the processor
+    /// offers (for comparisons and tests).
+    #[doc(hidden)]
+    pub fn step_baseline<F, P>(&mut self, f: &F, t_limit: f64, project: &P) -> Result<f64, DopriError>
+    where
+        F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        P: Fn(&mut SVector<f64, N>, &mut SVector<f64, N>),
+    {
+        self.step_body(f, t_limit, project)
+    }
+
+    #[inline(always)]
+    fn step_body<F, P>(&mut self, f: &F, t_limit: f64, project: &P) -> Result<f64, DopriError>
+    where
+        F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+        P: Fn(&mut SVector<f64, N>, &mut SVector<f64, N>),
     {
         let o = self.opts;
         loop {
@@ -284,19 +382,21 @@ impl<const N: usize> Dopri5<N> {
                     state: self.y.iter().copied().collect(),
                 });
             }
-            let (t, y, k1) = (self.t, self.y, self.k1);
+            let (t, y, k1) = (self.t, &self.y, &self.k1);
             let k2 = f(t + C2 * h, &(y + k1 * (A21 * h)));
-            let k3 = f(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h));
-            let k4 = f(t + C4 * h, &(y + (k1 * A41 + k2 * A42 + k3 * A43) * h));
-            let k5 = f(t + C5 * h, &(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h));
-            let y6 = y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h;
+            let k3 = f(t + C3 * h, &(y + k1 * (A31 * h) + k2 * (A32 * h)));
+            let k4 = f(t + C4 * h, &(y + k1 * (A41 * h) + k2 * (A42 * h) + k3 * (A43 * h)));
+            let k5 = f(t + C5 * h, &(y + k1 * (A51 * h) + k2 * (A52 * h) + k3 * (A53 * h) + k4 * (A54 * h)));
+            let y6 = y + k1 * (A61 * h) + k2 * (A62 * h) + k3 * (A63 * h) + k4 * (A64 * h) + k5 * (A65 * h);
             let k6 = f(t + h, &y6);
-            let y_new = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+            let y_new = y + k1 * (A71 * h) + k3 * (A73 * h) + k4 * (A74 * h) + k5 * (A75 * h) + k6 * (A76 * h);
+            let w = inverse_weights(y, &y_new, &o);
             let k7 = f(t + h, &y_new);
             self.stats.evaluations += 6;
-            let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
-            let err = if all_finite(&y_new) && all_finite(&k7) { rms_norm(&e, &y, &y_new, &o) } else { f64::INFINITY };
-            if err.is_nan() || err == f64::INFINITY {
+            let e = k1 * (E1 * h) + k3 * (E3 * h) + k4 * (E4 * h) + k5 * (E5 * h) + k6 * (E6 * h) + k7 * (E7 * h);
+            // the squared error norm: the controller needs only its logarithm
+            let err2 = rms_norm_squared(&e, &w, &y_new, &k7);
+            if err2.is_nan() || err2 == f64::INFINITY {
                 // A stage left the finite numbers: shrink hard and retry; if the step cannot
                 // shrink any further this becomes an underflow with the last finite state.
                 self.stats.rejected += 1;
@@ -307,27 +407,33 @@ impl<const N: usize> Dopri5<N> {
                 }
                 continue;
             }
-            let fac11 = err.powf(EXPO1);
-            let fac = (fac11 / self.fac_old.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-            if err <= 1.0 {
+            // PI step-size control (Hairer's DOPRI5): h_new = h / fac, fac = err^EXPO1 / fac_old^β / SAFE
+            // clamped to [1/FAC_MAX, 1/FAC_MIN]. Written in logarithms, h_new = h·clamp(exp(ln SAFE +
+            // β ln fac_old − ½·EXPO1·ln err²), FAC_MIN, FAC_MAX): one ln and one exp per step, and no
+            // division or square root on the path to the next step.
+            let ln_err2 = err2.ln();
+            if err2 <= 1.0 {
                 // accepted
-                self.fac_old = err.max(1e-4);
+                let inv_fac = (self.ln_safe_fac_old_beta - 0.5 * EXPO1 * ln_err2).exp().clamp(FAC_MIN, FAC_MAX);
+                self.ln_safe_fac_old_beta = LN_SAFE + BETA * (0.5 * ln_err2).max(LN_FAC_OLD_MIN);
                 self.stats.accepted += 1;
                 let ydiff = y_new - y;
                 let bspl = k1 * h - ydiff;
                 self.rcont = [
-                    y,
+                    *y,
                     ydiff,
                     bspl,
                     ydiff - k7 * h - bspl,
-                    (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
+                    k1 * (D1 * h) + k3 * (D3 * h) + k4 * (D4 * h) + k5 * (D5 * h) + k6 * (D6 * h) + k7 * (D7 * h),
                 ];
                 self.t_old = t;
                 self.h_old = h;
                 self.t = if last { t_limit } else { t + h };
+                let (mut y_new, mut k7) = (y_new, k7);
+                project(&mut y_new, &mut k7);
                 self.y = y_new;
                 self.k1 = k7;
-                let mut h_new = h / fac;
+                let mut h_new = h * inv_fac;
                 if self.last_rejected {
                     h_new = h_new.min(h);
                 }
@@ -339,7 +445,7 @@ impl<const N: usize> Dopri5<N> {
             } else {
                 self.stats.rejected += 1;
                 self.last_rejected = true;
-                self.h = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
+                self.h = h * FAC_MIN.max((LN_SAFE - 0.5 * EXPO1 * ln_err2).exp());
             }
         }
     }
@@ -390,5 +496,28 @@ mod tests {
         let f = |_t: f64, y: &SVector<f64, 1>| -y;
         let o = DopriOptions { rtol: -1.0, ..Default::default() };
         assert!(matches!(Dopri5::new(&f, 0.0, SVector::from([1.0]), o), Err(DopriError::InvalidOptions(_))));
+    }
+
+    /// The AVX2 copy of the step and the baseline copy compute the same bits.
+    #[test]
+    fn avx2_and_baseline_steps_agree_bit_for_bit() {
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let model = crate::dynamics::Model::new(&v);
+        let u = crate::dynamics::Controls::new(0.030, 0.005, 45f64.to_radians());
+        let f = |_t: f64, y: &SVector<f64, 13>| model.field(y, &u);
+        let x0 = crate::dynamics::state_from_euler([0.0; 3], 0.7, -0.4, 0.1, [0.12, 0.01, -0.02], [0.2, -0.1, 0.05]);
+        let o = DopriOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() };
+        let mut a = Dopri5::new(&f, 0.0, x0, o).unwrap();
+        let mut b = a.clone();
+        while a.t() < 60.0 {
+            a.step(&f, 60.0).unwrap();
+            b.step_baseline(&f, 60.0, &|_: &mut SVector<f64, 13>, _: &mut SVector<f64, 13>| {}).unwrap();
+            assert_eq!(a.t().to_bits(), b.t().to_bits());
+            assert!(a.y().iter().zip(b.y().iter()).all(|(p, q)| p.to_bits() == q.to_bits()), "at t = {}", a.t());
+            let tm = 0.5 * (a.t_previous() + a.t());
+            assert!(a.dense(tm).iter().zip(b.dense(tm).iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
+        }
+        assert_eq!(a.stats, b.stats);
+        assert!(a.stats.accepted > 100, "{:?}", a.stats);
     }
 }

@@ -270,7 +270,8 @@ impl Simulator {
         'segments: for &t_seg in &breaks {
             while s.t() < t_seg {
                 let z_old = s.y()[z_index];
-                s.step(&f, t_seg)?;
+                // the step keeps the quaternion on the unit sphere (the derivative is rescaled exactly)
+                s.step_projected(&f, t_seg, &dynamics::project_quaternion)?;
                 let z_new = s.y()[z_index];
                 // events, located on the dense output by bisection
                 let mut event: Option<(f64, StopReason)> = None;
@@ -304,17 +305,6 @@ impl Simulator {
                     stop = reason;
                     break 'segments;
                 }
-                // Keep the quaternion on the unit sphere (projection after each accepted
-                // step). The field depends on q only through q/|q| except q̇ = ½q⊗ω, which is
-                // linear in q, so the stored derivative is rescaled exactly instead of
-                // re-evaluated.
-                s.project(|y, dy| {
-                    let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
-                    for i in 3..7 {
-                        y[i] /= n;
-                        dy[i] /= n;
-                    }
-                });
             }
         }
         if matches!(stop, StopReason::Duration) {
