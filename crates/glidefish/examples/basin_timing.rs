@@ -3,7 +3,7 @@
 //! each simulated with the basin convergence rule of [`glidefish::ensemble::basin`] on one
 //! thread. Prints JSON with the model's parameters, the target spiral, the rule, the initial
 //! states, every outcome and the per-trajectory time. (How the time divides between the
-//! vector field and the integrator is measured with a profiler: see bench/README.md.)
+//! vector field and the integrator is measured by `examples/integrator_overhead.rs`.)
 //!
 //! `cargo run --release -p glidefish --example basin_timing -- [n] [seed] [repeats] [max_time_s]`
 

@@ -430,6 +430,83 @@ pub fn implied_mw_rw3(model: &Model, m0: f64, r_p1: f64, theta: f64, speed: f64,
     m.j[1] * wdot[1] / (m.g * theta.sin())
 }
 
+/// The sagittal-plane force laws of a model in dimensionless form (3.9), (3.11):
+/// C_D = C_D0 + C_Dα α², C_L = C_L0 + C_Lα α, the model's K coefficients divided by ½ρS.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SagittalCoefficients {
+    pub cd0: f64,
+    pub cd_alpha: f64,
+    pub cl0: f64,
+    pub cl_alpha: f64,
+}
+
+impl SagittalCoefficients {
+    /// The coefficients of `model` for water density ρ (kg/m³) and reference area S (m²).
+    pub fn of(model: &Model, rho: f64, area: f64) -> Self {
+        let q = 0.5 * rho * area;
+        let h = &model.hydro;
+        SagittalCoefficients { cd0: h.k_d0 / q, cd_alpha: h.k_d_alpha / q, cl0: h.k_l0 / q, cl_alpha: h.k_l_alpha / q }
+    }
+
+    /// C_L at angle of attack α (rad).
+    pub fn lift(&self, alpha: f64) -> f64 {
+        self.cl0 + self.cl_alpha * alpha
+    }
+}
+
+/// `model` with its zero-angle drag coefficient set to C_D0 (K_D0 = ½ρS·C_D0).
+pub fn with_cd0(model: &Model, cd0: f64, rho: f64, area: f64) -> Model {
+    let mut m = model.clone();
+    m.hydro.k_d0 = 0.5 * rho * area * cd0;
+    m
+}
+
+/// What one printed steady glide implies when read through a model's balances.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlideReading {
+    /// C_D and C_L from the force balance (4.7)–(4.8).
+    pub forces: ForceCoefficients,
+    /// C_D0 = C_D − C_Dα α², with the model's C_Dα.
+    pub cd0: f64,
+    /// The model's lift law C_L0 + C_Lα α at the printed α.
+    pub lift_law: f64,
+    /// How far C_L can move within the printing of V: δC_L = 2 C_L δV / V.
+    pub lift_rounding: f64,
+    /// The bottom-heaviness m_w·r_w3 (kg·m) the pitch balance (4.9) needs, [`implied_mw_rw3`].
+    pub mw_rw3: f64,
+}
+
+impl GlideReading {
+    /// Does the printed α contradict the row's own force balance, i.e. is the implied C_L off
+    /// the model's lift law by more than `factor` times what the rounding of V allows?
+    pub fn lift_inconsistent(&self, factor: f64) -> bool {
+        (self.forces.lift - self.lift_law).abs() > factor * self.lift_rounding
+    }
+}
+
+/// Read a printed steady glide (controls m0, r_p1; speed V printed to ±`speed_rounding`;
+/// angle of attack α and glide angle γ in rad) through `model`'s force balance (4.7)–(4.8)
+/// and pitch balance (4.9), with water density ρ and reference area S. Table 4.1 is read
+/// this way (`docs/discrepancies.md`).
+#[allow(clippy::too_many_arguments)]
+pub fn read_glide(model: &Model, rho: f64, area: f64, m0: f64, r_p1: f64, speed: f64, speed_rounding: f64, alpha: f64, glide_angle: f64) -> GlideReading {
+    let laws = SagittalCoefficients::of(model, rho, area);
+    let forces = implied_force_coefficients(m0, model.g, rho, area, speed, glide_angle);
+    GlideReading {
+        forces,
+        cd0: forces.drag - laws.cd_alpha * alpha * alpha,
+        lift_law: laws.lift(alpha),
+        lift_rounding: forces.lift * 2.0 * speed_rounding / speed,
+        mw_rw3: implied_mw_rw3(model, m0, r_p1, glide_angle + alpha, speed, alpha),
+    }
+}
+
+/// The descending glide-path angle γ (rad, negative) that a cost index computed as printed in
+/// Table 4.2, V/(V_v·m0) = 1/(m0·|sin γ|), stands for ([`cost_index_as_printed`]).
+pub fn glide_angle_from_printed_index(index: f64, m0: f64) -> f64 {
+    -(1.0 / (index * m0)).clamp(-1.0, 1.0).asin()
+}
+
 /// m_w·r_w3 from the centre-of-gravity offset z_cg below the geometric centre and the mass
 /// m it refers to, eq (4.10): z_cg = m_w r_w3 / m.
 pub fn mw_rw3_from_zcg(z_cg: f64, mass: f64) -> f64 {
@@ -454,5 +531,31 @@ mod tests {
         // ascending mirror
         let up = glide_from_force_balance(&model, -0.03, -g.glide_angle).unwrap();
         assert!(up.alpha < 0.0 && (up.speed - fb.speed).abs() < 0.05 * fb.speed);
+    }
+
+    /// A glide the model itself computes reads back as consistent: the implied C_D0, C_L law
+    /// and m_w·r_w3 are the model's own.
+    #[test]
+    fn a_computed_glide_reads_back_as_the_model() {
+        let v = builtin::load("miniature-glider").unwrap().unwrap();
+        let model = Model::new(&v);
+        let (rho, area) = (v.environment.rho, 0.02);
+        let g = glide::solve(&model, 0.03, 0.005, &NewtonOptions::default()).unwrap();
+        let r = read_glide(&model, rho, area, 0.03, 0.005, g.speed, 0.5e-4, g.alpha, g.glide_angle);
+        let c = SagittalCoefficients::of(&model, rho, area);
+        assert!((r.cd0 - c.cd0).abs() < 1e-9 * c.cd0, "{} vs {}", r.cd0, c.cd0);
+        assert!((r.forces.lift - r.lift_law).abs() < 1e-9 * r.lift_law.abs());
+        assert!(!r.lift_inconsistent(1.0));
+        assert!((r.mw_rw3 - model.mw_rw[2]).abs() < 1e-10);
+        // a printed α off by 1° is flagged
+        let off = read_glide(&model, rho, area, 0.03, 0.005, g.speed, 0.5e-4, g.alpha + 1f64.to_radians(), g.glide_angle);
+        assert!(off.lift_inconsistent(3.0));
+        // C_D0 set through with_cd0 reads back
+        let m2 = with_cd0(&model, 0.6, rho, area);
+        assert!((SagittalCoefficients::of(&m2, rho, area).cd0 - 0.6).abs() < 1e-12);
+        // the printed index of a 30 g glide at γ = −20° gives γ back
+        let gamma = -20f64.to_radians();
+        let idx = cost_index_as_printed(1.0, gamma.sin().abs(), 0.03);
+        assert!((glide_angle_from_printed_index(idx, 0.03) - gamma).abs() < 1e-12);
     }
 }

@@ -646,30 +646,14 @@ fn table_4_1(dir: &Path, zcg_mass: f64) -> CliResult<Table> {
         });
     }
 
-    // The force balance of every row, read in the dimensionless coefficients of the vehicle.
-    struct Reading {
-        cd: f64,
-        cd0: f64,
-        cl: f64,
-        cl_law: f64,
-        cl_bound: f64,
-        mw_rw3: f64,
-    }
+    // The force balance of every row, read in the dimensionless coefficients of the vehicle
+    // (V is printed to 4 decimals).
     let mut readings = Vec::new();
     for r in &rows {
         let v = if r.wings == "large" { &large } else { &small };
-        let model = Model::new(v);
-        let area = reference_area(v)?;
-        let q = 0.5 * v.environment.rho * area;
-        let c = scaling::implied_force_coefficients(r.m0, model.g, v.environment.rho, area, r.v, r.tg);
-        let cd_alpha = model.hydro.k_d_alpha / q;
-        let cl_law = (model.hydro.k_l0 + model.hydro.k_l_alpha * r.alpha) / q;
-        // rounding of the printed V (4 decimals): δC/C = 2 δV/V
-        let cl_bound = c.lift * 2.0 * 0.5e-4 / r.v;
-        let mw_rw3 = scaling::implied_mw_rw3(&model, r.m0, r.rp, r.tg + r.alpha, r.v, r.alpha);
-        readings.push(Reading { cd: c.drag, cd0: c.drag - cd_alpha * r.alpha * r.alpha, cl: c.lift, cl_law, cl_bound, mw_rw3 });
+        readings.push(scaling::read_glide(&Model::new(v), v.environment.rho, reference_area(v)?, r.m0, r.rp, r.v, 0.5e-4, r.alpha, r.tg));
     }
-    let typo = |rd: &Reading| (rd.cl - rd.cl_law).abs() > CL_TYPO_FACTOR * rd.cl_bound;
+    let typo = |rd: &scaling::GlideReading| rd.lift_inconsistent(CL_TYPO_FACTOR);
     let mean_cd0 = |w: &str| {
         let xs: Vec<f64> = rows.iter().zip(&readings).filter(|(r, rd)| r.wings == w && !typo(rd)).map(|(_, rd)| rd.cd0).collect();
         xs.iter().sum::<f64>() / xs.len().max(1) as f64
@@ -722,11 +706,9 @@ fn table_4_1(dir: &Path, zcg_mass: f64) -> CliResult<Table> {
         let v = if r.wings == "large" { &large } else { &small };
         let mut model = Model::new(v);
         model.mw_rw[2] = scaling::mw_rw3_from_zcg(r.zcg, zcg_mass);
-        let area = reference_area(v)?;
-        let q = 0.5 * v.environment.rho * area;
-        let cd0_printed = v.hydro.k_d0 / q;
-        let mut fit = model.clone();
-        fit.hydro.k_d0 = if r.wings == "large" { cd0_large } else { cd0_small } * q;
+        let (rho, area) = (v.environment.rho, reference_area(v)?);
+        let cd0_printed = scaling::SagittalCoefficients::of(&model, rho, area).cd0;
+        let fit = scaling::with_cd0(&model, if r.wings == "large" { cd0_large } else { cd0_small }, rho, area);
         let id = format!("{} {}cm {}cm {}g", r.wings, r.zcg * 1e2, r.rp * 1e2, r.m0 * 1e3);
         let flagged = typo(rd);
         let mut cells = vec![text(&r.wings), num(r.zcg * 1e2, 1), num(r.rp * 1e2, 1), num(r.m0 * 1e3, 0)];
@@ -750,13 +732,13 @@ fn table_4_1(dir: &Path, zcg_mass: f64) -> CliResult<Table> {
         let c = solved(&fit, "fitted C_D0", &mut t);
         cells.extend([num(r.v, 4), a[0].clone(), a[1].clone(), num(r.alpha / DEG, 4), a[2].clone(), a[3].clone(), num(r.tg / DEG, 4), a[4].clone(), a[5].clone()]);
         cells.extend([
-            num(rd.cd, 4),
+            num(rd.forces.drag, 4),
             num(rd.cd0, 4),
             num(cd0_printed, 5),
             num(rd.cd0 - cd0_printed, 4),
-            num(rd.cl, 4),
-            num(rd.cl_law, 4),
-            num(rd.cl - rd.cl_law, 4),
+            num(rd.forces.lift, 4),
+            num(rd.lift_law, 4),
+            num(rd.forces.lift - rd.lift_law, 4),
             num(rd.mw_rw3, 5),
             num(rd.mw_rw3 / r.zcg, 3),
             text(if flagged { "typo? α inconsistent with its C_L" } else { "" }),
@@ -877,7 +859,7 @@ fn table_4_2(dir: &Path, law_choice: Law) -> CliResult<(Table, Curves)> {
         }
         // B: the table's own columns
         let v_t = vh_t.hypot(vv_t);
-        let gamma = -(1.0 / (idx_t * m0_t)).clamp(-1.0, 1.0).asin();
+        let gamma = scaling::glide_angle_from_printed_index(idx_t, m0_t);
         cells.extend([
             num(scaling::cost_index(vh_t, vv_t, m0_t), 2),
             num(scaling::cost_index_as_printed(v_t, vv_t, m0_t), 2),
