@@ -10,13 +10,9 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use glidefish::dynamics::{Controls, Model};
-use glidefish::ensemble::basin::{self, BasinSpec, Band, Ending};
-use glidefish::ensemble::Sampling;
-use glidefish::equilibrium::newton::NewtonOptions;
-use glidefish::equilibrium::spiral;
-use glidefish::sim::dopri::DopriOptions;
-use glidefish::vehicle::builtin;
+use glidefish::ensemble::basin::{self, Ending};
+
+mod common;
 
 fn list(x: &[f64]) -> String {
     format!("[{}]", x.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(", "))
@@ -30,35 +26,10 @@ fn main() {
     let repeats = num(2, 5.0).max(1.0) as usize;
     let max_time = num(3, 200.0);
 
-    let v = builtin::load("miniature-glider").unwrap().unwrap();
-    let model = Model::new(&v);
-    let u = Controls::new(0.030, 0.005, 45f64.to_radians());
-    let sp = spiral::solve(&model, u, None, &NewtonOptions::default()).expect("the Fig 5.1 spiral");
-    let spec = BasinSpec {
-        model: &model,
-        controls: u,
-        target: sp.reduced_state(),
-        band: Band::default(),
-        dwell: 5.0,
-        max_time,
-        check_interval: 0.1,
-        integrator: DopriOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() },
-    };
-    let deg = std::f64::consts::PI / 180.0;
-    let box_ = Sampling::Random {
-        names: vec!["phi".into(), "theta".into(), "v1".into()],
-        lo: vec![-80.0 * deg, -80.0 * deg, 0.05],
-        hi: vec![80.0 * deg, 80.0 * deg, 0.5],
-        n,
-        seed,
-    };
-    let t = spec.target;
-    let starts: Vec<[f64; 9]> = (0..n)
-        .map(|i| {
-            let p = box_.point(i);
-            [p[0], p[1], 0.0, p[2], t[3], t[4], t[5], t[6], t[7]]
-        })
-        .collect();
+    let bench = common::BasinBench::new();
+    let (model, u) = (&bench.model, bench.controls);
+    let spec = bench.spec(max_time);
+    let starts = bench.starts(n, seed);
     let go = |s: &[f64; 9]| basin::run(&spec, s[0], s[1], s[2], [s[3], s[4], s[5]], [s[6], s[7], s[8]]);
 
     // the ensemble, `repeats` times on one thread; the fastest repeat counts (least disturbed)
@@ -88,7 +59,7 @@ fn main() {
             )
         })
         .collect();
-    let m = &model;
+    let m = model;
     let h = &m.hydro;
     println!(
         "{{\"m\": {}, \"j\": {}, \"movable\": {:e}, \"rp_fixed\": {}, \"mw_rw\": {}, \"g\": {:e},\n \

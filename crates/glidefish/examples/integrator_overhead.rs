@@ -30,12 +30,10 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use glidefish::dynamics::{self, Controls, Model, State};
-use glidefish::ensemble::basin::{self, Band, BasinOutcome, BasinSpec};
-use glidefish::ensemble::Sampling;
-use glidefish::equilibrium::newton::NewtonOptions;
-use glidefish::equilibrium::spiral;
+use glidefish::ensemble::basin::{self, BasinOutcome, BasinSpec};
 use glidefish::sim::dopri::{Dopri5, DopriOptions};
-use glidefish::vehicle::builtin;
+
+mod common;
 
 type Tape = Vec<(State, State)>;
 
@@ -197,39 +195,18 @@ fn main() {
     // "bare" or "basin" measures only that kind (for instruction counts under callgrind)
     let only = args.get(3).map(String::as_str);
 
-    let v = builtin::load("miniature-glider").unwrap().unwrap();
-    let model = Model::new(&v);
-    let u = Controls::new(0.030, 0.005, 45f64.to_radians());
-    let sp = spiral::solve(&model, u, None, &NewtonOptions::default()).expect("the Fig 5.1 spiral");
-    let spec = BasinSpec {
-        model: &model,
-        controls: u,
-        target: sp.reduced_state(),
-        band: Band::default(),
-        dwell: 5.0,
-        max_time: 200.0,
-        check_interval: 0.1,
-        integrator: DopriOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() },
-    };
-    let deg = std::f64::consts::PI / 180.0;
-    let box_ = Sampling::Random {
-        names: vec!["phi".into(), "theta".into(), "v1".into()],
-        lo: vec![-80.0 * deg, -80.0 * deg, 0.05],
-        hi: vec![80.0 * deg, 80.0 * deg, 0.5],
-        n,
-        seed,
-    };
-    let t = spec.target;
+    let bench = common::BasinBench::new();
+    let (model, u) = (&bench.model, bench.controls);
+    let spec = bench.spec(200.0);
     let mut basin_split = Split::default();
     let mut bare_split = Split::default();
     let mut steps = 0u64;
-    for k in 0..n {
-        let p = box_.point(k);
-        let x0 = dynamics::state_from_euler([0.0; 3], p[0], p[1], 0.0, [p[2], t[3], t[4]], [t[5], t[6], t[7]]);
+    for p in bench.starts(n, seed) {
+        let x0 = dynamics::state_from_euler([0.0; 3], p[0], p[1], p[2], [p[3], p[4], p[5]], [p[6], p[7], p[8]]);
         let outcome: BasinOutcome = basin::run_with_field(&spec, &|_t, y| model.field(y, &u), x0);
         steps += outcome.steps;
-        let b = if only != Some("bare") { split(&model, &u, repeats, &BasinRun { spec: &spec, x0 }) } else { Split::default() };
-        let i = if only != Some("basin") { split(&model, &u, repeats, &BareRun { x0, t_end: outcome.final_time, options: spec.integrator }) } else { Split::default() };
+        let b = if only != Some("bare") { split(model, &u, repeats, &BasinRun { spec: &spec, x0 }) } else { Split::default() };
+        let i = if only != Some("basin") { split(model, &u, repeats, &BareRun { x0, t_end: outcome.final_time, options: spec.integrator }) } else { Split::default() };
         for (acc, s) in [(&mut basin_split, b), (&mut bare_split, i)] {
             acc.full += s.full;
             acc.field += s.field;
@@ -246,7 +223,7 @@ fn main() {
         per(basin_split.field, basin_split.evaluations),
         per(basin_split.chain, basin_split.evaluations)
     );
-    for (name, s) in [("bare integrator (Dopri5::step + projection)", &bare_split), ("basin run (integrator + projection + convergence checks)", &basin_split)] {
+    for (name, s) in [("bare integrator (Dopri5::step_projected with the quaternion projection)", &bare_split), ("basin run (integrator + projection + convergence checks)", &basin_split)] {
         let in_situ = s.full - s.overhead();
         println!("  {name}:");
         println!(
