@@ -162,3 +162,27 @@ fn a_plot_that_cannot_be_drawn_is_refused_before_the_run() {
     let left: Vec<_> = std::fs::read_dir(&d).unwrap().collect();
     assert!(left.is_empty(), "nothing may be written");
 }
+
+#[test]
+fn slices_of_a_3d_grid_go_through_the_target_or_the_middle() {
+    let d = dir("slices");
+    let svg = |how: &str| {
+        let (out, plot) = (d.join(format!("{how}.csv")), d.join(format!("{how}.svg")));
+        let o = basin(&out, &["--plot", plot.to_str().unwrap(), "--slices", how], "2");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(&plot).unwrap()
+    };
+    // grid φ −60, −30, 0, 30, 60°; θ −60, −26.7, 6.7, 40°; v1 0.1, 0.25, 0.4 m/s; the target
+    // spiral is at φ −34.3°, θ −42.1°, v1 0.280 m/s
+    let t = svg("target");
+    for s in ["slice φ = -30.0000 deg (target -34.28", "slice θ = -26.6667 deg (target -42.1", "slice v1 = 0.2500 m/s (target 0.280"] {
+        assert!(t.contains(s), "no '{s}' in the target slices");
+    }
+    let m = svg("middle");
+    for s in ["slice φ = 0.0000 deg", "slice θ = 6.6667 deg", "slice v1 = 0.2500 m/s"] {
+        assert!(m.contains(s), "no '{s}' in the middle slices");
+    }
+    let o = basin(&d.join("x.csv"), &["--plot", "x.svg", "--slices", "corner"], "1");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--slices"));
+}

@@ -120,11 +120,25 @@ pub struct NewtonRegionArgs {
     /// Newton iteration limit.
     #[arg(long, default_value_t = 50)]
     pub max_iterations: usize,
-    /// Heat map of the plain-Newton outcome (and damped, side by side) (.svg or .png; 2-D grids, or the middle slices of a 3-D grid).
+    /// Heat map of the plain-Newton outcome (and damped, side by side) (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.
+    #[arg(long, value_enum, default_value = "target")]
+    pub slices: Slices,
     #[command(flatten)]
     pub run: RunArgs,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Slices {
+    Target,
+    Middle,
+}
+
+/// The heat maps' slicing for a target whose varied components are `target` (display units).
+fn slicing(slices: Slices, target: Vec<f64>) -> crate::render::heatmap::Slicing {
+    crate::render::heatmap::Slicing { at: (slices == Slices::Target).then(|| target.clone()), marker: Some(target) }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -206,8 +220,9 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     };
     let cols: Vec<String> = methods.iter().map(|(m, _)| format!("{m}_outcome")).collect();
     let title = format!("{}: Newton convergence region, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
+    let sliced = slicing(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| target[j] * k).collect());
     let finish = |csv: &std::path::Path| match &a.plot {
-        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "outcome: 0 target, 1 other physical root, 2 non-physical root, 3 failed", &title)
+        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "outcome: 0 target, 1 other physical root, 2 non-physical root, 3 failed", &title, &sliced)
             .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
         None => Ok(()),
     };
@@ -276,9 +291,12 @@ pub struct BasinArgs {
     /// Absolute tolerance of the integrator.
     #[arg(long, allow_hyphen_values = true, default_value = "1e-9")]
     pub atol: String,
-    /// Heat map of the convergence time (.svg or .png; 2-D grids, or the middle slices of a 3-D grid).
+    /// Heat map of the convergence time (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.
+    #[arg(long, value_enum, default_value = "target")]
+    pub slices: Slices,
     #[command(flatten)]
     pub run: RunArgs,
 }
@@ -391,8 +409,9 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         cells.join(",")
     };
     let title = format!("{}: basin of the steady spiral, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
+    let sliced = slicing(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| base[j] * k).collect());
     let finish = |csv: &std::path::Path| match &a.plot {
-        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged", &title)
+        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &sliced)
             .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
         None => Ok(()),
     };

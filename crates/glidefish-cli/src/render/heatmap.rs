@@ -1,5 +1,6 @@
-//! Heat maps of ensemble results: 2-D grids, and the three orthogonal middle slices of a
-//! 3-D grid (as in Figs 5.1–5.3), each with a colour bar. Read from the ensemble's CSV by
+//! Heat maps of ensemble results: 2-D grids, and three orthogonal slices of a 3-D grid (as
+//! in Figs 5.1–5.3; through a chosen point, by default the grid's middle), each with a
+//! colour bar and optionally a marker at the target. Read from the ensemble's CSV by
 //! streaming, keeping only the cells that are drawn.
 
 use std::io::BufRead;
@@ -22,6 +23,8 @@ const MISSING: RGBColor = RGBColor(200, 200, 200);
 
 struct Panel {
     title: String,
+    /// The target's (x, y) in this panel, if one is marked.
+    marker: Option<(f64, f64)>,
     xl: String,
     yl: String,
     xs: Vec<f64>,
@@ -30,9 +33,23 @@ struct Panel {
     values: Vec<f64>,
 }
 
+/// Where the slices of a 3-D grid lie and what is marked, in display units per axis.
+#[derive(Debug, Clone, Default)]
+pub struct Slicing {
+    /// Slice each axis at the grid value nearest to this; `None`: at the grid's middle.
+    pub at: Option<Vec<f64>>,
+    /// Mark this point (e.g. the target equilibrium) on every panel where it falls.
+    pub marker: Option<Vec<f64>>,
+}
+
+/// The index of the grid value nearest to `x`.
+fn nearest(values: &[f64], x: f64) -> usize {
+    (0..values.len()).min_by(|&i, &j| (values[i] - x).abs().total_cmp(&(values[j] - x).abs())).unwrap_or(0)
+}
+
 /// Plot `value_cols` of the CSV at `csv` over the grid `axes` (names with units, values in
 /// display units, in the grid's order: last axis fastest).
-pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str) -> Result<(), String> {
+pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str, slicing: &Slicing) -> Result<(), String> {
     let f = std::fs::File::open(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
     let mut lines = std::io::BufReader::new(f).lines();
     let header = lines.next().ok_or("empty results file")?.map_err(|e| e.to_string())?;
@@ -43,9 +60,15 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
         .collect::<Result<_, _>>()?;
     let iidx = cols.iter().position(|h| *h == "index").ok_or("column index not in the results")?;
     let lens: Vec<usize> = axes.iter().map(|a| a.1.len()).collect();
-    let mid: Vec<usize> = lens.iter().map(|n| n / 2).collect();
+    if slicing.at.as_ref().is_some_and(|v| v.len() != axes.len()) || slicing.marker.as_ref().is_some_and(|v| v.len() != axes.len()) {
+        return Err(format!("slice point and marker need one value per axis ({})", axes.len()));
+    }
+    let mid: Vec<usize> = match &slicing.at {
+        Some(at) => axes.iter().zip(at).map(|(a, x)| nearest(&a.1, *x)).collect(),
+        None => lens.iter().map(|n| n / 2).collect(),
+    };
     // panel layout: for 2 axes one panel per value column (x = axis 1, y = axis 0);
-    // for 3 axes, per value column three slices: fix axis 0, axis 1, axis 2 at its middle.
+    // for 3 axes, per value column three slices: fix axis 0, axis 1, axis 2 at `mid`.
     let mut panels: Vec<(usize, Option<usize>, Panel)> = Vec::new(); // (value col, fixed axis, panel)
     let pair = |fixed: Option<usize>| -> (usize, usize) {
         match (axes.len(), fixed) {
@@ -67,7 +90,10 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
                 None => vc.clone(),
                 Some(k) => {
                     let (name, unit) = super::split_unit(&axes[k].0);
-                    let slice = format!("slice {name} = {:.4} {unit}", axes[k].1[mid[k]]);
+                    let mut slice = format!("slice {name} = {:.4} {unit}", axes[k].1[mid[k]]);
+                    if let Some(m) = &slicing.marker {
+                        slice.push_str(&format!(" (target {:.4})", m[k]));
+                    }
                     // several value columns: say which one each row of slices shows
                     if value_cols.len() > 1 {
                         format!("{vc}: {slice}")
@@ -79,7 +105,15 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
             panels.push((
                 vi,
                 fx,
-                Panel { title: t, xl: super::axis_label(&axes[xa].0), yl: super::axis_label(&axes[ya].0), xs: axes[xa].1.clone(), ys: axes[ya].1.clone(), values: vec![f64::NAN; lens[xa] * lens[ya]] },
+                Panel {
+                    title: t,
+                    marker: slicing.marker.as_ref().map(|m| (m[xa], m[ya])),
+                    xl: super::axis_label(&axes[xa].0),
+                    yl: super::axis_label(&axes[ya].0),
+                    xs: axes[xa].1.clone(),
+                    ys: axes[ya].1.clone(),
+                    values: vec![f64::NAN; lens[xa] * lens[ya]],
+                },
             ));
         }
     }
@@ -183,6 +217,15 @@ where
                 })
             }))
             .map_err(|e| er(&e))?;
+        if let Some((mx, my)) = p.marker {
+            let inside = |x: f64, e: &[f64]| x >= e[0].min(e[e.len() - 1]) && x <= e[0].max(e[e.len() - 1]);
+            if inside(mx, &xe) && inside(my, &ye) {
+                // a white cross with a dark outline, legible on any colour of the map
+                for (style, size) in [(BLACK.stroke_width(4), 9), (WHITE.stroke_width(2), 8)] {
+                    chart.draw_series(std::iter::once(Cross::new((mx, my), size, style))).map_err(|e| er(&e))?;
+                }
+            }
+        }
     }
     // colour bar
     let mut bar = ChartBuilder::on(&bar_area)

@@ -348,7 +348,7 @@ fn figure(r: &Request, id: &'static str) -> CliResult<Entry> {
                 vec![svg, csv],
                 command_line(&a),
                 format!(
-                    "Newton convergence region over initial guesses of {over} for m0 = 30 g, r_p1 = 0.5 cm, δ = 45°: plain Newton (the dissertation's) reaches the target spiral{target} from {:.1} % of the {n} guesses, our trust-region Newton from {:.1} %; {default}. Heat maps: the three orthogonal middle slices, top row plain, bottom row damped; outcome 0 (dark) = the target, 1 another physical root, 2 a non-physical root, 3 failed.",
+                    "Newton convergence region over initial guesses of {over} for m0 = 30 g, r_p1 = 0.5 cm, δ = 45°: plain Newton (the dissertation's) reaches the target spiral{target} from {:.1} % of the {n} guesses, our trust-region Newton from {:.1} %; {default}. Heat maps: three orthogonal slices through the grid point nearest the target (×), top row plain, bottom row damped; outcome 0 (dark) = the target, 1 another physical root, 2 a non-physical root, 3 failed.",
                     percent(hit(&plain), n),
                     percent(hit(&damped), n)
                 ),
@@ -410,7 +410,7 @@ fn figure(r: &Request, id: &'static str) -> CliResult<Entry> {
                 vec![svg, csv],
                 command_line(&a),
                 format!(
-                    "Basin of attraction of the steady spiral (m0 = 30 g, r_p1 = 0.5 cm, δ = 45°) over initial {what}: {:.1} % of the {n} starts converge within 200 s, in {:.1}–{:.1} s (median {:.1} s); the mean convergence time changes across the range by {}. Heat maps: convergence time on the three orthogonal middle slices; grey: not converged.",
+                    "Basin of attraction of the steady spiral (m0 = 30 g, r_p1 = 0.5 cm, δ = 45°) over initial {what}: {:.1} % of the {n} starts converge within 200 s, in {:.1}–{:.1} s (median {:.1} s); the mean convergence time changes across the range by {}. Heat maps: convergence time on three orthogonal slices through the grid point nearest the target (×); grey: not converged.",
                     percent(k, n),
                     lo,
                     hi,
