@@ -7,8 +7,9 @@ use glidefish::control::passivity::PassivityController;
 use glidefish::control::pid::{PiController, PiGains};
 use glidefish::sagittal::closed_loop::{self, passivity_design};
 use glidefish::sagittal::model::Equilibrium;
-use glidefish::sagittal::sampled::{self, analyse_memoryless, analyse_pi, p_law, SampledLoop};
-use glidefish::sagittal::simulate::{one_period, simulate, RunSettings, SampleState};
+use glidefish::sagittal::observer::{design, ObserverSettings};
+use glidefish::sagittal::sampled::{self, analyse_memoryless, analyse_memoryless_observed, analyse_pi, analyse_pi_observed, p_law, SampledLoop};
+use glidefish::sagittal::simulate::{one_period, one_period_observed, simulate, Feedback, RunSettings, SampleState};
 use glidefish::sagittal::{pi_loop, SagittalModel, SagittalParams};
 use glidefish::sim::dopri::DopriOptions;
 use nalgebra::{Complex, DMatrix};
@@ -206,6 +207,128 @@ fn the_50_hz_ki_boundary_lies_in_the_simulation_bracket_and_simulation_agrees() 
         let sl = analyse_pi(&m, &eq, 0.5, k_i, T50).unwrap();
         let predicted = (sl.max_rate * 50.0).exp();
         eprintln!("K_i = {k_i}: envelope ratio over 50 s {ratio}, predicted {predicted}");
+        assert_eq!(ratio > 1.0, grows, "K_i = {k_i}: {ratio}");
+        assert_eq!(sl.stable, !grows);
+        assert!((ratio / predicted - 1.0).abs() < 0.01, "K_i = {k_i}: {ratio} vs {predicted}");
+    }
+}
+
+/// The simulator's one-period map with observer feedback, (plant, δ, x̂ [, z_{k−1}]) →
+/// next, by `simulate::one_period_observed`.
+fn observed_simulator_map(m: &SagittalModel, eq: &Equilibrium, ctl: &Ctl, gain: [f64; 4], w: &[f64], t: f64, period: f64) -> Vec<f64> {
+    let tau = m.p.actuator_tau;
+    let n = if tau > 0.0 { 5 } else { 4 };
+    let state = SampleState { x: [w[0], w[1], w[2], w[3]], delta: if tau > 0.0 { w[4] } else { 0.0 } };
+    let estimate = [w[n], w[n + 1], w[n + 2], w[n + 3]];
+    let mut pi: Option<PiController> = None;
+    let mut c: Box<dyn GlideController> = match *ctl {
+        Ctl::Passivity(k_c) => Box::new(PassivityController::new(passivity_design(m, eq, k_c).unwrap())),
+        Ctl::P(k_p) => Box::new(PiController::new(PiGains { k_p, k_i: 0.0, ..Default::default() }, eq.x[1]).unwrap()),
+        Ctl::Pi(k_p, k_i) => {
+            let mut p = PiController::new(PiGains { k_p, k_i, ..Default::default() }, eq.x[1]).unwrap();
+            p.set_state(*w.last().unwrap(), Some(t - period));
+            pi = Some(p);
+            Box::new(PiController::new(PiGains::default(), 0.0).unwrap())
+        }
+    };
+    let ctl: &mut dyn GlideController = match pi.as_mut() {
+        Some(p) => p,
+        None => c.as_mut(),
+    };
+    let (s1, e1, _) = one_period_observed(m, eq, ctl, gain, &state, estimate, t, period, tight()).unwrap();
+    let mut out = s1.x.to_vec();
+    if tau > 0.0 {
+        out.push(s1.delta);
+    }
+    out.extend(e1);
+    if let Some(p) = &pi {
+        out.push(p.integral());
+    }
+    out
+}
+
+#[test]
+fn with_observer_feedback_the_discrete_matrix_is_the_linearisation_of_the_simulators_map() {
+    // as above, through the observer: its RK4 sub-steps are linear in the deviations up to
+    // O(h²) of the difference step, so the same 1e-6 holds
+    let cases = [(29.5, 0.01, Ctl::Passivity(2.0)), (2.95, 0.01, Ctl::Passivity(2.0)), (29.5, 0.01, Ctl::P(0.5)), (29.5, 0.01, Ctl::Pi(0.5, 0.1)), (29.5, 0.0, Ctl::Passivity(5.0))];
+    for (k_fd, tau, ctl) in &cases {
+        let (m, eq) = model(*k_fd, *tau);
+        let gain = design(&m, &eq, &ObserverSettings::default()).unwrap().gain;
+        for &period in &[T50, 0.1] {
+            let s = match *ctl {
+                Ctl::Passivity(k_c) => analyse_memoryless_observed(&m, &eq, &passivity_design(&m, &eq, k_c).unwrap(), gain, period, "").unwrap(),
+                Ctl::P(k_p) => analyse_memoryless_observed(&m, &eq, &p_law(&eq, k_p), gain, period, "").unwrap(),
+                Ctl::Pi(k_p, k_i) => analyse_pi_observed(&m, &eq, k_p, k_i, gain, period).unwrap(),
+            };
+            let n = s.matrix.nrows();
+            let mut w0: Vec<f64> = eq.x.to_vec();
+            if *tau > 0.0 {
+                w0.push(0.0);
+            }
+            w0.extend(eq.x);
+            if matches!(ctl, Ctl::Pi(..)) {
+                w0.push(0.0);
+            }
+            assert_eq!(w0.len(), n, "{:?}", s.states);
+            let f0 = observed_simulator_map(&m, &eq, ctl, gain, &w0, 3.0, period);
+            assert!(f0.iter().zip(&w0).all(|(a, b)| (a - b).abs() < 1e-12), "the equilibrium is not a fixed point: {f0:?}");
+            let h = 1e-6;
+            let mut fd = DMatrix::zeros(n, n);
+            for j in 0..n {
+                let (mut wp, mut wm) = (w0.clone(), w0.clone());
+                wp[j] += h;
+                wm[j] -= h;
+                let (fp, fm) = (observed_simulator_map(&m, &eq, ctl, gain, &wp, 3.0, period), observed_simulator_map(&m, &eq, ctl, gain, &wm, 3.0, period));
+                for i in 0..n {
+                    fd[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+                }
+            }
+            for j in 0..n {
+                let col = s.matrix.column(j).abs().max();
+                let dev = (fd.column(j) - s.matrix.column(j)).abs().max();
+                assert!(dev <= 1e-6 * col, "K_Fδ {k_fd}, τ {tau}, T {period}, column {j} ({}): deviation {dev:e} of {col:e}\nFD {fd}\nM {}", s.states[j], s.matrix);
+            }
+        }
+    }
+}
+
+#[test]
+fn observer_feedback_moves_the_50_hz_ki_boundary_and_simulation_agrees() {
+    // With the law on the observer's estimate the PI loop at 50 Hz stays stable past the
+    // true-state boundary (0.5649/s, above): bisect the observed map's boundary, then
+    // simulate with observer feedback (no noise) just inside and just outside it, as above.
+    let (m, eq) = model(29.5, 0.01);
+    let gain = design(&m, &eq, &ObserverSettings::default()).unwrap().gain;
+    let rho = |k_i: f64| analyse_pi_observed(&m, &eq, 0.5, k_i, gain, T50).unwrap().spectral_radius;
+    let (mut lo, mut hi) = (0.5, 1.0);
+    assert!(rho(lo) < 1.0 && rho(hi) > 1.0);
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if rho(mid) < 1.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let k = lo;
+    eprintln!("50 Hz K_i boundary at K_p = 0.5 with observer feedback: {k}");
+    let true_state = sampled::pi_ki_boundaries(&SagittalParams::CHAPTER6, 0.5, T50, 0.001, 100.0, 120).unwrap()[0].value;
+    assert!(k > true_state + 0.02, "{k} vs {true_state}");
+    for (k_i, grows) in [(0.98 * k, false), (1.02 * k, true)] {
+        let mut s = RunSettings::dissertation();
+        s.initial = [eq.x[0], eq.x[1] - 0.01f64.to_radians(), eq.x[2], 0.0];
+        s.duration = 200.0;
+        s.observer = Some(ObserverSettings::default());
+        s.feedback = Feedback::Observer;
+        s.noise_std = 0.0;
+        let mut c = PiController::new(PiGains { k_p: 0.5, k_i, ..Default::default() }, eq.x[1]).unwrap();
+        let r = simulate(&m, &eq, &mut c, &s).unwrap();
+        let env = |a: f64, b: f64| r.samples.iter().filter(|x| x.t >= a && x.t < b).map(|x| (x.x[1] - eq.x[1]).abs()).fold(0.0, f64::max);
+        let ratio = env(150.0, 200.0) / env(100.0, 150.0);
+        let sl = analyse_pi_observed(&m, &eq, 0.5, k_i, gain, T50).unwrap();
+        let predicted = (sl.max_rate * 50.0).exp();
+        eprintln!("K_i = {k_i}, observer feedback: envelope ratio over 50 s {ratio}, predicted {predicted}; true-state analysis says ρ = {}", analyse_pi(&m, &eq, 0.5, k_i, T50).unwrap().spectral_radius);
         assert_eq!(ratio > 1.0, grows, "K_i = {k_i}: {ratio}");
         assert_eq!(sl.stable, !grows);
         assert!((ratio / predicted - 1.0).abs() < 0.01, "K_i = {k_i}: {ratio} vs {predicted}");

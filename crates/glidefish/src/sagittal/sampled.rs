@@ -33,14 +33,31 @@
 //!
 //! The loop is stable at T when the spectral radius ρ(M) < 1. The equivalent continuous
 //! rates ln z / T (1/s) compare with the continuous eigenvalues; as T → 0 they tend to them
-//! (first order in T). Only true-state feedback without noise is modelled: the observer's
-//! own sampled dynamics are not in M.
+//! (first order in T).
+//!
+//! **Observer feedback** (`analyse_memoryless_observed`, `analyse_pi_observed`): the law acts
+//! on the estimate (V̂, θ̂_g) of the observer of §6.3, which the simulator advances between
+//! samples by n RK4 sub-steps h = T/n on x̂' = f(x̂, u_k) + H0 (m_{k+1} − C0 x̂), with the
+//! command u_k and the pitch m_{k+1} measured at the period's end held. Linearised about the
+//! equilibrium this is RK4 on a linear system with constant inputs, so exactly
+//! x̂_{k+1} = R_x x̂_k + R_u u_k + R_m m_{k+1} with [R_x R_u R_m] the first rows of
+//! P(hA)ⁿ, A = [A0 − H0C0, B0, H0; 0], P(X) = I + X + X²/2 + X³/6 + X⁴/24. With m_{k+1} =
+//! C_y y_{k+1} and u_k = K x̂_k (+ K_z z_{k−1} for PI), the discrete state is (y_k, x̂_k
+//! [, z_{k−1}]):
+//! ```text
+//! M = [ Φ           Γ K                     (Γ K_z)          ]
+//!     [ R_m C_y Φ   R_x + (R_u + R_m C_y Γ) K   ((R_u + R_m C_y Γ) K_z) ]
+//!     [ 0           T ∂e/∂θ̂ e_θᵀ            1                ]
+//! ```
+//! Measurement noise is not modelled (it does not change the linear verdict).
 
 use nalgebra::{Complex, DMatrix, DVector, SVector};
 use num_dual::{jacobian, DualSVec64};
 
 use super::closed_loop::{boundaries, passivity_design, Boundary, SmoothLaw};
 use super::model::{Equilibrium, SagittalModel, SagittalParams};
+use super::observer::C0;
+use super::simulate::observer_max_step;
 use super::pi_loop::law_at;
 use super::SagittalError;
 use crate::lti::expm;
@@ -199,6 +216,112 @@ fn pi_sampled_loop(model: &SagittalModel, eq: &Equilibrium, h: &HeldPlant, k_p: 
     let mut states = plant_states(model.p.actuator_tau);
     states.push("z_prev");
     Ok(SampledLoop::new(format!("PI (K_p = {k_p}, K_i = {k_i} 1/s)"), period, states, m))
+}
+
+/// The observer's one-period map, linearised about the equilibrium (see the module text):
+/// x̂_{k+1} = R_x x̂_k + R_u u_k + R_m m_{k+1}.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObserverPeriod {
+    pub rx: DMatrix<f64>,
+    pub ru: DVector<f64>,
+    pub rm: DVector<f64>,
+}
+
+/// [`ObserverPeriod`] of the observer with gain `gain` (H0) as the simulator runs it at
+/// `period` (s): RK4 sub-steps of at most [`observer_max_step`] on the model linearised at `eq`.
+pub fn observer_period(model: &SagittalModel, eq: &Equilibrium, gain: [f64; 4], period: f64) -> Result<ObserverPeriod, SagittalError> {
+    check_period(period)?;
+    let (a0, b0) = model.linearise(&eq.x, eq.u_delta);
+    let n = (period / observer_max_step(period)).ceil().max(1.0) as usize;
+    let h = period / n as f64;
+    // augmented linear system in (x̂, u, m), u and m constant
+    let mut a = DMatrix::zeros(6, 6);
+    for i in 0..4 {
+        for j in 0..4 {
+            a[(i, j)] = a0[(i, j)] - gain[i] * C0[j];
+        }
+        a[(i, 4)] = b0[i];
+        a[(i, 5)] = gain[i];
+    }
+    // one RK4 step on ż = A z is z ↦ P(hA) z
+    let x = &a * h;
+    let x2 = &x * &x;
+    let x3 = &x2 * &x;
+    let x4 = &x3 * &x;
+    let step = DMatrix::identity(6, 6) + &x + &x2 * 0.5 + &x3 * (1.0 / 6.0) + &x4 * (1.0 / 24.0);
+    let mut r = DMatrix::identity(6, 6);
+    for _ in 0..n {
+        r = &step * r;
+    }
+    Ok(ObserverPeriod { rx: r.view((0, 0), (4, 4)).into_owned(), ru: r.view((0, 4), (4, 1)).column(0).into_owned(), rm: r.view((0, 5), (4, 1)).column(0).into_owned() })
+}
+
+/// The discrete states of a loop with observer feedback.
+fn observed_states(tau: f64, pi: bool) -> Vec<&'static str> {
+    let mut s = plant_states(tau);
+    s.extend(["V_hat", "theta_g_hat", "alpha_hat", "omega2_hat"]);
+    if pi {
+        s.push("z_prev");
+    }
+    s
+}
+
+/// The one-period map with observer feedback, u_k = kx·(V̂, θ̂_g) (+ kz z_{k−1}; `z_row` =
+/// ∂z_k/∂θ̂_g for PI), see the module text.
+fn observed_matrix(h: &HeldPlant, o: &ObserverPeriod, kx: [f64; 2], pi: Option<(f64, f64)>) -> DMatrix<f64> {
+    let n = h.phi.nrows();
+    let dim = n + 4 + pi.is_some() as usize;
+    let mut k = DMatrix::zeros(1, 4);
+    k[(0, 0)] = kx[0];
+    k[(0, 1)] = kx[1];
+    // m = C_y y: the pitch θ_g + α of the plant's first four states
+    let mut cy = DMatrix::zeros(1, n);
+    for j in 0..4 {
+        cy[(0, j)] = C0[j];
+    }
+    let ru_eff = &o.ru + &o.rm * (&cy * &h.gamma)[(0, 0)];
+    let mut m = DMatrix::zeros(dim, dim);
+    m.view_mut((0, 0), (n, n)).copy_from(&h.phi);
+    m.view_mut((0, n), (n, 4)).copy_from(&(&h.gamma * &k));
+    m.view_mut((n, 0), (4, n)).copy_from(&(&o.rm * (&cy * &h.phi)));
+    m.view_mut((n, n), (4, 4)).copy_from(&(&o.rx + &ru_eff * &k));
+    if let Some((kz, dz_dtheta)) = pi {
+        let z = n + 4;
+        m.view_mut((0, z), (n, 1)).copy_from(&(&h.gamma * kz));
+        m.view_mut((n, z), (4, 1)).copy_from(&(&ru_eff * kz));
+        m[(z, n + 1)] = dz_dtheta;
+        m[(z, z)] = 1.0;
+    }
+    m
+}
+
+/// The sampled loop with a memoryless law acting on the observer's estimate (observer gain
+/// `gain`, e.g. [`super::observer::ObserverDesign::gain`]) at `period` (s), about `eq`.
+pub fn analyse_memoryless_observed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, gain: [f64; 4], period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
+    let h = held_plant(model, eq, period)?;
+    let o = observer_period(model, eq, gain, period)?;
+    let (_, k) = jacobian(
+        |vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]),
+        &SVector::from([eq.x[0], eq.x[1]]),
+    );
+    let m = observed_matrix(&h, &o, [k[(0, 0)], k[(0, 1)]], None);
+    Ok(SampledLoop::new(name.into(), period, observed_states(model.p.actuator_tau, false), m))
+}
+
+/// The PI law on the observer's estimate θ̂_g, as [`analyse_pi`] otherwise.
+pub fn analyse_pi_observed(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64, gain: [f64; 4], period: f64) -> Result<SampledLoop, SagittalError> {
+    super::pi_loop::check_gains(k_p, k_i)?;
+    let h = held_plant(model, eq, period)?;
+    let o = observer_period(model, eq, gain, period)?;
+    let law = law_at(eq, k_p, k_i);
+    let z_e = -eq.u_delta / k_i;
+    let (_, du) = jacobian(
+        |v: SVector<DualSVec64<2>, 2>| SVector::from([law.command(v[0], v[1] + law.error(v[0]) * period)]),
+        &SVector::from([eq.x[1], z_e]),
+    );
+    let de_dtheta = law.error(num_dual::Dual64::new(eq.x[1], 1.0)).eps;
+    let m = observed_matrix(&h, &o, [0.0, du[(0, 0)]], Some((du[(0, 1)], period * de_dtheta)));
+    Ok(SampledLoop::new(format!("PI (K_p = {k_p}, K_i = {k_i} 1/s), observer feedback"), period, observed_states(model.p.actuator_tau, true), m))
 }
 
 /// The passivity law (6.30) with gain `k_c` on `params`, sampled at `period` (s).

@@ -24,7 +24,7 @@ use super::noise::GaussianNoise;
 use super::observer::{design, ObserverDesign, ObserverSettings};
 use super::SagittalError;
 use crate::control::glide::{GlideController, GlideMeasurement};
-use crate::control::observer::ObserverModel;
+use crate::control::observer::{ObserverModel, OutputObserver};
 use crate::sim::dopri::{Dopri5, DopriOptions};
 
 /// What the controller is fed.
@@ -226,7 +226,7 @@ pub fn simulate(model: &SagittalModel, eq: &Equilibrium, controller: &mut dyn Gl
     let (observer_design, mut observer) = match &s.observer {
         Some(o) => {
             let d = design(model, eq, o)?;
-            let obs = d.observer(*model, s.observer_initial.unwrap_or(eq.x), (dt / 4.0).min(0.005))?;
+            let obs = d.observer(*model, s.observer_initial.unwrap_or(eq.x), observer_max_step(dt))?;
             (Some(d), Some(obs))
         }
         None => (None, None),
@@ -337,6 +337,50 @@ pub fn one_period(
     hold(model, tau, theta_ge, u, t, t + period, &mut ig)?;
     let y = ig.y();
     Ok((SampleState { x: [y[0], y[1], y[2], y[3]], delta: y[4] }, u))
+}
+
+/// The largest RK4 sub-step of the observer between samples of period `period` (s): a
+/// quarter period, at most 5 ms.
+pub fn observer_max_step(period: f64) -> f64 {
+    (period / 4.0).min(0.005)
+}
+
+/// [`one_period`] with observer feedback, as every sample of [`simulate`] runs it with
+/// `Feedback::Observer` and no noise: at t_k = `t` the controller is given the estimate
+/// (V̂, θ̂_g) of `estimate`; its command u_k is held while plant and actuator are integrated
+/// to t_{k+1}; there the pitch is measured and the observer with gain `gain`, started from
+/// `estimate` at t_k, is updated with it and with u_k. Returns the plant state and the
+/// estimate at t_{k+1}, and u_k. The map `sagittal::sampled::analyse_memoryless_observed`
+/// linearises; its tests differentiate this function numerically.
+#[allow(clippy::too_many_arguments)]
+pub fn one_period_observed(
+    model: &SagittalModel,
+    eq: &Equilibrium,
+    controller: &mut dyn GlideController,
+    gain: [f64; 4],
+    state: &SampleState,
+    estimate: [f64; 4],
+    t: f64,
+    period: f64,
+    integrator: DopriOptions,
+) -> Result<(SampleState, [f64; 4], f64), SagittalError> {
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(SagittalError::InvalidSetting { field: "sample_period", value: period, allowed: "must be positive and finite (s)" });
+    }
+    let tau = model.p.actuator_tau;
+    let theta_ge = eq.x[1];
+    let x = state.x;
+    let y0 = SVector::from([x[0], x[1], x[2], x[3], state.delta, 0.0]);
+    let f0 = |_t: f64, y: &SVector<f64, 6>| plant(model, tau, 0.0, theta_ge, y);
+    let mut ig = Dopri5::new(&f0, t, y0, integrator)?;
+    let mut observer = OutputObserver::new(*model, gain, estimate, observer_max_step(period))?;
+    observer.update(t, model.output(&x), 0.0)?; // fixes the time origin only
+    let u = command(controller, &GlideMeasurement { speed: estimate[0], glide_angle: estimate[1] }, t, tau, &mut ig)?;
+    hold(model, tau, theta_ge, u, t, t + period, &mut ig)?;
+    let y = ig.y();
+    let x1 = [y[0], y[1], y[2], y[3]];
+    let e1 = observer.update(t + period, model.output(&x1), u)?;
+    Ok((SampleState { x: x1, delta: y[4] }, e1, u))
 }
 
 /// Settling time, overshoot, peak effort and IAE from the samples.

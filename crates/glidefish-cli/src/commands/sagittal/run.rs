@@ -210,7 +210,8 @@ struct Linear {
     stable: bool,
     /// Its largest Re λ (1/s).
     abscissa: f64,
-    /// The loop as sampled (`sagittal::sampled`, true-state feedback): ρ < 1.
+    /// The loop as sampled and fed back in the run (`sagittal::sampled`: true state, or the
+    /// observer's estimate with `--feedback observer`): ρ < 1.
     sampled_stable: bool,
     /// Spectral radius of its one-period map.
     sampled_radius: f64,
@@ -219,23 +220,35 @@ struct Linear {
 }
 
 /// The linear verdict of the full closed loop with actuator (the PI law with its integrator
-/// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law), continuous and sampled at
-/// `period` (`sagittal::sampled`).
-fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, period: f64) -> CliResult<Linear> {
-    let p_law = glidefish::sagittal::closed_loop::p_law(&eq, gains.k_p);
+/// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law), continuous with true-state
+/// feedback, and sampled at `period` as the run feeds back (`sagittal::sampled`; the
+/// observer's estimate when `observer_gain` is given).
+fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, period: f64, observer_gain: Option<[f64; 4]>) -> CliResult<Linear> {
+    let p_law = glidefish::sagittal::closed_loop::p_law(eq, gains.k_p);
+    fn memoryless<L: glidefish::sagittal::closed_loop::SmoothLaw>(m: &SagittalModel, eq: &Equilibrium, law: &L, period: f64, gain: Option<[f64; 4]>) -> Result<sampled::SampledLoop, glidefish::sagittal::SagittalError> {
+        match gain {
+            Some(g) => sampled::analyse_memoryless_observed(m, eq, law, g, period, ""),
+            None => sampled::analyse_memoryless(m, eq, law, period, ""),
+        }
+    }
     let (st, sl) = match spec {
         Spec::Open => {
             let law = OpenLoop { u_delta: 0.0 };
-            (analyse(m, eq, &law, "").with_actuator, sampled::analyse_memoryless(m, eq, &law, period, ""))
+            (analyse(m, eq, &law, "").with_actuator, memoryless(m, eq, &law, period, observer_gain))
         }
         Spec::Passivity(k) => {
             let d = passivity_design(m, eq, *k).map_err(map_sagittal)?;
-            (analyse(m, eq, &d, "").with_actuator, sampled::analyse_memoryless(m, eq, &d, period, ""))
+            (analyse(m, eq, &d, "").with_actuator, memoryless(m, eq, &d, period, observer_gain))
         }
         Spec::Pi if gains.k_i > 0.0 => {
-            (pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator, sampled::analyse_pi(m, eq, gains.k_p, gains.k_i, period))
+            let cont = pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator;
+            let samp = match observer_gain {
+                Some(g) => sampled::analyse_pi_observed(m, eq, gains.k_p, gains.k_i, g, period),
+                None => sampled::analyse_pi(m, eq, gains.k_p, gains.k_i, period),
+            };
+            (cont, samp)
         }
-        Spec::P | Spec::Pi => (analyse(m, eq, &p_law, "").with_actuator, sampled::analyse_memoryless(m, eq, &p_law, period, "")),
+        Spec::P | Spec::Pi => (analyse(m, eq, &p_law, "").with_actuator, memoryless(m, eq, &p_law, period, observer_gain)),
     };
     let sl = sl.map_err(map_sagittal)?;
     Ok(Linear { stable: st.stable, abscissa: st.spectral_abscissa, sampled_stable: sl.stable, sampled_radius: sl.spectral_radius, sampled_rate: sl.max_rate })
@@ -293,6 +306,11 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
         }
     }
 
+    // the observer gain, when the law acts on the estimate (for the sampled verdict)
+    let observer_gain = match (s.feedback, &s.observer) {
+        (Feedback::Observer, Some(o)) => Some(glidefish::sagittal::observer::design(&model, &eq, o).map_err(map_sagittal)?.gain),
+        _ => None,
+    };
     let mut runs: Vec<(Run, Linear)> = Vec::new();
     for spec in &specs {
         let mut c: Box<dyn GlideController> = match spec {
@@ -301,7 +319,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
             Spec::P => Box::new(PiController::new(PiGains { k_i: 0.0, ..gains }, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
             Spec::Pi => Box::new(PiController::new(gains, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
         };
-        let lin = linear(&model, &eq, spec, &gains, s.sample_period)?;
+        let lin = linear(&model, &eq, spec, &gains, s.sample_period, observer_gain)?;
         let r = simulate(&model, &eq, c.as_mut(), &s).map_err(|e| CliError::failed(format!("{}: {e}", c.name())))?;
         if !lin.stable {
             let ab = lin.abscissa;
@@ -313,8 +331,13 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
             eprintln!("note: {} with K_Fδ = {} kg/m/rad: the full closed loop is not locally stable (largest Re λ = {ab:.4} 1/s){hint}", r.controller, p.k_fd);
         } else if !lin.sampled_stable {
             eprintln!(
-                "note: {} with K_Fδ = {} kg/m/rad: the continuous loop is stable, but sampled every {} s it is not (spectral radius {:.6}, ln ρ/T = {:.4} 1/s); see `glidefish sagittal stability --sample-period`",
-                r.controller, p.k_fd, s.sample_period, lin.sampled_radius, lin.sampled_rate
+                "note: {} with K_Fδ = {} kg/m/rad: the continuous loop is stable, but sampled every {} s{} it is not (spectral radius {:.6}, ln ρ/T = {:.4} 1/s); see `glidefish sagittal stability --sample-period`",
+                r.controller,
+                p.k_fd,
+                s.sample_period,
+                if observer_gain.is_some() { " with observer feedback" } else { "" },
+                lin.sampled_radius,
+                lin.sampled_rate
             );
         }
         runs.push((r, lin));
