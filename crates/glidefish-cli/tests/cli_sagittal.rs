@@ -357,3 +357,30 @@ fn bad_input_exits_2_with_a_message() {
     let o = run(&["sagittal", "run", "--controllers", "pid", "--format", "json"]);
     assert_eq!(json(&o)["kind"].as_str(), Some("bad_input"));
 }
+
+#[test]
+fn stability_with_observer_feedback_puts_the_observer_in_the_sampled_map() {
+    let args = ["sagittal", "stability", "--kc", "2", "--kp", "0.5", "--ki", "0.1/s", "--scan-points", "40", "--sample-period", "20ms", "--format", "json"];
+    let o = run(&[&args[..], &["--feedback", "observer"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&o);
+    for r in v["rows"].as_array().unwrap() {
+        assert_eq!(r["sampled_feedback"].as_str(), Some("observer estimate"), "{r}");
+        // plant + actuator + four estimates (+ the integral for PI)
+        let n = r["eig_sampled"].as_array().unwrap().len();
+        assert_eq!(n, if r["law"] == "PI" { 10 } else { 9 }, "{r}");
+        if r["law"] == "PI" {
+            // docs/chapter6.md: the 50 Hz K_i boundary moves from 0.564917 to 0.593607 1/s
+            let b = boundary(&r["ki_boundaries_sampled_1_s"]);
+            assert!(b.len() == 1 && (b[0].0 - 0.593607).abs() < 1e-5, "{b:?}");
+        }
+    }
+    let b = boundary(&v["boundaries"][0]["kc_boundaries_sampled"]);
+    assert!(b.len() == 1 && (b[0].0 - 5.746735).abs() < 1e-5, "{b:?}");
+    // the observer needs the sampled analysis, and weights need the observer
+    for (extra, needle) in [(vec!["sagittal", "stability", "--feedback", "observer"], "needs --sample-period"), (vec!["sagittal", "stability", "--observer-r", "0.2"], "need --feedback observer")] {
+        let o = run(&extra);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(needle), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+}

@@ -181,7 +181,7 @@ fn pinned_passivity_verdicts_at_50_hz() {
 fn the_50_hz_ki_boundary_lies_in_the_simulation_bracket_and_simulation_agrees() {
     let p = SagittalParams::CHAPTER6;
     let cont = pi_loop::ki_boundaries(&p, 0.5, closed_loop::Criterion::WithActuator, 0.001, 100.0, 120).unwrap();
-    let b = sampled::pi_ki_boundaries(&p, 0.5, T50, 0.001, 100.0, 120).unwrap();
+    let b = sampled::pi_ki_boundaries(&p, 0.5, T50, &sampled::Fed::TrueState, 0.001, 100.0, 120).unwrap();
     eprintln!("K_i boundary at K_p = 0.5: continuous {cont:?}, 50 Hz {b:?}");
     assert_eq!(b.len(), 1);
     let k = b[0].value;
@@ -300,20 +300,15 @@ fn observer_feedback_moves_the_50_hz_ki_boundary_and_simulation_agrees() {
     // simulate with observer feedback (no noise) just inside and just outside it, as above.
     let (m, eq) = model(29.5, 0.01);
     let gain = design(&m, &eq, &ObserverSettings::default()).unwrap().gain;
-    let rho = |k_i: f64| analyse_pi_observed(&m, &eq, 0.5, k_i, gain, T50).unwrap().spectral_radius;
-    let (mut lo, mut hi) = (0.5, 1.0);
-    assert!(rho(lo) < 1.0 && rho(hi) > 1.0);
-    for _ in 0..50 {
-        let mid = 0.5 * (lo + hi);
-        if rho(mid) < 1.0 {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    let k = lo;
+    let fed = sampled::Fed::Observer(ObserverSettings::default());
+    let b = sampled::pi_ki_boundaries(&SagittalParams::CHAPTER6, 0.5, T50, &fed, 0.001, 100.0, 120).unwrap();
+    assert_eq!(b.len(), 1, "{b:?}");
+    assert!(!b[0].stable_above);
+    let k = b[0].value;
+    // the same loop through the gain-taking entry point
+    assert!((analyse_pi_observed(&m, &eq, 0.5, k, gain, T50).unwrap().spectral_radius - 1.0).abs() < 1e-8);
     eprintln!("50 Hz K_i boundary at K_p = 0.5 with observer feedback: {k}");
-    let true_state = sampled::pi_ki_boundaries(&SagittalParams::CHAPTER6, 0.5, T50, 0.001, 100.0, 120).unwrap()[0].value;
+    let true_state = sampled::pi_ki_boundaries(&SagittalParams::CHAPTER6, 0.5, T50, &sampled::Fed::TrueState, 0.001, 100.0, 120).unwrap()[0].value;
     assert!(k > true_state + 0.02, "{k} vs {true_state}");
     for (k_i, grows) in [(0.98 * k, false), (1.02 * k, true)] {
         let mut s = RunSettings::dissertation();

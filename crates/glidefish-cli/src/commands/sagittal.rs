@@ -243,6 +243,12 @@ pub struct StabilityArgs {
     /// [default: the continuous loop only].
     #[arg(long, allow_hyphen_values = true)]
     pub sample_period: Option<String>,
+    /// What the sampled law is fed (with --sample-period): the true state, or the estimate of
+    /// the observer of §6.3, whose own sampled dynamics then enter the one-period map.
+    #[arg(long, value_enum, default_value = "true-state")]
+    pub feedback: run::FeedbackArg,
+    #[command(flatten)]
+    pub weights: ObserverWeights,
     /// Points of the scan before bisection.
     #[arg(long, default_value_t = 120)]
     pub scan_points: usize,
@@ -356,6 +362,7 @@ fn pi_analysis_record(r: &mut Record, a: &PiLoopAnalysis) {
 /// The sampled loop's verdict (columns added with --sample-period).
 fn sampled_record(r: &mut Record, s: &SampledLoop) {
     r.num("sample_period_s", "sample period T (s)", s.period);
+    r.text("sampled_feedback", "sampled law fed", if s.states.contains(&"theta_g_hat") { "observer estimate" } else { "true state" });
     r.flag("sampled_stable", "sampled loop (ZOH, discrete controller): stable", s.stable);
     r.num("sampled_spectral_radius", "  spectral radius ρ of the one-period map", s.spectral_radius);
     r.num("sampled_max_rate_1_s", "  ln ρ / T (1/s)", s.max_rate);
@@ -365,8 +372,9 @@ fn sampled_record(r: &mut Record, s: &SampledLoop) {
 
 fn sampled_text(s: &SampledLoop) -> String {
     format!(
-        "sampled at T = {} s: {} (ρ = {:.9}, ln ρ/T = {:.6} 1/s); ln z/T: {}",
+        "sampled at T = {} s{}: {} (ρ = {:.9}, ln ρ/T = {:.6} 1/s); ln z/T: {}",
         s.period,
+        if s.states.contains(&"theta_g_hat") { ", observer feedback" } else { "" },
         if s.stable { "stable" } else { "UNSTABLE" },
         s.spectral_radius,
         s.max_rate,
@@ -408,6 +416,17 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
         }
         None => None,
     };
+    let fed = match a.feedback {
+        run::FeedbackArg::Observer if period.is_none() => {
+            return Err(CliError::bad("--feedback observer: needs --sample-period (the observer's sampled dynamics are analysed in the sampled loop; the continuous analysis is for true-state feedback)"))
+        }
+        run::FeedbackArg::Observer => sampled::Fed::Observer(a.weights.settings()?),
+        run::FeedbackArg::TrueState if a.weights.observer_q.is_some() || a.weights.observer_r.is_some() => {
+            return Err(CliError::bad("--observer-q/--observer-r need --feedback observer"))
+        }
+        run::FeedbackArg::TrueState => sampled::Fed::TrueState,
+    };
+    let fed_text = if fed == sampled::Fed::TrueState { "" } else { ", observer feedback" };
     let n = a.scan_points;
     let mut rows: Vec<Record> = Vec::new();
     let mut table = String::new();
@@ -461,7 +480,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 let _ = writeln!(table, "        fast block: {};  slow block: {}", eigen_text(&b.fast.eigenvalues), eigen_text(&b.slow.eigenvalues));
             }
             let _ = writeln!(table, "        K_Fδ boundary at this K_C in [{kfd_lo}, {kfd_hi}] kg/m/rad: {}", boundary_text(&kfd_b));
-            let samp = period.map(|t| sampled::analyse_memoryless(&m, &eq, &design, t, name.clone())).transpose().map_err(map_sagittal)?;
+            let samp = period.map(|t| sampled::analyse_memoryless_fed(&m, &eq, &design, &fed, t, name.clone())).transpose().map_err(map_sagittal)?;
             if let Some(sl) = &samp {
                 let _ = writeln!(table, "        {}", sampled_text(sl));
             }
@@ -482,9 +501,9 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
         for (c, b) in &kc_b {
             let _ = writeln!(table, "K_C boundary ({}) in [{kc_lo}, {kc_hi}]: {}", c.name(), boundary_text(b));
         }
-        let kc_sampled = period.map(|t| sampled::kc_boundaries(p, t, kc_lo, kc_hi, n)).transpose().map_err(map_sagittal)?;
+        let kc_sampled = period.map(|t| sampled::kc_boundaries(p, t, &fed, kc_lo, kc_hi, n)).transpose().map_err(map_sagittal)?;
         if let (Some(t), Some(b)) = (period, &kc_sampled) {
-            let _ = writeln!(table, "K_C boundary (sampled loop, T = {t} s) in [{kc_lo}, {kc_hi}]: {}", boundary_text(b));
+            let _ = writeln!(table, "K_C boundary (sampled loop, T = {t} s{fed_text}) in [{kc_lo}, {kc_hi}]: {}", boundary_text(b));
         }
         let mut s = Record::new();
         s.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
@@ -511,14 +530,14 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             .iter()
             .map(|&k_p| {
                 let continuous = pi_loop::ki_boundaries(p, k_p, Criterion::WithActuator, ki_lo, ki_hi, n)?;
-                let at_period = period.map(|t| sampled::pi_ki_boundaries(p, k_p, t, ki_lo, ki_hi, n)).transpose()?;
+                let at_period = period.map(|t| sampled::pi_ki_boundaries(p, k_p, t, &fed, ki_lo, ki_hi, n)).transpose()?;
                 Ok((continuous, at_period))
             })
             .collect::<Result<_, SagittalError>>()
             .map_err(map_sagittal)?;
         if let Some(kps) = &kps {
             let kp_b = kp_boundaries(p, Criterion::WithActuator, 0.01, 100.0, n).map_err(map_sagittal)?;
-            let kp_sampled = period.map(|t| sampled::kp_boundaries(p, t, 0.01, 100.0, n)).transpose().map_err(map_sagittal)?;
+            let kp_sampled = period.map(|t| sampled::kp_boundaries(p, t, &fed, 0.01, 100.0, n)).transpose().map_err(map_sagittal)?;
             for (j, &k_p) in kps.iter().enumerate() {
                 let law = sampled::p_law(&eq, k_p);
                 let an = analyse(&m, &eq, &law, format!("P (K_p = {k_p})"));
@@ -533,7 +552,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                     eigen_text(&an.with_actuator.eigenvalues)
                 );
                 let (ki_b, ki_s) = &ki_bounds[j];
-                let samp = period.map(|t| sampled::analyse_memoryless(&m, &eq, &law, t, "")).transpose().map_err(map_sagittal)?;
+                let samp = period.map(|t| sampled::analyse_memoryless_fed(&m, &eq, &law, &fed, t, "")).transpose().map_err(map_sagittal)?;
                 if let Some(sl) = &samp {
                     let _ = writeln!(table, "        {}", sampled_text(sl));
                 }
@@ -553,7 +572,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             }
             let _ = writeln!(table, "K_p boundary of the P law (full model with actuator) in [0.01, 100]: {}", boundary_text(&kp_b));
             if let (Some(t), Some(b)) = (period, &kp_sampled) {
-                let _ = writeln!(table, "K_p boundary of the P law (sampled loop, T = {t} s) in [0.01, 100]: {}", boundary_text(b));
+                let _ = writeln!(table, "K_p boundary of the P law (sampled loop, T = {t} s{fed_text}) in [0.01, 100]: {}", boundary_text(b));
                 s.fields.push(("kp_boundaries_sampled".into(), "K_p boundaries, sampled loop at T".into(), boundary_values(b)));
             }
             s.fields.push(("kp_boundaries_with_actuator".into(), "K_p boundaries".into(), boundary_values(&kp_b)));
@@ -564,7 +583,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 .iter()
                 .map(|&k_i| {
                     let continuous = pi_loop::kp_boundaries(p, k_i, Criterion::WithActuator, 0.01, 100.0, n)?;
-                    let at_period = period.map(|t| sampled::pi_kp_boundaries(p, k_i, t, 0.01, 100.0, n)).transpose()?;
+                    let at_period = period.map(|t| sampled::pi_kp_boundaries(p, k_i, t, &fed, 0.01, 100.0, n)).transpose()?;
                     Ok((continuous, at_period))
                 })
                 .collect::<Result<_, SagittalError>>()
@@ -584,10 +603,10 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                         eigen_text(&an.with_actuator.eigenvalues)
                     );
                     let _ = writeln!(table, "        K_p boundary of the PI law at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(kp_b));
-                    let samp = period.map(|t| sampled::analyse_pi(&m, &eq, k_p, k_i, t)).transpose().map_err(map_sagittal)?;
+                    let samp = period.map(|t| sampled::analyse_pi_fed(&m, &eq, k_p, k_i, &fed, t)).transpose().map_err(map_sagittal)?;
                     if let (Some(sl), Some(b)) = (&samp, kp_s) {
                         let _ = writeln!(table, "        {}", sampled_text(sl));
-                        let _ = writeln!(table, "        K_p boundary of the sampled PI loop at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(b));
+                        let _ = writeln!(table, "        K_p boundary of the sampled PI loop{fed_text} at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(b));
                     }
                     let mut r = Record::new();
                     r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
@@ -605,7 +624,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 }
                 let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (full model with actuator) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(ki_b));
                 if let (Some(t), Some(b)) = (period, ki_s) {
-                    let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (sampled loop, T = {t} s) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(b));
+                    let _ = writeln!(table, "K_i boundary of the PI law at K_p = {k_p} (sampled loop, T = {t} s{fed_text}) in [{ki_lo}, {ki_hi}] 1/s: {}", boundary_text(b));
                 }
             }
         }

@@ -56,7 +56,7 @@ use num_dual::{jacobian, DualSVec64};
 
 use super::closed_loop::{boundaries, passivity_design, Boundary, SmoothLaw};
 use super::model::{Equilibrium, SagittalModel, SagittalParams};
-use super::observer::C0;
+use super::observer::{design, ObserverSettings, C0};
 use super::simulate::observer_max_step;
 use super::pi_loop::law_at;
 use super::SagittalError;
@@ -298,21 +298,58 @@ fn observed_matrix(h: &HeldPlant, o: &ObserverPeriod, kx: [f64; 2], pi: Option<(
 /// The sampled loop with a memoryless law acting on the observer's estimate (observer gain
 /// `gain`, e.g. [`super::observer::ObserverDesign::gain`]) at `period` (s), about `eq`.
 pub fn analyse_memoryless_observed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, gain: [f64; 4], period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
-    let h = held_plant(model, eq, period)?;
-    let o = observer_period(model, eq, gain, period)?;
-    let (_, k) = jacobian(
-        |vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]),
-        &SVector::from([eq.x[0], eq.x[1]]),
-    );
-    let m = observed_matrix(&h, &o, [k[(0, 0)], k[(0, 1)]], None);
-    Ok(SampledLoop::new(name.into(), period, observed_states(model.p.actuator_tau, false), m))
+    let d = Discretised { plant: held_plant(model, eq, period)?, observer: Some(observer_period(model, eq, gain, period)?) };
+    Ok(memoryless_fed(model, eq, &d, law, name))
 }
 
-/// The PI law on the observer's estimate θ̂_g, as [`analyse_pi`] otherwise.
+/// The PI law on the observer's estimate θ̂_g (gain `gain`), as [`analyse_pi`] otherwise.
 pub fn analyse_pi_observed(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64, gain: [f64; 4], period: f64) -> Result<SampledLoop, SagittalError> {
+    let d = Discretised { plant: held_plant(model, eq, period)?, observer: Some(observer_period(model, eq, gain, period)?) };
+    pi_fed(model, eq, &d, k_p, k_i)
+}
+
+/// What the sampled law is fed: the true (V, θ_g), or the estimate of the observer of §6.3
+/// designed with these weights (at the open-loop equilibrium, as `simulate` designs it).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Fed {
+    #[default]
+    TrueState,
+    Observer(ObserverSettings),
+}
+
+/// The parts of a sampled loop that do not depend on the law's gains: the held plant and,
+/// with observer feedback, the observer's one-period map.
+struct Discretised {
+    plant: HeldPlant,
+    observer: Option<ObserverPeriod>,
+}
+
+fn discretise(model: &SagittalModel, eq: &Equilibrium, period: f64, fed: &Fed) -> Result<Discretised, SagittalError> {
+    let plant = held_plant(model, eq, period)?;
+    let observer = match fed {
+        Fed::TrueState => None,
+        Fed::Observer(settings) => Some(observer_period(model, eq, design(model, eq, settings)?.gain, period)?),
+    };
+    Ok(Discretised { plant, observer })
+}
+
+fn memoryless_fed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, d: &Discretised, law: &L, name: impl Into<String>) -> SampledLoop {
+    match &d.observer {
+        None => memoryless_loop(model, eq, &d.plant, law, name),
+        Some(o) => {
+            let (_, k) = jacobian(|vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]), &SVector::from([eq.x[0], eq.x[1]]));
+            let m = observed_matrix(&d.plant, o, [k[(0, 0)], k[(0, 1)]], None);
+            SampledLoop::new(name.into(), d.plant.period, observed_states(model.p.actuator_tau, false), m)
+        }
+    }
+}
+
+fn pi_fed(model: &SagittalModel, eq: &Equilibrium, d: &Discretised, k_p: f64, k_i: f64) -> Result<SampledLoop, SagittalError> {
+    let Some(o) = &d.observer else {
+        return pi_sampled_loop(model, eq, &d.plant, k_p, k_i);
+    };
     super::pi_loop::check_gains(k_p, k_i)?;
-    let h = held_plant(model, eq, period)?;
-    let o = observer_period(model, eq, gain, period)?;
+    let period = d.plant.period;
     let law = law_at(eq, k_p, k_i);
     let z_e = -eq.u_delta / k_i;
     let (_, du) = jacobian(
@@ -320,8 +357,18 @@ pub fn analyse_pi_observed(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_
         &SVector::from([eq.x[1], z_e]),
     );
     let de_dtheta = law.error(num_dual::Dual64::new(eq.x[1], 1.0)).eps;
-    let m = observed_matrix(&h, &o, [0.0, du[(0, 0)]], Some((du[(0, 1)], period * de_dtheta)));
+    let m = observed_matrix(&d.plant, o, [0.0, du[(0, 0)]], Some((du[(0, 1)], period * de_dtheta)));
     Ok(SampledLoop::new(format!("PI (K_p = {k_p}, K_i = {k_i} 1/s), observer feedback"), period, observed_states(model.p.actuator_tau, true), m))
+}
+
+/// A memoryless law's sampled loop at `period` (s), the law fed as `fed`.
+pub fn analyse_memoryless_fed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, fed: &Fed, period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
+    Ok(memoryless_fed(model, eq, &discretise(model, eq, period, fed)?, law, name))
+}
+
+/// The PI law's sampled loop at `period` (s), the law fed as `fed`.
+pub fn analyse_pi_fed(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64, fed: &Fed, period: f64) -> Result<SampledLoop, SagittalError> {
+    pi_fed(model, eq, &discretise(model, eq, period, fed)?, k_p, k_i)
 }
 
 /// The passivity law (6.30) with gain `k_c` on `params`, sampled at `period` (s).
@@ -335,13 +382,13 @@ pub fn analyse_passivity(params: &SagittalParams, k_c: f64, period: f64) -> Resu
 pub use super::closed_loop::p_law;
 
 /// Where ρ(M) − 1 changes sign for the passivity law in K_C ∈ [lo, hi] at `period` (log scan
-/// of `n` points, bisection to 1e-10 relative).
-pub fn kc_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+/// of `n` points, bisection to 1e-10 relative), the law fed as `fed`.
+pub fn kc_boundaries(params: &SagittalParams, period: f64, fed: &Fed, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    let h = held_plant(&model, &eq, period)?;
+    let d = discretise(&model, &eq, period, fed)?;
     boundaries(
-        |k_c| Ok(memoryless_loop(&model, &eq, &h, &passivity_design(&model, &eq, k_c)?, "").spectral_radius - 1.0),
+        |k_c| Ok(memoryless_fed(&model, &eq, &d, &passivity_design(&model, &eq, k_c)?, "").spectral_radius - 1.0),
         lo,
         hi,
         n,
@@ -351,29 +398,29 @@ pub fn kc_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: 
 }
 
 /// The same for the P law in K_p ∈ [lo, hi].
-pub fn kp_boundaries(params: &SagittalParams, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+pub fn kp_boundaries(params: &SagittalParams, period: f64, fed: &Fed, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    let h = held_plant(&model, &eq, period)?;
-    boundaries(|k_p| Ok(memoryless_loop(&model, &eq, &h, &p_law(&eq, k_p), "").spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
+    let d = discretise(&model, &eq, period, fed)?;
+    boundaries(|k_p| Ok(memoryless_fed(&model, &eq, &d, &p_law(&eq, k_p), "").spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
 }
 
 /// The PI law's boundaries in K_i ∈ [lo, hi] (1/s, log scan) at proportional gain `k_p`.
-pub fn pi_ki_boundaries(params: &SagittalParams, k_p: f64, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+pub fn pi_ki_boundaries(params: &SagittalParams, k_p: f64, period: f64, fed: &Fed, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
     super::pi_loop::check_range("K_i range", lo, hi)?;
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    let h = held_plant(&model, &eq, period)?;
-    boundaries(|k_i| Ok(pi_sampled_loop(&model, &eq, &h, k_p, k_i)?.spectral_radius - 1.0), lo, hi, n, true, 1e-10)
+    let d = discretise(&model, &eq, period, fed)?;
+    boundaries(|k_i| Ok(pi_fed(&model, &eq, &d, k_p, k_i)?.spectral_radius - 1.0), lo, hi, n, true, 1e-10)
 }
 
 /// The PI law's boundaries in K_p ∈ [lo, hi] at integral gain `k_i` (1/s).
-pub fn pi_kp_boundaries(params: &SagittalParams, k_i: f64, period: f64, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
+pub fn pi_kp_boundaries(params: &SagittalParams, k_i: f64, period: f64, fed: &Fed, lo: f64, hi: f64, n: usize) -> Result<Vec<Boundary>, SagittalError> {
     if !(lo >= 0.0 && hi > lo && hi.is_finite()) {
         return Err(SagittalError::InvalidSetting { field: "K_p range", value: lo, allowed: "need 0 ≤ lo < hi < ∞" });
     }
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
-    let h = held_plant(&model, &eq, period)?;
-    boundaries(|k_p| Ok(pi_sampled_loop(&model, &eq, &h, k_p, k_i)?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
+    let d = discretise(&model, &eq, period, fed)?;
+    boundaries(|k_p| Ok(pi_fed(&model, &eq, &d, k_p, k_i)?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
 }

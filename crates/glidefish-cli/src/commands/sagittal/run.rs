@@ -221,34 +221,22 @@ struct Linear {
 
 /// The linear verdict of the full closed loop with actuator (the PI law with its integrator
 /// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law), continuous with true-state
-/// feedback, and sampled at `period` as the run feeds back (`sagittal::sampled`; the
-/// observer's estimate when `observer_gain` is given).
-fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, period: f64, observer_gain: Option<[f64; 4]>) -> CliResult<Linear> {
+/// feedback, and sampled at `period` as the run feeds back (`sagittal::sampled`, `fed`).
+fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, period: f64, fed: &sampled::Fed) -> CliResult<Linear> {
     let p_law = glidefish::sagittal::closed_loop::p_law(eq, gains.k_p);
-    fn memoryless<L: glidefish::sagittal::closed_loop::SmoothLaw>(m: &SagittalModel, eq: &Equilibrium, law: &L, period: f64, gain: Option<[f64; 4]>) -> Result<sampled::SampledLoop, glidefish::sagittal::SagittalError> {
-        match gain {
-            Some(g) => sampled::analyse_memoryless_observed(m, eq, law, g, period, ""),
-            None => sampled::analyse_memoryless(m, eq, law, period, ""),
-        }
-    }
     let (st, sl) = match spec {
         Spec::Open => {
             let law = OpenLoop { u_delta: 0.0 };
-            (analyse(m, eq, &law, "").with_actuator, memoryless(m, eq, &law, period, observer_gain))
+            (analyse(m, eq, &law, "").with_actuator, sampled::analyse_memoryless_fed(m, eq, &law, fed, period, ""))
         }
         Spec::Passivity(k) => {
             let d = passivity_design(m, eq, *k).map_err(map_sagittal)?;
-            (analyse(m, eq, &d, "").with_actuator, memoryless(m, eq, &d, period, observer_gain))
+            (analyse(m, eq, &d, "").with_actuator, sampled::analyse_memoryless_fed(m, eq, &d, fed, period, ""))
         }
         Spec::Pi if gains.k_i > 0.0 => {
-            let cont = pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator;
-            let samp = match observer_gain {
-                Some(g) => sampled::analyse_pi_observed(m, eq, gains.k_p, gains.k_i, g, period),
-                None => sampled::analyse_pi(m, eq, gains.k_p, gains.k_i, period),
-            };
-            (cont, samp)
+            (pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator, sampled::analyse_pi_fed(m, eq, gains.k_p, gains.k_i, fed, period))
         }
-        Spec::P | Spec::Pi => (analyse(m, eq, &p_law, "").with_actuator, memoryless(m, eq, &p_law, period, observer_gain)),
+        Spec::P | Spec::Pi => (analyse(m, eq, &p_law, "").with_actuator, sampled::analyse_memoryless_fed(m, eq, &p_law, fed, period, "")),
     };
     let sl = sl.map_err(map_sagittal)?;
     Ok(Linear { stable: st.stable, abscissa: st.spectral_abscissa, sampled_stable: sl.stable, sampled_radius: sl.spectral_radius, sampled_rate: sl.max_rate })
@@ -306,10 +294,10 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
         }
     }
 
-    // the observer gain, when the law acts on the estimate (for the sampled verdict)
-    let observer_gain = match (s.feedback, &s.observer) {
-        (Feedback::Observer, Some(o)) => Some(glidefish::sagittal::observer::design(&model, &eq, o).map_err(map_sagittal)?.gain),
-        _ => None,
+    // what the law is fed, for the sampled verdict
+    let fed = match (s.feedback, &s.observer) {
+        (Feedback::Observer, Some(o)) => sampled::Fed::Observer(*o),
+        _ => sampled::Fed::TrueState,
     };
     let mut runs: Vec<(Run, Linear)> = Vec::new();
     for spec in &specs {
@@ -319,7 +307,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
             Spec::P => Box::new(PiController::new(PiGains { k_i: 0.0, ..gains }, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
             Spec::Pi => Box::new(PiController::new(gains, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
         };
-        let lin = linear(&model, &eq, spec, &gains, s.sample_period, observer_gain)?;
+        let lin = linear(&model, &eq, spec, &gains, s.sample_period, &fed)?;
         let r = simulate(&model, &eq, c.as_mut(), &s).map_err(|e| CliError::failed(format!("{}: {e}", c.name())))?;
         if !lin.stable {
             let ab = lin.abscissa;
@@ -335,7 +323,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
                 r.controller,
                 p.k_fd,
                 s.sample_period,
-                if observer_gain.is_some() { " with observer feedback" } else { "" },
+                if fed != sampled::Fed::TrueState { " with observer feedback" } else { "" },
                 lin.sampled_radius,
                 lin.sampled_rate
             );
