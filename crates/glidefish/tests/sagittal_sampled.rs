@@ -80,6 +80,31 @@ fn sampled_loop(m: &SagittalModel, eq: &Equilibrium, ctl: &Ctl, period: f64) -> 
     }
 }
 
+/// Check that `s.matrix` is the Jacobian of `map` at its fixed point `w0`: central
+/// differences, step 1e-6 in every coordinate, each column to 1e-6 of its largest entry.
+fn assert_is_the_jacobian(map: impl Fn(&[f64]) -> Vec<f64>, w0: &[f64], s: &SampledLoop, what: &str) {
+    let n = s.matrix.nrows();
+    assert_eq!(w0.len(), n, "{what}: {:?}", s.states);
+    let f0 = map(w0);
+    assert!(f0.iter().zip(w0).all(|(a, b)| (a - b).abs() < 1e-12), "{what}: the equilibrium is not a fixed point: {f0:?}");
+    let h = 1e-6;
+    let mut fd = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let (mut wp, mut wm) = (w0.to_vec(), w0.to_vec());
+        wp[j] += h;
+        wm[j] -= h;
+        let (fp, fm) = (map(&wp), map(&wm));
+        for i in 0..n {
+            fd[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    for j in 0..n {
+        let col = s.matrix.column(j).abs().max();
+        let dev = (fd.column(j) - s.matrix.column(j)).abs().max();
+        assert!(dev <= 1e-6 * col, "{what}, column {j} ({}): deviation {dev:e} of {col:e}\nFD {fd}\nM {}", s.states[j], s.matrix);
+    }
+}
+
 #[test]
 fn the_discrete_matrix_is_the_linearisation_of_the_simulators_one_period_map() {
     // central differences of simulate::one_period (the code every sample of `simulate`
@@ -99,7 +124,6 @@ fn the_discrete_matrix_is_the_linearisation_of_the_simulators_one_period_map() {
         let (m, eq) = model(*k_fd, *tau);
         for &period in &[T50, 0.1] {
             let s = sampled_loop(&m, &eq, ctl, period);
-            let n = s.matrix.nrows();
             let mut w0: Vec<f64> = eq.x.to_vec();
             if *tau > 0.0 {
                 w0.push(0.0);
@@ -107,26 +131,7 @@ fn the_discrete_matrix_is_the_linearisation_of_the_simulators_one_period_map() {
             if matches!(ctl, Ctl::Pi(..)) {
                 w0.push(0.0);
             }
-            assert_eq!(w0.len(), n);
-            // the equilibrium is a fixed point of the simulator's map
-            let f0 = simulator_map(&m, &eq, ctl, &w0, 3.0, period);
-            assert!(f0.iter().zip(&w0).all(|(a, b)| (a - b).abs() < 1e-12), "{f0:?}");
-            let h = 1e-6;
-            let mut fd = DMatrix::zeros(n, n);
-            for j in 0..n {
-                let (mut wp, mut wm) = (w0.clone(), w0.clone());
-                wp[j] += h;
-                wm[j] -= h;
-                let (fp, fm) = (simulator_map(&m, &eq, ctl, &wp, 3.0, period), simulator_map(&m, &eq, ctl, &wm, 3.0, period));
-                for i in 0..n {
-                    fd[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-                }
-            }
-            for j in 0..n {
-                let col = s.matrix.column(j).abs().max();
-                let dev = (fd.column(j) - s.matrix.column(j)).abs().max();
-                assert!(dev <= 1e-6 * col, "K_Fδ {k_fd}, τ {tau}, T {period}, column {j} ({}): deviation {dev:e} of {col:e}\nFD {fd}\nM {}", s.states[j], s.matrix);
-            }
+            assert_is_the_jacobian(|w| simulator_map(&m, &eq, ctl, w, 3.0, period), &w0, &s, &format!("K_Fδ {k_fd}, τ {tau}, T {period}"));
         }
     }
 }
@@ -261,7 +266,6 @@ fn with_observer_feedback_the_discrete_matrix_is_the_linearisation_of_the_simula
                 Ctl::P(k_p) => analyse_memoryless_observed(&m, &eq, &p_law(&eq, k_p), gain, period, "").unwrap(),
                 Ctl::Pi(k_p, k_i) => analyse_pi_observed(&m, &eq, k_p, k_i, gain, period).unwrap(),
             };
-            let n = s.matrix.nrows();
             let mut w0: Vec<f64> = eq.x.to_vec();
             if *tau > 0.0 {
                 w0.push(0.0);
@@ -270,25 +274,7 @@ fn with_observer_feedback_the_discrete_matrix_is_the_linearisation_of_the_simula
             if matches!(ctl, Ctl::Pi(..)) {
                 w0.push(0.0);
             }
-            assert_eq!(w0.len(), n, "{:?}", s.states);
-            let f0 = observed_simulator_map(&m, &eq, ctl, gain, &w0, 3.0, period);
-            assert!(f0.iter().zip(&w0).all(|(a, b)| (a - b).abs() < 1e-12), "the equilibrium is not a fixed point: {f0:?}");
-            let h = 1e-6;
-            let mut fd = DMatrix::zeros(n, n);
-            for j in 0..n {
-                let (mut wp, mut wm) = (w0.clone(), w0.clone());
-                wp[j] += h;
-                wm[j] -= h;
-                let (fp, fm) = (observed_simulator_map(&m, &eq, ctl, gain, &wp, 3.0, period), observed_simulator_map(&m, &eq, ctl, gain, &wm, 3.0, period));
-                for i in 0..n {
-                    fd[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-                }
-            }
-            for j in 0..n {
-                let col = s.matrix.column(j).abs().max();
-                let dev = (fd.column(j) - s.matrix.column(j)).abs().max();
-                assert!(dev <= 1e-6 * col, "K_Fδ {k_fd}, τ {tau}, T {period}, column {j} ({}): deviation {dev:e} of {col:e}\nFD {fd}\nM {}", s.states[j], s.matrix);
-            }
+            assert_is_the_jacobian(|w| observed_simulator_map(&m, &eq, ctl, gain, w, 3.0, period), &w0, &s, &format!("observer feedback, K_Fδ {k_fd}, τ {tau}, T {period}"));
         }
     }
 }

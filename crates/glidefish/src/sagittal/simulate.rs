@@ -324,19 +324,23 @@ pub fn one_period(
     period: f64,
     integrator: DopriOptions,
 ) -> Result<(SampleState, f64), SagittalError> {
-    if !(period > 0.0 && period.is_finite()) {
-        return Err(SagittalError::InvalidSetting { field: "sample_period", value: period, allowed: "must be positive and finite (s)" });
-    }
-    let tau = model.p.actuator_tau;
-    let theta_ge = eq.x[1];
-    let x = state.x;
-    let y0 = SVector::from([x[0], x[1], x[2], x[3], state.delta, 0.0]);
-    let f0 = |_t: f64, y: &SVector<f64, 6>| plant(model, tau, 0.0, theta_ge, y);
-    let mut ig = Dopri5::new(&f0, t, y0, integrator)?;
+    let mut ig = period_start(model, eq, state, t, period, integrator)?;
+    let (tau, theta_ge, x) = (model.p.actuator_tau, eq.x[1], state.x);
     let u = command(controller, &GlideMeasurement { speed: x[0], glide_angle: x[1] }, t, tau, &mut ig)?;
     hold(model, tau, theta_ge, u, t, t + period, &mut ig)?;
     let y = ig.y();
     Ok((SampleState { x: [y[0], y[1], y[2], y[3]], delta: y[4] }, u))
+}
+
+/// The integrator of plant, actuator and IAE positioned at a sample: state `state` at `t`.
+fn period_start(model: &SagittalModel, eq: &Equilibrium, state: &SampleState, t: f64, period: f64, integrator: DopriOptions) -> Result<Dopri5<6>, SagittalError> {
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(SagittalError::InvalidSetting { field: "sample_period", value: period, allowed: "must be positive and finite (s)" });
+    }
+    let (tau, theta_ge, x) = (model.p.actuator_tau, eq.x[1], state.x);
+    let y0 = SVector::from([x[0], x[1], x[2], x[3], state.delta, 0.0]);
+    let f0 = |_t: f64, y: &SVector<f64, 6>| plant(model, tau, 0.0, theta_ge, y);
+    Ok(Dopri5::new(&f0, t, y0, integrator)?)
 }
 
 /// The largest RK4 sub-step of the observer between samples of period `period` (s): a
@@ -364,15 +368,8 @@ pub fn one_period_observed(
     period: f64,
     integrator: DopriOptions,
 ) -> Result<(SampleState, [f64; 4], f64), SagittalError> {
-    if !(period > 0.0 && period.is_finite()) {
-        return Err(SagittalError::InvalidSetting { field: "sample_period", value: period, allowed: "must be positive and finite (s)" });
-    }
-    let tau = model.p.actuator_tau;
-    let theta_ge = eq.x[1];
-    let x = state.x;
-    let y0 = SVector::from([x[0], x[1], x[2], x[3], state.delta, 0.0]);
-    let f0 = |_t: f64, y: &SVector<f64, 6>| plant(model, tau, 0.0, theta_ge, y);
-    let mut ig = Dopri5::new(&f0, t, y0, integrator)?;
+    let mut ig = period_start(model, eq, state, t, period, integrator)?;
+    let (tau, theta_ge, x) = (model.p.actuator_tau, eq.x[1], state.x);
     let mut observer = OutputObserver::new(*model, gain, estimate, observer_max_step(period))?;
     observer.update(t, model.output(&x), 0.0)?; // fixes the time origin only
     let u = command(controller, &GlideMeasurement { speed: estimate[0], glide_angle: estimate[1] }, t, tau, &mut ig)?;
