@@ -12,7 +12,7 @@ use super::steady::{check_range, glide_record, spiral_record, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{csv_header, csv_row, to_json, Format, Record, Value};
-use crate::render::xy::{stacked_charts, Panel, Series};
+use crate::render::lines::{stacked, Look, Panel, Series};
 
 #[derive(Debug, Subcommand)]
 pub enum SweepCmd {
@@ -273,7 +273,7 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
         }
         let names: Vec<String> = ys.iter().map(|y| crate::render::split_unit(y).0).collect();
         let title = format!("{vehicle}: steady {kind}s, {} against {}", names.join(", "), crate::render::split_unit(&x).0);
-        stacked_charts(p, &title, &x, &panels).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+        stacked(p, &title, &x, Look::Sweep, &panels).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
     Ok(Counts { points: recs.len(), failures })
 }

@@ -151,8 +151,8 @@ fn draw(out: &Path, title: &str, value_label: &str, panels: &[Panel]) -> Result<
     let (w, h) = (520 * cols as u32 + 140, 470 * rows as u32 + 70);
     let ext = out.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
     match ext.as_str() {
-        "svg" => render(SVGBackend::new(out, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows),
-        "png" => render(BitMapBackend::new(out, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows),
+        "svg" => super::render_atomic(out, |tmp| render(SVGBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows)),
+        "png" => super::render_atomic(out, |tmp| render(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows)),
         other => Err(format!("unsupported figure format '.{other}' (accepted: .svg, .png)")),
     }
 }

@@ -2,12 +2,11 @@
 
 pub mod csv;
 pub mod heatmap;
+pub mod lines;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod plot;
 pub mod record;
-pub mod timeseries;
-pub mod xy;
 
 use std::path::Path;
 
@@ -114,6 +113,21 @@ pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliRe
 
 /// Write a file so that it never exists half-written under its final name: write a
 /// temporary sibling, then rename.
+/// Render a figure to `path` through a temporary sibling with the same extension (the PNG
+/// encoder goes by it), renamed into place only when `render` succeeded, so that a failed
+/// render never leaves a half-written figure under `path`.
+pub fn render_atomic(path: &Path, render: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp{}.{ext}", std::process::id()));
+    let result = render(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|e| format!("cannot write figure {}: {e}", path.display()))
+}
+
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = path.file_name().ok_or_else(|| CliError::bad(format!("{}: not a file name", path.display())))?;

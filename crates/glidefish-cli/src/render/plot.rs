@@ -54,17 +54,7 @@ pub fn trajectory_figure(traj: &Trajectory, title: &str, path: &Path) -> Result<
     }
     ensure_font()?;
     let data = Data::from_trajectory(traj);
-    // Render into a temporary sibling (same extension: the PNG encoder goes by it), then
-    // rename, so that a failed render never leaves a half-written figure under `path`.
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}.{}", std::process::id(), format.extension()));
-    let rendered = render(&data, title, &tmp, format);
-    let result = rendered.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(|e| format!("cannot write figure {}: {e}", path.display()))
+    super::render_atomic(path, |tmp| render(&data, title, tmp, format))
 }
 
 fn render(data: &Data, title: &str, file: &Path, format: Format) -> Result<(), String> {
@@ -89,12 +79,6 @@ enum Format {
 }
 
 impl Format {
-    fn extension(self) -> &'static str {
-        match self {
-            Format::Svg => "svg",
-            Format::Png => "png",
-        }
-    }
     fn from_path(path: &Path) -> Result<Self, String> {
         let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
         match ext.as_deref() {

@@ -18,7 +18,7 @@ use super::{map_sagittal, per_second, solve, ModelArgs, ObserverWeights};
 use crate::commands::args::quantity;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{csv_header, csv_row, to_json, Format, Record};
-use crate::render::timeseries::{time_figure, Curve, Panel};
+use crate::render::lines::{stacked, Look, Panel, Series};
 use crate::render::write_atomic;
 
 /// Preset runs.
@@ -484,22 +484,22 @@ fn samples_csv(runs: &[(Run, Linear)]) -> String {
 
 fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Linear)]) -> Result<(), String> {
     let series = |r: &Run, f: &dyn Fn(&glidefish::sagittal::simulate::RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
-    let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), curves: Vec::new() };
-    let mut command = Panel { y_label: "u_δ command (deg)".into(), curves: Vec::new() };
-    let mut pitch = Panel { y_label: "pitch θ (deg)".into(), curves: Vec::new() };
+    let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), series: Vec::new() };
+    let mut command = Panel { y_label: "u_δ command (deg)".into(), series: Vec::new() };
+    let mut pitch = Panel { y_label: "pitch θ (deg)".into(), series: Vec::new() };
     for (r, _) in runs {
-        glide.curves.push(Curve { label: format!("{} (true)", r.controller), points: series(r, &|x| x.x[1].to_degrees()) });
+        glide.series.push(Series { label: format!("{} (true)", r.controller), points: series(r, &|x| x.x[1].to_degrees()) });
         if r.observer_metrics.is_some() {
-            glide.curves.push(Curve { label: format!("{} (observer estimate)", r.controller), points: series(r, &|x| x.estimate.map_or(f64::NAN, |e| e[1].to_degrees())) });
+            glide.series.push(Series { label: format!("{} (observer estimate)", r.controller), points: series(r, &|x| x.estimate.map_or(f64::NAN, |e| e[1].to_degrees())) });
         }
-        command.curves.push(Curve { label: r.controller.clone(), points: series(r, &|x| x.u_command.to_degrees()) });
+        command.series.push(Series { label: r.controller.clone(), points: series(r, &|x| x.u_command.to_degrees()) });
         if s.noise_std > 0.0 {
-            pitch.curves.push(Curve { label: format!("{} measured", r.controller), points: series(r, &|x| x.pitch_measured.to_degrees()) });
-            pitch.curves.push(Curve { label: format!("{} true", r.controller), points: series(r, &|x| (x.x[1] + x.x[2]).to_degrees()) });
+            pitch.series.push(Series { label: format!("{} measured", r.controller), points: series(r, &|x| x.pitch_measured.to_degrees()) });
+            pitch.series.push(Series { label: format!("{} true", r.controller), points: series(r, &|x| (x.x[1] + x.x[2]).to_degrees()) });
         }
     }
     // the reference line first, so that the runs are drawn over it once they settle on it
-    glide.curves.insert(0, Curve { label: "equilibrium θ_ge".into(), points: vec![(0.0, eq.x[1].to_degrees()), (s.duration, eq.x[1].to_degrees())] });
+    glide.series.insert(0, Series { label: "equilibrium θ_ge".into(), points: vec![(0.0, eq.x[1].to_degrees()), (s.duration, eq.x[1].to_degrees())] });
     let mut panels = Vec::new();
     if s.noise_std > 0.0 {
         panels.push(pitch);
@@ -507,5 +507,5 @@ fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::Sagit
     panels.push(glide);
     panels.push(command);
     let title = format!("sagittal {scenario}: K_Fδ = {} kg/m/rad, τ = {} s, samples every {} s", p.k_fd, p.actuator_tau, s.sample_period);
-    time_figure(path, &title, s.duration, &panels)
+    stacked(path, &title, "t (s)", Look::TimeHistory { t_end: s.duration }, &panels)
 }
