@@ -1,20 +1,12 @@
 //! `glidefish basin` and `newton-region`: determinism over threads and blocks, checkpoint
 //! and resume after an interruption (also after SIGKILL), outputs never half-written.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 use std::time::{Duration, Instant};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_glidefish"))
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("glidefish-ens-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{bin, tmpdir};
 
 const BASIN: &[&str] = &["basin", "--vary", "phi=-60deg..60deg:5", "--vary", "theta=-60deg..40deg:4", "--vary", "v1=0.1m/s..0.4m/s:3", "--max-time", "150s", "--quiet"];
 
@@ -24,7 +16,7 @@ fn basin(out: &Path, extra: &[&str], threads: &str) -> Output {
 
 #[test]
 fn same_bytes_for_one_or_two_threads_and_any_block_size() {
-    let d = dir("det");
+    let d = tmpdir("det");
     let (a, b, c) = (d.join("a.csv"), d.join("b.csv"), d.join("c.csv"));
     assert!(basin(&a, &[], "1").status.success());
     assert!(basin(&b, &["--block", "7"], "2").status.success());
@@ -42,7 +34,7 @@ fn same_bytes_for_one_or_two_threads_and_any_block_size() {
 
 #[test]
 fn resume_after_a_stop_gives_the_rows_of_an_uninterrupted_run() {
-    let d = dir("resume");
+    let d = tmpdir("resume");
     let (full, part) = (d.join("full.csv"), d.join("part.csv"));
     assert!(basin(&full, &["--block", "7"], "2").status.success());
     let o = basin(&part, &["--block", "7", "--stop-after-rows", "20"], "2");
@@ -64,7 +56,7 @@ fn resume_after_a_stop_gives_the_rows_of_an_uninterrupted_run() {
 
 #[test]
 fn resume_after_sigkill_at_an_arbitrary_moment() {
-    let d = dir("kill");
+    let d = tmpdir("kill");
     let (full, killed) = (d.join("full.csv"), d.join("killed.csv"));
     let args = ["newton-region", "--vary", "phi=-90deg..90deg:41", "--vary", "theta=-90deg..90deg:41", "--vary", "V=0.05m/s..0.6m/s:12", "--quiet", "--block", "64"];
     assert!(bin().args(args).arg("--out").arg(&full).status().unwrap().success());
@@ -98,7 +90,7 @@ fn resume_after_sigkill_at_an_arbitrary_moment() {
 
 #[test]
 fn newton_region_marks_the_default_guess_as_target() {
-    let d = dir("nr");
+    let d = tmpdir("nr");
     let out = d.join("nr.csv");
     let o = bin()
         .args(["newton-region", "--vary", "phi=-10deg,-80deg", "--vary", "theta=-10deg", "--quiet"])
@@ -120,7 +112,7 @@ fn newton_region_marks_the_default_guess_as_target() {
 
 #[test]
 fn parquet_output_with_a_heat_map_or_a_clear_refusal_before_any_work() {
-    let d = dir("parquet");
+    let d = tmpdir("parquet");
     let out = d.join("basin.parquet");
     let plot = d.join("basin.png");
     let o = basin(&out, &["--plot", plot.to_str().unwrap()], "2");
@@ -148,7 +140,7 @@ fn parquet_output_with_a_heat_map_or_a_clear_refusal_before_any_work() {
 
 #[test]
 fn a_plot_that_cannot_be_drawn_is_refused_before_the_run() {
-    let d = dir("badplot");
+    let d = tmpdir("badplot");
     let out = d.join("b.csv");
     for (extra, needle) in [
         (vec!["--plot", "x.pdf"], "unsupported figure format"),
@@ -165,7 +157,7 @@ fn a_plot_that_cannot_be_drawn_is_refused_before_the_run() {
 
 #[test]
 fn slices_of_a_3d_grid_go_through_the_target_or_the_middle() {
-    let d = dir("slices");
+    let d = tmpdir("slices");
     let svg = |how: &str| {
         let (out, plot) = (d.join(format!("{how}.csv")), d.join(format!("{how}.svg")));
         let o = basin(&out, &["--plot", plot.to_str().unwrap(), "--slices", how], "2");

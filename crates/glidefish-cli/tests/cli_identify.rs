@@ -2,8 +2,11 @@
 //! synthetic data set is recovered, the vehicle file is written, and bad requests get a clear
 //! message and the right exit code.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
+
+mod common;
+use common::{json_ok, tmpdir};
 
 fn glidefish(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_glidefish")).args(args).output().unwrap()
@@ -13,18 +16,6 @@ fn reference(file: &str) -> String {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference").join(file);
     assert!(p.exists(), "acceptance data {} is missing", p.display());
     p.display().to_string()
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("glidefish-cli-identify-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), String::from_utf8_lossy(&o.stderr));
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&o.stdout)))
 }
 
 fn stderr(o: &Output) -> String {
@@ -47,7 +38,7 @@ fn f(v: &serde_json::Value) -> f64 {
 /// (rounding alone gives about 1/3) says the model explains the table to its printed digits.
 #[test]
 fn table_5_2_recovers_mw_rw3_and_reports_the_built_in_value() {
-    let v = json(&glidefish(&["identify", &reference("table_5_2_steady_spiral.csv"), "--fit", "mw_rw3", "--format", "json"]));
+    let v = json_ok(&glidefish(&["identify", &reference("table_5_2_steady_spiral.csv"), "--fit", "mw_rw3", "--format", "json"]));
     let p = param(&v, "mw_rw3");
     assert_eq!(p["unit"], "kg*m");
     assert_eq!(f(&p["vehicle_value"]), 0.006, "the built-in value is reported beside the fit");
@@ -140,12 +131,12 @@ fn csv_format_has_parameters_fit_and_residuals() {
 #[test]
 fn table_4_1_implies_more_drag_and_no_closing_pitch_balance() {
     let table = reference("table_4_1_steady_glide.csv");
-    let repro = json(&glidefish(&["reproduce", "table-4.1", "--reference", &reference(""), "--format", "json"]));
+    let repro = json_ok(&glidefish(&["reproduce", "table-4.1", "--reference", &reference(""), "--format", "json"]));
     for (wings, vehicle, printed) in [("large", "miniature-glider", 0.45275), ("small", "miniature-glider-small-wings", 0.44724)] {
         let rows: Vec<&serde_json::Value> =
             repro["rows"].as_array().unwrap().iter().filter(|r| r["wings"] == wings && r["flagged"] == false).collect();
         let implied = rows.iter().map(|r| f(&r["CD0_implied"])).sum::<f64>() / rows.len() as f64;
-        let v = json(&glidefish(&[
+        let v = json_ok(&glidefish(&[
             "identify", &table, "--select", &format!("wings={wings}"), "--vehicle", vehicle, "--fit", "CD0", "--fit", "zcg_mass", "--fit",
             "CMP_alpha", "--zcg-mass", "4.2kg", "--format", "json",
         ]));
@@ -182,7 +173,7 @@ fn synthetic_spirals_are_recovered_through_the_cli() {
     std::fs::write(&truth, src.replace(r#"value = "0.0060 kg*m""#, r#"value = "0.0063 kg*m""#)).unwrap();
     let mut csv = String::from("# synthetic\nlabel,m0_kg,r_p1_mm,tail_rad,theta_rad,sigma_theta_rad,V_cm_s,sigma_V_cm_s,w3_deg_s,sigma_w3_deg_s\n");
     for (m0, rp1, tail) in [(20.0f64, 0.4f64, 40.0f64), (30.0, 0.5, 45.0), (35.0, 0.6, 50.0), (25.0, 0.5, 55.0)] {
-        let v = json(&glidefish(&[
+        let v = json_ok(&glidefish(&[
             "spiral", "--vehicle", truth.to_str().unwrap(), "--m0", &format!("{m0}g"), "--rp1", &format!("{rp1}cm"), "--tail",
             &format!("{tail}deg"), "--format", "json",
         ]));
@@ -198,7 +189,7 @@ fn synthetic_spirals_are_recovered_through_the_cli() {
     }
     let data = d.join("spirals.csv");
     std::fs::write(&data, csv).unwrap();
-    let v = json(&glidefish(&["identify", data.to_str().unwrap(), "--fit", "mw_rw3=0.005kg*m", "--format", "json"]));
+    let v = json_ok(&glidefish(&["identify", data.to_str().unwrap(), "--fit", "mw_rw3=0.005kg*m", "--format", "json"]));
     let p = param(&v, "mw_rw3");
     assert_eq!(f(&p["start"]), 0.005);
     assert_eq!(f(&p["vehicle_value"]), 0.006);
@@ -220,7 +211,7 @@ fn write_vehicle_updates_the_fitted_field_only() {
         "identify", &reference("table_5_2_steady_spiral.csv"), "--fit", "mw_rw3", "--write-vehicle", out.to_str().unwrap(), "--format",
         "json",
     ]);
-    let v = json(&o);
+    let v = json_ok(&o);
     assert_eq!(v["written_vehicle"], out.to_str().unwrap());
     let text = std::fs::read_to_string(&out).unwrap();
     let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/miniature-glider.toml")).unwrap();

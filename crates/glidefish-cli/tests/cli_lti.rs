@@ -3,11 +3,10 @@
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_glidefish"))
-}
+mod common;
+use common::{bin};
 
 /// Write `json` to a fresh file in the target dir and run `glidefish lti care FILE extra…`.
 fn care(name: &str, json: &str, extra: &[&str]) -> Output {

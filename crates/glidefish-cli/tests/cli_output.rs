@@ -1,15 +1,11 @@
 //! Output formats of `glidefish simulate --out`, chosen by extension: .csv always, .parquet
 //! with the `parquet` feature (a clear exit-2 message without it), anything else exit 2.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("glidefish-cli-out-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{tmpdir};
 
 fn simulate_to(out: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_glidefish"))

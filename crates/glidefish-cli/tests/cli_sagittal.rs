@@ -1,22 +1,10 @@
 //! `glidefish sagittal` end to end: the equilibrium, stability verdicts, the observer design,
 //! closed-loop runs with CSV and figures, and exit codes.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glidefish")).args(args).output().unwrap()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&o.stdout)))
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("glidefish-cli-sagittal-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{json, run, tmpdir};
 
 #[test]
 fn equilibrium_is_printed_unrounded_beside_the_quoted_values() {

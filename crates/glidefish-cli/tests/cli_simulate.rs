@@ -1,17 +1,8 @@
 //! The `glidefish simulate` command end to end: outputs, units, exit codes.
 
-use std::path::PathBuf;
-use std::process::Command;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_glidefish"))
-}
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("glidefish-cli-sim-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::{bin, tmpdir};
 
 #[test]
 fn main_job_writes_csv_with_units_and_a_figure() {

@@ -1,14 +1,9 @@
 //! `glidefish glide`, `spiral` and `sweep` end to end: formats, keys with units, exit codes.
 
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glidefish")).args(args).output().unwrap()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&o.stdout)))
-}
+mod common;
+use common::{json, run};
 
 #[test]
 fn spiral_json_has_the_keys_with_units() {
