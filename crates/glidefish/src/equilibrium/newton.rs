@@ -173,6 +173,27 @@ fn norm2<const N: usize>(v: &SVector<f64, N>) -> f64 {
     v.norm()
 }
 
+/// The stopping tests of both solvers at iteration `it`, in this order: a non-finite
+/// residual; convergence (‖f‖∞ ≤ tolerance), then refused if the Jacobian is too
+/// ill-conditioned; the iteration limit. `Some` when the iteration ends here.
+fn stopping_tests<const N: usize>(o: &NewtonOptions, it: usize, x: &[f64; N], f: &[f64; N], j: &SMatrix<f64, N, N>, damped: usize) -> Option<Result<NewtonReport<N>, NewtonError>> {
+    let fnorm = inf_norm(f);
+    if !fnorm.is_finite() {
+        return Some(Err(NewtonError::NonFinite { iteration: it, x: x.to_vec() }));
+    }
+    if fnorm <= o.residual_tolerance {
+        let cond = condition_number(j);
+        if cond > o.max_condition {
+            return Some(Err(NewtonError::SingularJacobian { iteration: it, condition: cond, x: x.to_vec() }));
+        }
+        return Some(Ok(NewtonReport { x: *x, iterations: it, residual_norm: fnorm, jacobian_condition: cond, damped_steps: damped }));
+    }
+    if it == o.max_iterations {
+        return Some(Err(NewtonError::MaxIterations { iterations: it, residual_norm: fnorm, x: x.to_vec() }));
+    }
+    None
+}
+
 /// Solve f(x) = 0 from x0.
 pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOptions) -> Result<NewtonReport<N>, NewtonError> {
     if o.damping == Damping::TrustRegion {
@@ -183,20 +204,10 @@ pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOption
     let mut damped = 0;
     for it in 0..=o.max_iterations {
         let (f, j) = residual_and_jacobian(s, &x);
+        if let Some(end) = stopping_tests(o, it, &x, &f, &j, damped) {
+            return end;
+        }
         let fnorm = inf_norm(&f);
-        if !fnorm.is_finite() {
-            return Err(NewtonError::NonFinite { iteration: it, x: x.to_vec() });
-        }
-        if fnorm <= o.residual_tolerance {
-            let cond = condition_number(&j);
-            if cond > o.max_condition {
-                return Err(NewtonError::SingularJacobian { iteration: it, condition: cond, x: x.to_vec() });
-            }
-            return Ok(NewtonReport { x, iterations: it, residual_norm: fnorm, jacobian_condition: cond, damped_steps: damped });
-        }
-        if it == o.max_iterations {
-            return Err(NewtonError::MaxIterations { iterations: it, residual_norm: fnorm, x: x.to_vec() });
-        }
         let rhs = -SVector::from(f);
         let dx = match lu_solve(&j, &rhs) {
             Some(d) if d.iter().all(|v| v.is_finite()) => d,
@@ -251,20 +262,10 @@ fn solve_dogleg<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOpt
     let mut radius = 0.0;
     let mut damped = 0;
     for it in 0..=o.max_iterations {
+        if let Some(end) = stopping_tests(o, it, &x, &f, &j, damped) {
+            return end;
+        }
         let fnorm = inf_norm(&f);
-        if !fnorm.is_finite() {
-            return Err(NewtonError::NonFinite { iteration: it, x: x.to_vec() });
-        }
-        if fnorm <= o.residual_tolerance {
-            let cond = condition_number(&j);
-            if cond > o.max_condition {
-                return Err(NewtonError::SingularJacobian { iteration: it, condition: cond, x: x.to_vec() });
-            }
-            return Ok(NewtonReport { x, iterations: it, residual_norm: fnorm, jacobian_condition: cond, damped_steps: damped });
-        }
-        if it == o.max_iterations {
-            return Err(NewtonError::MaxIterations { iterations: it, residual_norm: fnorm, x: x.to_vec() });
-        }
         // scaling: column norms, kept non-decreasing
         for c in 0..N {
             let cn = j.column(c).norm();
