@@ -520,4 +520,29 @@ mod tests {
         assert_eq!(a.stats, b.stats);
         assert!(a.stats.accepted > 100, "{:?}", a.stats);
     }
+
+    /// A projection inside the step gives what the same projection after the step gives.
+    #[test]
+    fn step_projected_equals_step_then_project() {
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let model = crate::dynamics::Model::new(&v);
+        let u = crate::dynamics::Controls::new(0.030, 0.005, 45f64.to_radians());
+        let f = |_t: f64, y: &SVector<f64, 13>| model.field(y, &u);
+        let x0 = crate::dynamics::state_from_euler([0.0; 3], -0.3, 0.5, 0.2, [0.3, -0.02, 0.01], [-0.1, 0.2, 0.3]);
+        let o = DopriOptions { rtol: 1e-6, atol: 1e-9, ..Default::default() };
+        let mut a = Dopri5::new(&f, 0.0, x0, o).unwrap();
+        let mut b = a.clone();
+        let bits = |p: &SVector<f64, 13>, q: &SVector<f64, 13>| p.iter().zip(q.iter()).all(|(x, y)| x.to_bits() == y.to_bits());
+        while a.t() < 60.0 {
+            a.step_projected(&f, 60.0, &crate::dynamics::project_quaternion).unwrap();
+            b.step(&f, 60.0).unwrap();
+            b.project(crate::dynamics::project_quaternion);
+            assert!(bits(a.y(), b.y()) && bits(a.dy(), b.dy()), "at t = {}", a.t());
+            let tm = 0.5 * (a.t_previous() + a.t());
+            assert!(bits(&a.dense(tm), &b.dense(tm)));
+            let q = &a.y().as_slice()[3..7];
+            assert!((q.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-15);
+        }
+        assert_eq!(a.stats, b.stats);
+    }
 }
