@@ -33,28 +33,17 @@ fn lin(r: (f64, f64, usize), i: usize) -> f64 {
     r.0 + (r.1 - r.0) * i as f64 / (r.2 - 1) as f64
 }
 
-/// Sequential sweep in serpentine order (each point is the grid neighbour of the previous
-/// one), started from the previous solution with `solve_from`, falling back to
-/// `spiral::solve`. Returns (sum of iterations, number of fall-backs).
-fn sweep(model: &Model, opts: &NewtonOptions) -> (usize, usize) {
-    let mut prev: Option<[f64; 6]> = None;
-    let (mut iters, mut fallbacks) = (0, 0);
-    for i in 0..SWEEP_M0.2 {
-        for jj in 0..SWEEP_TAIL.2 {
-            let j = if i % 2 == 0 { jj } else { SWEEP_TAIL.2 - 1 - jj };
-            let u = Controls::new(lin(SWEEP_M0, i), SWEEP_RP1, lin(SWEEP_TAIL, j));
-            let s = match prev.map(|g| spiral::solve_from(model, u, g, opts, Start::UserGuess)) {
-                Some(Ok(s)) => s,
-                failed => {
-                    fallbacks += failed.is_some() as usize; // the first point has no neighbour
-                    spiral::solve(model, u, None, opts).expect("sweep point")
-                }
-            };
-            iters += s.newton.iterations;
-            prev = Some(s.state());
-        }
-    }
-    (iters, fallbacks)
+/// The sweep's points in serpentine order (each the grid neighbour of the previous one).
+fn sweep_points() -> Vec<Controls> {
+    lib_sweep::snake_order(&[SWEEP_M0.2, SWEEP_TAIL.2]).iter().map(|ij| Controls::new(lin(SWEEP_M0, ij[0]), SWEEP_RP1, lin(SWEEP_TAIL, ij[1]))).collect()
+}
+
+/// The product's sweep (`equilibrium::sweep::spirals`: continuation from the previous point,
+/// falling back to `spiral::solve`). Returns (sum of iterations, number of fall-backs).
+fn sweep(model: &Model, points: &[Controls], opts: &NewtonOptions) -> (usize, usize) {
+    let results = lib_sweep::spirals(model, points, opts);
+    assert!(results.iter().all(|r| r.is_ok()), "a sweep point failed");
+    lib_sweep::spiral_sweep_cost(&results)
 }
 
 fn benches(c: &mut Criterion) {
@@ -69,7 +58,8 @@ fn benches(c: &mut Criterion) {
     let s30 = spiral::solve(&model, u30, None, &dogleg).unwrap();
     let s25 = spiral::solve(&model, u25, None, &dogleg).unwrap();
     let p30 = spiral::solve_from(&model, u30, DISSERTATION_GUESS, &plain, Start::DefaultGuess).unwrap();
-    let (sw_it, sw_fb) = sweep(&model, &dogleg);
+    let points = sweep_points();
+    let (sw_it, sw_fb) = sweep(&model, &points, &dogleg);
     eprintln!(
         "iterations: dogleg (30 g, 0.5 cm, 45°) {} [{}], dogleg (25 g, 0.3 cm, 45°) {} [{}], plain Newton (30 g) {}; \
          sweep: {sw_it} iterations over 1000 points, {sw_fb} fall-backs",
@@ -100,14 +90,8 @@ fn benches(c: &mut Criterion) {
         let mut g = c.benchmark_group("spiral_sweep");
         g.sample_size(10);
         g.measurement_time(Duration::from_secs(4));
-        g.bench_function("1000_points_m0x_tail_continuation", |b| b.iter(|| sweep(&model, black_box(&dogleg))));
-        // the same grid through the library's sweep (what `glidefish sweep` runs)
-        let points: Vec<Controls> = lib_sweep::snake_order(&[SWEEP_M0.2, SWEEP_TAIL.2])
-            .iter()
-            .map(|ij| Controls::new(lin(SWEEP_M0, ij[0]), SWEEP_RP1, lin(SWEEP_TAIL, ij[1])))
-            .collect();
-        assert!(lib_sweep::spirals(&model, &points, &dogleg).iter().all(|r| r.is_ok()));
-        g.bench_function("1000_points_library_sweep_spirals", |b| b.iter(|| lib_sweep::spirals(&model, black_box(&points), &dogleg)));
+        // the library's sweep, what `glidefish sweep` runs
+        g.bench_function("1000_points_m0x_tail_continuation", |b| b.iter(|| sweep(&model, black_box(&points), black_box(&dogleg))));
         g.finish();
     }
 

@@ -8,8 +8,8 @@
 //! ```
 //! * `repeats` (default 2000): single solves timed per control point; the median is reported.
 //! * `sweep_repeats` (default 5): repeats of the 1,000-point sweep (m0 10–40 g × tail 30–55°
-//!   on a 25×40 grid, r_p1 = 0.5 cm), solved sequentially in serpentine order, each point
-//!   started from its neighbour's solution (`spiral::solve_from`), falling back to
+//!   on a 25×40 grid, r_p1 = 0.5 cm) by the product's `equilibrium::sweep::spirals`, in
+//!   serpentine order, each point started from its neighbour's solution, falling back to
 //!   `spiral::solve`.
 //! * `rows`: extra control points `m0_g,rp1_cm,tail_deg;…` (e.g. the rows of Table 5.2),
 //!   each solved once from the default guess alone and once with `spiral::solve` (default
@@ -22,7 +22,7 @@ use std::time::Instant;
 
 use glidefish::dynamics::{Controls, Model};
 use glidefish::equilibrium::spiral::{self, Spiral, DISSERTATION_GUESS};
-use glidefish::equilibrium::{Damping, NewtonOptions, Start};
+use glidefish::equilibrium::{sweep as lib_sweep, Damping, NewtonOptions, Start};
 use glidefish::vehicle::builtin;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -61,27 +61,20 @@ struct Sweep {
     fallbacks: usize,
 }
 
+/// The product's sweep (`equilibrium::sweep::spirals` over the serpentine order of the grid:
+/// continuation from the previous point, falling back to `spiral::solve`), with the
+/// solutions put back in grid order.
 fn sweep(model: &Model, opts: &NewtonOptions) -> Sweep {
     let (ni, nj) = (SWEEP_M0.2, SWEEP_TAIL.2);
-    let mut out = Sweep { x: vec![[f64::NAN; 6]; ni * nj], iterations: 0, fallbacks: 0 };
-    let mut prev: Option<[f64; 6]> = None;
-    for i in 0..ni {
-        for jj in 0..nj {
-            let j = if i % 2 == 0 { jj } else { nj - 1 - jj }; // serpentine: neighbours in sequence
-            let u = Controls::new(lin(SWEEP_M0, i), SWEEP_RP1, lin(SWEEP_TAIL, j));
-            let s = match prev.map(|g| spiral::solve_from(model, u, g, opts, Start::UserGuess)) {
-                Some(Ok(s)) => s,
-                failed => {
-                    out.fallbacks += failed.is_some() as usize; // the first point has no neighbour
-                    spiral::solve(model, u, None, opts).expect("sweep point")
-                }
-            };
-            out.iterations += s.newton.iterations;
-            prev = Some(s.state());
-            out.x[i * nj + j] = s.state();
-        }
+    let order = lib_sweep::snake_order(&[ni, nj]);
+    let points: Vec<Controls> = order.iter().map(|ij| Controls::new(lin(SWEEP_M0, ij[0]), SWEEP_RP1, lin(SWEEP_TAIL, ij[1]))).collect();
+    let results = lib_sweep::spirals(model, &points, opts);
+    let (iterations, fallbacks) = lib_sweep::spiral_sweep_cost(&results);
+    let mut x = vec![[f64::NAN; 6]; ni * nj];
+    for (ij, r) in order.iter().zip(&results) {
+        x[ij[0] * nj + ij[1]] = r.as_ref().expect("sweep point").state();
     }
-    out
+    Sweep { x, iterations, fallbacks }
 }
 
 fn spiral_json(s: &Spiral) -> String {

@@ -44,6 +44,15 @@ pub fn spirals(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<
     out
 }
 
+/// What a spiral sweep cost: Newton iterations over all points, and how many points fell
+/// back from their neighbour's solution to the full start strategy (the first point, which
+/// has no neighbour, is not counted).
+pub fn spiral_sweep_cost(results: &[Result<Spiral, EquilibriumError>]) -> (usize, usize) {
+    let iterations = results.iter().filter_map(|r| r.as_ref().ok()).map(|s| s.newton.iterations).sum();
+    let fallbacks = results.iter().skip(1).filter(|r| r.as_ref().is_ok_and(|s| !matches!(s.start, Start::Continuation { .. }))).count();
+    (iterations, fallbacks)
+}
+
 /// Solve glides at each (m0, r_p1) in order, continuing from the previous solution.
 pub fn glides(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec<Result<Glide, EquilibriumError>> {
     let mut out = Vec::with_capacity(points.len());
