@@ -137,8 +137,8 @@ pub enum Slices {
 }
 
 /// The heat maps' slicing for a target whose varied components are `target` (display units).
-fn slicing(slices: Slices, target: Vec<f64>) -> crate::render::heatmap::Slicing {
-    crate::render::heatmap::Slicing { at: (slices == Slices::Target).then(|| target.clone()), marker: Some(target) }
+fn slicing(slices: Slices, target: Vec<f64>) -> crate::render::heatmap::MapOptions {
+    crate::render::heatmap::MapOptions { at: (slices == Slices::Target).then(|| target.clone()), marker: Some(target), categories: Vec::new() }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -220,9 +220,10 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     };
     let cols: Vec<String> = methods.iter().map(|(m, _)| format!("{m}_outcome")).collect();
     let title = format!("{}: Newton convergence region, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
-    let sliced = slicing(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| target[j] * k).collect());
+    let mut sliced = slicing(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| target[j] * k).collect());
+    sliced.categories = ["target", "other physical root", "non-physical root", "failed"].map(String::from).to_vec();
     let finish = |csv: &std::path::Path| match &a.plot {
-        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "outcome: 0 target, 1 other physical root, 2 non-physical root, 3 failed", &title, &sliced)
+        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "Newton outcome", &title, &sliced)
             .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
         None => Ok(()),
     };

@@ -33,13 +33,28 @@ struct Panel {
     values: Vec<f64>,
 }
 
-/// Where the slices of a 3-D grid lie and what is marked, in display units per axis.
+/// Where the slices of a 3-D grid lie, what is marked (in display units per axis), and
+/// whether the values are categories.
 #[derive(Debug, Clone, Default)]
-pub struct Slicing {
+pub struct MapOptions {
     /// Slice each axis at the grid value nearest to this; `None`: at the grid's middle.
     pub at: Option<Vec<f64>>,
     /// Mark this point (e.g. the target equilibrium) on every panel where it falls.
     pub marker: Option<Vec<f64>>,
+    /// The values are the codes 0, 1, … of these categories: one distinct colour each and a
+    /// legend instead of a colour bar. Empty: a continuous colour scale.
+    pub categories: Vec<String>,
+}
+
+/// Distinct colours for categorical maps (the first, for code 0, is the darkest).
+const CATEGORY_COLOURS: [RGBColor; 6] = [RGBColor(38, 24, 95), RGBColor(33, 145, 140), RGBColor(240, 160, 40), RGBColor(200, 60, 50), RGBColor(120, 120, 120), RGBColor(150, 90, 190)];
+
+fn category_colour(v: f64, n: usize) -> RGBColor {
+    if v >= 0.0 && v.fract() == 0.0 && (v as usize) < n {
+        CATEGORY_COLOURS[v as usize % CATEGORY_COLOURS.len()]
+    } else {
+        MISSING
+    }
 }
 
 /// The index of the grid value nearest to `x`.
@@ -49,7 +64,7 @@ fn nearest(values: &[f64], x: f64) -> usize {
 
 /// Plot `value_cols` of the CSV at `csv` over the grid `axes` (names with units, values in
 /// display units, in the grid's order: last axis fastest).
-pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str, slicing: &Slicing) -> Result<(), String> {
+pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str, slicing: &MapOptions) -> Result<(), String> {
     let f = std::fs::File::open(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
     let mut lines = std::io::BufReader::new(f).lines();
     let header = lines.next().ok_or("empty results file")?.map_err(|e| e.to_string())?;
@@ -140,10 +155,10 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
         }
     }
     let ps: Vec<Panel> = panels.into_iter().map(|(_, _, p)| p).collect();
-    draw(out, title, value_label, &ps)
+    draw(out, title, value_label, &slicing.categories, &ps)
 }
 
-fn draw(out: &Path, title: &str, value_label: &str, panels: &[Panel]) -> Result<(), String> {
+fn draw(out: &Path, title: &str, value_label: &str, categories: &[String], panels: &[Panel]) -> Result<(), String> {
     super::plot::ensure_font()?;
     let n = panels.len();
     let cols = n.min(3);
@@ -151,8 +166,8 @@ fn draw(out: &Path, title: &str, value_label: &str, panels: &[Panel]) -> Result<
     let (w, h) = (520 * cols as u32 + 140, 470 * rows as u32 + 70);
     let ext = out.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
     match ext.as_str() {
-        "svg" => super::render_atomic(out, |tmp| render(SVGBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows)),
-        "png" => super::render_atomic(out, |tmp| render(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, panels, cols, rows)),
+        "svg" => super::render_atomic(out, |tmp| render(SVGBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, categories, panels, cols, rows)),
+        "png" => super::render_atomic(out, |tmp| render(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, categories, panels, cols, rows)),
         other => Err(format!("unsupported figure format '.{other}' (accepted: .svg, .png)")),
     }
 }
@@ -171,7 +186,8 @@ fn edges(v: &[f64]) -> Vec<f64> {
     e
 }
 
-fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, value_label: &str, panels: &[Panel], cols: usize, rows: usize) -> Result<(), String>
+#[allow(clippy::too_many_arguments)]
+fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, value_label: &str, categories: &[String], panels: &[Panel], cols: usize, rows: usize) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -212,7 +228,13 @@ where
                 let (xe, ye) = (&xe, &ye);
                 (0..nx).map(move |ix| {
                     let v = p.values[iy * nx + ix];
-                    let c = if v.is_finite() { colour((v - lo) / (hi - lo)) } else { MISSING };
+                    let c = if !categories.is_empty() {
+                        category_colour(v, categories.len())
+                    } else if v.is_finite() {
+                        colour((v - lo) / (hi - lo))
+                    } else {
+                        MISSING
+                    };
                     Rectangle::new([(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])], c.filled())
                 })
             }))
@@ -226,6 +248,22 @@ where
                 }
             }
         }
+    }
+    if !categories.is_empty() {
+        // legend: a swatch and a label per category, under the value label
+        let font = ("sans-serif", 13).into_font();
+        bar_area.draw(&Text::new(value_label.to_string(), (0, 40), font.clone())).map_err(|e| er(&e))?;
+        for (i, label) in categories.iter().enumerate() {
+            let y = 64 + 24 * i as i32;
+            let c = CATEGORY_COLOURS[i % CATEGORY_COLOURS.len()];
+            bar_area.draw(&Rectangle::new([(0, y), (16, y + 16)], c.filled())).map_err(|e| er(&e))?;
+            bar_area.draw(&Text::new(format!("{i} {label}"), (22, y + 2), font.clone())).map_err(|e| er(&e))?;
+        }
+        let y = 64 + 24 * categories.len() as i32;
+        bar_area.draw(&Rectangle::new([(0, y), (16, y + 16)], MISSING.filled())).map_err(|e| er(&e))?;
+        bar_area.draw(&Text::new("no data", (22, y + 2), font)).map_err(|e| er(&e))?;
+        root.present().map_err(|e| er(&e))?;
+        return Ok(());
     }
     // colour bar
     let mut bar = ChartBuilder::on(&bar_area)
