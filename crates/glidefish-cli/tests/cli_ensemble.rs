@@ -178,3 +178,21 @@ fn slices_of_a_3d_grid_go_through_the_target_or_the_middle() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--slices"));
 }
+
+#[test]
+fn newton_region_maps_show_outcomes_as_categories_with_a_legend() {
+    let d = tmpdir("categories");
+    let (out, plot) = (d.join("n.csv"), d.join("n.svg"));
+    let o = bin()
+        .args(["newton-region", "--vary", "phi=-90deg..90deg:7", "--vary", "theta=-90deg..90deg:7", "--quiet", "--out"])
+        .arg(&out)
+        .arg("--plot")
+        .arg(&plot)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    for label in ["Newton outcome", "0 target", "1 other physical root", "2 non-physical root", "3 failed"] {
+        assert!(svg.contains(label), "no '{label}' in the figure");
+    }
+}
