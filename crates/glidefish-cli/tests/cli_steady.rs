@@ -114,3 +114,14 @@ fn sweep_writes_every_point_and_a_plot() {
     let o = run(&["sweep", "spiral", "--m0", "10..40:5", "--rp1", "0.5cm", "--tail", "45deg"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn a_sweep_longer_than_one_chain_is_the_same_for_any_thread_count() {
+    // 1,100 points: two continuation chains of sweep::CHAIN = 1024, solved in parallel
+    let args = ["sweep", "spiral", "--m0", "10g..40g:0.3g", "--rp1", "0.5cm", "--tail", "30deg..50deg:2deg", "--format", "csv"];
+    let out = |threads: &str| common::bin().env("RAYON_NUM_THREADS", threads).args(args).output().unwrap();
+    let (a, b) = (out("1"), out("2"));
+    assert!(a.status.code() == b.status.code(), "{}", String::from_utf8_lossy(&b.stderr));
+    assert_eq!(String::from_utf8_lossy(&a.stdout).lines().count(), 1 + 101 * 11);
+    assert_eq!(a.stdout, b.stdout);
+}

@@ -12,6 +12,8 @@ use super::steady::{check_range, glide_record, spiral_record, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{csv_header, csv_row, to_json, Format, Record, Value};
+use rayon::prelude::*;
+
 use crate::render::lines::{stacked, Look, Panel, Series};
 
 #[derive(Debug, Subcommand)]
@@ -129,24 +131,21 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
     grid_size(&axes.iter().map(|a| a.1.len()).collect::<Vec<_>>())?;
     let order = sweep::snake_order(&axes.iter().map(|a| a.1.len()).collect::<Vec<_>>());
     let points: Vec<Controls> = order.iter().map(|i| Controls::new(axes[0].1[i[0]], axes[1].1[i[1]], axes[2].1[i[2]])).collect();
-    let results = sweep::spirals(&model, &points, &opts);
-    let mut recs = Vec::with_capacity(points.len());
-    let mut template: Option<Record> = None;
-    let mut failures = 0;
-    for (u, r) in points.iter().zip(&results) {
-        match r {
+    // solved on all cores (sweep::spirals_parallel), and so are the stability analyses and records
+    let results = sweep::spirals_parallel(&model, &points, &opts);
+    let recs: Vec<Row> = points
+        .par_iter()
+        .zip(results.par_iter())
+        .map(|(u, r)| match r {
             Ok(s) => {
                 let mut rec = spiral_record(&vehicle.name, s, &s.stability(&model), None);
                 rec.text("error", "error", "");
-                template.get_or_insert_with(|| rec.clone());
-                recs.push(Ok(rec));
+                Ok(rec)
             }
-            Err(e) => {
-                failures += 1;
-                recs.push(Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], e.to_string())));
-            }
-        }
-    }
+            Err(e) => Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], e.to_string())),
+        })
+        .collect();
+    let (template, failures) = template_and_failures(&recs);
     finish(&vehicle.name, "spiral", &axes, recs, template, failures, &a.output, "R_m")
 }
 
@@ -165,28 +164,30 @@ pub fn run_glide(a: SweepGlideArgs) -> CliResult<Counts> {
     grid_size(&[axes[0].1.len(), axes[1].1.len()])?;
     let order = sweep::snake_order(&[axes[0].1.len(), axes[1].1.len()]);
     let points: Vec<(f64, f64)> = order.iter().map(|i| (axes[0].1[i[0]], axes[1].1[i[1]])).collect();
-    let results = sweep::glides(&model, &points, &opts);
-    let mut recs = Vec::with_capacity(points.len());
-    let mut template: Option<Record> = None;
-    let mut failures = 0;
-    for (p, r) in points.iter().zip(&results) {
-        match r {
+    let results = sweep::glides_parallel(&model, &points, &opts);
+    let recs: Vec<Row> = points
+        .par_iter()
+        .zip(results.par_iter())
+        .map(|(p, r)| match r {
             Ok(g) => {
                 let mut rec = glide_record(&vehicle.name, g, &g.stability(&model));
                 rec.text("error", "error", "");
-                template.get_or_insert_with(|| rec.clone());
-                recs.push(Ok(rec));
+                Ok(rec)
             }
-            Err(e) => {
-                failures += 1;
-                recs.push(Err((vec![p.0, p.1], e.to_string())));
-            }
-        }
-    }
+            Err(e) => Err((vec![p.0, p.1], e.to_string())),
+        })
+        .collect();
+    let (template, failures) = template_and_failures(&recs);
     finish(&vehicle.name, "glide", &axes, recs, template, failures, &a.output, "V_m_s")
 }
 
 type Row = Result<Record, (Vec<f64>, String)>;
+
+/// The first solved point's record (the shape of a failed point's row) and the number of
+/// failed points.
+fn template_and_failures(rows: &[Row]) -> (Option<Record>, usize) {
+    (rows.iter().find_map(|r| r.as_ref().ok().cloned()), rows.iter().filter(|r| r.is_err()).count())
+}
 
 /// A failed point as a record of the same shape as the successful ones: inputs filled in,
 /// outputs NaN (JSON null), the reason in `error`.
@@ -233,7 +234,7 @@ fn value_of(r: &Record, key: &str) -> Option<f64> {
 fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, template: Option<Record>, failures: usize, o: &SweepOutput, default_y: &str) -> CliResult<Counts> {
     let keys: Vec<&str> = axes.iter().map(|a| a.0).collect();
     let recs: Vec<Record> = rows
-        .into_iter()
+        .into_par_iter()
         .map(|r| match r {
             Ok(rec) => rec,
             Err((inputs, why)) => failed_record(vehicle, &template, &keys, &inputs, &why),
@@ -241,14 +242,10 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
         .collect();
     let text = match o.format {
         Format::Csv => {
-            let mut s = csv_header(&recs[0]) + "\n";
-            for r in &recs {
-                s += &csv_row(r);
-                s.push('\n');
-            }
-            s
+            let rows: Vec<String> = recs.par_iter().map(csv_row).collect();
+            csv_header(&recs[0]) + "\n" + &rows.join("\n") + "\n"
         }
-        Format::Json => format!("[\n{}\n]\n", recs.iter().map(to_json).collect::<Vec<_>>().join(",\n")),
+        Format::Json => format!("[\n{}\n]\n", recs.par_iter().map(to_json).collect::<Vec<_>>().join(",\n")),
         Format::Table => table(&recs, kind),
     };
     match &o.out {

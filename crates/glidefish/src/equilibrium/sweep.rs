@@ -1,10 +1,24 @@
 //! Sweeps of steady motions over lists of controls, each solve continued from its solved
 //! neighbour (the previous point), falling back to the full start strategy.
+//!
+//! The parallel sweeps ([`spirals_parallel`], [`glides_parallel`]) cut the list into chains
+//! of [`CHAIN`] consecutive points, solved on all cores; each chain is solved as the
+//! sequential sweep would solve it alone. The chains are fixed by the list, not by the
+//! number of threads, so the results are the same for any thread count. A point that fails
+//! in its chain is tried once more from its predecessor's solution (in list order, after the
+//! parallel pass), so no point that continuation from its neighbour reaches is lost at a
+//! chain boundary. A list of at most [`CHAIN`] points gives exactly the sequential sweep's
+//! results.
 
 use super::glide::{self, Glide};
 use super::spiral::{self, Spiral};
 use super::{EquilibriumError, NewtonOptions, Start};
+use rayon::prelude::*;
+
 use crate::dynamics::{Controls, Model};
+
+/// Points per continuation chain of the parallel sweeps.
+pub const CHAIN: usize = 1024;
 
 /// Order a Cartesian product so that consecutive points differ in one control by one step
 /// ("snake" order), which keeps continuation steps short. `axes` are the value lists of the
@@ -40,6 +54,40 @@ pub fn spirals(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<
         };
         prev = r.as_ref().ok().map(|s| s.state());
         out.push(r);
+    }
+    out
+}
+
+/// [`spirals`] on all cores, in chains of [`CHAIN`] points (module text), then one repair
+/// pass in list order: a point that failed is tried once more from its predecessor's
+/// solution, so that a chain that starts at a hard point does not lose what continuation
+/// across the chain boundary would have reached.
+pub fn spirals_parallel(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<Result<Spiral, EquilibriumError>> {
+    let mut out: Vec<_> = points.par_chunks(CHAIN).map(|chain| spirals(model, chain, opts)).collect::<Vec<_>>().into_iter().flatten().collect();
+    for i in 1..out.len() {
+        if let (Ok(prev), Err(_)) = (&out[i - 1], &out[i]) {
+            let x = prev.state();
+            if let Ok(s) = spiral::solve_from(model, points[i], x, opts, Start::Continuation { from: "the previous sweep point".into(), steps: 1 }) {
+                out[i] = Ok(s);
+            }
+        }
+    }
+    out
+}
+
+/// [`glides`] on all cores, in chains of [`CHAIN`] points, with the same repair pass as
+/// [`spirals_parallel`].
+pub fn glides_parallel(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec<Result<Glide, EquilibriumError>> {
+    let mut out: Vec<_> = points.par_chunks(CHAIN).map(|chain| glides(model, chain, opts)).collect::<Vec<_>>().into_iter().flatten().collect();
+    for i in 1..out.len() {
+        if let (Ok(g), Err(_)) = (&out[i - 1], &out[i]) {
+            let (m0, rp1) = points[i];
+            if g.m0.signum() == m0.signum() {
+                if let Ok(r) = glide::solve_from(model, m0, rp1, [g.theta, g.speed, g.alpha], opts) {
+                    out[i] = Ok(r);
+                }
+            }
+        }
     }
     out
 }
@@ -85,5 +133,33 @@ mod tests {
         for p in &o {
             assert!(seen.insert(p.clone()));
         }
+    }
+
+    /// The parallel sweep is the sequential sweep chain by chain, whatever the thread count.
+    #[test]
+    fn parallel_sweeps_are_the_sequential_sweep_per_chain() {
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let model = Model::new(&v);
+        let opts = NewtonOptions::default();
+        let n = CHAIN + 300;
+        let points: Vec<Controls> = (0..n).map(|i| Controls::new(0.01 + 0.03 * i as f64 / n as f64, 0.005, (30.0 + 25.0 * ((i * 7) % 50) as f64 / 50.0).to_radians())).collect();
+        let bits = |r: &Result<Spiral, EquilibriumError>| r.as_ref().map(|s| s.state().map(f64::to_bits)).ok();
+        let par = spirals_parallel(&model, &points, &opts);
+        let seq: Vec<_> = points.chunks(CHAIN).flat_map(|c| spirals(&model, c, &opts)).collect();
+        assert_eq!(par.len(), n);
+        assert!(par.iter().all(|r| r.is_ok()));
+        // every chain solved every point here, so there was nothing to repair
+        assert!(par.iter().zip(&seq).all(|(a, b)| bits(a) == bits(b)));
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| spirals_parallel(&model, &points, &opts));
+        assert!(par.iter().zip(&one).all(|(a, b)| bits(a) == bits(b)));
+        // a short list: exactly the sequential sweep
+        let short = &points[..200];
+        assert!(spirals_parallel(&model, short, &opts).iter().zip(&spirals(&model, short, &opts)).all(|(a, b)| bits(a) == bits(b)));
+        let gp: Vec<(f64, f64)> = (0..n).map(|i| (0.01 + 0.03 * i as f64 / n as f64, 0.005)).collect();
+        let gb = |r: &Result<Glide, EquilibriumError>| r.as_ref().map(|g| [g.theta, g.speed, g.alpha].map(f64::to_bits)).ok();
+        let g1 = glides_parallel(&model, &gp, &opts);
+        let g2: Vec<_> = gp.chunks(CHAIN).flat_map(|c| glides(&model, c, &opts)).collect();
+        assert!(g1.iter().all(|r| r.is_ok()));
+        assert!(g1.iter().zip(&g2).all(|(a, b)| gb(a) == gb(b)));
     }
 }
