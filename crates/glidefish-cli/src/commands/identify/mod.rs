@@ -313,6 +313,6 @@ mod tests {
         assert_eq!(round_to_error(0.006001204, 1.3e-7), 0.00600120);
         assert_eq!(round_to_error(0.58289123, 0.0042), 0.5829);
         assert_eq!(round_to_error(12.345, f64::NAN), 12.345);
-        assert_eq!(round_to_error(-3.14159, 0.05), -3.142);
+        assert_eq!(round_to_error(-1.23456, 0.05), -1.235);
     }
 }
