@@ -56,7 +56,7 @@ fn stability_shows_the_block_argument_misleading_with_the_printed_kfd() {
     let b = v["boundaries"].as_array().unwrap();
     let printed = b[0]["kc_boundaries_with_actuator"].as_str().unwrap();
     // "0.0359…:stable_below;5.7469…:stable_above"
-    let upper: f64 = printed.split(';').last().unwrap().split(':').next().unwrap().parse().unwrap();
+    let upper: f64 = printed.split(';').next_back().unwrap().split(':').next().unwrap().parse().unwrap();
     assert!((upper - 5.7469).abs() < 1e-3, "{printed}");
     assert_eq!(b[0]["kc_boundaries_blocks"].as_str(), Some(""));
     // table and CSV render

@@ -83,7 +83,8 @@ fn bad_requests_exit_2_and_failed_solves_exit_1() {
     let v = json(&o);
     assert_eq!(v["kind"], "solve_failed");
     assert!(v["error"].as_str().unwrap().contains("did not converge"));
-    for o in [&o] {
+    {
+        let o = &o;
         assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
     }
 }

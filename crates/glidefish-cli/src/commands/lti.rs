@@ -53,12 +53,11 @@ pub enum CareFormat {
 pub fn run(c: LtiCmd) -> CliResult {
     match c {
         LtiCmd::Care(a) => {
-            let out = care(&a).map_err(|e| {
+            let out = care(&a).inspect_err(|e| {
                 if a.format == CareFormat::Json {
                     let kind = if e.exit_code() == 2 { "bad_input" } else { "solve_failed" };
                     print!("{}", error_json(kind, &e.to_string()));
                 }
-                e
             })?;
             print!("{out}");
             Ok(())

@@ -452,7 +452,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             sc.eps2,
             sc.mu
         );
-        let _ = writeln!(table, "{:>6}  {:>8} {:>13}  {:>8} {:>13}  {:>10} {:>10}  {}", "K_C", "full", "max Re (1/s)", "no act.", "max Re (1/s)", "fast block", "slow block", "block argument");
+        let _ = writeln!(table, "{:>6}  {:>8} {:>13}  {:>8} {:>13}  {:>10} {:>10}  block argument", "K_C", "full", "max Re (1/s)", "no act.", "max Re (1/s)", "fast block", "slow block");
         let verdict = |s: bool| if s { "stable" } else { "UNSTABLE" };
         for &k_c in &kcs {
             // the model and equilibrium solved above, not again per K_C

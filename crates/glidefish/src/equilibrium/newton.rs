@@ -324,7 +324,7 @@ fn solve_dogleg<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOpt
                 radius = radius.max(2.0 * pn);
             }
             if rho > 1e-4 {
-                if gn.map_or(true, |pg| (pg - p).norm() > 1e-14 * pg.norm()) {
+                if gn.is_none_or(|pg| (pg - p).norm() > 1e-14 * pg.norm()) {
                     damped += 1;
                 }
                 break xt;

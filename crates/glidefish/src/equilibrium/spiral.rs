@@ -349,7 +349,7 @@ pub fn solve_inverse(
     let eqs = InverseSpiralEquations { model, w3, speed, vertical_speed: vz };
     // default guess: a moderate descending (or ascending) spiral of the built-in kind
     let dir = vz.signum();
-    let g = guess.unwrap_or([-40.0 * DEG * dir, -30.0 * DEG * s * dir, -1.0 * DEG * dir, 4.0 * DEG * s, 0.025 * dir, 0.005, 45.0 * DEG * s]);
+    let g = guess.unwrap_or([-40.0 * DEG * dir, -30.0 * DEG * s * dir, -DEG * dir, 4.0 * DEG * s, 0.025 * dir, 0.005, 45.0 * DEG * s]);
     let start = if guess.is_some() { Start::UserGuess } else { Start::DefaultGuess };
     let what = "inverse spiral".to_string();
     let r = newton::solve(&eqs, g, opts).map_err(|e| EquilibriumError::Newton { what: what.clone(), source: e })?;

@@ -61,7 +61,7 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>, LtiError> {
     let q = &v - &u;
     let p = &v + &u;
     let lu = q.lu();
-    let mut r = lu.solve(&p).ok_or_else(|| LtiError::NotConverged {
+    let mut r = lu.solve(&p).ok_or(LtiError::NotConverged {
         what: "matrix exponential (the Padé denominator is singular)",
         iterations: 0,
         measure: "‖A‖₁",

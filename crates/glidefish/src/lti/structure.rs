@@ -88,7 +88,7 @@ pub fn observability_matrix(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatri
     let mut blk = c.clone();
     for i in 0..n {
         o.view_mut((i * p, 0), (p, n)).copy_from(&blk);
-        blk = blk * a;
+        blk *= a;
     }
     Ok(o)
 }

@@ -283,7 +283,7 @@ impl Simulator {
                 }
                 if cfg.stop.surfacing && z_old > 0.0 && z_new <= 0.0 {
                     let te = locate(&s, z_index, 0.0);
-                    if event.map_or(true, |(t0, _)| te < t0) {
+                    if event.is_none_or(|(t0, _)| te < t0) {
                         event = Some((te, StopReason::Surfaced));
                     }
                 }
