@@ -8,6 +8,10 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "glidefish", version, about, long_about = None)]
 pub struct Cli {
+    /// Worker threads for ensembles and sweeps [default: every core, or RAYON_NUM_THREADS].
+    /// Results do not depend on it.
+    #[arg(long, global = true, value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
     #[command(subcommand)]
     pub command: Command,
 }

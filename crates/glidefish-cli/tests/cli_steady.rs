@@ -125,4 +125,9 @@ fn a_sweep_longer_than_one_chain_is_the_same_for_any_thread_count() {
     assert!(a.status.code() == b.status.code(), "{}", String::from_utf8_lossy(&b.stderr));
     assert_eq!(String::from_utf8_lossy(&a.stdout).lines().count(), 1 + 101 * 11);
     assert_eq!(a.stdout, b.stdout);
+    // the same through the global --threads option
+    let c = common::bin().args(["--threads", "2"]).args(args).output().unwrap();
+    assert_eq!(a.stdout, c.stdout);
+    let bad = common::bin().args(["--threads", "0"]).args(args).output().unwrap();
+    assert_eq!(bad.status.code(), Some(2));
 }

@@ -17,9 +17,15 @@ pub mod sweep;
 pub mod vehicle;
 
 use crate::cli::{Cli, Command};
-use crate::error::CliResult;
+use crate::error::{CliError, CliResult};
 
 pub fn dispatch(cli: Cli) -> CliResult {
+    if let Some(n) = cli.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build_global()
+            .map_err(|e| CliError::failed(format!("--threads {n}: cannot start the worker threads: {e}")))?;
+    }
     match cli.command {
         Command::Vehicle(cmd) => vehicle::run(cmd),
         Command::Simulate(args) => simulate::run(args),
