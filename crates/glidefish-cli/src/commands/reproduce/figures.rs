@@ -151,7 +151,8 @@ pub fn write(r: &Request) -> CliResult {
     let index = r.dir.join("README.md");
     write_atomic(&index, index_text(r, &entries, &failures).as_bytes())?;
     if !r.quiet {
-        eprintln!("wrote {} figures and {} in {:.1} s", entries.len(), index.display(), started.elapsed().as_secs_f64());
+        let n = entries.len();
+        eprintln!("wrote {n} figure{} and {} in {:.1} s", if n == 1 { "" } else { "s" }, index.display(), started.elapsed().as_secs_f64());
     }
     if !failures.is_empty() {
         return Err(CliError::failed(format!("{} figure(s) failed: {}", failures.len(), failures.join("; "))));
