@@ -196,3 +196,22 @@ fn newton_region_maps_show_outcomes_as_categories_with_a_legend() {
         assert!(svg.contains(label), "no '{label}' in the figure");
     }
 }
+
+#[test]
+fn a_finished_basin_map_says_how_many_starts_converged() {
+    let d = tmpdir("summary");
+    let out = d.join("b.csv");
+    let o = bin()
+        .args(["basin", "--vary", "phi=-60deg..60deg:3", "--vary", "theta=-60deg..40deg:2", "--max-time", "150s", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let line = err.lines().find(|l| l.starts_with("basin: ")).unwrap_or_else(|| panic!("no summary in {err}"));
+    // the counts in the line agree with the rows
+    let rows = std::fs::read_to_string(&out).unwrap();
+    let converged = rows.lines().skip(1).filter(|l| l.split(',').nth(4) == Some("0")).count();
+    assert!(line.contains(&format!("{converged} of 6 starts converged")), "{line}");
+    assert!(line.contains("reached the 150 s limit") && line.ends_with("0 failed"), "{line}");
+}

@@ -230,6 +230,40 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     report(ensemble_run::run(&job, &a.run, "newton-region", eval, finish)?, &a.run, &job)
 }
 
+/// One line on a finished basin map, read back from its results: how many starts converged
+/// (and the median and 90th percentile of their convergence times), reached the time limit,
+/// or failed.
+fn basin_summary(csv: &std::path::Path, max_time: f64) -> Result<String, String> {
+    use std::io::BufRead;
+    let f = std::fs::File::open(csv).map_err(|e| e.to_string())?;
+    let mut lines = std::io::BufReader::new(f).lines();
+    let header = lines.next().ok_or("empty results")?.map_err(|e| e.to_string())?;
+    let col = |name: &str| header.split(',').position(|h| h == name).ok_or(format!("no column {name}"));
+    let (ie, it) = (col("ending")?, col("time_s")?);
+    let (mut times, mut limit, mut failed) = (Vec::new(), 0usize, 0usize);
+    for line in lines {
+        let line = line.map_err(|e| e.to_string())?;
+        let cells: Vec<&str> = line.split(',').collect();
+        match cells.get(ie).copied() {
+            Some("0") => times.push(cells.get(it).and_then(|c| c.parse::<f64>().ok()).unwrap_or(f64::NAN)),
+            Some("1") => limit += 1,
+            _ => failed += 1,
+        }
+    }
+    let n = times.len() + limit + failed;
+    let pct = |k: usize| 100.0 * k as f64 / n.max(1) as f64;
+    times.sort_by(f64::total_cmp);
+    let q = |p: f64| times.get(((times.len() as f64 - 1.0) * p).round() as usize).copied().unwrap_or(f64::NAN);
+    Ok(format!(
+        "basin: {} of {n} starts converged ({:.1} %), median time {:.1} s, 90th percentile {:.1} s; {limit} reached the {max_time} s limit ({:.1} %); {failed} failed",
+        times.len(),
+        pct(times.len()),
+        q(0.5),
+        q(0.9),
+        pct(limit)
+    ))
+}
+
 fn axes_meta(axes: &[(Axis, &'static str, f64)]) -> Vec<(String, Vec<f64>)> {
     axes.iter().map(|(a, unit, k)| (format!("{}_{unit}", a.name), a.values.iter().map(|v| v * k).collect())).collect()
 }
@@ -411,10 +445,15 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
     };
     let title = format!("{}: basin of the steady spiral, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
     let sliced = slicing(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| base[j] * k).collect());
-    let finish = |csv: &std::path::Path| match &a.plot {
-        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &sliced)
-            .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
-        None => Ok(()),
+    let finish = |csv: &std::path::Path| {
+        if !a.run.quiet {
+            eprintln!("{}", basin_summary(csv, max_time).map_err(|e| CliError::failed(format!("summary of {}: {e}", csv.display())))?);
+        }
+        match &a.plot {
+            Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &sliced)
+                .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
+            None => Ok(()),
+        }
     };
     report(ensemble_run::run(&job, &a.run, "basin", eval, finish)?, &a.run, &job)
 }
