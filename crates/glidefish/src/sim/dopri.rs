@@ -280,6 +280,7 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Dense output (4th order) anywhere in the last accepted step [t_previous, t].
+    #[inline]
     pub fn dense(&self, t: f64) -> SVector<f64, N> {
         if self.h_old == 0.0 {
             return self.y;
