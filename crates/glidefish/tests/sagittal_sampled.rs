@@ -8,7 +8,7 @@ use glidefish::control::pid::{PiController, PiGains};
 use glidefish::sagittal::closed_loop::{self, passivity_design};
 use glidefish::sagittal::model::Equilibrium;
 use glidefish::sagittal::observer::{design, ObserverSettings};
-use glidefish::sagittal::sampled::{self, analyse_memoryless, analyse_memoryless_observed, analyse_pi, analyse_pi_observed, p_law, SampledLoop};
+use glidefish::sagittal::sampled::{self, analyse_memoryless, analyse_memoryless_fed, analyse_pi, analyse_pi_fed, p_law, Fed, SampledLoop};
 use glidefish::sagittal::simulate::{one_period, one_period_observed, simulate, Feedback, RunSettings, SampleState};
 use glidefish::sagittal::{pi_loop, SagittalModel, SagittalParams};
 use glidefish::sim::dopri::DopriOptions;
@@ -38,37 +38,64 @@ enum Ctl {
     Pi(f64, f64),
 }
 
+/// The controller of `ctl`, fresh, in the state the discrete model says: for PI the integral
+/// z_{k−1} (the last entry of `w`), last updated one period before `t`.
+enum Made {
+    Passivity(PassivityController),
+    Pi(PiController),
+}
+
+impl Made {
+    fn new(m: &SagittalModel, eq: &Equilibrium, ctl: &Ctl, w: &[f64], t: f64, period: f64) -> Self {
+        match *ctl {
+            Ctl::Passivity(k_c) => Made::Passivity(PassivityController::new(passivity_design(m, eq, k_c).unwrap())),
+            Ctl::P(k_p) => Made::Pi(PiController::new(PiGains { k_p, k_i: 0.0, ..Default::default() }, eq.x[1]).unwrap()),
+            Ctl::Pi(k_p, k_i) => {
+                let mut pi = PiController::new(PiGains { k_p, k_i, ..Default::default() }, eq.x[1]).unwrap();
+                pi.set_state(*w.last().unwrap(), Some(t - period));
+                Made::Pi(pi)
+            }
+        }
+    }
+
+    fn controller(&mut self) -> &mut dyn GlideController {
+        match self {
+            Made::Passivity(c) => c,
+            Made::Pi(c) => c,
+        }
+    }
+
+    /// The discrete state after the period, appended to `out`: z_k for PI.
+    fn push_state(&self, ctl: &Ctl, out: &mut Vec<f64>) {
+        if let (Ctl::Pi(..), Made::Pi(pi)) = (ctl, self) {
+            out.push(pi.integral());
+        }
+    }
+}
+
+/// The plant (and δ if τ > 0) of a sample state, and where the rest of `w` begins.
+fn plant_part(m: &SagittalModel, w: &[f64]) -> (SampleState, usize) {
+    let tau = m.p.actuator_tau;
+    let state = SampleState { x: [w[0], w[1], w[2], w[3]], delta: if tau > 0.0 { w[4] } else { 0.0 } };
+    (state, if tau > 0.0 { 5 } else { 4 })
+}
+
+fn plant_out(m: &SagittalModel, s1: &SampleState) -> Vec<f64> {
+    let mut out = s1.x.to_vec();
+    if m.p.actuator_tau > 0.0 {
+        out.push(s1.delta);
+    }
+    out
+}
+
 /// The simulator's one-period map w_k → w_{k+1} in the coordinates of `sampled` (plant,
 /// δ if τ > 0, z_{k−1} for PI), by `simulate::one_period`.
 fn simulator_map(m: &SagittalModel, eq: &Equilibrium, ctl: &Ctl, w: &[f64], t: f64, period: f64) -> Vec<f64> {
-    let tau = m.p.actuator_tau;
-    let delta = if tau > 0.0 { w[4] } else { 0.0 };
-    let state = SampleState { x: [w[0], w[1], w[2], w[3]], delta };
-    let mut pi_state = None;
-    let mut c: Box<dyn GlideController> = match *ctl {
-        Ctl::Passivity(k_c) => Box::new(PassivityController::new(passivity_design(m, eq, k_c).unwrap())),
-        Ctl::P(k_p) => Box::new(PiController::new(PiGains { k_p, k_i: 0.0, ..Default::default() }, eq.x[1]).unwrap()),
-        Ctl::Pi(k_p, k_i) => {
-            let mut pi = PiController::new(PiGains { k_p, k_i, ..Default::default() }, eq.x[1]).unwrap();
-            pi.set_state(*w.last().unwrap(), Some(t - period));
-            pi_state = Some(pi);
-            Box::new(PiController::new(PiGains::default(), 0.0).unwrap()) // replaced below
-        }
-    };
-    if let Some(pi) = pi_state.as_mut() {
-        let (s1, _) = one_period(m, eq, pi, &state, t, period, tight()).unwrap();
-        let mut out = s1.x.to_vec();
-        if tau > 0.0 {
-            out.push(s1.delta);
-        }
-        out.push(pi.integral());
-        return out;
-    }
-    let (s1, _) = one_period(m, eq, c.as_mut(), &state, t, period, tight()).unwrap();
-    let mut out = s1.x.to_vec();
-    if tau > 0.0 {
-        out.push(s1.delta);
-    }
+    let (state, _) = plant_part(m, w);
+    let mut c = Made::new(m, eq, ctl, w, t, period);
+    let (s1, _) = one_period(m, eq, c.controller(), &state, t, period, tight()).unwrap();
+    let mut out = plant_out(m, &s1);
+    c.push_state(ctl, &mut out);
     out
 }
 
@@ -186,7 +213,7 @@ fn pinned_passivity_verdicts_at_50_hz() {
 fn the_50_hz_ki_boundary_lies_in_the_simulation_bracket_and_simulation_agrees() {
     let p = SagittalParams::CHAPTER6;
     let cont = pi_loop::ki_boundaries(&p, 0.5, closed_loop::Criterion::WithActuator, 0.001, 100.0, 120).unwrap();
-    let b = sampled::pi_ki_boundaries(&p, 0.5, T50, &sampled::Fed::TrueState, 0.001, 100.0, 120).unwrap();
+    let b = sampled::pi_ki_boundaries(&p, 0.5, T50, &Fed::TrueState, 0.001, 100.0, 120).unwrap();
     eprintln!("K_i boundary at K_p = 0.5: continuous {cont:?}, 50 Hz {b:?}");
     assert_eq!(b.len(), 1);
     let k = b[0].value;
@@ -221,34 +248,13 @@ fn the_50_hz_ki_boundary_lies_in_the_simulation_bracket_and_simulation_agrees() 
 /// The simulator's one-period map with observer feedback, (plant, δ, x̂ [, z_{k−1}]) →
 /// next, by `simulate::one_period_observed`.
 fn observed_simulator_map(m: &SagittalModel, eq: &Equilibrium, ctl: &Ctl, gain: [f64; 4], w: &[f64], t: f64, period: f64) -> Vec<f64> {
-    let tau = m.p.actuator_tau;
-    let n = if tau > 0.0 { 5 } else { 4 };
-    let state = SampleState { x: [w[0], w[1], w[2], w[3]], delta: if tau > 0.0 { w[4] } else { 0.0 } };
+    let (state, n) = plant_part(m, w);
     let estimate = [w[n], w[n + 1], w[n + 2], w[n + 3]];
-    let mut pi: Option<PiController> = None;
-    let mut c: Box<dyn GlideController> = match *ctl {
-        Ctl::Passivity(k_c) => Box::new(PassivityController::new(passivity_design(m, eq, k_c).unwrap())),
-        Ctl::P(k_p) => Box::new(PiController::new(PiGains { k_p, k_i: 0.0, ..Default::default() }, eq.x[1]).unwrap()),
-        Ctl::Pi(k_p, k_i) => {
-            let mut p = PiController::new(PiGains { k_p, k_i, ..Default::default() }, eq.x[1]).unwrap();
-            p.set_state(*w.last().unwrap(), Some(t - period));
-            pi = Some(p);
-            Box::new(PiController::new(PiGains::default(), 0.0).unwrap())
-        }
-    };
-    let ctl: &mut dyn GlideController = match pi.as_mut() {
-        Some(p) => p,
-        None => c.as_mut(),
-    };
-    let (s1, e1, _) = one_period_observed(m, eq, ctl, gain, &state, estimate, t, period, tight()).unwrap();
-    let mut out = s1.x.to_vec();
-    if tau > 0.0 {
-        out.push(s1.delta);
-    }
+    let mut c = Made::new(m, eq, ctl, w, t, period);
+    let (s1, e1, _) = one_period_observed(m, eq, c.controller(), gain, &state, estimate, t, period, tight()).unwrap();
+    let mut out = plant_out(m, &s1);
     out.extend(e1);
-    if let Some(p) = &pi {
-        out.push(p.integral());
-    }
+    c.push_state(ctl, &mut out);
     out
 }
 
@@ -257,14 +263,16 @@ fn with_observer_feedback_the_discrete_matrix_is_the_linearisation_of_the_simula
     // as above, through the observer: its RK4 sub-steps are linear in the deviations up to
     // O(h²) of the difference step, so the same 1e-6 holds
     let cases = [(29.5, 0.01, Ctl::Passivity(2.0)), (2.95, 0.01, Ctl::Passivity(2.0)), (29.5, 0.01, Ctl::P(0.5)), (29.5, 0.01, Ctl::Pi(0.5, 0.1)), (29.5, 0.0, Ctl::Passivity(5.0))];
+    let fed = Fed::Observer(ObserverSettings::default());
     for (k_fd, tau, ctl) in &cases {
         let (m, eq) = model(*k_fd, *tau);
+        // the gain `Fed::Observer` designs with these weights, for the simulator's observer
         let gain = design(&m, &eq, &ObserverSettings::default()).unwrap().gain;
         for &period in &[T50, 0.1] {
             let s = match *ctl {
-                Ctl::Passivity(k_c) => analyse_memoryless_observed(&m, &eq, &passivity_design(&m, &eq, k_c).unwrap(), gain, period, "").unwrap(),
-                Ctl::P(k_p) => analyse_memoryless_observed(&m, &eq, &p_law(&eq, k_p), gain, period, "").unwrap(),
-                Ctl::Pi(k_p, k_i) => analyse_pi_observed(&m, &eq, k_p, k_i, gain, period).unwrap(),
+                Ctl::Passivity(k_c) => analyse_memoryless_fed(&m, &eq, &passivity_design(&m, &eq, k_c).unwrap(), &fed, period, "").unwrap(),
+                Ctl::P(k_p) => analyse_memoryless_fed(&m, &eq, &p_law(&eq, k_p), &fed, period, "").unwrap(),
+                Ctl::Pi(k_p, k_i) => analyse_pi_fed(&m, &eq, k_p, k_i, &fed, period).unwrap(),
             };
             let mut w0: Vec<f64> = eq.x.to_vec();
             if *tau > 0.0 {
@@ -282,19 +290,18 @@ fn with_observer_feedback_the_discrete_matrix_is_the_linearisation_of_the_simula
 #[test]
 fn observer_feedback_moves_the_50_hz_ki_boundary_and_simulation_agrees() {
     // With the law on the observer's estimate the PI loop at 50 Hz stays stable past the
-    // true-state boundary (0.5649/s, above): bisect the observed map's boundary, then
+    // true-state boundary (0.5649/s, above): search the observed map's boundary, then
     // simulate with observer feedback (no noise) just inside and just outside it, as above.
     let (m, eq) = model(29.5, 0.01);
-    let gain = design(&m, &eq, &ObserverSettings::default()).unwrap().gain;
-    let fed = sampled::Fed::Observer(ObserverSettings::default());
+    let fed = Fed::Observer(ObserverSettings::default());
     let b = sampled::pi_ki_boundaries(&SagittalParams::CHAPTER6, 0.5, T50, &fed, 0.001, 100.0, 120).unwrap();
     assert_eq!(b.len(), 1, "{b:?}");
     assert!(!b[0].stable_above);
     let k = b[0].value;
-    // the same loop through the gain-taking entry point
-    assert!((analyse_pi_observed(&m, &eq, 0.5, k, gain, T50).unwrap().spectral_radius - 1.0).abs() < 1e-8);
+    // the boundary the scan found is where the analysed loop's spectral radius is 1
+    assert!((analyse_pi_fed(&m, &eq, 0.5, k, &fed, T50).unwrap().spectral_radius - 1.0).abs() < 1e-8);
     eprintln!("50 Hz K_i boundary at K_p = 0.5 with observer feedback: {k}");
-    let true_state = sampled::pi_ki_boundaries(&SagittalParams::CHAPTER6, 0.5, T50, &sampled::Fed::TrueState, 0.001, 100.0, 120).unwrap()[0].value;
+    let true_state = sampled::pi_ki_boundaries(&SagittalParams::CHAPTER6, 0.5, T50, &Fed::TrueState, 0.001, 100.0, 120).unwrap()[0].value;
     assert!(k > true_state + 0.02, "{k} vs {true_state}");
     for (k_i, grows) in [(0.98 * k, false), (1.02 * k, true)] {
         let mut s = RunSettings::dissertation();
@@ -307,7 +314,7 @@ fn observer_feedback_moves_the_50_hz_ki_boundary_and_simulation_agrees() {
         let r = simulate(&m, &eq, &mut c, &s).unwrap();
         let env = |a: f64, b: f64| r.samples.iter().filter(|x| x.t >= a && x.t < b).map(|x| (x.x[1] - eq.x[1]).abs()).fold(0.0, f64::max);
         let ratio = env(150.0, 200.0) / env(100.0, 150.0);
-        let sl = analyse_pi_observed(&m, &eq, 0.5, k_i, gain, T50).unwrap();
+        let sl = analyse_pi_fed(&m, &eq, 0.5, k_i, &fed, T50).unwrap();
         let predicted = (sl.max_rate * 50.0).exp();
         eprintln!("K_i = {k_i}, observer feedback: envelope ratio over 50 s {ratio}, predicted {predicted}; true-state analysis says ρ = {}", analyse_pi(&m, &eq, 0.5, k_i, T50).unwrap().spectral_radius);
         assert_eq!(ratio > 1.0, grows, "K_i = {k_i}: {ratio}");

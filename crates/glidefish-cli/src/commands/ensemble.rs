@@ -136,8 +136,9 @@ pub enum Slices {
     Middle,
 }
 
-/// The heat maps' slicing for a target whose varied components are `target` (display units).
-fn slicing(slices: Slices, target: Vec<f64>) -> crate::render::heatmap::MapOptions {
+/// The heat maps' options for a target whose varied components are `target` (display units):
+/// marked, and sliced through (or the grid's middle).
+fn map_options(slices: Slices, target: Vec<f64>) -> crate::render::heatmap::MapOptions {
     crate::render::heatmap::MapOptions { at: (slices == Slices::Target).then(|| target.clone()), marker: Some(target), categories: Vec::new() }
 }
 
@@ -220,10 +221,10 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     };
     let cols: Vec<String> = methods.iter().map(|(m, _)| format!("{m}_outcome")).collect();
     let title = format!("{}: Newton convergence region, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
-    let mut sliced = slicing(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| target[j] * k).collect());
-    sliced.categories = ["target", "other physical root", "non-physical root", "failed"].map(String::from).to_vec();
+    let mut options = map_options(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| target[j] * k).collect());
+    options.categories = ["target", "other physical root", "non-physical root", "failed"].map(String::from).to_vec();
     let finish = |csv: &std::path::Path| match &a.plot {
-        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "Newton outcome", &title, &sliced)
+        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "Newton outcome", &title, &options)
             .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
         None => Ok(()),
     };
@@ -444,13 +445,13 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         cells.join(",")
     };
     let title = format!("{}: basin of the steady spiral, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
-    let sliced = slicing(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| base[j] * k).collect());
+    let options = map_options(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| base[j] * k).collect());
     let finish = |csv: &std::path::Path| {
         if !a.run.quiet {
             eprintln!("{}", basin_summary(csv, max_time).map_err(|e| CliError::failed(format!("summary of {}: {e}", csv.display())))?);
         }
         match &a.plot {
-            Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &sliced)
+            Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &options)
                 .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
             None => Ok(()),
         }

@@ -6,7 +6,7 @@ use glidefish::equilibrium::glide;
 use glidefish::units::Dimension;
 
 use super::args::quantity;
-use super::steady::{check_range, glide_record, map_err, report_json_error, SolverArgs};
+use super::steady::{check_range, glide_record, map_err, print_output, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{render, Format};
@@ -38,10 +38,7 @@ pub struct GlideArgs {
 }
 
 pub fn run(a: GlideArgs) -> CliResult {
-    let fmt = a.format;
-    let out = compute(a).map_err(|e| report_json_error(fmt, e))?;
-    print!("{out}");
-    Ok(())
+    print_output(a.format, compute(a))
 }
 
 fn compute(a: GlideArgs) -> CliResult<String> {

@@ -20,7 +20,7 @@ use glidefish::units::Dimension;
 use nalgebra::{Complex, DMatrix, SMatrix};
 
 use super::args::quantity;
-use super::steady::report_json_error;
+use super::steady::print_output;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{csv_header, csv_row, render, to_json, Format, Record, Value};
 
@@ -43,24 +43,9 @@ pub enum SagittalCmd {
 
 pub fn run(c: SagittalCmd) -> CliResult {
     match c {
-        SagittalCmd::Equilibrium(a) => {
-            let f = a.format;
-            let out = equilibrium(a).map_err(|e| report_json_error(f, e))?;
-            print!("{out}");
-            Ok(())
-        }
-        SagittalCmd::Stability(a) => {
-            let f = a.format;
-            let out = stability(a).map_err(|e| report_json_error(f, e))?;
-            print!("{out}");
-            Ok(())
-        }
-        SagittalCmd::Observer(a) => {
-            let f = a.format;
-            let out = observer(a).map_err(|e| report_json_error(f, e))?;
-            print!("{out}");
-            Ok(())
-        }
+        SagittalCmd::Equilibrium(a) => print_output(a.format, equilibrium(a)),
+        SagittalCmd::Stability(a) => print_output(a.format, stability(a)),
+        SagittalCmd::Observer(a) => print_output(a.format, observer(a)),
         SagittalCmd::Run(a) => run::run(a),
     }
 }
@@ -159,6 +144,15 @@ pub struct EquilibriumArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
+}
+
+/// The first fields of a row of `stability`: the model and the law.
+fn law_record(p: &SagittalParams, law: &str) -> Record {
+    let mut r = Record::new();
+    r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
+    r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
+    r.text("law", "law", law);
+    r
 }
 
 fn params_record(r: &mut Record, p: &SagittalParams) {
@@ -484,10 +478,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
             if let Some(sl) = &samp {
                 let _ = writeln!(table, "        {}", sampled_text(sl));
             }
-            let mut r = Record::new();
-            r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
-            r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
-            r.text("law", "law", "passivity");
+            let mut r = law_record(p, "passivity");
             r.num("k_c", "K_C", k_c);
             analysis_record(&mut r, &an);
             r.num("printed_632_max_rel_deviation", "(6.32) as printed vs AD Jacobian, max relative deviation", dev);
@@ -556,10 +547,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                 if let Some(sl) = &samp {
                     let _ = writeln!(table, "        {}", sampled_text(sl));
                 }
-                let mut r = Record::new();
-                r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
-                r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
-                r.text("law", "law", "P");
+                let mut r = law_record(p, "P");
                 r.num("k_p", "K_p (rad/rad)", k_p);
                 r.num("k_i_1_s", "K_i (1/s)", 0.0);
                 analysis_record(&mut r, &an);
@@ -608,10 +596,7 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
                         let _ = writeln!(table, "        {}", sampled_text(sl));
                         let _ = writeln!(table, "        K_p boundary of the sampled PI loop{fed_text} at K_i = {k_i} 1/s in [0.01, 100]: {}", boundary_text(b));
                     }
-                    let mut r = Record::new();
-                    r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
-                    r.num("actuator_tau_s", "actuator τ (s)", p.actuator_tau);
-                    r.text("law", "law", "PI");
+                    let mut r = law_record(p, "PI");
                     r.num("k_p", "K_p (rad/rad)", k_p);
                     r.num("k_i_1_s", "K_i (1/s)", k_i);
                     pi_analysis_record(&mut r, &an);

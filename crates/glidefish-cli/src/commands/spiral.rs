@@ -6,7 +6,7 @@ use glidefish::equilibrium::spiral;
 use glidefish::units::Dimension;
 
 use super::args::quantity;
-use super::steady::{check_range, map_err, report_json_error, spiral_record, SolverArgs};
+use super::steady::{check_range, map_err, print_output, spiral_record, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render::record::{render, Format};
@@ -85,10 +85,7 @@ pub fn parse_guess(text: &str) -> CliResult<[f64; 6]> {
 }
 
 pub fn run(a: SpiralArgs) -> CliResult {
-    let fmt = a.format;
-    let out = compute(a).map_err(|e| report_json_error(fmt, e))?;
-    print!("{out}");
-    Ok(())
+    print_output(a.format, compute(a))
 }
 
 fn compute(a: SpiralArgs) -> CliResult<String> {

@@ -56,6 +56,13 @@ pub fn report_json_error(format: Format, e: CliError) -> CliError {
     e
 }
 
+/// Print a command's output, or, when it failed under `--format json`, its JSON error object
+/// (then return the error for the exit code).
+pub fn print_output(format: Format, out: CliResult<String>) -> CliResult {
+    print!("{}", out.map_err(|e| report_json_error(format, e))?);
+    Ok(())
+}
+
 /// A control value must lie inside the vehicle's actuator range.
 pub fn check_range(v: &Vehicle, which: &str, value: f64) -> CliResult {
     let (a, k, unit) = match which {

@@ -64,7 +64,7 @@ fn nearest(values: &[f64], x: f64) -> usize {
 
 /// Plot `value_cols` of the CSV at `csv` over the grid `axes` (names with units, values in
 /// display units, in the grid's order: last axis fastest).
-pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str, slicing: &MapOptions) -> Result<(), String> {
+pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str, options: &MapOptions) -> Result<(), String> {
     let f = std::fs::File::open(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
     let mut lines = std::io::BufReader::new(f).lines();
     let header = lines.next().ok_or("empty results file")?.map_err(|e| e.to_string())?;
@@ -75,10 +75,10 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
         .collect::<Result<_, _>>()?;
     let iidx = cols.iter().position(|h| *h == "index").ok_or("column index not in the results")?;
     let lens: Vec<usize> = axes.iter().map(|a| a.1.len()).collect();
-    if slicing.at.as_ref().is_some_and(|v| v.len() != axes.len()) || slicing.marker.as_ref().is_some_and(|v| v.len() != axes.len()) {
+    if options.at.as_ref().is_some_and(|v| v.len() != axes.len()) || options.marker.as_ref().is_some_and(|v| v.len() != axes.len()) {
         return Err(format!("slice point and marker need one value per axis ({})", axes.len()));
     }
-    let mid: Vec<usize> = match &slicing.at {
+    let mid: Vec<usize> = match &options.at {
         Some(at) => axes.iter().zip(at).map(|(a, x)| nearest(&a.1, *x)).collect(),
         None => lens.iter().map(|n| n / 2).collect(),
     };
@@ -106,7 +106,7 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
                 Some(k) => {
                     let (name, unit) = super::split_unit(&axes[k].0);
                     let mut slice = format!("slice {name} = {:.4} {unit}", axes[k].1[mid[k]]);
-                    if let Some(m) = &slicing.marker {
+                    if let Some(m) = &options.marker {
                         slice.push_str(&format!(" (target {:.4})", m[k]));
                     }
                     // several value columns: say which one each row of slices shows
@@ -122,7 +122,7 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
                 fx,
                 Panel {
                     title: t,
-                    marker: slicing.marker.as_ref().map(|m| (m[xa], m[ya])),
+                    marker: options.marker.as_ref().map(|m| (m[xa], m[ya])),
                     xl: super::axis_label(&axes[xa].0),
                     yl: super::axis_label(&axes[ya].0),
                     xs: axes[xa].1.clone(),
@@ -155,7 +155,7 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
         }
     }
     let ps: Vec<Panel> = panels.into_iter().map(|(_, _, p)| p).collect();
-    draw(out, title, value_label, &slicing.categories, &ps)
+    draw(out, title, value_label, &options.categories, &ps)
 }
 
 fn draw(out: &Path, title: &str, value_label: &str, categories: &[String], panels: &[Panel]) -> Result<(), String> {

@@ -48,7 +48,7 @@ pub fn spirals(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<
     let mut prev: Option<[f64; 6]> = None;
     for &u in points {
         let r = match prev {
-            Some(x) => spiral::solve_from(model, u, x, opts, Start::Continuation { from: "the previous sweep point".into(), steps: 1 })
+            Some(x) => spiral::solve_from(model, u, x, opts, from_previous_point())
                 .or_else(|_| spiral::solve(model, u, None, opts)),
             None => spiral::solve(model, u, None, opts),
         };
@@ -63,33 +63,38 @@ pub fn spirals(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<
 /// solution, so that a chain that starts at a hard point does not lose what continuation
 /// across the chain boundary would have reached.
 pub fn spirals_parallel(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<Result<Spiral, EquilibriumError>> {
-    let mut out: Vec<_> = points.par_chunks(CHAIN).map(|chain| spirals(model, chain, opts)).collect::<Vec<_>>().into_iter().flatten().collect();
+    chains_then_repair(points, |chain| spirals(model, chain, opts), |prev: &Spiral, &u| spiral::solve_from(model, u, prev.state(), opts, from_previous_point()).ok())
+}
+
+/// [`glides`] on all cores, in chains of [`CHAIN`] points, with the same repair pass as
+/// [`spirals_parallel`].
+pub fn glides_parallel(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec<Result<Glide, EquilibriumError>> {
+    chains_then_repair(points, |chain| glides(model, chain, opts), |g: &Glide, &(m0, rp1)| {
+        (g.m0.signum() == m0.signum()).then(|| glide::solve_from(model, m0, rp1, [g.theta, g.speed, g.alpha], opts).ok()).flatten()
+    })
+}
+
+/// Solve `points` chain by chain on all cores, then retry in order each failed point whose
+/// predecessor was solved, from that solution.
+fn chains_then_repair<P: Sync, T: Send>(
+    points: &[P],
+    chain: impl Fn(&[P]) -> Vec<Result<T, EquilibriumError>> + Sync + Send,
+    retry: impl Fn(&T, &P) -> Option<T>,
+) -> Vec<Result<T, EquilibriumError>> {
+    let mut out: Vec<_> = points.par_chunks(CHAIN).map(chain).collect::<Vec<_>>().into_iter().flatten().collect();
     for i in 1..out.len() {
         if let (Ok(prev), Err(_)) = (&out[i - 1], &out[i]) {
-            let x = prev.state();
-            if let Ok(s) = spiral::solve_from(model, points[i], x, opts, Start::Continuation { from: "the previous sweep point".into(), steps: 1 }) {
-                out[i] = Ok(s);
+            if let Some(t) = retry(prev, &points[i]) {
+                out[i] = Ok(t);
             }
         }
     }
     out
 }
 
-/// [`glides`] on all cores, in chains of [`CHAIN`] points, with the same repair pass as
-/// [`spirals_parallel`].
-pub fn glides_parallel(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec<Result<Glide, EquilibriumError>> {
-    let mut out: Vec<_> = points.par_chunks(CHAIN).map(|chain| glides(model, chain, opts)).collect::<Vec<_>>().into_iter().flatten().collect();
-    for i in 1..out.len() {
-        if let (Ok(g), Err(_)) = (&out[i - 1], &out[i]) {
-            let (m0, rp1) = points[i];
-            if g.m0.signum() == m0.signum() {
-                if let Ok(r) = glide::solve_from(model, m0, rp1, [g.theta, g.speed, g.alpha], opts) {
-                    out[i] = Ok(r);
-                }
-            }
-        }
-    }
-    out
+/// How a sweep point starts from its predecessor's solution.
+fn from_previous_point() -> Start {
+    Start::Continuation { from: "the previous sweep point".into(), steps: 1 }
 }
 
 /// What a spiral sweep cost: Newton iterations over all points, and how many points fell

@@ -35,7 +35,7 @@
 //! rates ln z / T (1/s) compare with the continuous eigenvalues; as T → 0 they tend to them
 //! (first order in T).
 //!
-//! **Observer feedback** (`analyse_memoryless_observed`, `analyse_pi_observed`): the law acts
+//! **Observer feedback** (`Fed::Observer`, e.g. `analyse_memoryless_fed`): the law acts
 //! on the estimate (V̂, θ̂_g) of the observer of §6.3, which the simulator advances between
 //! samples by n RK4 sub-steps h = T/n on x̂' = f(x̂, u_k) + H0 (m_{k+1} − C0 x̂), with the
 //! command u_k and the pitch m_{k+1} measured at the period's end held. Linearised about the
@@ -163,59 +163,65 @@ fn plant_states(tau: f64) -> Vec<&'static str> {
 }
 
 /// The sampled loop with a memoryless law u_k = k(V_k, θ_g,k) (passivity (6.30), P, open
-/// loop) at sample period `period` (s), about `eq`.
+/// loop) at sample period `period` (s), about `eq`, with true-state feedback.
 pub fn analyse_memoryless<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
-    Ok(memoryless_loop(model, eq, &held_plant(model, eq, period)?, law, name))
-}
-
-/// [`analyse_memoryless`] on an already discretised plant (it does not depend on the law, so
-/// a gain scan discretises once).
-fn memoryless_loop<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, h: &HeldPlant, law: &L, name: impl Into<String>) -> SampledLoop {
-    let (_, k) = jacobian(
-        |vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]),
-        &SVector::from([eq.x[0], eq.x[1]]),
-    );
-    let n = h.phi.nrows();
-    let mut kr = DMatrix::zeros(1, n);
-    kr[(0, 0)] = k[(0, 0)];
-    kr[(0, 1)] = k[(0, 1)];
-    let m = &h.phi + &h.gamma * kr;
-    SampledLoop::new(name.into(), h.period, plant_states(model.p.actuator_tau), m)
+    analyse_memoryless_fed(model, eq, law, &Fed::TrueState, period, name)
 }
 
 /// The sampled loop with the PI law (gains `k_p` rad/rad, `k_i` 1/s, reference θ_ge) as
-/// [`PiController`](crate::control::pid::PiController) runs it, at `period` (s). The
-/// discrete state is (y_k, z_{k−1}): the integral before the sample's update.
+/// [`PiController`](crate::control::pid::PiController) runs it, at `period` (s), with
+/// true-state feedback. The discrete state is (y_k, z_{k−1}): the integral before the
+/// sample's update.
 pub fn analyse_pi(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64, period: f64) -> Result<SampledLoop, SagittalError> {
-    pi_sampled_loop(model, eq, &held_plant(model, eq, period)?, k_p, k_i)
+    analyse_pi_fed(model, eq, k_p, k_i, &Fed::TrueState, period)
 }
 
-/// [`analyse_pi`] on an already discretised plant.
-fn pi_sampled_loop(model: &SagittalModel, eq: &Equilibrium, h: &HeldPlant, k_p: f64, k_i: f64) -> Result<SampledLoop, SagittalError> {
+/// ∂u/∂(V, θ_g) of a memoryless law at the equilibrium (AD).
+fn law_gain<L: SmoothLaw>(eq: &Equilibrium, law: &L) -> [f64; 2] {
+    let (_, k) = jacobian(|vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]), &SVector::from([eq.x[0], eq.x[1]]));
+    [k[(0, 0)], k[(0, 1)]]
+}
+
+/// The PI update linearised at the equilibrium: z_k = z_{k−1} + T e_k, u_k = −K_p e_k − K_i z_k,
+/// e_k = θ_g,k − θ_ge, as functions of (θ_g,k, z_{k−1}).
+struct PiUpdate {
+    du_dtheta: f64,
+    du_dz: f64,
+    dz_dtheta: f64,
+}
+
+fn pi_update(eq: &Equilibrium, k_p: f64, k_i: f64, period: f64) -> Result<PiUpdate, SagittalError> {
     // the gain checks of the continuous analysis (K_i > 0, K_p ≥ 0)
     super::pi_loop::check_gains(k_p, k_i)?;
-    let period = h.period;
     let law = law_at(eq, k_p, k_i);
     let z_e = -eq.u_delta / k_i;
-    // u_k as a function of (θ_g,k, z_{k−1}): z_k = z_{k−1} + T e_k, u_k = −K_p e_k − K_i z_k
     let (_, du) = jacobian(
         |v: SVector<DualSVec64<2>, 2>| SVector::from([law.command(v[0], v[1] + law.error(v[0]) * period)]),
         &SVector::from([eq.x[1], z_e]),
     );
-    let (du_dtheta, du_dz) = (du[(0, 0)], du[(0, 1)]);
     let de_dtheta = law.error(num_dual::Dual64::new(eq.x[1], 1.0)).eps;
+    Ok(PiUpdate { du_dtheta: du[(0, 0)], du_dz: du[(0, 1)], dz_dtheta: period * de_dtheta })
+}
+
+/// The one-period map with true-state feedback, u_k = kx·(V_k, θ_g,k) (+ kz z_{k−1} for PI,
+/// whose integral row is z_k = z_{k−1} + dz_dθ·θ_g,k).
+fn true_state_matrix(h: &HeldPlant, kx: [f64; 2], pi: Option<(f64, f64)>) -> DMatrix<f64> {
     let n = h.phi.nrows();
-    let mut m = DMatrix::zeros(n + 1, n + 1);
+    let dim = n + pi.is_some() as usize;
+    let mut m = DMatrix::zeros(dim, dim);
     m.view_mut((0, 0), (n, n)).copy_from(&h.phi);
     for i in 0..n {
-        m[(i, 1)] += h.gamma[i] * du_dtheta;
-        m[(i, n)] = h.gamma[i] * du_dz;
+        m[(i, 0)] += h.gamma[i] * kx[0];
+        m[(i, 1)] += h.gamma[i] * kx[1];
     }
-    m[(n, 1)] = period * de_dtheta;
-    m[(n, n)] = 1.0;
-    let mut states = plant_states(model.p.actuator_tau);
-    states.push("z_prev");
-    Ok(SampledLoop::new(format!("PI (K_p = {k_p}, K_i = {k_i} 1/s)"), period, states, m))
+    if let Some((kz, dz_dtheta)) = pi {
+        for i in 0..n {
+            m[(i, n)] = h.gamma[i] * kz;
+        }
+        m[(n, 1)] = dz_dtheta;
+        m[(n, n)] = 1.0;
+    }
+    m
 }
 
 /// The observer's one-period map, linearised about the equilibrium (see the module text):
@@ -266,8 +272,8 @@ fn observed_states(tau: f64, pi: bool) -> Vec<&'static str> {
     s
 }
 
-/// The one-period map with observer feedback, u_k = kx·(V̂, θ̂_g) (+ kz z_{k−1}; `z_row` =
-/// ∂z_k/∂θ̂_g for PI), see the module text.
+/// The one-period map with observer feedback, u_k = kx·(V̂, θ̂_g) (+ kz z_{k−1} for PI, whose
+/// integral row is z_k = z_{k−1} + dz_dθ·θ̂_g,k), see the module text.
 fn observed_matrix(h: &HeldPlant, o: &ObserverPeriod, kx: [f64; 2], pi: Option<(f64, f64)>) -> DMatrix<f64> {
     let n = h.phi.nrows();
     let dim = n + 4 + pi.is_some() as usize;
@@ -295,24 +301,10 @@ fn observed_matrix(h: &HeldPlant, o: &ObserverPeriod, kx: [f64; 2], pi: Option<(
     m
 }
 
-/// The sampled loop with a memoryless law acting on the observer's estimate (observer gain
-/// `gain`, e.g. [`super::observer::ObserverDesign::gain`]) at `period` (s), about `eq`.
-pub fn analyse_memoryless_observed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, gain: [f64; 4], period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
-    let d = Discretised { plant: held_plant(model, eq, period)?, observer: Some(observer_period(model, eq, gain, period)?) };
-    Ok(memoryless_fed(model, eq, &d, law, name))
-}
-
-/// The PI law on the observer's estimate θ̂_g (gain `gain`), as [`analyse_pi`] otherwise.
-pub fn analyse_pi_observed(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64, gain: [f64; 4], period: f64) -> Result<SampledLoop, SagittalError> {
-    let d = Discretised { plant: held_plant(model, eq, period)?, observer: Some(observer_period(model, eq, gain, period)?) };
-    pi_fed(model, eq, &d, k_p, k_i)
-}
-
 /// What the sampled law is fed: the true (V, θ_g), or the estimate of the observer of §6.3
 /// designed with these weights (at the open-loop equilibrium, as `simulate` designs it).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Fed {
-    #[default]
     TrueState,
     Observer(ObserverSettings),
 }
@@ -334,31 +326,28 @@ fn discretise(model: &SagittalModel, eq: &Equilibrium, period: f64, fed: &Fed) -
 }
 
 fn memoryless_fed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, d: &Discretised, law: &L, name: impl Into<String>) -> SampledLoop {
-    match &d.observer {
-        None => memoryless_loop(model, eq, &d.plant, law, name),
-        Some(o) => {
-            let (_, k) = jacobian(|vd: SVector<DualSVec64<2>, 2>| SVector::from([law.command(vd[0], vd[1])]), &SVector::from([eq.x[0], eq.x[1]]));
-            let m = observed_matrix(&d.plant, o, [k[(0, 0)], k[(0, 1)]], None);
-            SampledLoop::new(name.into(), d.plant.period, observed_states(model.p.actuator_tau, false), m)
-        }
-    }
+    let kx = law_gain(eq, law);
+    let tau = model.p.actuator_tau;
+    let (states, m) = match &d.observer {
+        None => (plant_states(tau), true_state_matrix(&d.plant, kx, None)),
+        Some(o) => (observed_states(tau, false), observed_matrix(&d.plant, o, kx, None)),
+    };
+    SampledLoop::new(name.into(), d.plant.period, states, m)
 }
 
 fn pi_fed(model: &SagittalModel, eq: &Equilibrium, d: &Discretised, k_p: f64, k_i: f64) -> Result<SampledLoop, SagittalError> {
-    let Some(o) = &d.observer else {
-        return pi_sampled_loop(model, eq, &d.plant, k_p, k_i);
+    let u = pi_update(eq, k_p, k_i, d.plant.period)?;
+    let (kx, pi) = ([0.0, u.du_dtheta], Some((u.du_dz, u.dz_dtheta)));
+    let tau = model.p.actuator_tau;
+    let (name, states, m) = match &d.observer {
+        None => {
+            let mut states = plant_states(tau);
+            states.push("z_prev");
+            (format!("PI (K_p = {k_p}, K_i = {k_i} 1/s)"), states, true_state_matrix(&d.plant, kx, pi))
+        }
+        Some(o) => (format!("PI (K_p = {k_p}, K_i = {k_i} 1/s), observer feedback"), observed_states(tau, true), observed_matrix(&d.plant, o, kx, pi)),
     };
-    super::pi_loop::check_gains(k_p, k_i)?;
-    let period = d.plant.period;
-    let law = law_at(eq, k_p, k_i);
-    let z_e = -eq.u_delta / k_i;
-    let (_, du) = jacobian(
-        |v: SVector<DualSVec64<2>, 2>| SVector::from([law.command(v[0], v[1] + law.error(v[0]) * period)]),
-        &SVector::from([eq.x[1], z_e]),
-    );
-    let de_dtheta = law.error(num_dual::Dual64::new(eq.x[1], 1.0)).eps;
-    let m = observed_matrix(&d.plant, o, [0.0, du[(0, 0)]], Some((du[(0, 1)], period * de_dtheta)));
-    Ok(SampledLoop::new(format!("PI (K_p = {k_p}, K_i = {k_i} 1/s), observer feedback"), period, observed_states(model.p.actuator_tau, true), m))
+    Ok(SampledLoop::new(name, d.plant.period, states, m))
 }
 
 /// A memoryless law's sampled loop at `period` (s), the law fed as `fed`.

@@ -354,8 +354,7 @@ pub fn observer_max_step(period: f64) -> f64 {
 /// (V̂, θ̂_g) of `estimate`; its command u_k is held while plant and actuator are integrated
 /// to t_{k+1}; there the pitch is measured and the observer with gain `gain`, started from
 /// `estimate` at t_k, is updated with it and with u_k. Returns the plant state and the
-/// estimate at t_{k+1}, and u_k. The map `sagittal::sampled::analyse_memoryless_observed`
-/// linearises; its tests differentiate this function numerically.
+/// estimate at t_{k+1}, and u_k. The map `sagittal::sampled` linearises with `Fed::Observer`; its tests differentiate this function numerically.
 #[allow(clippy::too_many_arguments)]
 pub fn one_period_observed(
     model: &SagittalModel,

@@ -103,7 +103,13 @@ const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
 // Step-size controller (Hairer's defaults).
-// SAFE = 0.9 enters as its logarithm LN_SAFE below.
+/// Safety factor on the predicted step. The controller uses its logarithm, [`LN_SAFE`]
+/// (f64::ln is not `const`; a test checks the typed value).
+#[cfg_attr(not(test), allow(dead_code))]
+const SAFE: f64 = 0.9;
+/// The smallest fac_old, used as its logarithm [`LN_FAC_OLD_MIN`].
+#[cfg_attr(not(test), allow(dead_code))]
+const FAC_OLD_MIN: f64 = 1e-4;
 const FAC_MIN: f64 = 0.2; // largest decrease 1/5
 const FAC_MAX: f64 = 10.0; // largest increase
 const BETA: f64 = 0.04; // PI stabilisation
@@ -545,5 +551,11 @@ mod tests {
             assert!((q.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-15);
         }
         assert_eq!(a.stats, b.stats);
+    }
+
+    #[test]
+    fn the_typed_logarithms_are_those_of_the_controller_constants() {
+        assert_eq!(LN_SAFE, SAFE.ln());
+        assert_eq!(LN_FAC_OLD_MIN, FAC_OLD_MIN.ln());
     }
 }

@@ -18,7 +18,7 @@ pub use report::{summary, Summary};
 
 use super::args::quantity;
 use super::datafile::DataCsv;
-use super::steady::{check_range, report_json_error};
+use super::steady::{check_range, print_output};
 use super::vehicle::{read_source, resolve};
 use crate::error::{CliError, CliResult};
 use crate::render::record::Format;
@@ -183,10 +183,7 @@ pub fn identify(req: Request) -> CliResult<Outcome> {
 }
 
 pub fn run(a: IdentifyArgs) -> CliResult {
-    let fmt = a.format;
-    let out = compute(a).map_err(|e| report_json_error(fmt, e))?;
-    print!("{out}");
-    Ok(())
+    print_output(a.format, compute(a))
 }
 
 fn compute(a: IdentifyArgs) -> CliResult<String> {

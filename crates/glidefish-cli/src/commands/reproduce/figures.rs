@@ -217,6 +217,18 @@ fn argv(parts: &[&str]) -> Vec<String> {
 }
 
 /// Run an ensemble (`newton-region` or `basin`) command.
+/// The command line of an ensemble figure of Chapter 5: `command` at the Fig 5.1–5.3 controls
+/// (miniature glider, 30 g, 0.5 cm, 45°), one `--vary` per entry of `vary`, then `extra`.
+fn fig_5_ensemble(command: &str, vary: &[String], extra: &[&str]) -> Vec<String> {
+    let mut a = argv(&[command, "--vehicle", "miniature-glider", "--m0", "30g", "--rp1", "0.5cm", "--tail", "45deg"]);
+    for v in vary {
+        a.push("--vary".into());
+        a.push(v.clone());
+    }
+    a.extend(argv(extra));
+    a
+}
+
 fn run_ensemble(argv: &[String]) -> CliResult {
     match parse(argv)? {
         Command::NewtonRegion(a) => super::super::ensemble::run_newton_region(a),
@@ -312,12 +324,7 @@ fn figure(r: &Request, id: &'static str) -> CliResult<Entry> {
                 ]
             };
             let (csv, svg) = (format!("{name}.csv"), format!("{name}.svg"));
-            let mut a = argv(&["newton-region", "--vehicle", "miniature-glider", "--m0", "30g", "--rp1", "0.5cm", "--tail", "45deg"]);
-            for v in &vary {
-                a.push("--vary".into());
-                a.push(v.clone());
-            }
-            a.extend(argv(&["--method", "both", "--out", &path(&csv), "--plot", &path(&svg), "--fresh", "--quiet"]));
+            let a = fig_5_ensemble("newton-region", &vary, &["--method", "both", "--out", &path(&csv), "--plot", &path(&svg), "--fresh", "--quiet"]);
             run_ensemble(&a)?;
             let d = read_data(&r.dir.join(&csv))?;
             let (plain, damped) = (d.nums("plain_outcome")?, d.nums("damped_outcome")?);
@@ -373,12 +380,7 @@ fn figure(r: &Request, id: &'static str) -> CliResult<Entry> {
                 ]
             };
             let (csv, svg) = (format!("{name}.csv"), format!("{name}.svg"));
-            let mut a = argv(&["basin", "--vehicle", "miniature-glider", "--m0", "30g", "--rp1", "0.5cm", "--tail", "45deg"]);
-            for v in &vary {
-                a.push("--vary".into());
-                a.push(v.clone());
-            }
-            a.extend(argv(&["--max-time", "200s", "--out", &path(&csv), "--plot", &path(&svg), "--fresh", "--quiet"]));
+            let a = fig_5_ensemble("basin", &vary, &["--max-time", "200s", "--out", &path(&csv), "--plot", &path(&svg), "--fresh", "--quiet"]);
             run_ensemble(&a)?;
             let d = read_data(&r.dir.join(&csv))?;
             let conv = d.nums("converged")?;

@@ -243,10 +243,7 @@ fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, per
 }
 
 pub fn run(a: RunArgs) -> CliResult {
-    let fmt = a.format;
-    let out = execute(a).map_err(|e| super::report_json_error(fmt, e))?;
-    print!("{out}");
-    Ok(())
+    crate::commands::steady::print_output(a.format, execute(a))
 }
 
 /// Run the scenario, write its --csv and --plot files, and return the metrics in --format
