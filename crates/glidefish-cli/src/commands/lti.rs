@@ -8,11 +8,12 @@ use std::io::Read;
 
 use clap::{Args, Subcommand, ValueEnum};
 use glidefish::lti::{self, CareSolution, LtiError};
-use nalgebra::{Complex, DMatrix};
+use nalgebra::DMatrix;
 use serde_json::{Map, Value};
 
 use crate::error::{CliError, CliResult};
-use crate::render::record::{error_json, json_num};
+use crate::render::json::{self, Layout};
+use crate::render::record::error_json;
 
 #[derive(Debug, Subcommand)]
 pub enum LtiCmd {
@@ -165,42 +166,46 @@ fn parse_problem(text: &str) -> Result<Problem, String> {
     })
 }
 
-fn gain_key(mode: Mode) -> &'static str {
-    match mode {
-        Mode::Control => "K",
-        Mode::Filter => "H",
-    }
+/// Rows of a matrix, for JSON.
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
 }
 
-fn json_matrix(m: &DMatrix<f64>) -> String {
-    let rows: Vec<String> =
-        m.row_iter().map(|r| format!("[{}]", r.iter().map(|&x| json_num(x)).collect::<Vec<_>>().join(", "))).collect();
-    format!("[{}]", rows.join(", "))
+/// The JSON of `lti care`: one key per line, in a fixed order; the gain is `K` (control) or
+/// `H` (filter); eigenvalues as `[re, im]` pairs in 1/s.
+#[derive(serde::Serialize)]
+#[allow(non_snake_case)]
+struct CareJson {
+    mode: &'static str,
+    P: Vec<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    K: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    H: Option<Vec<Vec<f64>>>,
+    residual: f64,
+    residual_frobenius: f64,
+    eig_closed: Vec<[f64; 2]>,
+    sign_iterations: usize,
+    newton_steps: usize,
 }
 
-fn json_eigs(ev: &[Complex<f64>]) -> String {
-    let pairs: Vec<String> = ev.iter().map(|z| format!("[{}, {}]", json_num(z.re), json_num(z.im))).collect();
-    format!("[{}]", pairs.join(", "))
-}
-
-/// One key per line, in a fixed order.
 fn to_json(pb: &Problem, sol: &CareSolution) -> String {
-    let mode = match pb.mode {
-        Mode::Control => "control",
-        Mode::Filter => "filter",
+    let (mode, k, h) = match pb.mode {
+        Mode::Control => ("control", Some(rows(&sol.gain)), None),
+        Mode::Filter => ("filter", None, Some(rows(&sol.gain))),
     };
-    let fields = [
-        ("mode", format!("\"{mode}\"")),
-        ("P", json_matrix(&sol.p)),
-        (gain_key(pb.mode), json_matrix(&sol.gain)),
-        ("residual", json_num(sol.residual.relative)),
-        ("residual_frobenius", json_num(sol.residual.frobenius)),
-        ("eig_closed", json_eigs(&sol.eig_closed)),
-        ("sign_iterations", sol.sign_iterations.to_string()),
-        ("newton_steps", sol.newton_steps.to_string()),
-    ];
-    let body: Vec<String> = fields.iter().map(|(k, v)| format!("  \"{k}\": {v}")).collect();
-    format!("{{\n{}\n}}\n", body.join(",\n"))
+    let out = CareJson {
+        mode,
+        P: rows(&sol.p),
+        K: k,
+        H: h,
+        residual: sol.residual.relative,
+        residual_frobenius: sol.residual.frobenius,
+        eig_closed: sol.eig_closed.iter().map(|z| [z.re, z.im]).collect(),
+        sign_iterations: sol.sign_iterations,
+        newton_steps: sol.newton_steps,
+    };
+    json::to_string(&out, Layout::Pretty) + "\n"
 }
 
 /// A matrix with aligned columns: fixed point when all entries are of moderate size,

@@ -22,7 +22,8 @@ use nalgebra::{Complex, DMatrix, SMatrix};
 use super::args::quantity;
 use super::steady::print_output;
 use crate::error::{CliError, CliResult};
-use crate::render::record::{csv_header, csv_row, render, to_json, Format, Record, Value};
+use crate::render::json;
+use crate::render::record::{csv_header, csv_row, render, Format, Record, Value};
 
 #[derive(Debug, Subcommand)]
 pub enum SagittalCmd {
@@ -618,11 +619,14 @@ fn stability(a: StabilityArgs) -> CliResult<String> {
     }
     Ok(match a.format {
         Format::Table => table,
-        Format::Json => format!(
-            "{{\"rows\": [\n{}\n], \"boundaries\": [\n{}\n]}}\n",
-            rows.iter().map(to_json).collect::<Vec<_>>().join(",\n"),
-            summaries.iter().map(to_json).collect::<Vec<_>>().join(",\n")
-        ),
+        Format::Json => {
+            #[derive(serde::Serialize)]
+            struct Study<'a> {
+                rows: &'a [Record],
+                boundaries: &'a [Record],
+            }
+            json::to_string(&Study { rows: &rows, boundaries: &summaries }, json::Layout::Sections) + "\n"
+        }
         Format::Csv => {
             // passivity rows share one shape; P and PI rows follow with their own header
             let mut s = String::new();

@@ -11,7 +11,8 @@ use super::args::values;
 use super::steady::{check_range, glide_record, spiral_record, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
-use crate::render::record::{csv_header, csv_row, to_json, Format, Record, Value};
+use crate::render::json::{self, Layout};
+use crate::render::record::{csv_header, csv_row, Format, Record, Value};
 use rayon::prelude::*;
 
 use crate::render::lines::{stacked, Look, Panel, Series};
@@ -245,7 +246,7 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
             let rows: Vec<String> = recs.par_iter().map(csv_row).collect();
             csv_header(&recs[0]) + "\n" + &rows.join("\n") + "\n"
         }
-        Format::Json => format!("[\n{}\n]\n", recs.par_iter().map(to_json).collect::<Vec<_>>().join(",\n")),
+        Format::Json => json::to_string(&recs, Layout::Records) + "\n",
         Format::Table => table(&recs, kind),
     };
     match &o.out {

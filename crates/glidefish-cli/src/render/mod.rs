@@ -2,6 +2,7 @@
 
 pub mod csv;
 pub mod heatmap;
+pub mod json;
 pub mod lines;
 #[cfg(feature = "parquet")]
 pub mod parquet;

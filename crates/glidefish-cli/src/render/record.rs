@@ -3,6 +3,11 @@
 
 use std::fmt::Write;
 
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
+
+use super::json::{self, Layout};
+
 use clap::ValueEnum;
 use nalgebra::Complex;
 
@@ -62,15 +67,6 @@ impl Record {
     }
 }
 
-/// A number as JSON: its shortest round-trip form, or `null` when not finite.
-pub fn json_num(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:?}")
-    } else {
-        "null".into()
-    }
-}
-
 fn eigen_text(ev: &[Complex<f64>]) -> String {
     ev.iter()
         .map(|z| if z.im.abs() < 1e-12 { format!("{:.5}", z.re) } else { format!("{:.5}{:+.5}i", z.re, z.im) })
@@ -78,33 +74,40 @@ fn eigen_text(ev: &[Complex<f64>]) -> String {
         .join(", ")
 }
 
-/// JSON object with keys in order.
-pub fn to_json(r: &Record) -> String {
-    let mut s = String::from("{");
-    for (i, (k, _, v)) in r.fields.iter().enumerate() {
-        if i > 0 {
-            s.push_str(", ");
+/// A record serializes as a JSON object with its keys in order (eigenvalues as
+/// `[{"re", "im"}]` in 1/s); [`crate::render::json`] writes it.
+impl Serialize for Record {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let mut map = ser.serialize_map(Some(self.fields.len()))?;
+        for (k, _, v) in &self.fields {
+            map.serialize_entry(k, v)?;
         }
-        let _ = write!(s, "{}: ", serde_json::to_string(k).unwrap_or_default());
-        match v {
-            Value::Num(x) => s.push_str(&json_num(*x)),
-            Value::Int(x) => s.push_str(&x.to_string()),
-            Value::Bool(b) => s.push_str(if *b { "true" } else { "false" }),
-            Value::Text(t) => s.push_str(&serde_json::to_string(t).unwrap_or_default()),
-            Value::Eigen(ev) => {
-                s.push('[');
-                for (j, z) in ev.iter().enumerate() {
-                    if j > 0 {
-                        s.push_str(", ");
-                    }
-                    let _ = write!(s, "{{\"re\": {}, \"im\": {}}}", json_num(z.re), json_num(z.im));
-                }
-                s.push(']');
-            }
+        map.end()
+    }
+}
+
+impl Serialize for Value {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Value::Num(x) => ser.serialize_f64(*x),
+            Value::Int(x) => ser.serialize_u64(*x),
+            Value::Bool(b) => ser.serialize_bool(*b),
+            Value::Text(t) => ser.serialize_str(t),
+            Value::Eigen(ev) => ser.collect_seq(ev.iter().map(|z| Eigenvalue { re: z.re, im: z.im })),
         }
     }
-    s.push('}');
-    s
+}
+
+/// An eigenvalue in JSON (1/s).
+#[derive(Serialize)]
+struct Eigenvalue {
+    re: f64,
+    im: f64,
+}
+
+/// JSON object with keys in order (one line).
+pub fn to_json(r: &Record) -> String {
+    json::to_string(r, Layout::Records)
 }
 
 fn csv_cell(v: &Value) -> String {
@@ -167,9 +170,5 @@ pub fn render(r: &Record, f: Format) -> String {
 
 /// An error as a JSON object (for `--format json`).
 pub fn error_json(kind: &str, message: &str) -> String {
-    format!(
-        "{{\"error\": {}, \"kind\": {}}}\n",
-        serde_json::to_string(message).unwrap_or_default(),
-        serde_json::to_string(kind).unwrap_or_default()
-    )
+    json::line(&json::ErrorObject { error: message, kind })
 }

@@ -17,7 +17,8 @@ use glidefish::units::Dimension;
 use super::{map_sagittal, per_second, solve, ModelArgs, ObserverWeights};
 use crate::commands::args::quantity;
 use crate::error::{CliError, CliResult};
-use crate::render::record::{csv_header, csv_row, to_json, Format, Record};
+use crate::render::json::{self, Layout};
+use crate::render::record::{csv_header, csv_row, Format, Record};
 use crate::render::lines::{stacked, Look, Panel, Series};
 use crate::render::write_atomic;
 
@@ -332,7 +333,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
     let records: Vec<Record> = runs.iter().map(|(r, lin)| metrics_record(&scenario, p.k_fd, r, *lin)).collect();
     let out = match a.format {
         Format::Table => table(&scenario, &p, &eq, &s, &runs),
-        Format::Json => format!("[\n{}\n]\n", records.iter().map(to_json).collect::<Vec<_>>().join(",\n")),
+        Format::Json => json::to_string(&records, Layout::Records) + "\n",
         Format::Csv => {
             let mut t = csv_header(&records[0]) + "\n";
             for r in &records {
