@@ -8,6 +8,30 @@
 //! (f64 or dual numbers, so Jacobians are exact); [`sim`] integrates it into a
 //! [`sim::Trajectory`]; the CLI renders results. The library never prints, never exits and
 //! never reads the clock.
+//!
+//! ```
+//! use glidefish::dynamics::{Controls, Model};
+//! use glidefish::equilibrium::{spiral, NewtonOptions};
+//! use glidefish::sim::{ControlSchedule, InitialState, SimConfig, Simulator};
+//! use glidefish::vehicle::builtin;
+//!
+//! // The miniature glider of Chapter 5 (Table 5.1), built in.
+//! let vehicle = builtin::load("miniature-glider").unwrap().unwrap();
+//! let model = Model::new(&vehicle);
+//!
+//! // Its steady spiral at m0 = 30 g, r_p1 = 0.5 cm, tail 45° (Table 5.2), with diagnostics.
+//! let controls = Controls::new(0.030, 0.005, 45f64.to_radians());
+//! let s = spiral::solve(&model, controls, None, &NewtonOptions::default())?;
+//! assert!((s.theta.to_degrees() + 42.12).abs() < 0.01 && s.newton.residual_norm < 1e-11);
+//! assert!(s.stability(&model).stable);
+//!
+//! // 60 s of the 6-DOF model from the dissertation's initial state, at the same controls.
+//! let cfg = SimConfig { duration: 60.0, ..SimConfig::default() };
+//! let run = Simulator::new(&vehicle).simulate(&InitialState::dissertation_spiral_start(), &ControlSchedule::constant(controls), &cfg)?;
+//! let last = run.samples.last().unwrap();
+//! assert_eq!(last.t, 60.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod control;
 pub mod dynamics;
@@ -27,3 +51,8 @@ pub mod vehicle;
 
 pub use scalar::Scalar;
 pub use vehicle::Vehicle;
+
+/// The README's library example, compiled and run as a doctest (`cargo test --doc`).
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

@@ -122,6 +122,7 @@ fn full_table(r: &Record) -> String {
             Value::Bool(b) => if *b { "yes" } else { "no" }.to_string(),
             Value::Text(t) => t.clone(),
             Value::Eigen(ev) => eigen_text(ev),
+            Value::Missing => "none".to_string(),
         };
         let _ = writeln!(s, "{label:<w$}  {val}");
     }

@@ -6,10 +6,12 @@ use glidefish::equilibrium::spiral;
 use glidefish::units::Dimension;
 
 use super::args::quantity;
-use super::steady::{check_range, map_err, print_output, spiral_record, SolverArgs};
+use glidefish::equilibrium::record::SpiralRecord;
+
+use super::steady::{check_range, map_err, print_output, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
-use crate::render::record::{render, Format};
+use crate::render::record::{render, Format, Record};
 
 /// Solve a steady spiral (§5.1–5.2): give the controls (--m0, --rp1, --tail), or the helix
 /// (--curvature, --torsion, --speed) for the inverse problem (§8.3.1).
@@ -44,7 +46,8 @@ pub struct SpiralArgs {
     /// Inverse problem: turning direction, the sign of the yaw rate.
     #[arg(long, value_enum, default_value = "positive")]
     pub turn: Turn,
-    /// Initial guess for the forward solve, tried after the default guess:
+    /// Initial guess for the forward solve, tried first (then the default guess, then
+    /// continuation from the straight glide):
     /// "theta=-40deg,phi=-30deg,w3=0.4rad/s,V=0.27m/s,alpha=-1deg,beta=4deg".
     #[arg(long, allow_hyphen_values = true)]
     pub guess: Option<String>,
@@ -134,9 +137,6 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
     };
     let st = s.stability(&model);
     let printed = if a.as_printed { Some(s.stability_as_printed(&model).map_err(map_err)?) } else { None };
-    let mut rec = spiral_record(&vehicle.name, &s, &st, printed.as_ref());
-    if let Some(n) = inverse_iterations {
-        rec.int("inverse_iterations", "Newton iterations of the inverse solve", n as u64);
-    }
-    Ok(render(&rec, a.format))
+    let rec = SpiralRecord { inverse_iterations, ..SpiralRecord::new(&vehicle.name, &s, &st, printed.as_ref()) };
+    Ok(render(&Record::of(&rec), a.format))
 }

@@ -6,6 +6,8 @@ use std::fmt::Write;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
+use glidefish::equilibrium::record::Labelled;
+
 use super::json::{self, Layout};
 
 use clap::ValueEnum;
@@ -32,6 +34,29 @@ pub enum Value {
     Text(String),
     /// Eigenvalues in 1/s.
     Eigen(Vec<Complex<f64>>),
+    /// A quantity that does not exist here (the time constant of an unstable motion): JSON
+    /// `null`, an empty CSV cell, "none" in tables.
+    Missing,
+}
+
+impl Value {
+    fn from_json(v: &serde_json::Value) -> Value {
+        use serde_json::Value as J;
+        match v {
+            J::Null => Value::Missing,
+            J::Bool(b) => Value::Bool(*b),
+            J::Number(n) if !n.is_f64() && n.as_u64().is_some() => Value::Int(n.as_u64().unwrap_or_default()),
+            J::Number(n) => Value::Num(n.as_f64().unwrap_or(f64::NAN)),
+            J::String(s) => Value::Text(s.clone()),
+            J::Array(items) => Value::Eigen(
+                items
+                    .iter()
+                    .map(|z| Complex::new(z["re"].as_f64().unwrap_or(f64::NAN), z["im"].as_f64().unwrap_or(f64::NAN)))
+                    .collect(),
+            ),
+            J::Object(_) => Value::Text(v.to_string()),
+        }
+    }
 }
 
 /// An ordered record: (key with unit, human label, value).
@@ -43,6 +68,21 @@ pub struct Record {
 impl Record {
     pub fn new() -> Self {
         Record::default()
+    }
+    /// A typed library record, its fields in the order of `T::LABELS` (the order they
+    /// serialize in), each with its label; an absent optional field is left out, a JSON
+    /// `null` (a non-finite number) becomes NaN.
+    pub fn of<T: Serialize + Labelled>(t: &T) -> Record {
+        let map = match serde_json::to_value(t) {
+            Ok(serde_json::Value::Object(map)) => map,
+            other => unreachable!("a record serializes to a JSON object, not {other:?}"),
+        };
+        debug_assert!(map.keys().all(|k| T::LABELS.iter().any(|(key, _)| key == k)), "a key without a label: {:?}", map.keys());
+        let fields = T::LABELS
+            .iter()
+            .filter_map(|(key, label)| map.get(*key).map(|v| (key.to_string(), label.to_string(), Value::from_json(v))))
+            .collect();
+        Record { fields }
     }
     /// Add a number; `label` is the human-readable name for the table.
     pub fn num(&mut self, key: &str, label: &str, v: f64) -> &mut Self {
@@ -94,6 +134,7 @@ impl Serialize for Value {
             Value::Bool(b) => ser.serialize_bool(*b),
             Value::Text(t) => ser.serialize_str(t),
             Value::Eigen(ev) => ser.collect_seq(ev.iter().map(|z| Eigenvalue { re: z.re, im: z.im })),
+            Value::Missing => ser.serialize_none(),
         }
     }
 }
@@ -123,6 +164,7 @@ fn csv_cell(v: &Value) -> String {
             }
         }
         Value::Eigen(ev) => format!("\"{}\"", eigen_text(ev)),
+        Value::Missing => String::new(),
     }
 }
 
@@ -153,6 +195,7 @@ pub fn to_table(r: &Record) -> String {
             Value::Bool(b) => if *b { "yes" } else { "no" }.to_string(),
             Value::Text(t) => t.clone(),
             Value::Eigen(ev) => eigen_text(ev),
+            Value::Missing => "none".to_string(),
         };
         let _ = writeln!(s, "{label:<w$}  {val}");
     }

@@ -8,7 +8,7 @@
 //! m_w r_w2 = 0); for an asymmetric vehicle there is no straight glide and the solve says so.
 
 use super::newton::{self, NewtonOptions, NewtonReport, System};
-use super::{wrap_angle, EquilibriumError, Start};
+use super::{wrap_angle, Attempt, AttemptStart, EquilibriumError, Motion, Start};
 use crate::dynamics::{Controls, Model};
 use crate::scalar::{c, Scalar};
 use crate::stability::{self, Stability};
@@ -141,20 +141,21 @@ pub fn solve(model: &Model, m0: f64, r_p1: f64, opts: &NewtonOptions) -> Result<
     let s = m0.signum();
     let v0 = (m0.abs() * model.g / (model.hydro.k_d0 + model.hydro.k_l0.abs() + 1e-12)).sqrt().clamp(0.02, 2.0);
     let eqs = GlideEquations { model, m0, r_p1 };
-    let what = "steady glide".to_string();
+    let what = Motion::SteadyGlide;
     let mut attempts = Vec::new();
     for (i, (th, al)) in [(-30.0, 2.0), (-45.0, 1.0), (-15.0, 5.0), (-60.0, 0.5)].iter().enumerate() {
         let guess = [s * th * DEG, v0, s * al * DEG];
-        match newton::solve(&eqs, guess, opts) {
+        let error = match newton::solve(&eqs, guess, opts) {
             Ok(r) => match physical_glide(m0, r.x[0], r.x[1], r.x[2]) {
                 Ok(()) => {
                     let start = if i == 0 { Start::DefaultGuess } else { Start::Continuation { from: format!("fall-back guess {}", i + 1), steps: 1 } };
                     return Ok(Glide::new(m0, r_p1, r.x[0], r.x[1], r.x[2], r, start));
                 }
-                Err(why) => attempts.push(format!("guess {}: non-physical root ({why})", i + 1)),
+                Err(why) => EquilibriumError::NonPhysical { what, why, x: r.x.to_vec() },
             },
-            Err(e) => attempts.push(format!("guess {}: {e}", i + 1)),
-        }
+            Err(source) => EquilibriumError::Newton { what, source },
+        };
+        attempts.push(Attempt { start: AttemptStart::Guess(i + 1), error });
     }
     Err(EquilibriumError::AllStartsFailed { what, attempts })
 }
@@ -166,8 +167,8 @@ pub fn solve_from(model: &Model, m0: f64, r_p1: f64, guess: [f64; 3], opts: &New
     }
     check_symmetric(model)?;
     let eqs = GlideEquations { model, m0, r_p1 };
-    let what = "steady glide".to_string();
-    let r = newton::solve(&eqs, guess, opts).map_err(|e| EquilibriumError::Newton { what: what.clone(), source: e })?;
+    let what = Motion::SteadyGlide;
+    let r = newton::solve(&eqs, guess, opts).map_err(|source| EquilibriumError::Newton { what, source })?;
     physical_glide(m0, r.x[0], r.x[1], r.x[2]).map_err(|why| EquilibriumError::NonPhysical { what, why, x: r.x.to_vec() })?;
     Ok(Glide::new(m0, r_p1, r.x[0], r.x[1], r.x[2], r, Start::Continuation { from: "the previous sweep point".into(), steps: 1 }))
 }
@@ -237,8 +238,8 @@ pub fn solve_inverse(model: &Model, glide_angle: f64, speed: f64, opts: &NewtonO
     let drag0 = h.k_d0 * speed * speed;
     let guess = [s * 2.0 * DEG, s * drag0 / (model.g * glide_angle.sin().abs()), 0.0];
     let eqs = InverseGlideEquations { model, glide_angle, speed };
-    let what = "inverse glide".to_string();
-    let r = newton::solve(&eqs, guess, opts).map_err(|e| EquilibriumError::Newton { what: what.clone(), source: e })?;
+    let what = Motion::InverseGlide;
+    let r = newton::solve(&eqs, guess, opts).map_err(|source| EquilibriumError::Newton { what, source })?;
     let [alpha, m0, r_p1] = r.x;
     let theta = glide_angle + alpha;
     physical_glide(m0, theta, speed, alpha).map_err(|why| EquilibriumError::NonPhysical { what, why, x: r.x.to_vec() })?;

@@ -3,6 +3,7 @@
 
 pub mod glide;
 pub mod newton;
+pub mod record;
 pub mod spiral;
 pub mod sweep;
 
@@ -41,6 +42,64 @@ impl std::fmt::Display for Start {
     }
 }
 
+/// Which steady motion a solve was after.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize), serde(rename_all = "snake_case"))]
+pub enum Motion {
+    SteadyGlide,
+    InverseGlide,
+    SteadySpiral,
+    InverseSpiral,
+}
+
+impl std::fmt::Display for Motion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Motion::SteadyGlide => "steady glide",
+            Motion::InverseGlide => "inverse glide",
+            Motion::SteadySpiral => "steady spiral",
+            Motion::InverseSpiral => "inverse spiral",
+        })
+    }
+}
+
+/// Where one attempt of a multi-start solve began.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AttemptStart {
+    /// The caller's guess.
+    UserGuess,
+    /// The documented default guess.
+    DefaultGuess,
+    /// The n-th of a fixed list of guesses (1-based), the first being the default.
+    Guess(usize),
+    /// Continuation in the tail angle from the straight glide.
+    ContinuationFromGlide,
+}
+
+impl std::fmt::Display for AttemptStart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AttemptStart::UserGuess => f.write_str("user guess"),
+            AttemptStart::DefaultGuess => f.write_str("default guess"),
+            AttemptStart::Guess(i) => write!(f, "guess {i}"),
+            AttemptStart::ContinuationFromGlide => f.write_str("continuation from the straight glide"),
+        }
+    }
+}
+
+/// One failed attempt of a multi-start solve: where it began and why it failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Attempt {
+    pub start: AttemptStart,
+    pub error: EquilibriumError,
+}
+
+impl std::fmt::Display for Attempt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.start, self.error)
+    }
+}
+
 /// Why a steady motion could not be found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -48,11 +107,12 @@ pub enum EquilibriumError {
     #[error("invalid request: {0}")]
     InvalidRequest(String),
     #[error("{what}: {source}")]
-    Newton { what: String, source: NewtonError },
+    Newton { what: Motion, source: NewtonError },
     #[error("{what}: Newton converged to a non-physical root ({why}) at {x:?}")]
-    NonPhysical { what: String, why: String, x: Vec<f64> },
-    #[error("{what}: every start failed: {}", attempts.join("; "))]
-    AllStartsFailed { what: String, attempts: Vec<String> },
+    NonPhysical { what: Motion, why: String, x: Vec<f64> },
+    /// Every start of a multi-start solve failed; the attempts in the order they were tried.
+    #[error("{what}: every start failed: {}", attempts.iter().map(Attempt::to_string).collect::<Vec<_>>().join("; "))]
+    AllStartsFailed { what: Motion, attempts: Vec<Attempt> },
     #[error("requested glide angle {requested_deg:.3}° is outside the admissible range: |glide angle| must lie in [{min_deg:.3}°, 90°) for this vehicle (best lift-to-drag ratio {best_lift_to_drag:.3} at α = {alpha_best_deg:.3}°)")]
     GlideAngleUnreachable { requested_deg: f64, min_deg: f64, best_lift_to_drag: f64, alpha_best_deg: f64 },
 }

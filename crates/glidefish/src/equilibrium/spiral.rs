@@ -13,7 +13,7 @@ use nalgebra::{SMatrix, SVector};
 use num_dual::{jacobian, DualSVec64};
 
 use super::newton::{self, NewtonOptions, NewtonReport, System};
-use super::{glide, wrap_angle, EquilibriumError, Start};
+use super::{glide, wrap_angle, Attempt, AttemptStart, EquilibriumError, Motion, Start};
 use crate::dynamics::{Controls, Model};
 use crate::scalar::{c, Scalar};
 use crate::stability::{self, Stability};
@@ -208,8 +208,8 @@ fn physical(x: &[f64; 6]) -> Result<(), String> {
 /// Solve for the spiral from one guess; the root must be physical (V > 0, |α|, |β| ≤ 45°).
 pub fn solve_from(model: &Model, controls: Controls, guess: [f64; 6], opts: &NewtonOptions, start: Start) -> Result<Spiral, EquilibriumError> {
     let eqs = SpiralEquations { model, controls };
-    let what = "steady spiral".to_string();
-    let r = newton::solve(&eqs, guess, opts).map_err(|e| EquilibriumError::Newton { what: what.clone(), source: e })?;
+    let what = Motion::SteadySpiral;
+    let r = newton::solve(&eqs, guess, opts).map_err(|source| EquilibriumError::Newton { what, source })?;
     physical(&r.x).map_err(|why| EquilibriumError::NonPhysical { what, why, x: r.x.to_vec() })?;
     Ok(Spiral::from_solution(controls, r, start))
 }
@@ -251,11 +251,19 @@ pub fn continuation_from_glide(model: &Model, controls: Controls, opts: &NewtonO
     Ok(last.expect("n ≥ 2"))
 }
 
-/// Solve the steady spiral for `controls`: the dissertation's guess first, then a user
-/// guess if given, then continuation in the tail angle from the straight glide.
+/// Solve the steady spiral for `controls`: a user guess first if given, then the
+/// dissertation's guess, then continuation in the tail angle from the straight glide. The
+/// error of every start that failed is kept, in order, in
+/// [`EquilibriumError::AllStartsFailed`].
 pub fn solve(model: &Model, controls: Controls, user_guess: Option<[f64; 6]>, opts: &NewtonOptions) -> Result<Spiral, EquilibriumError> {
     check_controls(&controls)?;
     let mut attempts = Vec::new();
+    if let Some(ug) = user_guess {
+        match solve_from(model, controls, ug, opts, Start::UserGuess) {
+            Ok(s) => return Ok(s),
+            Err(error) => attempts.push(Attempt { start: AttemptStart::UserGuess, error }),
+        }
+    }
     // mirror the default guess for a negative tail angle (turn the other way)
     let mut g = DISSERTATION_GUESS;
     if controls.tail < 0.0 {
@@ -264,19 +272,13 @@ pub fn solve(model: &Model, controls: Controls, user_guess: Option<[f64; 6]>, op
     }
     match solve_from(model, controls, g, opts, Start::DefaultGuess) {
         Ok(s) => return Ok(s),
-        Err(e) => attempts.push(format!("default guess: {e}")),
-    }
-    if let Some(ug) = user_guess {
-        match solve_from(model, controls, ug, opts, Start::UserGuess) {
-            Ok(s) => return Ok(s),
-            Err(e) => attempts.push(format!("user guess: {e}")),
-        }
+        Err(error) => attempts.push(Attempt { start: AttemptStart::DefaultGuess, error }),
     }
     match continuation_from_glide(model, controls, opts) {
         Ok(s) => return Ok(s),
-        Err(e) => attempts.push(format!("continuation from the straight glide: {e}")),
+        Err(error) => attempts.push(Attempt { start: AttemptStart::ContinuationFromGlide, error }),
     }
-    Err(EquilibriumError::AllStartsFailed { what: "steady spiral".into(), attempts })
+    Err(EquilibriumError::AllStartsFailed { what: Motion::SteadySpiral, attempts })
 }
 
 /// Inverse spiral (§8.3.1, eq 8.37): the controls and states that give a helix of
@@ -351,11 +353,11 @@ pub fn solve_inverse(
     let dir = vz.signum();
     let g = guess.unwrap_or([-40.0 * DEG * dir, -30.0 * DEG * s * dir, -DEG * dir, 4.0 * DEG * s, 0.025 * dir, 0.005, 45.0 * DEG * s]);
     let start = if guess.is_some() { Start::UserGuess } else { Start::DefaultGuess };
-    let what = "inverse spiral".to_string();
-    let r = newton::solve(&eqs, g, opts).map_err(|e| EquilibriumError::Newton { what: what.clone(), source: e })?;
+    let what = Motion::InverseSpiral;
+    let r = newton::solve(&eqs, g, opts).map_err(|source| EquilibriumError::Newton { what, source })?;
     let y = r.x;
     let x = [y[0], y[1], w3, speed, y[2], y[3]];
-    physical(&x).map_err(|why| EquilibriumError::NonPhysical { what: what.clone(), why, x: y.to_vec() })?;
+    physical(&x).map_err(|why| EquilibriumError::NonPhysical { what, why, x: y.to_vec() })?;
     let controls = Controls { m0: y[4], r_p1: y[5], tail: y[6] };
     // Re-solve forward at the found controls for the forward diagnostics; it starts at the
     // inverse solution, so it is a polish of at most a few iterations.

@@ -129,6 +129,86 @@ pub struct Actuators {
     pub tail: Actuator,
 }
 
+/// One of the three controls, for messages and range checks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    M0,
+    RP1,
+    Tail,
+}
+
+impl Control {
+    /// The name in messages (`m0`, `r_p1`, `tail`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Control::M0 => "m0",
+            Control::RP1 => "r_p1",
+            Control::Tail => "tail",
+        }
+    }
+    /// The unit it is shown in, and the factor from SI to that unit.
+    pub fn display_unit(self) -> (&'static str, f64) {
+        match self {
+            Control::M0 => ("g", 1e3),
+            Control::RP1 => ("cm", 1e2),
+            Control::Tail => ("deg", 180.0 / std::f64::consts::PI),
+        }
+    }
+}
+
+/// A control value outside the vehicle's actuator range (values SI; shown in g, cm, deg to
+/// six significant digits).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{} = {}{unit} is outside the actuator range of {vehicle} [{}{unit}, {}{unit}] (vehicle file [actuators])", control.name(), six(*value * control.display_unit().1), six(*min * control.display_unit().1), six(*max * control.display_unit().1), unit = control.display_unit().0)]
+pub struct OutOfRange {
+    pub vehicle: String,
+    pub control: Control,
+    pub value: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// Six significant digits, for messages.
+fn six(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let d = 6 - x.abs().log10().ceil() as i32;
+    let p = 10f64.powi(d);
+    (x * p).round() / p
+}
+
+impl Actuators {
+    /// The actuator of one control.
+    pub fn of(&self, c: Control) -> &Actuator {
+        match c {
+            Control::M0 => &self.m0,
+            Control::RP1 => &self.r_p1,
+            Control::Tail => &self.tail,
+        }
+    }
+}
+
+impl Vehicle {
+    /// Check that `value` (SI) lies inside the actuator range of control `c`; commands
+    /// outside it are bad input, never silently clamped.
+    pub fn check_control(&self, c: Control, value: f64) -> Result<(), OutOfRange> {
+        let a = self.actuators.of(c);
+        // `!(inside)` rejects NaN too
+        if !(value >= a.min && value <= a.max) {
+            return Err(OutOfRange { vehicle: self.name.clone(), control: c, value, min: a.min, max: a.max });
+        }
+        Ok(())
+    }
+
+    /// [`Vehicle::check_control`] for all three controls.
+    pub fn check_controls(&self, u: &crate::dynamics::Controls) -> Result<(), OutOfRange> {
+        self.check_control(Control::M0, u.m0)?;
+        self.check_control(Control::RP1, u.r_p1)?;
+        self.check_control(Control::Tail, u.tail)
+    }
+}
+
 /// A validated vehicle, SI throughout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
