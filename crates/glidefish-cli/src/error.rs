@@ -43,4 +43,10 @@ impl From<glidefish::vehicle::VehicleError> for CliError {
     }
 }
 
+impl From<glidefish::datafile::DataFileError> for CliError {
+    fn from(e: glidefish::datafile::DataFileError) -> Self {
+        CliError::BadInput(e.to_string())
+    }
+}
+
 pub type CliResult<T = ()> = Result<T, CliError>;

@@ -13,7 +13,7 @@ fn glidefish(args: &[&str]) -> Output {
 }
 
 fn reference(file: &str) -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference").join(file);
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../glidefish/data/dissertation").join(file);
     assert!(p.exists(), "acceptance data {} is missing", p.display());
     p.display().to_string()
 }
@@ -167,7 +167,7 @@ fn table_4_1_implies_more_drag_and_no_closing_pitch_balance() {
 #[test]
 fn synthetic_spirals_are_recovered_through_the_cli() {
     let d = tmpdir("synthetic");
-    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/miniature-glider.toml")).unwrap();
+    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../glidefish/vehicles/miniature-glider.toml")).unwrap();
     assert!(src.contains(r#"value = "0.0060 kg*m""#));
     let truth = d.join("truth.toml");
     std::fs::write(&truth, src.replace(r#"value = "0.0060 kg*m""#, r#"value = "0.0063 kg*m""#)).unwrap();
@@ -214,7 +214,7 @@ fn write_vehicle_updates_the_fitted_field_only() {
     let v = json_ok(&o);
     assert_eq!(v["written_vehicle"], out.to_str().unwrap());
     let text = std::fs::read_to_string(&out).unwrap();
-    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/miniature-glider.toml")).unwrap();
+    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../glidefish/vehicles/miniature-glider.toml")).unwrap();
     let changed: Vec<(&str, &str)> = src.lines().zip(text.lines()).filter(|(a, b)| a != b).collect();
     assert_eq!(src.lines().count(), text.lines().count());
     assert_eq!(changed.len(), 1, "{changed:#?}");

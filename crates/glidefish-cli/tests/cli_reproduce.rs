@@ -8,14 +8,16 @@ fn glidefish(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_glidefish")).args(args).output().unwrap()
 }
 
+/// The repository's copy of the tables (the same files the library embeds).
 fn reference_dir() -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference");
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../glidefish/data/dissertation");
     assert!(p.join("table_5_2_steady_spiral.csv").exists(), "acceptance data {} is missing", p.display());
     p.display().to_string()
 }
 
+/// `reproduce WHAT --format FORMAT` with the tables built into glidefish (no --reference).
 fn reproduce(what: &str, format: &str) -> Output {
-    let o = glidefish(&["reproduce", what, "--reference", &reference_dir(), "--format", format]);
+    let o = glidefish(&["reproduce", what, "--format", format]);
     assert_eq!(o.status.code(), Some(0), "reproduce {what} --format {format}: {}", String::from_utf8_lossy(&o.stderr));
     o
 }
@@ -205,4 +207,34 @@ fn figures_and_errors() {
     let o = glidefish(&["reproduce", "table-4.1", "--reference", &reference_dir(), "--zcg-mass", "4.2"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--zcg-mass"));
+}
+
+/// Without --reference the tables built into the library are used, and the identification's
+/// equivalent command names the repository's copy; --reference DIR reads the CSVs in DIR
+/// instead (a changed cell shows up in the output, a missing file is bad input).
+#[test]
+fn embedded_tables_and_reference_dir() {
+    let embedded = String::from_utf8(reproduce("table-5.2", "csv").stdout).unwrap();
+    assert!(embedded.contains("# identification: $ glidefish identify crates/glidefish/data/dissertation/table_5_2_steady_spiral.csv --fit mw_rw3"), "{embedded}");
+    let dir = reference_dir();
+    let o = glidefish(&["reproduce", "table-5.2", "--reference", &dir, "--format", "csv"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let copy = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(copy.replace(&dir, "crates/glidefish/data/dissertation"), embedded);
+
+    let d: PathBuf = std::env::temp_dir().join(format!("glidefish-cli-reference-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let text = std::fs::read_to_string(Path::new(&dir).join("table_5_2_steady_spiral.csv")).unwrap();
+    let changed = text.replacen("25,0.3,45,-44.5,", "25,0.3,45,-44.0,", 1);
+    assert_ne!(changed, text);
+    std::fs::write(d.join("table_5_2_steady_spiral.csv"), changed).unwrap();
+    let o = glidefish(&["reproduce", "table-5.2", "--reference", d.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(f(&j["rows"][0]["theta_deg_table"]), -44.0);
+    let o = glidefish(&["reproduce", "table-4.1", "--reference", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("table_4_1_steady_glide.csv"), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -10,7 +10,7 @@ fn glidefish(args: &[&str]) -> Output {
 }
 
 fn reference_dir() -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference");
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../glidefish/data/dissertation");
     assert!(p.join("table_4_2_scaling.csv").exists(), "acceptance data {} is missing", p.display());
     p.display().to_string()
 }

@@ -10,6 +10,7 @@
 //! never reads the clock.
 
 pub mod control;
+pub mod datafile;
 pub mod dynamics;
 pub mod ensemble;
 pub mod equilibrium;
@@ -17,6 +18,7 @@ pub mod frames;
 pub mod hydro;
 pub mod identify;
 pub mod lti;
+pub mod reference;
 pub mod sagittal;
 pub mod scalar;
 pub mod scaling;

@@ -18,8 +18,7 @@ fn vehicle() -> Vehicle {
 /// Table 5.2 as observations of θ, φ, ω3, V, α, β (not V_vertical, R: the dissertation
 /// computed those without v2), σ = half the last printed digit of each cell.
 fn table_5_2() -> Vec<Observation> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference/table_5_2_steady_spiral.csv");
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("acceptance data {path}: {e}"));
+    let text = glidefish::reference::TABLE_5_2.text;
     let outputs = [(Output::Theta, DEG), (Output::Phi, DEG), (Output::W3, 1.0), (Output::Speed, 1.0), (Output::Alpha, DEG), (Output::Beta, DEG)];
     let mut obs = Vec::new();
     for (i, line) in text.lines().enumerate() {

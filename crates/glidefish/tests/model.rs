@@ -156,14 +156,14 @@ fn ad_jacobians_match_central_differences_at_100_random_states() {
     }
 }
 
-/// Table 5.2 of the dissertation, one row, from ../shared/reference.
+/// Table 5.2 of the dissertation, one row (m0, r_p1, δ, θ, φ, ω3, V, ...), from the copy
+/// built into the library.
 fn table_5_2_row(m0_g: f64, rp1_cm: f64, delta_deg: f64) -> Vec<f64> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference/table_5_2_steady_spiral.csv");
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("acceptance data {path}: {e}"));
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with("m0_g"))
-        .map(|l| l.split(',').map(|v| v.trim().parse::<f64>().unwrap()).collect::<Vec<_>>())
-        .find(|r| r[0] == m0_g && r[1] == rp1_cm && r[2] == delta_deg)
+    glidefish::reference::table_5_2()
+        .unwrap()
+        .into_iter()
+        .find(|r| r.m0_g == m0_g && r.r_p1_cm == rp1_cm && r.delta_deg == delta_deg)
+        .map(|r| vec![r.m0_g, r.r_p1_cm, r.delta_deg, r.theta_deg, r.phi_deg, r.w3_rad_s, r.v_m_s])
         .expect("row present")
 }
 

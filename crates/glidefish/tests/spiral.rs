@@ -18,12 +18,14 @@ fn model() -> Model {
     Model::new(&builtin::load("miniature-glider").unwrap().unwrap())
 }
 
+/// Table 5.2 (built into the library), one vector per row in the file's column order.
 fn table() -> Vec<Vec<f64>> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference/table_5_2_steady_spiral.csv");
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("acceptance data {path}: {e}"));
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with("m0_g") && !l.trim().is_empty())
-        .map(|l| l.split(',').map(|v| v.trim().parse::<f64>().unwrap()).collect())
+    glidefish::reference::table_5_2()
+        .unwrap()
+        .into_iter()
+        .map(|r| {
+            vec![r.m0_g, r.r_p1_cm, r.delta_deg, r.theta_deg, r.phi_deg, r.w3_rad_s, r.v_m_s, r.alpha_deg, r.beta_deg, r.v_vertical_m_s, r.r_m]
+        })
         .collect()
 }
 

@@ -1,6 +1,7 @@
 //! `glidefish reproduce`: the dissertation's tables beside the computed ones, and its figures.
 //!
-//! Each table reads its reference CSV (`../shared/reference` by default), computes every
+//! Each table reads its reference CSV (the copy embedded in the library, [`glidefish::reference`],
+//! or the one in `--reference DIR`), computes every
 //! row with the library, and prints the printed value, the computed value and their
 //! difference, with a summary of the largest |difference| per column. What does and does
 //! not reproduce, and why, is in `docs/discrepancies.md`. `reproduce figures` (and
@@ -20,7 +21,8 @@ use glidefish::vehicle::builtin;
 use glidefish::Vehicle;
 
 use super::args::quantity;
-use super::datafile::DataCsv as Csv;
+use glidefish::datafile::DataFile as Csv;
+use glidefish::reference::{self, Table as RefTable};
 use super::identify::{self, DataSpec, Summary};
 use crate::error::{CliError, CliResult};
 use crate::render::record::Format;
@@ -41,9 +43,10 @@ pub struct ReproduceArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
-    /// Directory holding the reference CSVs (table_4_1_steady_glide.csv, …).
-    #[arg(long, default_value = "../shared/reference")]
-    pub reference: PathBuf,
+    /// Directory holding copies of the reference CSVs (table_4_1_steady_glide.csv, …) to use
+    /// instead of the dissertation's tables built into glidefish.
+    #[arg(long, value_name = "DIR")]
+    pub reference: Option<PathBuf>,
     /// Directory for figures: with table-4.2 Figs 4.1–4.2; with figures or all every figure,
     /// its CSV data and the index README.md (--out and --plot are the same option).
     #[arg(long, visible_alias = "out", value_name = "DIR")]
@@ -106,14 +109,40 @@ impl Law {
     }
 }
 
-const FILE_4_1: &str = "table_4_1_steady_glide.csv";
-const FILE_4_2: &str = "table_4_2_scaling.csv";
-const FILE_5_2: &str = "table_5_2_steady_spiral.csv";
+/// Where the reference tables come from.
+#[derive(Debug, Clone)]
+pub enum Reference {
+    /// The tables built into the library ([`glidefish::reference`]).
+    Embedded,
+    /// Copies in a directory (`--reference DIR`).
+    Dir(PathBuf),
+}
+
+impl Reference {
+    /// A table's text from its source, parsed.
+    fn load(&self, t: RefTable) -> CliResult<Csv> {
+        match self {
+            Reference::Embedded => Ok(t.data()?),
+            Reference::Dir(d) => super::datafile::read(&d.join(t.file)),
+        }
+    }
+
+    /// The option that selects this source on a command line: `""` or ` --reference DIR`.
+    pub fn flag(&self) -> String {
+        match self {
+            Reference::Embedded => String::new(),
+            Reference::Dir(d) => format!(" --reference {}", d.display()),
+        }
+    }
+}
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 pub fn run(a: ReproduceArgs) -> CliResult {
-    let dir = check_reference_dir(&a.reference)?;
+    let dir = match &a.reference {
+        Some(d) => Reference::Dir(check_reference_dir(d)?),
+        None => Reference::Embedded,
+    };
     let zcg_mass = quantity("--zcg-mass", &a.zcg_mass, Dimension::Mass)?;
     if !(zcg_mass > 0.0) {
         return Err(CliError::bad(format!("--zcg-mass: must be positive (got {})", a.zcg_mass)));
@@ -181,10 +210,13 @@ fn check_reference_dir(dir: &Path) -> CliResult<PathBuf> {
     let cwd = std::env::current_dir().map(|c| c.display().to_string()).unwrap_or_else(|_| "?".into());
     let resolved = if dir.is_absolute() { dir.to_path_buf() } else { Path::new(&cwd).join(dir) };
     Err(CliError::bad(format!(
-        "reference directory not found: looked in {} (resolved from the current directory {} as {}); pass --reference DIR, the folder holding {FILE_4_1}, {FILE_4_2} and {FILE_5_2}",
+        "reference directory not found: looked in {} (resolved from the current directory {} as {}); pass --reference DIR, the folder holding {}, {} and {} (or leave --reference out to use the tables built into glidefish)",
         dir.display(),
         cwd,
-        resolved.display()
+        resolved.display(),
+        reference::TABLE_4_1.file,
+        reference::TABLE_4_2.file,
+        reference::TABLE_5_2.file
     )))
 }
 
@@ -206,7 +238,7 @@ fn reference_area(v: &Vehicle) -> CliResult<f64> {
 /// Fit `fit` to a reference table with `glidefish identify`'s code and summarise it; the
 /// equivalent command is part of the summary.
 fn identification(csv: &Csv, vehicle: &Vehicle, vehicle_arg: &str, fit: &[&str], select: Option<(&str, &str)>, zcg_mass: Option<f64>) -> CliResult<Summary> {
-    let mut command = format!("glidefish identify {}", csv.path.display());
+    let mut command = format!("glidefish identify {}", csv.origin);
     if let Some((c, v)) = select {
         command.push_str(&format!(" --select {c}={v}"));
     }
@@ -612,8 +644,8 @@ fn render_all(tables: &[Table], f: Format) -> String {
 /// more than 20 times its rounding): probable typos.
 const CL_TYPO_FACTOR: f64 = 20.0;
 
-fn table_4_1(dir: &Path, zcg_mass: f64) -> CliResult<Table> {
-    let csv = Csv::read(dir, FILE_4_1)?;
+fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
+    let csv = dir.load(reference::TABLE_4_1)?;
     let opts = NewtonOptions::default();
     let mut large = builtin_vehicle("miniature-glider")?;
     let mut small = builtin_vehicle("miniature-glider-small-wings")?;
@@ -630,19 +662,15 @@ fn table_4_1(dir: &Path, zcg_mass: f64) -> CliResult<Table> {
         tg: f64,
     }
     let mut rows = Vec::new();
-    for r in &csv.rows {
-        let wings = csv.text(r, "wings")?.to_string();
-        if wings != "large" && wings != "small" {
-            return Err(CliError::bad(format!("{}:{}: wings must be large or small (got \"{wings}\")", csv.path.display(), r.0)));
-        }
+    for r in reference::glide_rows(&csv)? {
         rows.push(Row {
-            wings,
-            zcg: csv.num(r, "z_cg_cm")? * 1e-2,
-            rp: csv.num(r, "r_p1_cm")? * 1e-2,
-            m0: csv.num(r, "m0_g")? * 1e-3,
-            v: csv.num(r, "V_m_s")?,
-            alpha: csv.num(r, "alpha_deg")? * DEG,
-            tg: csv.num(r, "theta_g_deg")? * DEG,
+            wings: r.wings.as_str().to_string(),
+            zcg: r.z_cg_cm * 1e-2,
+            rp: r.r_p1_cm * 1e-2,
+            m0: r.m0_g * 1e-3,
+            v: r.v_m_s,
+            alpha: r.alpha_deg * DEG,
+            tg: r.theta_g_deg * DEG,
         });
     }
 
@@ -766,8 +794,8 @@ struct Curves {
     points: Vec<(f64, f64, f64, f64)>,
 }
 
-fn table_4_2(dir: &Path, law_choice: Law) -> CliResult<(Table, Curves)> {
-    let csv = Csv::read(dir, FILE_4_2)?;
+fn table_4_2(dir: &Reference, law_choice: Law) -> CliResult<(Table, Curves)> {
+    let csv = dir.load(reference::TABLE_4_2)?;
     let opts = NewtonOptions::default();
     let base = builtin_vehicle("miniature-glider")?;
     let law = law_choice.law();
@@ -813,16 +841,10 @@ fn table_4_2(dir: &Path, law_choice: Law) -> CliResult<(Table, Curves)> {
 
     // the 1:1 model with S fixed, for the force-balance reading of every row
     let base_model = Model::new(&base);
-    for r in &csv.rows {
-        let s = csv.num(r, "scale")?;
-        let mass_t = csv.num(r, "mass_kg")?;
-        let m0_t = csv.num(r, "m0_kg")?;
-        let vh_t = csv.num(r, "V_h_m_s")?;
-        let vv_t = csv.num(r, "V_v_m_s")?;
-        let idx_t = csv.num(r, "cost_index_per_kg")?;
-        let gr_t = csv.num(r, "glide_ratio")?;
+    for r in reference::scaling_rows(&csv)? {
+        let (s, mass_t, m0_t, vh_t, vv_t, idx_t, gr_t) = (r.scale, r.mass_kg, r.m0_kg, r.v_h_m_s, r.v_v_m_s, r.cost_index_per_kg, r.glide_ratio);
         if !(s > 0.0) {
-            return Err(CliError::bad(format!("{}:{}: scale must be positive (got {s})", csv.path.display(), r.0)));
+            return Err(CliError::bad(format!("{}:{}: scale must be positive (got {s})", csv.origin, r.line)));
         }
         let mut cells = vec![num(s, 2)];
         let sg = scaling::scaled_glide(&base, &law, &design, s, &opts);
@@ -906,8 +928,8 @@ fn table_4_2(dir: &Path, law_choice: Law) -> CliResult<(Table, Curves)> {
 // ---------------------------------------------------------------------------------------
 // Table 5.2
 
-fn table_5_2(dir: &Path) -> CliResult<Table> {
-    let csv = Csv::read(dir, FILE_5_2)?;
+fn table_5_2(dir: &Reference) -> CliResult<Table> {
+    let csv = dir.load(reference::TABLE_5_2)?;
     let opts = NewtonOptions::default();
     let v = builtin_vehicle("miniature-glider")?;
     let model = Model::new(&v);
@@ -949,16 +971,13 @@ fn table_5_2(dir: &Path) -> CliResult<Table> {
     let mut t = b.finish();
     t.notes.push("Angles in degrees, ω3 in rad/s, V and V_vert in m/s, R in m. 'diss' = the body velocity projected without its v2 component, as Table 5.2 was computed (PARAMETERS.md).".into());
     t.notes.push("The row (25 g, 0.7 cm, 45°) is flagged: its V_vertical and R are inconsistent with its own states (a typo in the table).".into());
-    for r in &csv.rows {
-        let m0 = csv.num(r, "m0_g")? * 1e-3;
-        let rp = csv.num(r, "r_p1_cm")? * 1e-2;
-        let delta = csv.num(r, "delta_deg")? * DEG;
-        let tab: Vec<f64> = ["theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg"]
-            .iter()
-            .map(|k| csv.num(r, k))
-            .collect::<CliResult<_>>()?;
-        let vz_t = csv.num(r, "V_vertical_m_s")?;
-        let r_t = csv.num(r, "R_m")?;
+    for r in reference::spiral_rows(&csv)? {
+        let m0 = r.m0_g * 1e-3;
+        let rp = r.r_p1_cm * 1e-2;
+        let delta = r.delta_deg * DEG;
+        let tab = [r.theta_deg, r.phi_deg, r.w3_rad_s, r.v_m_s, r.alpha_deg, r.beta_deg];
+        let vz_t = r.v_vertical_m_s;
+        let r_t = r.r_m;
         let flagged = (m0 - 0.025).abs() < 1e-9 && (rp - 0.007).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9;
         let mut cells = vec![num(m0 * 1e3, 0), num(rp * 1e2, 1), num(delta / DEG, 0)];
         let mut stability = None;

@@ -17,13 +17,13 @@ use super::{parse_vehicle, Vehicle, VehicleError};
 const BUILTIN: [(&str, &str); 3] = [
     (
         "miniature-glider",
-        include_str!("../../../../vehicles/miniature-glider.toml"),
+        include_str!("../../vehicles/miniature-glider.toml"),
     ),
     (
         "miniature-glider-small-wings",
-        include_str!("../../../../vehicles/miniature-glider-small-wings.toml"),
+        include_str!("../../vehicles/miniature-glider-small-wings.toml"),
     ),
-    ("grace", include_str!("../../../../vehicles/grace.toml")),
+    ("grace", include_str!("../../vehicles/grace.toml")),
 ];
 
 const NAMES: [&str; 3] = [BUILTIN[0].0, BUILTIN[1].0, BUILTIN[2].0];

@@ -1342,7 +1342,7 @@ fn example(dim: Dimension) -> String {
 mod tests {
     use super::*;
 
-    const MINI: &str = include_str!("../../../../vehicles/miniature-glider.toml");
+    const MINI: &str = include_str!("../../vehicles/miniature-glider.toml");
 
     #[test]
     fn miniature_glider_converts_to_dimensional() {

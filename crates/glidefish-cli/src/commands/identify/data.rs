@@ -3,7 +3,7 @@
 //!
 //! A column is named `QUANTITY_UNIT`, the unit written with `_` for `/` (`m0_g`, `r_p1_cm`,
 //! `theta_deg`, `w3_rad_s`, `V_m_s`), exactly as the dissertation's tables in
-//! `../shared/reference/` are (Table 5.2: `m0_g, r_p1_cm, delta_deg, theta_deg, phi_deg,
+//! `crates/glidefish/data/dissertation/` are (Table 5.2: `m0_g, r_p1_cm, delta_deg, theta_deg, phi_deg,
 //! w3_rad_s, V_m_s, alpha_deg, beta_deg, V_vertical_m_s, R_m`; Table 4.1: `wings, z_cg_cm,
 //! r_p1_cm, m0_g, V_m_s, alpha_deg, theta_g_deg`). A file with a tail-angle column holds
 //! steady spirals, one without holds steady glides. `sigma_COLUMN` gives a cell's standard
@@ -18,7 +18,7 @@ use glidefish::identify::{printed_rounding, Measurement, MotionKind, Observation
 use glidefish::units::{parse_quantity, Dimension};
 
 use super::super::args::quantity;
-use super::super::datafile::{parse_number, DataCsv};
+use glidefish::datafile::{parse_number, DataFile as DataCsv, Row};
 use crate::error::{CliError, CliResult};
 
 /// What a data file's `V_vertical_*` and `R_*` columns mean.
@@ -207,7 +207,7 @@ pub struct Dataset {
 
 /// Read the observations of a data file.
 pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
-    let path = csv.path.display().to_string();
+    let path = csv.origin.clone();
     // columns
     let mut numeric: Vec<Column> = Vec::new();
     let mut sigma_cols: Vec<(usize, String)> = Vec::new();
@@ -320,7 +320,7 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
     for (col, _) in &spec.select {
         csv.col(col).map_err(|e| CliError::bad(format!("--select: {e}")))?;
     }
-    let selected: Vec<&(usize, Vec<String>)> = csv
+    let selected: Vec<&Row> = csv
         .rows
         .iter()
         .filter(|r| spec.select.iter().all(|(col, v)| csv.text(r, col).is_ok_and(|t| t == v)))
@@ -330,7 +330,7 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         return Err(CliError::bad(format!("--select {}: no row of {path} matches", sel.join(" "))));
     }
     if let Ok(w) = csv.col("wings") {
-        let values: BTreeSet<&str> = selected.iter().map(|r| r.1[w].as_str()).collect();
+        let values: BTreeSet<&str> = selected.iter().map(|r| r.cells[w].as_str()).collect();
         if values.len() > 1 {
             return Err(CliError::bad(format!(
                 "{path}: the rows are of {} vehicles (wings = {}); fit one at a time with --select wings=VALUE and the matching --vehicle",
@@ -340,8 +340,8 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         }
     }
 
-    let cell = |r: &(usize, Vec<String>), c: &Column| -> CliResult<f64> {
-        let s = &r.1[c.index];
+    let cell = |r: &Row, c: &Column| -> CliResult<f64> {
+        let s = &r.cells[c.index];
         parse_number(s)
             .map(|v| v * c.factor)
             .ok_or_else(|| CliError::bad(format!("{}: column {}: \"{s}\" is not a number", csv.at(r), c.name)))
@@ -366,7 +366,7 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         let z_cg = zcg.as_ref().map(|c| cell(r, c)).transpose()?;
         let mut measurements = Vec::new();
         for (o, c) in &fitted {
-            let text = r.1[c.index].as_str();
+            let text = r.cells[c.index].as_str();
             if text.is_empty() {
                 continue; // not measured in this row
             }
@@ -374,7 +374,7 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
             let sigma = if let Some((_, v)) = spec.sigma.iter().find(|(n, _)| n == c.q.base) {
                 *v
             } else if let Some(si) = c.sigma {
-                let s = &r.1[si];
+                let s = &r.cells[si];
                 match parse_number(s) {
                     Some(v) if v > 0.0 => v * c.factor,
                     _ => {
@@ -401,13 +401,13 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         if measurements.is_empty() {
             return Err(CliError::bad(format!("{}: no fitted output is given in this row", csv.at(r))));
         }
-        let file = csv.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| path.clone());
-        let mut label = format!("{file}:{}", r.0);
-        if let Some(l) = label_col.filter(|l| !r.1[*l].is_empty()) {
-            label = format!("{label} ({})", r.1[l]);
+        let file = csv.file_name();
+        let mut label = format!("{file}:{}", r.line);
+        if let Some(l) = label_col.filter(|l| !r.cells[*l].is_empty()) {
+            label = format!("{label} ({})", r.cells[l]);
         }
         observations.push(Observation { label, kind, controls, z_cg, measurements });
-        lines.push(r.0);
+        lines.push(r.line);
     }
     Ok(Dataset {
         kind,
@@ -424,10 +424,9 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::Path;
 
     fn csv(text: &str) -> DataCsv {
-        DataCsv::parse(text, Path::new("d.csv")).unwrap()
+        DataCsv::parse(text, "d.csv").unwrap()
     }
 
     #[test]

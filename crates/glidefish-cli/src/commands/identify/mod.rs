@@ -17,7 +17,7 @@ pub use data::{DataSpec, Dataset, Vertical};
 pub use report::{summary, Summary};
 
 use super::args::quantity;
-use super::datafile::DataCsv;
+use glidefish::datafile::DataFile as DataCsv;
 use super::steady::{check_range, print_output};
 use super::vehicle::{read_source, resolve};
 use crate::error::{CliError, CliResult};
@@ -28,12 +28,12 @@ use crate::render::write_atomic;
 /// Levenberg–Marquardt; each prediction solves the steady-motion equations).
 ///
 /// DATA is a CSV whose columns name quantity and unit, as the dissertation's tables in
-/// ../shared/reference/ do: m0_g, r_p1_cm, delta_deg (spirals; without it the rows are
+/// crates/glidefish/data/dissertation/ do: m0_g, r_p1_cm, delta_deg (spirals; without it the rows are
 /// glides), z_cg_cm, and observed outputs theta_deg, phi_deg, w3_rad_s, V_m_s, alpha_deg,
 /// beta_deg, theta_g_deg, V_vertical_m_s, R_m. Each cell's standard deviation σ is half a unit
 /// of its last printed digit unless a sigma_COLUMN column or --sigma gives it.
 ///
-/// Example: glidefish identify ../shared/reference/table_5_2_steady_spiral.csv --fit mw_rw3
+/// Example: glidefish identify crates/glidefish/data/dissertation/table_5_2_steady_spiral.csv --fit mw_rw3
 #[derive(Debug, Args)]
 pub struct IdentifyArgs {
     /// Observations (CSV).
@@ -142,7 +142,7 @@ pub fn identify(req: Request) -> CliResult<Outcome> {
     let dataset = data::observations(req.data, &req.spec)?;
     // every row's controls inside the vehicle's actuator ranges, as for `spiral` and `glide`
     for (o, line) in dataset.observations.iter().zip(&dataset.lines) {
-        let at = |e: CliError| CliError::bad(format!("{}:{line}: {e}", req.data.path.display()));
+        let at = |e: CliError| CliError::bad(format!("{}:{line}: {e}", req.data.origin));
         check_range(req.vehicle, "m0", o.controls.m0).map_err(at)?;
         check_range(req.vehicle, "r_p1", o.controls.r_p1).map_err(at)?;
         if o.kind == glidefish::identify::MotionKind::Spiral {
@@ -161,11 +161,11 @@ pub fn identify(req: Request) -> CliResult<Outcome> {
         let what = if fits_zcg_mass { "its starting value" } else { "it" };
         return Err(CliError::bad(format!(
             "{}: the rows give z_cg, and m_w·r_w3 = z_cg·M (eq 4.10) needs the mass M: give {what} with --zcg-mass (e.g. 4.2kg, the glider's weight in Table 4.3)",
-            req.data.path.display()
+            req.data.origin
         )));
     }
     if !dataset.has_zcg && req.zcg_mass.is_some() && !fits_zcg_mass {
-        return Err(CliError::bad(format!("--zcg-mass: {} has no z_cg column, so the mass is not used", req.data.path.display())));
+        return Err(CliError::bad(format!("--zcg-mass: {} has no z_cg column, so the mass is not used", req.data.origin)));
     }
     let model = Model::new(req.vehicle);
     let problem = Problem { model, parameters, observations: dataset.observations.clone(), zcg_mass: req.zcg_mass };
@@ -173,7 +173,7 @@ pub fn identify(req: Request) -> CliResult<Outcome> {
     let initial: Vec<f64> = starts.iter().zip(&vehicle_values).map(|(s, v)| s.unwrap_or(*v)).collect();
     let fit = fit(&problem, Some(&initial), &req.options).map_err(map_identify_err)?;
     Ok(Outcome {
-        data_path: req.data.path.clone(),
+        data_path: PathBuf::from(&req.data.origin),
         vehicle_name: req.vehicle.name.clone(),
         dataset,
         problem,
@@ -188,7 +188,7 @@ pub fn run(a: IdentifyArgs) -> CliResult {
 
 fn compute(a: IdentifyArgs) -> CliResult<String> {
     let vehicle = resolve(&a.vehicle)?;
-    let csv = DataCsv::read_path(&a.data)?;
+    let csv = super::datafile::read(&a.data)?;
     let spec = DataSpec {
         outputs: a.outputs.clone(),
         sigma: DataSpec::parse_sigma(&a.sigma)?,

@@ -13,7 +13,7 @@ use std::time::Instant;
 use clap::{Parser, ValueEnum};
 
 use crate::cli::{Cli, Command};
-use crate::commands::datafile::DataCsv;
+use glidefish::datafile::DataFile;
 use crate::commands::sagittal::SagittalCmd;
 use crate::commands::sweep::SweepCmd;
 use crate::error::{CliError, CliResult};
@@ -92,7 +92,7 @@ pub fn select(only: &[String]) -> CliResult<Vec<&'static str>> {
 /// What to write.
 pub struct Request<'a> {
     pub dir: &'a Path,
-    pub reference: &'a Path,
+    pub reference: &'a super::Reference,
     pub resolution: Resolution,
     pub figures: Vec<&'static str>,
     pub quiet: bool,
@@ -264,12 +264,12 @@ fn run_sagittal(argv: &[String]) -> CliResult<String> {
 
 /// A figure's own CSV, read back for its caption: a problem there is a failure of ours (exit 1),
 /// not bad input.
-fn read_data(path: &Path) -> CliResult<DataCsv> {
-    DataCsv::read_path(path).map_err(|e| CliError::failed(e.to_string()))
+fn read_data(path: &Path) -> CliResult<DataFile> {
+    crate::commands::datafile::read(path).map_err(|e| CliError::failed(e.to_string()))
 }
 
-fn parse_data(text: &str, what: &str) -> CliResult<DataCsv> {
-    DataCsv::parse(text, Path::new(what)).map_err(|e| CliError::failed(e.to_string()))
+fn parse_data(text: &str, what: &str) -> CliResult<DataFile> {
+    DataFile::parse(text, what).map_err(|e| CliError::failed(e.to_string()))
 }
 
 fn percent(k: usize, n: usize) -> f64 {
@@ -302,7 +302,7 @@ fn figure(r: &Request, id: &'static str) -> CliResult<Entry> {
             let (files, caption) = super::scaling_figures(r.dir, &t, &curves, r.scaling)?;
             Ok(entry(
                 files,
-                format!("glidefish reproduce table-4.2 --reference {} --plot {}", r.reference.display(), r.dir.display()),
+                format!("glidefish reproduce table-4.2{} --plot {}", r.reference.flag(), r.dir.display()),
                 format!("Cost performance index (Fig. 4.1) and horizontal speed (Fig. 4.2) of the scaled glider against scale, Table 4.2's points beside the computed curves; {caption}."),
                 vec!["eq (4.14) defines the index with V_h; the printed column agrees with V/(V_v·m0), so both are drawn (docs/discrepancies.md)".into()],
             ))
