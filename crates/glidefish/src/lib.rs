@@ -34,6 +34,7 @@
 //! ```
 
 pub mod control;
+pub mod datafile;
 pub mod dynamics;
 pub mod ensemble;
 pub mod equilibrium;
@@ -41,6 +42,7 @@ pub mod frames;
 pub mod hydro;
 pub mod identify;
 pub mod lti;
+pub mod reference;
 pub mod sagittal;
 pub mod scalar;
 pub mod scaling;
