@@ -131,3 +131,32 @@ fn a_sweep_longer_than_one_chain_is_the_same_for_any_thread_count() {
     let bad = common::bin().args(["--threads", "0"]).args(args).output().unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// An unstable spiral has no slowest time constant: an empty CSV cell, JSON null and "none"
+/// in the table, never "inf".
+#[test]
+fn an_unstable_spiral_has_no_time_constant() {
+    let args = ["sweep", "spiral", "--m0", "10g", "--rp1", "0.5cm", "--tail", "55deg"];
+    let csv = run(&[&args[..], &["--format", "csv"]].concat());
+    assert!(csv.status.success(), "{}", String::from_utf8_lossy(&csv.stderr));
+    let text = String::from_utf8(csv.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row = lines.next().unwrap();
+    // the eigenvalue cell is quoted and holds commas: split around it
+    let (before, after) = (row[..row.find('"').unwrap()].split(',').count() - 1, row[row.rfind('"').unwrap() + 2..].split(',').collect::<Vec<_>>());
+    let i_eig = header.iter().position(|k| *k == "eigenvalues").unwrap();
+    assert_eq!(before, i_eig);
+    assert_eq!(header[i_eig + 1], "stable");
+    assert_eq!(header[i_eig + 2], "slowest_time_constant_s");
+    assert_eq!(after[0], "false", "this spiral is unstable: {row}");
+    assert_eq!(after[1], "", "no time constant for an unstable spiral: {row}");
+    let j = run(&["spiral", "--m0", "10g", "--rp1", "0.5cm", "--tail", "55deg", "--format", "json"]);
+    let v = json(&j);
+    assert_eq!(v["stable"], serde_json::Value::Bool(false));
+    assert!(v["slowest_time_constant_s"].is_null());
+    let t = run(&["spiral", "--m0", "10g", "--rp1", "0.5cm", "--tail", "55deg"]);
+    let table = String::from_utf8(t.stdout).unwrap();
+    let line = table.lines().find(|l| l.starts_with("slowest time constant")).unwrap();
+    assert!(line.ends_with("none") && !table.contains("inf"), "{line}");
+}

@@ -5,11 +5,13 @@ use glidefish::dynamics::Model;
 use glidefish::equilibrium::glide;
 use glidefish::units::Dimension;
 
+use glidefish::equilibrium::record::GlideRecord;
+
 use super::args::quantity;
-use super::steady::{check_range, glide_record, map_err, print_output, SolverArgs};
+use super::steady::{check_range, map_err, print_output, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
-use crate::render::record::{render, Format};
+use crate::render::record::{render, Format, Record};
 
 /// Solve a steady glide in the sagittal plane (§4.1–4.2): give the controls (--rp1, --m0)
 /// or, for the inverse problem, the glide angle and the speed (--glide-angle, --speed).
@@ -73,5 +75,5 @@ fn compute(a: GlideArgs) -> CliResult<String> {
         }
     };
     let st = g.stability(&model);
-    Ok(render(&glide_record(&vehicle.name, &g, &st), a.format))
+    Ok(render(&Record::of(&GlideRecord::new(&vehicle.name, &g, &st)), a.format))
 }

@@ -2,16 +2,12 @@
 //! control-range checks, error mapping, and the records they print.
 
 use clap::Args;
-use glidefish::equilibrium::glide::Glide;
-use glidefish::equilibrium::spiral::Spiral;
-use glidefish::equilibrium::record::{GlideRecord, SpiralRecord};
 use glidefish::equilibrium::{Damping, EquilibriumError, NewtonOptions};
-use glidefish::stability::Stability;
 use glidefish::vehicle::Control;
 use glidefish::Vehicle;
 
 use crate::error::{CliError, CliResult};
-use crate::render::record::{error_json, Format, Record};
+use crate::render::record::{error_json, Format};
 
 /// Newton settings shared by the steady-motion commands. Their defaults are the library's
 /// (`NewtonOptions::default()`), so every entry point solves the same way.
@@ -98,14 +94,4 @@ pub fn round(x: f64) -> f64 {
     let d = 6 - x.abs().log10().ceil() as i32;
     let p = 10f64.powi(d);
     (x * p).round() / p
-}
-
-/// The record of a spiral.
-pub fn spiral_record(vehicle: &str, s: &Spiral, st: &Stability, as_printed: Option<&Stability>) -> Record {
-    Record::of(&SpiralRecord::new(vehicle, s, st, as_printed))
-}
-
-/// The record of a glide.
-pub fn glide_record(vehicle: &str, g: &Glide, st: &Stability) -> Record {
-    Record::of(&GlideRecord::new(vehicle, g, st))
 }

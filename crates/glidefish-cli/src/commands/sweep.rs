@@ -3,12 +3,11 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
-use glidefish::dynamics::{Controls, Model};
 use glidefish::equilibrium::sweep;
 use glidefish::units::Dimension;
 
 use super::args::values;
-use super::steady::{check_range, glide_record, spiral_record, SolverArgs};
+use super::steady::SolverArgs;
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render::json::{self, Layout};
@@ -101,49 +100,21 @@ pub struct Counts {
     pub failures: usize,
 }
 
-fn grid_size(lens: &[usize]) -> CliResult<usize> {
-    let n: usize = lens.iter().product();
-    if n > 10_000_000 {
-        return Err(CliError::bad(format!("the sweep has {n} points, more than the limit of 10,000,000")));
-    }
-    Ok(n)
-}
-
 /// Run a spiral sweep and write its output; failed points are in the output, not an error.
 pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
     let vehicle = resolve(&a.vehicle)?;
-    let model = Model::new(&vehicle);
     let opts = a.solver.options()?;
     let axes = [
         ("m0_kg", values("--m0", &a.m0, Dimension::Mass)?),
         ("r_p1_m", values("--rp1", &a.rp1, Dimension::Length)?),
         ("tail_deg", values("--tail", &a.tail, Dimension::Angle)?),
     ];
-    for (k, vs) in &axes {
-        let which = match *k {
-            "m0_kg" => "m0",
-            "r_p1_m" => "r_p1",
-            _ => "tail",
-        };
-        for &v in vs {
-            check_range(&vehicle, which, v)?;
-        }
-    }
-    grid_size(&axes.iter().map(|a| a.1.len()).collect::<Vec<_>>())?;
-    let order = sweep::snake_order(&axes.iter().map(|a| a.1.len()).collect::<Vec<_>>());
-    let points: Vec<Controls> = order.iter().map(|i| Controls::new(axes[0].1[i[0]], axes[1].1[i[1]], axes[2].1[i[2]])).collect();
-    // solved on all cores (sweep::spirals_parallel), and so are the stability analyses and records
-    let results = sweep::spirals_parallel(&model, &points, &opts);
+    let points = sweep::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &opts).map_err(sweep_err)?;
     let recs: Vec<Row> = points
         .par_iter()
-        .zip(results.par_iter())
-        .map(|(u, r)| match r {
-            Ok(s) => {
-                let mut rec = spiral_record(&vehicle.name, s, &s.stability(&model), None);
-                rec.text("error", "error", "");
-                Ok(rec)
-            }
-            Err(e) => Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], e.to_string())),
+        .map(|p| match &p.outcome {
+            Ok(r) => Ok(solved_row(Record::of(r))),
+            Err(e) => Err((vec![p.controls.m0, p.controls.r_p1, p.controls.tail.to_degrees()], e.to_string())),
         })
         .collect();
     let (template, failures) = template_and_failures(&recs);
@@ -153,33 +124,29 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
 /// Run a glide sweep and write its output; failed points are in the output, not an error.
 pub fn run_glide(a: SweepGlideArgs) -> CliResult<Counts> {
     let vehicle = resolve(&a.vehicle)?;
-    let model = Model::new(&vehicle);
     let opts = a.solver.options()?;
     let axes = [("m0_kg", values("--m0", &a.m0, Dimension::Mass)?), ("r_p1_m", values("--rp1", &a.rp1, Dimension::Length)?)];
-    for &v in &axes[0].1 {
-        check_range(&vehicle, "m0", v)?;
-    }
-    for &v in &axes[1].1 {
-        check_range(&vehicle, "r_p1", v)?;
-    }
-    grid_size(&[axes[0].1.len(), axes[1].1.len()])?;
-    let order = sweep::snake_order(&[axes[0].1.len(), axes[1].1.len()]);
-    let points: Vec<(f64, f64)> = order.iter().map(|i| (axes[0].1[i[0]], axes[1].1[i[1]])).collect();
-    let results = sweep::glides_parallel(&model, &points, &opts);
+    let points = sweep::glide_grid(&vehicle, &axes[0].1, &axes[1].1, &opts).map_err(sweep_err)?;
     let recs: Vec<Row> = points
         .par_iter()
-        .zip(results.par_iter())
-        .map(|(p, r)| match r {
-            Ok(g) => {
-                let mut rec = glide_record(&vehicle.name, g, &g.stability(&model));
-                rec.text("error", "error", "");
-                Ok(rec)
-            }
-            Err(e) => Err((vec![p.0, p.1], e.to_string())),
+        .map(|p| match &p.outcome {
+            Ok(r) => Ok(solved_row(Record::of(r))),
+            Err(e) => Err((vec![p.controls.m0, p.controls.r_p1], e.to_string())),
         })
         .collect();
     let (template, failures) = template_and_failures(&recs);
     finish(&vehicle.name, "glide", &axes, recs, template, failures, &a.output, "V_m_s")
+}
+
+/// A sweep that cannot start is bad input (a value outside the actuator range, too many points).
+fn sweep_err(e: sweep::SweepError) -> CliError {
+    CliError::bad(e.to_string())
+}
+
+/// A solved point's row: its record and an empty `error` column.
+fn solved_row(mut rec: Record) -> Record {
+    rec.text("error", "error", "");
+    rec
 }
 
 type Row = Result<Record, (Vec<f64>, String)>;

@@ -12,10 +12,12 @@
 
 use super::glide::{self, Glide};
 use super::spiral::{self, Spiral};
+use super::record::{GlideRecord, SpiralRecord};
 use super::{EquilibriumError, NewtonOptions, Start};
 use rayon::prelude::*;
 
 use crate::dynamics::{Controls, Model};
+use crate::vehicle::{Control, OutOfRange, Vehicle};
 
 /// Points per continuation chain of the parallel sweeps.
 pub const CHAIN: usize = 1024;
@@ -122,6 +124,85 @@ pub fn glides(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec
     out
 }
 
+/// The most points one grid sweep may have.
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// Why a grid sweep could not start (a point that cannot be solved is a row, not an error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// A swept value lies outside the vehicle's actuator range.
+    #[error(transparent)]
+    OutOfRange(#[from] OutOfRange),
+    /// The grid is larger than [`MAX_POINTS`].
+    #[error("the sweep has {points} points, more than the limit of {}", fmt_thousands(MAX_POINTS))]
+    TooLarge { points: usize },
+}
+
+fn fmt_thousands(n: usize) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, ch) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(ch);
+    }
+    out
+}
+
+/// One point of a grid sweep: its controls, and its record or why it could not be solved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint<R> {
+    pub controls: Controls,
+    pub outcome: Result<R, EquilibriumError>,
+}
+
+fn check_grid(vehicle: &Vehicle, axes: &[(Control, &[f64])]) -> Result<(), SweepError> {
+    for (c, values) in axes {
+        for &v in *values {
+            vehicle.check_control(*c, v)?;
+        }
+    }
+    let points = axes.iter().map(|(_, v)| v.len()).try_fold(1usize, |n, k| n.checked_mul(k)).unwrap_or(usize::MAX);
+    if points > MAX_POINTS {
+        return Err(SweepError::TooLarge { points });
+    }
+    Ok(())
+}
+
+/// Steady spirals over the Cartesian product `m0 × r_p1 × tail` (SI), in snake order
+/// ([`snake_order`], m0 outermost), each solved from its neighbour ([`spirals_parallel`]),
+/// with its stability and record, on all cores. Every value must lie in the vehicle's
+/// actuator range.
+pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], opts: &NewtonOptions) -> Result<Vec<SweepPoint<SpiralRecord>>, SweepError> {
+    check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1), (Control::Tail, tail)])?;
+    let model = Model::new(vehicle);
+    let order = snake_order(&[m0.len(), r_p1.len(), tail.len()]);
+    let points: Vec<Controls> = order.iter().map(|i| Controls::new(m0[i[0]], r_p1[i[1]], tail[i[2]])).collect();
+    let results = spirals_parallel(&model, &points, opts);
+    Ok(points
+        .into_par_iter()
+        .zip(results.into_par_iter())
+        .map(|(controls, r)| SweepPoint { controls, outcome: r.map(|s| SpiralRecord::new(&vehicle.name, &s, &s.stability(&model), None)) })
+        .collect())
+}
+
+/// Steady glides over the Cartesian product `m0 × r_p1` (SI), in snake order, each solved
+/// from its neighbour ([`glides_parallel`]), with its stability and record, on all cores.
+pub fn glide_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], opts: &NewtonOptions) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
+    check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1)])?;
+    let model = Model::new(vehicle);
+    let order = snake_order(&[m0.len(), r_p1.len()]);
+    let points: Vec<(f64, f64)> = order.iter().map(|i| (m0[i[0]], r_p1[i[1]])).collect();
+    let results = glides_parallel(&model, &points, opts);
+    Ok(points
+        .into_par_iter()
+        .zip(results.into_par_iter())
+        .map(|((m0, r_p1), r)| SweepPoint { controls: Controls::new(m0, r_p1, 0.0), outcome: r.map(|g| GlideRecord::new(&vehicle.name, &g, &g.stability(&model))) })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -138,6 +219,31 @@ mod tests {
         for p in &o {
             assert!(seen.insert(p.clone()));
         }
+    }
+
+    #[test]
+    fn grids_check_ranges_and_size_and_keep_snake_order() {
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let opts = NewtonOptions::default();
+        let tail = [30f64.to_radians(), 45f64.to_radians()];
+        let rows = spiral_grid(&v, &[0.02, 0.03], &[0.005], &tail, &opts).unwrap();
+        let m0: Vec<f64> = rows.iter().map(|p| p.controls.m0).collect();
+        let td: Vec<f64> = rows.iter().map(|p| p.controls.tail).collect();
+        assert_eq!(m0, [0.02, 0.02, 0.03, 0.03]);
+        assert_eq!(td, [tail[0], tail[1], tail[1], tail[0]]);
+        for p in &rows {
+            let r = p.outcome.as_ref().unwrap();
+            assert_eq!((r.m0_kg, r.r_p1_m), (p.controls.m0, p.controls.r_p1));
+            assert!((r.tail_deg - p.controls.tail.to_degrees()).abs() < 1e-12);
+        }
+        match spiral_grid(&v, &[0.02], &[0.005], &[80f64.to_radians()], &opts) {
+            Err(SweepError::OutOfRange(e)) => assert_eq!(e.control, Control::Tail),
+            other => panic!("expected an out-of-range tail, got {other:?}"),
+        }
+        let many: Vec<f64> = (0..4000).map(|i| 0.01 + 1e-6 * i as f64).collect();
+        assert_eq!(glide_grid(&v, &many, &many.iter().map(|x| x * 0.1).collect::<Vec<_>>(), &opts), Err(SweepError::TooLarge { points: 16_000_000 }));
+        let msg = SweepError::TooLarge { points: 16_000_000 }.to_string();
+        assert_eq!(msg, "the sweep has 16000000 points, more than the limit of 10,000,000");
     }
 
     /// The parallel sweep is the sequential sweep chain by chain, whatever the thread count.
