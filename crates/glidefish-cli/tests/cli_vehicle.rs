@@ -237,7 +237,7 @@ fn list_shows_every_builtin_with_its_description() {
     assert_eq!(out.status.code(), Some(0));
     let stdout = text(&out.stdout);
     for name in glidefish::vehicle::builtin::names() {
-        let v = glidefish::vehicle::builtin::load(name).unwrap().unwrap();
+        let v = glidefish::vehicle::builtin::load(name).unwrap();
         let line = stdout
             .lines()
             .find(|l| l.starts_with(&format!("{name} ")))

@@ -47,7 +47,7 @@ fn sweep(model: &Model, points: &[Controls], opts: &NewtonOptions) -> (usize, us
 }
 
 fn benches(c: &mut Criterion) {
-    let v = builtin::load("miniature-glider").unwrap().unwrap();
+    let v = builtin::load("miniature-glider").unwrap();
     let model = Model::new(&v);
     let dogleg = NewtonOptions::default();
     let plain = NewtonOptions { damping: Damping::None, ..Default::default() };

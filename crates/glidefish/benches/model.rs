@@ -11,7 +11,7 @@ use glidefish::sim::{ControlSchedule, InitialState, SimConfig, Simulator};
 use glidefish::vehicle::builtin;
 
 fn benches(c: &mut Criterion) {
-    let v = builtin::load("miniature-glider").unwrap().unwrap();
+    let v = builtin::load("miniature-glider").unwrap();
     let model = Model::new(&v);
     let x = dynamics::state_from_euler([0.0, 0.0, 5.0], -0.6, -0.73, 0.4, [0.28, 0.02, -0.004], [-0.28, -0.23, 0.26]);
     let u = Controls::new(0.030, 0.005, 45f64.to_radians());

@@ -105,7 +105,7 @@ fn main() {
         })
         .unwrap_or_default();
 
-    let v = builtin::load("miniature-glider").unwrap().unwrap();
+    let v = builtin::load("miniature-glider").unwrap();
     let m = Model::new(&v);
     let dogleg = NewtonOptions::default();
     let plain = NewtonOptions { damping: Damping::None, ..Default::default() };

@@ -16,7 +16,7 @@ fn main() {
     let num = |i: usize, d: f64| args.get(i).and_then(|s| s.parse::<f64>().ok()).unwrap_or(d);
     let (duration, rtol, atol) = (num(0, 60.0), num(1, 1e-8), num(2, 1e-10));
     let repeats = num(3, 200.0) as usize;
-    let v = builtin::load("miniature-glider").unwrap().unwrap();
+    let v = builtin::load("miniature-glider").unwrap();
     let sim = Simulator::new(&v);
     let u = Controls::new(0.030, 0.005, 45f64.to_radians());
     let sched = ControlSchedule::constant(u);

@@ -38,7 +38,7 @@
 //! use glidefish::equilibrium::{spiral, NewtonOptions};
 //! use glidefish::identify::{fit, FitOptions, Measurement, MotionKind, Observation, Output, Parameter, Problem};
 //!
-//! let vehicle = glidefish::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+//! let vehicle = glidefish::vehicle::builtin::load("miniature-glider").unwrap();
 //! let mut truth = Model::new(&vehicle);
 //! truth.mw_rw[2] = 0.0063;
 //! // two synthetic spirals

@@ -16,7 +16,7 @@
 //! use glidefish::vehicle::builtin;
 //!
 //! // The miniature glider of Chapter 5 (Table 5.1), built in.
-//! let vehicle = builtin::load("miniature-glider").unwrap().unwrap();
+//! let vehicle = builtin::load("miniature-glider").unwrap();
 //! let model = Model::new(&vehicle);
 //!
 //! // Its steady spiral at m0 = 30 g, r_p1 = 0.5 cm, tail 45° (Table 5.2), with diagnostics.

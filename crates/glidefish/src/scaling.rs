@@ -520,7 +520,7 @@ mod tests {
 
     #[test]
     fn force_balance_roundtrip() {
-        let v = builtin::load("miniature-glider").unwrap().unwrap();
+        let v = builtin::load("miniature-glider").unwrap();
         let model = Model::new(&v);
         let g = glide::solve(&model, 0.03, 0.005, &NewtonOptions::default()).unwrap();
         let fb = glide_from_force_balance(&model, 0.03, g.glide_angle).unwrap();
@@ -537,7 +537,7 @@ mod tests {
     /// and m_w·r_w3 are the model's own.
     #[test]
     fn a_computed_glide_reads_back_as_the_model() {
-        let v = builtin::load("miniature-glider").unwrap().unwrap();
+        let v = builtin::load("miniature-glider").unwrap();
         let model = Model::new(&v);
         let (rho, area) = (v.environment.rho, 0.02);
         let g = glide::solve(&model, 0.03, 0.005, &NewtonOptions::default()).unwrap();

@@ -11,7 +11,7 @@ use glidefish::vehicle::builtin;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn setup() -> (Model, Controls, spiral::Spiral) {
-    let m = Model::new(&builtin::load("miniature-glider").unwrap().unwrap());
+    let m = Model::new(&builtin::load("miniature-glider").unwrap());
     let u = Controls::new(0.030, 0.005, 45.0 * DEG);
     let s = spiral::solve(&m, u, None, &NewtonOptions::default()).unwrap();
     (m, u, s)

@@ -7,7 +7,7 @@ use glidefish::vehicle::builtin;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn model() -> Model {
-    Model::new(&builtin::load("miniature-glider").unwrap().unwrap())
+    Model::new(&builtin::load("miniature-glider").unwrap())
 }
 
 #[test]

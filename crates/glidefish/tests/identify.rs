@@ -12,7 +12,7 @@ use glidefish::vehicle::{builtin, parse_vehicle, Provenance, Vehicle};
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn vehicle() -> Vehicle {
-    builtin::load("miniature-glider").unwrap().unwrap()
+    builtin::load("miniature-glider").unwrap()
 }
 
 /// Table 5.2 as observations of θ, φ, ω3, V, α, β (not V_vertical, R: the dissertation

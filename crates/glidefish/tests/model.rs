@@ -7,7 +7,7 @@ use glidefish::vehicle::builtin;
 use glidefish::Vehicle;
 
 fn miniature() -> Vehicle {
-    builtin::load("miniature-glider").expect("built-in exists").expect("built-in parses")
+    builtin::load("miniature-glider").expect("the built-in vehicle parses")
 }
 
 /// A small deterministic generator (xorshift64*), so the tests need no RNG crate.

@@ -15,7 +15,7 @@ use glidefish::vehicle::builtin;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn model() -> Model {
-    Model::new(&builtin::load("miniature-glider").unwrap().unwrap())
+    Model::new(&builtin::load("miniature-glider").unwrap())
 }
 
 /// Table 5.2 (built into the library), one vector per row in the file's column order.

@@ -462,7 +462,7 @@ Kq3       = "-600 g*s/rad"
 
 #[test]
 fn dimensional_form_matches_dimensionless_builtin() {
-    let builtin = builtin::load("miniature-glider").unwrap().unwrap();
+    let builtin = builtin::load("miniature-glider").unwrap();
     let doc = parse_vehicle_document(&dimensional_miniature(), "dimensional.toml").unwrap();
     assert_eq!(doc.hydro_form, HydroForm::Dimensional);
     let (a, b) = (&doc.vehicle.hydro, &builtin.hydro);
@@ -548,7 +548,7 @@ fn dimensionless_numbers_may_be_plain_toml_numbers() {
 fn every_builtin_lists_every_parameter_once_in_file_order() {
     for name in builtin::names() {
         let src = builtin::source(name).unwrap();
-        let v = builtin::load(name).unwrap().unwrap();
+        let v = builtin::load(name).unwrap();
         let mut last = 0;
         for f in &v.fields {
             // File order: each field's key appears after the previous one.

@@ -221,9 +221,7 @@ fn check_reference_dir(dir: &Path) -> CliResult<PathBuf> {
 }
 
 fn builtin_vehicle(name: &str) -> CliResult<Vehicle> {
-    builtin::load(name)
-        .ok_or_else(|| CliError::failed(format!("built-in vehicle {name} is missing")))?
-        .map_err(|e| CliError::failed(format!("built-in vehicle {name}: {e}")))
+    builtin::load(name).map_err(|e| CliError::failed(format!("built-in vehicle {name}: {e}")))
 }
 
 /// The characteristic area S of a vehicle written in the dimensionless form.

@@ -64,9 +64,8 @@ fn list() -> CliResult<String> {
     let mut rows = Vec::new();
     for name in builtin::names() {
         let description = match builtin::load(name) {
-            Some(Ok(v)) => v.description,
-            Some(Err(e)) => format!("(does not parse: {e})"),
-            None => String::new(),
+            Ok(v) => v.description,
+            Err(e) => format!("(does not parse: {e})"),
         };
         rows.push(vec![name.to_string(), description]);
     }

@@ -285,7 +285,7 @@ mod tests {
 
     #[test]
     fn trajectory_round_trips_bit_for_bit_with_the_csv_columns() {
-        let v = glidefish::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let v = glidefish::vehicle::builtin::load("miniature-glider").unwrap();
         let init = InitialState::dissertation_spiral_start();
         let sched = ControlSchedule::constant(Controls { m0: 0.030, r_p1: 0.005, tail: 45f64.to_radians() });
         let config = SimConfig { duration: 20.0, ..SimConfig::default() };

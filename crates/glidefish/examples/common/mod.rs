@@ -21,7 +21,7 @@ pub struct BasinBench {
 
 impl BasinBench {
     pub fn new() -> Self {
-        let v = builtin::load("miniature-glider").unwrap().unwrap();
+        let v = builtin::load("miniature-glider").unwrap();
         let model = Model::new(&v);
         let controls = Controls::new(0.030, 0.005, 45f64.to_radians());
         let sp = spiral::solve(&model, controls, None, &NewtonOptions::default()).expect("the Fig 5.1 spiral");

@@ -252,7 +252,7 @@ mod tests {
 
     #[test]
     fn labels_list_every_key_in_serialization_order() {
-        let v = builtin::load("miniature-glider").unwrap().unwrap();
+        let v = builtin::load("miniature-glider").unwrap();
         let model = Model::new(&v);
         let opts = NewtonOptions::default();
         let s = spiral::solve(&model, Controls::new(0.03, 0.005, 45f64.to_radians()), None, &opts).unwrap();

@@ -223,7 +223,7 @@ mod tests {
 
     #[test]
     fn grids_check_ranges_and_size_and_keep_snake_order() {
-        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap();
         let opts = NewtonOptions::default();
         let tail = [30f64.to_radians(), 45f64.to_radians()];
         let rows = spiral_grid(&v, &[0.02, 0.03], &[0.005], &tail, &opts).unwrap();
@@ -249,7 +249,7 @@ mod tests {
     /// The parallel sweep is the sequential sweep chain by chain, whatever the thread count.
     #[test]
     fn parallel_sweeps_are_the_sequential_sweep_per_chain() {
-        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap();
         let model = Model::new(&v);
         let opts = NewtonOptions::default();
         let n = CHAIN + 300;

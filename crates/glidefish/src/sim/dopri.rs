@@ -508,7 +508,7 @@ mod tests {
     /// The AVX2 copy of the step and the baseline copy compute the same bits.
     #[test]
     fn avx2_and_baseline_steps_agree_bit_for_bit() {
-        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap();
         let model = crate::dynamics::Model::new(&v);
         let u = crate::dynamics::Controls::new(0.030, 0.005, 45f64.to_radians());
         let f = |_t: f64, y: &SVector<f64, 13>| model.field(y, &u);
@@ -531,7 +531,7 @@ mod tests {
     /// A projection inside the step gives what the same projection after the step gives.
     #[test]
     fn step_projected_equals_step_then_project() {
-        let v = crate::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap();
         let model = crate::dynamics::Model::new(&v);
         let u = crate::dynamics::Controls::new(0.030, 0.005, 45f64.to_radians());
         let f = |_t: f64, y: &SVector<f64, 13>| model.field(y, &u);

@@ -7,10 +7,11 @@
 //! | `grace` | gliding robotic fish "Grace" (Table 7.1) |
 //!
 //! ```
-//! let v = glidefish::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+//! let v = glidefish::vehicle::builtin::load("miniature-glider").unwrap();
 //! assert_eq!(v.mass.m[0], 3.88);
 //! ```
 
+use super::file::Location;
 use super::{parse_vehicle, Vehicle, VehicleError};
 
 /// (name, file text), in the order `glidefish vehicle list` shows them.
@@ -43,9 +44,15 @@ pub fn origin(name: &str) -> String {
     format!("builtin:{name}")
 }
 
-/// Parse a built-in vehicle (`None` if there is no built-in of that name).
-pub fn load(name: &str) -> Option<Result<Vehicle, VehicleError>> {
-    source(name).map(|s| parse_vehicle(s, &origin(name)))
+/// Parse a built-in vehicle; [`VehicleError::UnknownBuiltin`] (listing the built-ins) if there
+/// is none of that name.
+pub fn load(name: &str) -> Result<Vehicle, VehicleError> {
+    let s = source(name).ok_or_else(|| VehicleError::UnknownBuiltin {
+        at: Location { origin: origin(name), line: None },
+        name: name.to_string(),
+        known: names().to_vec(),
+    })?;
+    parse_vehicle(s, &origin(name))
 }
 
 #[cfg(test)]
@@ -56,7 +63,7 @@ mod tests {
     #[test]
     fn every_builtin_parses() {
         for name in names() {
-            let v = load(name).unwrap().unwrap_or_else(|e| panic!("{e}"));
+            let v = load(name).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(&v.name, name, "file name and [vehicle] name agree");
             assert!(!v.description.is_empty());
             // Every value in a built-in file states where it comes from.
@@ -65,12 +72,13 @@ mod tests {
                 assert!(!f.note.is_empty(), "{name}: {} has no note", f.path);
             }
         }
-        assert!(load("no-such-vehicle").is_none());
+        let e = load("no-such-vehicle").unwrap_err();
+        assert_eq!(e.to_string(), "no built-in vehicle `no-such-vehicle`; built-in vehicles: miniature-glider, miniature-glider-small-wings, grace");
     }
 
     #[test]
     fn miniature_glider_numbers() {
-        let v = load("miniature-glider").unwrap().unwrap();
+        let v = load("miniature-glider").unwrap();
         // K_D0 = ½·1000·0.012·0.45275 = 2.7165 kg/m.
         assert!((v.hydro.k_d0 - 2.7165).abs() < 1e-12);
         assert!((v.hydro.k_l_alpha - 0.5 * 1000.0 * 0.012 * 19.5777).abs() < 1e-12);
@@ -83,7 +91,7 @@ mod tests {
 
     #[test]
     fn grace_numbers() {
-        let v = load("grace").unwrap().unwrap();
+        let v = load("grace").unwrap();
         assert_eq!(v.mass.m, [8.0, 19.8, 10.8]);
         assert!((v.hydro.k_s_beta - 0.5 * 1000.0 * 0.019 * -2.0).abs() < 1e-12);
         assert!((v.actuators.tail.time_constant - 0.01).abs() < 1e-15);

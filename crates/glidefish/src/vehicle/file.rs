@@ -166,6 +166,9 @@ impl fmt::Display for Location {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum VehicleError {
+    /// No built-in vehicle has this name.
+    #[error("no built-in vehicle `{name}`; built-in vehicles: {}", known.join(", "))]
+    UnknownBuiltin { at: Location, name: String, known: Vec<&'static str> },
     /// The text is not TOML.
     #[error("{at}: TOML syntax error: {message}")]
     Syntax { at: Location, message: String },
@@ -257,6 +260,7 @@ impl VehicleError {
     pub fn location(&self) -> &Location {
         match self {
             VehicleError::Syntax { at, .. }
+            | VehicleError::UnknownBuiltin { at, .. }
             | VehicleError::Empty { at }
             | VehicleError::UnknownField { at, .. }
             | VehicleError::MissingField { at, .. }
@@ -278,7 +282,7 @@ impl VehicleError {
     /// The dotted field path the error is about, if it is about one.
     pub fn path(&self) -> Option<&str> {
         match self {
-            VehicleError::Syntax { .. } | VehicleError::Empty { .. } => None,
+            VehicleError::Syntax { .. } | VehicleError::Empty { .. } | VehicleError::UnknownBuiltin { .. } => None,
             VehicleError::UnknownField { path, .. }
             | VehicleError::MissingField { path, .. }
             | VehicleError::WrongType { path, .. }
