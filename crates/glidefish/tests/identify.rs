@@ -4,9 +4,10 @@
 use glidefish::dynamics::{Controls, Model};
 use glidefish::equilibrium::{spiral, NewtonOptions};
 use glidefish::identify::{
-    fit, printed_rounding, update_vehicle_source, FieldUpdate, FitOptions, IdentifyError, Measurement,
+    fit, printed_rounding, FitOptions, IdentifyError, Measurement,
     MotionKind, Observation, Output, Parameter, Problem,
 };
+use glidefish::vehicle::writer::{update_vehicle_source, FieldUpdate};
 use glidefish::vehicle::{builtin, parse_vehicle, Provenance, Vehicle};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;

@@ -23,7 +23,9 @@ use glidefish::Vehicle;
 use super::args::quantity;
 use glidefish::datafile::DataFile as Csv;
 use glidefish::reference::{self, Table as RefTable};
-use super::identify::{self, DataSpec, Summary};
+use super::identify::{self, Summary};
+use glidefish::identify::file::DataSpec;
+use glidefish::identify::request::{identify as run_identify, Request as IdentifyRequest};
 use crate::error::{CliError, CliResult};
 use crate::render::record::Format;
 use crate::render::write_atomic;
@@ -252,8 +254,8 @@ fn identification(csv: &Csv, vehicle: &Vehicle, vehicle_arg: &str, fit: &[&str],
         command.push_str(&format!(" --zcg-mass {}kg", glidefish::units::format_number(m)));
     }
     let spec = DataSpec { select: select.map(|(c, v)| vec![(c.to_string(), v.to_string())]).unwrap_or_default(), ..Default::default() };
-    let fit: Vec<String> = fit.iter().map(|f| f.to_string()).collect();
-    let outcome = identify::identify(identify::Request { vehicle, data: csv, fit: &fit, spec, zcg_mass, options: Default::default() })
+    let fit = fit.iter().map(|f| identify::parse_fit(f, vehicle)).collect::<CliResult<Vec<_>>>()?;
+    let outcome = run_identify(&IdentifyRequest { vehicle, data: csv, fit, spec, zcg_mass, options: Default::default() })
         .map_err(|e| CliError::failed(format!("{command}: {e}")))?;
     Ok(identify::summary(&outcome, &command))
 }
@@ -556,7 +558,7 @@ fn render_table_json(t: &Table) -> String {
     }
     s.push_str(&parts.join(", "));
     s.push_str("}, \"identification\": [");
-    s.push_str(&t.identification.iter().map(|i| i.json.to_string()).collect::<Vec<_>>().join(", "));
+    s.push_str(&t.identification.iter().map(|i| serde_json::to_string(&i.json).unwrap_or_default()).collect::<Vec<_>>().join(", "));
     s.push_str("], \"failures\": [");
     s.push_str(&t.failures.iter().map(|f| key(f)).collect::<Vec<_>>().join(", "));
     s.push_str("]}");

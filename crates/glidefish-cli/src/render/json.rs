@@ -22,11 +22,19 @@ pub enum Layout {
     Sections,
     /// As `Records`, and the top-level object one key per line, indented by two spaces.
     Pretty,
+    /// serde_json's pretty printer: every object and array broken, one element per line,
+    /// indented by two spaces per level (`identify`'s report, as it has always been printed).
+    PrettyNested,
 }
 
 /// `value` as JSON in `layout`, without a trailing newline.
 pub fn to_string<T: Serialize + ?Sized>(value: &T, layout: Layout) -> String {
     let mut out = Vec::with_capacity(256);
+    if layout == Layout::PrettyNested {
+        let mut ser = serde_json::Serializer::pretty(&mut out);
+        value.serialize(&mut ser).expect("a result type serializes to JSON");
+        return String::from_utf8(out).expect("serde_json writes UTF-8");
+    }
     let mut ser = serde_json::Serializer::with_formatter(&mut out, GlideFormatter::new(layout));
     // Serializing our own result types into memory cannot fail: they have string keys only.
     value.serialize(&mut ser).expect("a result type serializes to JSON");
@@ -196,6 +204,12 @@ mod tests {
     fn pretty_layout_breaks_the_top_object() {
         let v = json!({"P": [[1.0, 2.5]], "mode": "control"});
         assert_eq!(to_string(&v, Layout::Pretty), "{\n  \"P\": [[1.0, 2.5]],\n  \"mode\": \"control\"\n}");
+    }
+
+    #[test]
+    fn pretty_nested_layout_breaks_everything() {
+        let v = json!({"a": [[1.0], []], "b": {"c": f64::NAN}});
+        assert_eq!(to_string(&v, Layout::PrettyNested), "{\n  \"a\": [\n    [\n      1.0\n    ],\n    []\n  ],\n  \"b\": {\n    \"c\": null\n  }\n}");
     }
 
     #[test]

@@ -334,7 +334,7 @@ pub fn parse_vehicle_document(source: &str, origin: &str) -> Result<VehicleDocum
 /// (`"mass.mw_rw3"`, `"actuators.tail.max"`): the value exactly as written — a quoted string,
 /// a number, or an inline table `{ value = ..., ... }`. `None` if the text is not TOML or has
 /// no such field. For editing a vehicle file in place, keeping its comments and order
-/// (`glidefish::identify::update_vehicle_source`).
+/// (`glidefish::vehicle::writer::update_vehicle_source`).
 ///
 /// ```
 /// let src = "[mass]\nmw_rw3 = { value = \"0.006 kg*m\" } # bottom-heavy\n";

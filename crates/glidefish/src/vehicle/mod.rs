@@ -8,6 +8,7 @@
 
 pub mod builtin;
 pub mod file;
+pub mod writer;
 
 pub use file::{parse_vehicle, FieldInfo, Provenance, VehicleError};
 

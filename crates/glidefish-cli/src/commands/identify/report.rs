@@ -8,11 +8,12 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use glidefish::identify::request::Identification as Outcome;
 use glidefish::identify::{Convergence, MotionKind, Output};
 use glidefish::units::{format_number, Dimension};
-use serde_json::{json, Value};
+use serde::Serialize;
 
-use super::Outcome;
+use crate::render::json::{self, Layout};
 use crate::render::record::Format;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -73,14 +74,6 @@ fn sig3(x: f64) -> String {
     }
 }
 
-fn num(x: f64) -> Value {
-    if x.is_finite() {
-        json!(x)
-    } else {
-        Value::Null
-    }
-}
-
 fn unit_or_dash(u: &str) -> &str {
     if u.is_empty() {
         "-"
@@ -92,7 +85,7 @@ fn unit_or_dash(u: &str) -> &str {
 pub fn render(o: &Outcome, f: Format, written: Option<&Path>) -> String {
     match f {
         Format::Table => table(o, written),
-        Format::Json => serde_json::to_string_pretty(&to_json(o, written)).unwrap_or_default() + "\n",
+        Format::Json => json::to_string(&to_json(o, written), Layout::PrettyNested) + "\n",
         Format::Csv => csv(o, written),
     }
 }
@@ -139,7 +132,7 @@ fn table(o: &Outcome, written: Option<&Path>) -> String {
     } else {
         format!("{} of {} rows", ds.observations.len(), ds.total_rows)
     };
-    let _ = writeln!(s, "identify: {} {kind} from {} ({rows}), vehicle {}", ds.observations.len(), o.data_path.display(), o.vehicle_name);
+    let _ = writeln!(s, "identify: {} {kind} from {} ({rows}), vehicle {}", ds.observations.len(), o.origin, o.vehicle_name);
     let cols: Vec<&str> = ds.fitted.iter().map(|(_, c)| c.as_str()).collect();
     let _ = writeln!(s, "fitted outputs: {} ({} residuals)", cols.join(", "), fit.residuals.len());
     if ds.sigma_sources.iter().all(|x| x.ends_with("half a unit of each cell's last printed digit")) {
@@ -288,67 +281,132 @@ fn residual_rows(o: &Outcome) -> Vec<(usize, String, [f64; 4], Option<f64>, Outp
         .collect()
 }
 
-fn to_json(o: &Outcome, written: Option<&Path>) -> Value {
+// The JSON report. Keys in alphabetical order (the order the report has always had);
+// non-finite numbers are null.
+
+#[derive(Serialize)]
+struct ParameterJson<'a> {
+    description: &'a str,
+    name: &'a str,
+    standard_error: f64,
+    standard_error_unscaled: f64,
+    start: f64,
+    unit: &'a str,
+    value: f64,
+    vehicle_value: f64,
+}
+
+#[derive(Serialize)]
+struct ResidualJson {
+    label: String,
+    line: usize,
+    m0_kg: f64,
+    normalised: f64,
+    observed: f64,
+    output: String,
+    predicted: f64,
+    r_p1_m: f64,
+    residual: f64,
+    sigma: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tail_deg: Option<f64>,
+    unit: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    z_cg_m: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct ReportJson<'a> {
+    accepted_steps: usize,
+    chi_square: f64,
+    condition: f64,
+    convergence: &'static str,
+    convergence_reason: String,
+    correlation: &'a [Vec<f64>],
+    data: &'a str,
+    degrees_of_freedom: usize,
+    equilibrium_solves: usize,
+    fitted_columns: Vec<&'a str>,
+    fitted_outputs: Vec<String>,
+    initial_chi_square: f64,
+    iterations: usize,
+    kind: &'static str,
+    not_fitted_columns: &'a [String],
+    parameters: Vec<ParameterJson<'a>>,
+    reduced_chi_square: f64,
+    residuals: Vec<ResidualJson>,
+    rows: usize,
+    rows_in_file: usize,
+    sigma: &'a [String],
+    vehicle: &'a str,
+    written_vehicle: Option<String>,
+    /// Only for files with a z_cg column.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    zcg_mass_kg: Option<Option<f64>>,
+}
+
+fn to_json<'a>(o: &'a Outcome, written: Option<&Path>) -> ReportJson<'a> {
     let fit = &o.fit;
     let ds = &o.dataset;
-    let parameters: Vec<Value> = fit
+    let parameters = fit
         .parameters
         .iter()
         .zip(&o.vehicle_values)
-        .map(|(p, v)| {
-            json!({
-                "name": p.name, "unit": p.unit, "description": p.description,
-                "vehicle_value": num(*v), "start": num(p.initial), "value": num(p.value),
-                "standard_error": num(p.standard_error), "standard_error_unscaled": num(p.standard_error_unscaled),
-            })
+        .map(|(p, v)| ParameterJson {
+            description: p.description,
+            name: &p.name,
+            standard_error: p.standard_error,
+            standard_error_unscaled: p.standard_error_unscaled,
+            start: p.initial,
+            unit: p.unit,
+            value: p.value,
+            vehicle_value: *v,
         })
         .collect();
-    let residuals: Vec<Value> = residual_rows(o)
+    let residuals = residual_rows(o)
         .into_iter()
-        .map(|(line, label, u, z, out, obs, pred, res, sigma, norm)| {
-            let mut r = json!({
-                "line": line, "label": label, "m0_kg": u[0], "r_p1_m": u[1],
-                "output": output_key(out), "unit": display_unit(out).2,
-                "observed": num(obs), "predicted": num(pred), "residual": num(res), "sigma": num(sigma), "normalised": num(norm),
-            });
-            if ds.kind == MotionKind::Spiral {
-                r["tail_deg"] = json!(u[2]);
-            }
-            if let Some(z) = z {
-                r["z_cg_m"] = json!(z);
-            }
-            r
+        .map(|(line, label, u, z, out, obs, pred, res, sigma, norm)| ResidualJson {
+            label,
+            line,
+            m0_kg: u[0],
+            normalised: norm,
+            observed: obs,
+            output: output_key(out),
+            predicted: pred,
+            r_p1_m: u[1],
+            residual: res,
+            sigma,
+            tail_deg: (ds.kind == MotionKind::Spiral).then_some(u[2]),
+            unit: display_unit(out).2,
+            z_cg_m: z,
         })
         .collect();
-    let mut v = json!({
-        "data": o.data_path.display().to_string(),
-        "vehicle": o.vehicle_name,
-        "kind": ds.kind.as_str(),
-        "rows": ds.observations.len(),
-        "rows_in_file": ds.total_rows,
-        "fitted_outputs": ds.fitted.iter().map(|(o, _)| output_key(*o)).collect::<Vec<_>>(),
-        "fitted_columns": ds.fitted.iter().map(|(_, c)| c.clone()).collect::<Vec<_>>(),
-        "not_fitted_columns": ds.not_fitted,
-        "sigma": ds.sigma_sources,
-        "parameters": parameters,
-        "correlation": fit.correlation,
-        "condition": num(fit.condition),
-        "chi_square": num(fit.chi_square),
-        "initial_chi_square": num(fit.initial_chi_square),
-        "degrees_of_freedom": fit.degrees_of_freedom,
-        "reduced_chi_square": num(fit.reduced_chi_square),
-        "iterations": fit.iterations,
-        "accepted_steps": fit.accepted_steps,
-        "equilibrium_solves": fit.equilibrium_solves,
-        "convergence": convergence_code(fit.convergence),
-        "convergence_reason": fit.convergence.to_string(),
-        "residuals": residuals,
-        "written_vehicle": written.map(|p| p.display().to_string()),
-    });
-    if ds.has_zcg {
-        v["zcg_mass_kg"] = json!(fit.zcg_mass);
+    ReportJson {
+        accepted_steps: fit.accepted_steps,
+        chi_square: fit.chi_square,
+        condition: fit.condition,
+        convergence: convergence_code(fit.convergence),
+        convergence_reason: fit.convergence.to_string(),
+        correlation: &fit.correlation,
+        data: &o.origin,
+        degrees_of_freedom: fit.degrees_of_freedom,
+        equilibrium_solves: fit.equilibrium_solves,
+        fitted_columns: ds.fitted.iter().map(|(_, c)| c.as_str()).collect(),
+        fitted_outputs: ds.fitted.iter().map(|(o, _)| output_key(*o)).collect(),
+        initial_chi_square: fit.initial_chi_square,
+        iterations: fit.iterations,
+        kind: ds.kind.as_str(),
+        not_fitted_columns: &ds.not_fitted,
+        parameters,
+        reduced_chi_square: fit.reduced_chi_square,
+        residuals,
+        rows: ds.observations.len(),
+        rows_in_file: ds.total_rows,
+        sigma: &ds.sigma_sources,
+        vehicle: &o.vehicle_name,
+        written_vehicle: written.map(|p| p.display().to_string()),
+        zcg_mass_kg: ds.has_zcg.then_some(fit.zcg_mass),
     }
-    v
 }
 
 fn csv_text(t: &str) -> String {
@@ -428,7 +486,34 @@ fn csv(o: &Outcome, written: Option<&Path>) -> String {
 #[derive(Debug, Clone)]
 pub struct Summary {
     pub lines: Vec<String>,
-    pub json: Value,
+    pub json: SummaryJson,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SummaryParameterJson {
+    name: String,
+    standard_error: f64,
+    standard_error_unscaled: f64,
+    unit: &'static str,
+    value: f64,
+    vehicle_value: f64,
+}
+
+/// The summary as JSON: keys in alphabetical order, the largest residual of each output as
+/// `max_abs_residual_<output key>`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SummaryJson {
+    command: String,
+    convergence: &'static str,
+    degrees_of_freedom: usize,
+    fitted_outputs: Vec<String>,
+    iterations: usize,
+    max_abs_normalised_residual: f64,
+    #[serde(flatten)]
+    max_abs_residual: std::collections::BTreeMap<String, f64>,
+    parameters: Vec<SummaryParameterJson>,
+    reduced_chi_square: f64,
+    rows: usize,
 }
 
 pub fn summary(o: &Outcome, command: &str) -> Summary {
@@ -456,17 +541,21 @@ pub fn summary(o: &Outcome, command: &str) -> Summary {
             o.vehicle_name,
             format_number(*v),
         ));
-        params.push(json!({
-            "name": p.name, "unit": p.unit, "vehicle_value": num(*v), "value": num(p.value),
-            "standard_error": num(p.standard_error), "standard_error_unscaled": num(p.standard_error_unscaled),
-        }));
+        params.push(SummaryParameterJson {
+            name: p.name.clone(),
+            standard_error: p.standard_error,
+            standard_error_unscaled: p.standard_error_unscaled,
+            unit: p.unit,
+            value: p.value,
+            vehicle_value: *v,
+        });
     }
-    let mut worst = serde_json::Map::new();
+    let mut worst = std::collections::BTreeMap::new();
     let mut parts = Vec::new();
     for (out, _) in &ds.fitted {
         let (f, _, unit) = display_unit(*out);
         let m = fit.residuals.iter().filter(|r| r.output == *out).map(|r| (r.normalised * r.sigma * f).abs()).fold(0.0, f64::max);
-        worst.insert(format!("max_abs_residual_{}", output_key(*out)), num(m));
+        worst.insert(format!("max_abs_residual_{}", output_key(*out)), m);
         parts.push(format!("{} {} {unit}", out.name(), sig3(m)));
     }
     let max_norm = fit.residuals.iter().map(|r| r.normalised.abs()).fold(0.0, f64::max);
@@ -483,19 +572,17 @@ pub fn summary(o: &Outcome, command: &str) -> Summary {
         fit.iterations,
         fit.equilibrium_solves
     ));
-    let mut json = json!({
-        "command": command,
-        "rows": ds.observations.len(),
-        "fitted_outputs": ds.fitted.iter().map(|(o, _)| output_key(*o)).collect::<Vec<_>>(),
-        "parameters": params,
-        "reduced_chi_square": num(fit.reduced_chi_square),
-        "degrees_of_freedom": fit.degrees_of_freedom,
-        "max_abs_normalised_residual": num(max_norm),
-        "convergence": convergence_code(fit.convergence),
-        "iterations": fit.iterations,
-    });
-    if let Value::Object(ref mut m) = json {
-        m.extend(worst);
-    }
+    let json = SummaryJson {
+        command: command.to_string(),
+        convergence: convergence_code(fit.convergence),
+        degrees_of_freedom: fit.degrees_of_freedom,
+        fitted_outputs: ds.fitted.iter().map(|(o, _)| output_key(*o)).collect(),
+        iterations: fit.iterations,
+        max_abs_normalised_residual: max_norm,
+        max_abs_residual: worst,
+        parameters: params,
+        reduced_chi_square: fit.reduced_chi_square,
+        rows: ds.observations.len(),
+    };
     Summary { lines, json }
 }

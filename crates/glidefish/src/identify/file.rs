@@ -1,28 +1,32 @@
-//! Observation files of `glidefish identify`: which columns mean what, and the rows as
-//! [`Observation`]s (SI units, angles in rad).
+//! Observation files: which columns of a data file ([`crate::datafile`]) mean what, and the
+//! rows as [`Observation`]s (SI units, angles in rad).
 //!
 //! A column is named `QUANTITY_UNIT`, the unit written with `_` for `/` (`m0_g`, `r_p1_cm`,
 //! `theta_deg`, `w3_rad_s`, `V_m_s`), exactly as the dissertation's tables in
-//! `crates/glidefish/data/dissertation/` are (Table 5.2: `m0_g, r_p1_cm, delta_deg, theta_deg, phi_deg,
+//! [`crate::reference`] are (Table 5.2: `m0_g, r_p1_cm, delta_deg, theta_deg, phi_deg,
 //! w3_rad_s, V_m_s, alpha_deg, beta_deg, V_vertical_m_s, R_m`; Table 4.1: `wings, z_cg_cm,
 //! r_p1_cm, m0_g, V_m_s, alpha_deg, theta_g_deg`). A file with a tail-angle column holds
 //! steady spirals, one without holds steady glides. `sigma_COLUMN` gives a cell's standard
 //! deviation in the column's unit; otherwise it is half a unit of the cell's last printed digit
 //! ([`printed_rounding`]). Text columns: `wings`, `label`, and any `note…`.
+//!
+//! ```
+//! use glidefish::identify::file::{observations, DataSpec};
+//! let data = glidefish::reference::TABLE_5_2.data().unwrap();
+//! let ds = observations(&data, &DataSpec::default()).unwrap();
+//! assert_eq!(ds.observations.len(), 17);
+//! assert_eq!(ds.not_fitted, ["V_vertical_m_s", "R_m"]);
+//! ```
 
 use std::collections::BTreeSet;
 
-use clap::ValueEnum;
-use glidefish::dynamics::Controls;
-use glidefish::identify::{printed_rounding, Measurement, MotionKind, Observation, Output};
-use glidefish::units::{parse_quantity, Dimension};
-
-use super::super::args::quantity;
-use glidefish::datafile::{parse_number, DataFile as DataCsv, Row};
-use crate::error::{CliError, CliResult};
+use super::{printed_rounding, Measurement, MotionKind, Observation, Output};
+use crate::datafile::{parse_number, DataFile, DataFileError, Row};
+use crate::dynamics::Controls;
+use crate::units::{format_number, parse_quantity, Dimension, UnitError};
 
 /// What a data file's `V_vertical_*` and `R_*` columns mean.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Vertical {
     /// The physical vertical speed k·v (with the sideslip component v2) and its radius.
     #[default]
@@ -32,54 +36,92 @@ pub enum Vertical {
 }
 
 /// How to read a data file.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct DataSpec {
     /// Column quantities to fit (`theta`, `V`, `theta_g`, ...); empty: every state column
     /// present (θ, φ, ω3, V, α, β, θ_g), not the derived V_vertical and R.
     pub outputs: Vec<String>,
-    /// σ for every cell of an output, SI: (`theta`, 0.1°).
+    /// σ for every cell of an output, SI: (`theta`, 0.1°); see [`sigma_rule`].
     pub sigma: Vec<(String, f64)>,
     /// Keep only rows whose text column equals a value: (`wings`, `large`).
     pub select: Vec<(String, String)>,
     pub vertical: Vertical,
 }
 
-impl DataSpec {
-    /// Parse `--sigma NAME=VALUE` flags (VALUE with the output's unit).
-    pub fn parse_sigma(flags: &[String]) -> CliResult<Vec<(String, f64)>> {
-        flags
-            .iter()
-            .map(|f| {
-                let (name, value) = f
-                    .split_once('=')
-                    .ok_or_else(|| CliError::bad(format!("--sigma: \"{f}\" is not OUTPUT=VALUE (e.g. theta=0.1deg, V=0.002m/s)")))?;
-                let name = name.trim();
-                let q = quantity_of(name).ok_or_else(|| {
-                    CliError::bad(format!("--sigma: unknown output \"{name}\" (outputs: {})", output_names().join(", ")))
-                })?;
-                let Role::Output(_) = q.role else {
-                    return Err(CliError::bad(format!("--sigma: {name} is a control, not a fitted output (outputs: {})", output_names().join(", "))));
-                };
-                let v = quantity(&format!("--sigma {name}"), value, q.dim)?;
-                if !(v > 0.0) {
-                    return Err(CliError::bad(format!("--sigma {name}: must be positive (got {value})")));
-                }
-                Ok((name.to_string(), v))
-            })
-            .collect()
-    }
+/// What is wrong with an observation file or with how it is to be read. Messages name the
+/// file (and line), the column and what is allowed; the request fields are named as the
+/// command-line options that set them (`--outputs`, `--sigma`, `--select`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ObservationFileError {
+    #[error(transparent)]
+    Data(#[from] DataFileError),
+    #[error("{origin}: column \"{column}\" needs its unit, e.g. {column}_{example}")]
+    NeedsUnit { origin: String, column: String, example: &'static str },
+    #[error("{origin}: column \"{column}\": the unit \"{unit}\" is wrong for {quantity}: {source}")]
+    WrongUnit { origin: String, column: String, unit: String, quantity: &'static str, source: UnitError },
+    #[error("{origin}: columns \"{first}\" and \"{second}\" give the same quantity")]
+    SameQuantity { origin: String, first: String, second: String },
+    #[error("{origin}: unknown column \"{column}\"; accepted columns: {}", accepted_columns())]
+    UnknownColumn { origin: String, column: String },
+    #[error("{origin}: column \"sigma_{column}\" has no column \"{column}\" beside it")]
+    SigmaWithoutColumn { origin: String, column: String },
+    #[error("{origin}: \"sigma_{column}\": {column} is a control, which is taken as exact")]
+    SigmaOfControl { origin: String, column: String },
+    #[error("{origin}: no {quantity} column (e.g. {example}); columns: {}", columns.join(", "))]
+    MissingControl { origin: String, quantity: &'static str, example: &'static str, columns: Vec<String> },
+    #[error("{origin}: no observed outputs; accepted columns: {}", accepted_columns())]
+    NoOutputs { origin: String },
+    #[error("{origin}: column \"{column}\": a steady {} has no {quantity} (a file with a tail-angle column holds spirals, one without holds glides)", kind.as_str())]
+    NotAnOutputOf { origin: String, column: String, kind: MotionKind, quantity: &'static str },
+    #[error("--outputs: {origin} has no column for \"{name}\" (its outputs: {})", present.join(", "))]
+    OutputNotInFile { origin: String, name: String, present: Vec<&'static str> },
+    #[error("--outputs: \"{name}\" is given twice")]
+    OutputTwice { name: String },
+    #[error("--sigma {name}: {name} is not a fitted output of {origin}")]
+    SigmaNotFitted { origin: String, name: String },
+    #[error("--sigma: unknown output \"{name}\" (outputs: {})", output_names().join(", "))]
+    UnknownOutput { name: String },
+    #[error("--sigma: {name} is a control, not a fitted output (outputs: {})", output_names().join(", "))]
+    SigmaOfControlName { name: String },
+    #[error("--sigma {name}: must be positive (got {value})")]
+    SigmaNotPositive { name: String, value: String },
+    #[error("--select: {0}")]
+    SelectColumn(DataFileError),
+    #[error("--select {}: no row of {origin} matches", select.iter().map(|(c, v)| format!("{c}={v}")).collect::<Vec<_>>().join(" "))]
+    NoRowSelected { origin: String, select: Vec<(String, String)> },
+    #[error("{origin}: the rows are of {} vehicles (wings = {}); fit one at a time with --select wings=VALUE and the matching --vehicle", values.len(), values.join(", "))]
+    SeveralVehicles { origin: String, values: Vec<String> },
+    #[error("{at}: tail angle 0 is a straight glide, not a spiral; put glides in a file without a tail-angle column")]
+    ZeroTail { at: String },
+    #[error("{at}: m0 = 0 (neutral buoyancy) has no steady glide or spiral")]
+    ZeroM0 { at: String },
+    #[error("{at}: column {column}: \"{text}\" is not a positive number")]
+    SigmaCell { at: String, column: String, text: String },
+    #[error("{at}: column {column}: cannot tell the rounding of \"{text}\"; give its standard deviation in a column sigma_{column} or with --sigma {quantity}=VALUE")]
+    UnknownRounding { at: String, column: String, text: String, quantity: &'static str },
+    #[error("{at}: no fitted output is given in this row")]
+    NoMeasurement { at: String },
+}
 
-    /// Parse `--select COLUMN=VALUE` flags.
-    pub fn parse_select(flags: &[String]) -> CliResult<Vec<(String, String)>> {
-        flags
-            .iter()
-            .map(|f| {
-                f.split_once('=')
-                    .map(|(a, b)| (a.trim().to_string(), b.trim().to_string()))
-                    .ok_or_else(|| CliError::bad(format!("--select: \"{f}\" is not COLUMN=VALUE (e.g. wings=large)")))
-            })
-            .collect()
+/// The dimension of an output named by its column quantity (`theta`, `V`, `w3`, ...), for
+/// reading a σ with its unit; an error if the name is not an output.
+pub fn output_dimension(name: &str) -> Result<Dimension, ObservationFileError> {
+    let q = quantity_of(name).ok_or_else(|| ObservationFileError::UnknownOutput { name: name.to_string() })?;
+    let Role::Output(_) = q.role else {
+        return Err(ObservationFileError::SigmaOfControlName { name: name.to_string() });
+    };
+    Ok(q.dim)
+}
+
+/// A σ rule (`theta` = 0.1° for every cell of the output), checked: the name is an output and
+/// σ is positive (`written` is the value as the user wrote it, for the message).
+pub fn sigma_rule(name: &str, sigma: f64, written: &str) -> Result<(String, f64), ObservationFileError> {
+    output_dimension(name)?;
+    if !(sigma > 0.0) {
+        return Err(ObservationFileError::SigmaNotPositive { name: name.to_string(), value: written.to_string() });
     }
+    Ok((name.to_string(), sigma))
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,12 +169,12 @@ fn quantity_of(base: &str) -> Option<Quantity> {
     QUANTITIES.iter().copied().find(|q| q.base == base)
 }
 
-fn output_names() -> Vec<&'static str> {
+pub fn output_names() -> Vec<&'static str> {
     QUANTITIES.iter().filter(|q| matches!(q.role, Role::Output(_))).map(|q| q.base).collect()
 }
 
 /// The accepted column forms, for messages.
-fn accepted_columns() -> String {
+pub fn accepted_columns() -> String {
     "m0_g, r_p1_cm, delta_deg (or tail_deg; spirals), z_cg_cm, theta_deg, phi_deg, w3_rad_s, V_m_s, alpha_deg, beta_deg, \
      V_vertical_m_s, R_m, V_vertical_dissertation_m_s, R_dissertation_m, theta_g_deg (any unit of the quantity, `_` for `/`), \
      sigma_<column>, and text columns wings, label, note*"
@@ -151,20 +193,21 @@ struct Column {
 }
 
 /// Split `theta_g_deg` into its quantity and unit factor; `None` if no quantity matches.
-fn recognise(path: &str, name: &str) -> CliResult<Option<(Quantity, f64)>> {
+fn recognise(origin: &str, name: &str) -> Result<Option<(Quantity, f64)>, ObservationFileError> {
     let mut candidates: Vec<Quantity> = QUANTITIES.to_vec();
     candidates.sort_by_key(|q| std::cmp::Reverse(q.base.len()));
     for q in candidates {
         if name == q.base {
-            return Err(CliError::bad(format!(
-                "{path}: column \"{name}\" needs its unit, e.g. {name}_{}",
-                example_unit(q.dim)
-            )));
+            return Err(ObservationFileError::NeedsUnit { origin: origin.to_string(), column: name.to_string(), example: example_unit(q.dim) });
         }
         let Some(unit) = name.strip_prefix(q.base).and_then(|r| r.strip_prefix('_')) else { continue };
         let unit_text = unit.replace('_', "/");
-        let factor = parse_quantity(&format!("1 {unit_text}"), q.dim).map_err(|e| {
-            CliError::bad(format!("{path}: column \"{name}\": the unit \"{unit_text}\" is wrong for {}: {e}", q.base))
+        let factor = parse_quantity(&format!("1 {unit_text}"), q.dim).map_err(|source| ObservationFileError::WrongUnit {
+            origin: origin.to_string(),
+            column: name.to_string(),
+            unit: unit_text.clone(),
+            quantity: q.base,
+            source,
         })?;
         return Ok(Some((q, factor)));
     }
@@ -187,8 +230,10 @@ fn is_text_column(name: &str) -> bool {
 }
 
 /// The rows of a data file as observations, with what was read.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Dataset {
+    /// The file's path or name.
+    pub origin: String,
     pub kind: MotionKind,
     pub observations: Vec<Observation>,
     /// Line number of each observation.
@@ -201,12 +246,13 @@ pub struct Dataset {
     pub sigma_sources: Vec<String>,
     /// Whether rows give z_cg.
     pub has_zcg: bool,
-    /// Rows in the file, before `--select`.
+    /// Rows in the file, before the selection.
     pub total_rows: usize,
 }
 
 /// Read the observations of a data file.
-pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
+pub fn observations(csv: &DataFile, spec: &DataSpec) -> Result<Dataset, ObservationFileError> {
+    use ObservationFileError as E;
     let path = csv.origin.clone();
     // columns
     let mut numeric: Vec<Column> = Vec::new();
@@ -222,30 +268,26 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         match recognise(&path, h)? {
             Some((q, factor)) => {
                 if let Some(other) = numeric.iter().find(|c| c.q.role == q.role) {
-                    return Err(CliError::bad(format!("{path}: columns \"{}\" and \"{h}\" give the same quantity", other.name)));
+                    return Err(E::SameQuantity { origin: path, first: other.name.clone(), second: h.clone() });
                 }
                 numeric.push(Column { index: i, name: h.clone(), q, factor, sigma: None });
             }
-            None => {
-                return Err(CliError::bad(format!(
-                    "{path}: unknown column \"{h}\"; accepted columns: {}",
-                    accepted_columns()
-                )))
-            }
+            None => return Err(E::UnknownColumn { origin: path, column: h.clone() }),
         }
     }
     for (i, target) in sigma_cols {
-        let c = numeric.iter_mut().find(|c| c.name == target).ok_or_else(|| {
-            CliError::bad(format!("{path}: column \"sigma_{target}\" has no column \"{target}\" beside it"))
-        })?;
+        let Some(c) = numeric.iter_mut().find(|c| c.name == target) else {
+            return Err(E::SigmaWithoutColumn { origin: path, column: target });
+        };
         if !matches!(c.q.role, Role::Output(_)) {
-            return Err(CliError::bad(format!("{path}: \"sigma_{target}\": {target} is a control, which is taken as exact")));
+            return Err(E::SigmaOfControl { origin: path, column: target });
         }
         c.sigma = Some(i);
     }
     let find = |r: Role| numeric.iter().find(|c| c.q.role == r).cloned();
-    let m0 = find(Role::M0).ok_or_else(|| CliError::bad(format!("{path}: no m0 column (e.g. m0_g); columns: {}", csv.header.join(", "))))?;
-    let rp1 = find(Role::Rp1).ok_or_else(|| CliError::bad(format!("{path}: no r_p1 column (e.g. r_p1_cm); columns: {}", csv.header.join(", "))))?;
+    let missing = |quantity, example| E::MissingControl { origin: path.clone(), quantity, example, columns: csv.header.clone() };
+    let m0 = find(Role::M0).ok_or_else(|| missing("m0", "m0_g"))?;
+    let rp1 = find(Role::Rp1).ok_or_else(|| missing("r_p1", "r_p1_cm"))?;
     let tail = find(Role::Tail);
     let zcg = find(Role::Zcg);
     let kind = if tail.is_some() { MotionKind::Spiral } else { MotionKind::Glide };
@@ -264,16 +306,11 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         })
         .collect();
     if outputs.is_empty() {
-        return Err(CliError::bad(format!("{path}: no observed outputs; accepted columns: {}", accepted_columns())));
+        return Err(E::NoOutputs { origin: path });
     }
     for (o, c) in &outputs {
         if !o.applies_to(kind) {
-            return Err(CliError::bad(format!(
-                "{path}: column \"{}\": a steady {} has no {} (a file with a tail-angle column holds spirals, one without holds glides)",
-                c.name,
-                kind.as_str(),
-                c.q.base
-            )));
+            return Err(E::NotAnOutputOf { origin: path, column: c.name.clone(), kind, quantity: c.q.base });
         }
     }
     let mut fitted: Vec<(Output, Column)> = Vec::new();
@@ -285,12 +322,12 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
     } else {
         for name in &spec.outputs {
             let name = name.trim();
-            let found = outputs.iter().find(|(_, c)| c.q.base == name).ok_or_else(|| {
-                let present: Vec<&str> = outputs.iter().map(|(_, c)| c.q.base).collect();
-                CliError::bad(format!("--outputs: {path} has no column for \"{name}\" (its outputs: {})", present.join(", ")))
-            })?;
+            let Some(found) = outputs.iter().find(|(_, c)| c.q.base == name) else {
+                let present: Vec<&'static str> = outputs.iter().map(|(_, c)| c.q.base).collect();
+                return Err(E::OutputNotInFile { origin: path, name: name.to_string(), present });
+            };
             if fitted.iter().any(|(o, _)| *o == found.0) {
-                return Err(CliError::bad(format!("--outputs: \"{name}\" is given twice")));
+                return Err(E::OutputTwice { name: name.to_string() });
             }
             fitted.push(found.clone());
         }
@@ -298,7 +335,7 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
     }
     for (name, _) in &spec.sigma {
         if !fitted.iter().any(|(_, c)| c.q.base == name) {
-            return Err(CliError::bad(format!("--sigma {name}: {name} is not a fitted output of {path}")));
+            return Err(E::SigmaNotFitted { origin: path, name: name.clone() });
         }
     }
     let not_fitted: Vec<String> =
@@ -307,7 +344,7 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         .iter()
         .map(|(_, c)| {
             if let Some((_, v)) = spec.sigma.iter().find(|(n, _)| n == c.q.base) {
-                format!("{}: {} {} (--sigma)", c.name, glidefish::units::format_number(*v), c.q.dim.si_unit())
+                format!("{}: {} {} (--sigma)", c.name, format_number(*v), c.q.dim.si_unit())
             } else if let Some(s) = c.sigma {
                 format!("{}: column {}", c.name, csv.header[s])
             } else {
@@ -318,33 +355,23 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
 
     // row selection
     for (col, _) in &spec.select {
-        csv.col(col).map_err(|e| CliError::bad(format!("--select: {e}")))?;
+        csv.col(col).map_err(E::SelectColumn)?;
     }
-    let selected: Vec<&Row> = csv
-        .rows
-        .iter()
-        .filter(|r| spec.select.iter().all(|(col, v)| csv.text(r, col).is_ok_and(|t| t == v)))
-        .collect();
+    let selected: Vec<&Row> =
+        csv.rows.iter().filter(|r| spec.select.iter().all(|(col, v)| csv.text(r, col).is_ok_and(|t| t == v))).collect();
     if selected.is_empty() {
-        let sel: Vec<String> = spec.select.iter().map(|(c, v)| format!("{c}={v}")).collect();
-        return Err(CliError::bad(format!("--select {}: no row of {path} matches", sel.join(" "))));
+        return Err(E::NoRowSelected { origin: path, select: spec.select.clone() });
     }
     if let Ok(w) = csv.col("wings") {
         let values: BTreeSet<&str> = selected.iter().map(|r| r.cells[w].as_str()).collect();
         if values.len() > 1 {
-            return Err(CliError::bad(format!(
-                "{path}: the rows are of {} vehicles (wings = {}); fit one at a time with --select wings=VALUE and the matching --vehicle",
-                values.len(),
-                values.into_iter().collect::<Vec<_>>().join(", ")
-            )));
+            return Err(E::SeveralVehicles { origin: path, values: values.into_iter().map(String::from).collect() });
         }
     }
 
-    let cell = |r: &Row, c: &Column| -> CliResult<f64> {
+    let cell = |r: &Row, c: &Column| -> Result<f64, ObservationFileError> {
         let s = &r.cells[c.index];
-        parse_number(s)
-            .map(|v| v * c.factor)
-            .ok_or_else(|| CliError::bad(format!("{}: column {}: \"{s}\" is not a number", csv.at(r), c.name)))
+        parse_number(s).map(|v| v * c.factor).ok_or_else(|| csv.not_a_number(r, &c.name, s).into())
     };
     let label_col = csv.col("label").ok();
     let mut observations = Vec::new();
@@ -355,13 +382,10 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
             None => 0.0,
         });
         if tail.is_some() && controls.tail == 0.0 {
-            return Err(CliError::bad(format!(
-                "{}: tail angle 0 is a straight glide, not a spiral; put glides in a file without a tail-angle column",
-                csv.at(r)
-            )));
+            return Err(E::ZeroTail { at: csv.at(r) });
         }
         if controls.m0 == 0.0 {
-            return Err(CliError::bad(format!("{}: m0 = 0 (neutral buoyancy) has no steady glide or spiral", csv.at(r))));
+            return Err(E::ZeroM0 { at: csv.at(r) });
         }
         let z_cg = zcg.as_ref().map(|c| cell(r, c)).transpose()?;
         let mut measurements = Vec::new();
@@ -377,32 +401,22 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
                 let s = &r.cells[si];
                 match parse_number(s) {
                     Some(v) if v > 0.0 => v * c.factor,
-                    _ => {
-                        return Err(CliError::bad(format!(
-                            "{}: column {}: \"{s}\" is not a positive number",
-                            csv.at(r),
-                            csv.header[si]
-                        )))
-                    }
+                    _ => return Err(E::SigmaCell { at: csv.at(r), column: csv.header[si].clone(), text: s.clone() }),
                 }
             } else {
-                printed_rounding(text).map(|v| v * c.factor).ok_or_else(|| {
-                    CliError::bad(format!(
-                        "{}: column {}: cannot tell the rounding of \"{text}\"; give its standard deviation in a column sigma_{} or with --sigma {}=VALUE",
-                        csv.at(r),
-                        c.name,
-                        c.name,
-                        c.q.base
-                    ))
+                printed_rounding(text).map(|v| v * c.factor).ok_or_else(|| E::UnknownRounding {
+                    at: csv.at(r),
+                    column: c.name.clone(),
+                    text: text.to_string(),
+                    quantity: c.q.base,
                 })?
             };
             measurements.push(Measurement { output: *o, value, sigma });
         }
         if measurements.is_empty() {
-            return Err(CliError::bad(format!("{}: no fitted output is given in this row", csv.at(r))));
+            return Err(E::NoMeasurement { at: csv.at(r) });
         }
-        let file = csv.file_name();
-        let mut label = format!("{file}:{}", r.line);
+        let mut label = format!("{}:{}", csv.file_name(), r.line);
         if let Some(l) = label_col.filter(|l| !r.cells[*l].is_empty()) {
             label = format!("{label} ({})", r.cells[l]);
         }
@@ -410,6 +424,7 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
         lines.push(r.line);
     }
     Ok(Dataset {
+        origin: path,
         kind,
         observations,
         lines,
@@ -425,8 +440,8 @@ pub fn observations(csv: &DataCsv, spec: &DataSpec) -> CliResult<Dataset> {
 mod tests {
     use super::*;
 
-    fn csv(text: &str) -> DataCsv {
-        DataCsv::parse(text, "d.csv").unwrap()
+    fn csv(text: &str) -> DataFile {
+        DataFile::parse(text, "d.csv").unwrap()
     }
 
     #[test]
@@ -482,7 +497,7 @@ mod tests {
     #[test]
     fn sigma_columns_and_flags() {
         let d = csv("m0_g,r_p1_cm,theta_deg,sigma_theta_deg,V_m_s\n30,0.5,-40,0.2,0.2\n30,0.5,-40,,0.2\n");
-        let spec = DataSpec { sigma: DataSpec::parse_sigma(&["V=1cm/s".into()]).unwrap(), ..Default::default() };
+        let spec = DataSpec { sigma: vec![sigma_rule("V", 0.01, "1cm/s").unwrap()], ..Default::default() };
         let e = observations(&d, &spec).unwrap_err().to_string();
         assert!(e.starts_with("d.csv:3: column sigma_theta_deg"), "{e}");
         let d = csv("m0_g,r_p1_cm,theta_deg,sigma_theta_deg,V_m_s\n30,0.5,-40,0.2,0.2\n30,0.5,,,0.21\n");
@@ -491,7 +506,9 @@ mod tests {
         assert!((o[0].sigma - 0.2f64.to_radians()).abs() < 1e-15);
         assert!((o[1].sigma - 0.01).abs() < 1e-15);
         assert_eq!(ds.observations[1].measurements.len(), 1, "an empty cell is not measured");
-        assert!(DataSpec::parse_sigma(&["m0=1g".into()]).unwrap_err().to_string().contains("control"));
-        assert!(DataSpec::parse_sigma(&["theta=1".into()]).is_err());
+        assert!(output_dimension("m0").unwrap_err().to_string().contains("control"));
+        assert_eq!(output_dimension("w3").unwrap(), Dimension::AngularRate);
+        assert!(output_dimension("thetta").unwrap_err().to_string().contains("unknown output"));
+        assert_eq!(sigma_rule("theta", -1.0, "-1deg").unwrap_err().to_string(), "--sigma theta: must be positive (got -1deg)");
     }
 }
