@@ -126,11 +126,27 @@ fn parquet_output_with_a_heat_map_or_a_clear_refusal_before_any_work() {
         for col in ["phi0_deg", "theta0_deg", "v10_m_s", "converged", "time_s", "final_w3_rad_s"] {
             assert!(bytes.windows(col.len()).any(|w| w == col.as_bytes()), "column {col} missing");
         }
-        // the heat map is drawn from the results before the CSV they were converted from is removed
+        // the heat map is drawn from the typed rows
         assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
         let mut left = left;
         left.sort();
         assert_eq!(left, vec!["basin.parquet", "basin.png"], "no partial, checkpoint or temporary file remains");
+        // the columns and values of the CSV of the same run (each cell read as f64)
+        #[cfg(feature = "parquet")]
+        {
+            let csv = d.join("basin.csv");
+            assert!(basin(&csv, &[], "1").status.success());
+            let t = glidefish::ensemble::runner::parquet::read_table(&out).unwrap();
+            let text = std::fs::read_to_string(&csv).unwrap();
+            let mut lines = text.lines();
+            assert_eq!(t.names, lines.next().unwrap().split(',').collect::<Vec<_>>());
+            for (i, line) in lines.enumerate() {
+                for (j, cell) in line.split(',').enumerate() {
+                    let v: f64 = cell.parse().unwrap();
+                    assert!(v.to_bits() == t.columns[j][i].to_bits() || (v.is_nan() && t.columns[j][i].is_nan()), "row {i}, {}", t.names[j]);
+                }
+            }
+        }
     } else {
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(err.contains("`parquet` feature"), "{err}");
@@ -151,6 +167,11 @@ fn a_plot_that_cannot_be_drawn_is_refused_before_the_run() {
         assert_eq!(o.status.code(), Some(2), "{err}");
         assert!(err.contains(needle), "{err}");
     }
+    // a grid the heat map cannot show is refused before the run, too
+    let o = bin().args(["basin", "--vary", "phi=-60deg..60deg:3", "--quiet", "--plot", "x.svg", "--out"]).arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("two or three components"), "{err}");
     let left: Vec<_> = std::fs::read_dir(&d).unwrap().collect();
     assert!(left.is_empty(), "nothing may be written");
 }

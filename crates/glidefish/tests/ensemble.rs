@@ -196,3 +196,248 @@ fn only_the_initial_roll_rate_changes_convergence_time_noticeably() {
     eprintln!("spread of the mean convergence time over ω1, ω2, ω3: {s1:.1}, {s2:.1}, {s3:.1} s");
     assert!(s1 > 3.0 * s2 && s1 > 3.0 * s3, "spread of the mean convergence time over ω1, ω2, ω3: {s1:.1}, {s2:.1}, {s3:.1} s");
 }
+
+// ───────────────────────── the typed runner: sinks, files, resume ─────────────────────────
+
+use glidefish::ensemble::basin_map::{self, BasinMap, BasinRow};
+use glidefish::ensemble::component::StartComponent;
+use glidefish::ensemble::runner::file::{run_to_file, FileJob, FileOptions, Resume};
+use glidefish::ensemble::runner::{self, CsvSink, Finished, MemorySink, NoProgress, Progress, TableRow};
+
+/// A 3 × 2 × 2 basin map with a short time limit (some starts converge, some do not).
+fn small_map<'a>(m: &'a Model, u: Controls, s: &spiral::Spiral) -> BasinMap<'a> {
+    let mut sp = spec(m, u, s);
+    sp.max_time = 60.0;
+    BasinMap {
+        spec: sp,
+        components: vec![StartComponent::Phi, StartComponent::Theta, StartComponent::V1],
+        sampling: Sampling::Grid(vec![
+            Axis { name: "phi".into(), values: vec![-40.0 * DEG, 0.0, 40.0 * DEG] },
+            Axis { name: "theta".into(), values: vec![-40.0 * DEG, 20.0 * DEG] },
+            Axis { name: "v1".into(), values: vec![0.1, 0.3] },
+        ]),
+    }
+}
+
+fn tmpdir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("glidefish-ensemble-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn csv_of(rows: &[BasinRow], layout: &Vec<StartComponent>) -> String {
+    let mut s = BasinRow::columns(layout).join(",") + "\n";
+    for r in rows {
+        r.write_csv(&mut s);
+        s.push('\n');
+    }
+    s
+}
+
+#[derive(Default)]
+struct Recorder(Vec<String>);
+
+impl Progress for Recorder {
+    fn started(&mut self, total: u64) {
+        self.0.push(format!("started {total}"));
+    }
+    fn advanced(&mut self, done: u64) {
+        self.0.push(format!("advanced {done}"));
+    }
+    fn finished(&mut self) {
+        self.0.push("finished".into());
+    }
+}
+
+#[test]
+fn memory_sink_csv_sink_and_csv_file_hold_the_same_rows_for_any_threads_and_blocks() {
+    let (m, u, s) = setup();
+    let map = small_map(&m, u, &s);
+    let mut memory = MemorySink::default();
+    let mut progress = Recorder::default();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let summary = one.install(|| basin_map::run(&map, &mut memory, &mut progress, 5)).unwrap();
+    assert_eq!(progress.0, ["started 12", "advanced 5", "advanced 10", "advanced 12", "finished"]);
+    assert_eq!(memory.rows.len(), 12);
+    assert!(memory.rows.iter().enumerate().all(|(i, r)| r.index == i as u64));
+    assert_eq!(summary, basin_map::summarize(&memory.rows));
+    assert!(summary.converged > 0 && summary.time_limit > 0, "{summary:?}");
+
+    // the CSV sink writes the rows' lines; the typed reader reads them back bit for bit
+    let mut csv = CsvSink::new::<BasinRow>(Vec::new(), &map.components).unwrap();
+    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    two.install(|| runner::run(map.sampling.len(), 7, |i| map.row(i), &mut csv, &mut NoProgress)).unwrap();
+    let text = String::from_utf8(csv.into_inner()).unwrap();
+    assert_eq!(text, csv_of(&memory.rows, &map.components));
+    for (line, row) in text.lines().skip(1).zip(&memory.rows) {
+        let back = BasinRow::parse_csv(&map.components, line).unwrap();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        back.write_values(&mut a);
+        row.write_values(&mut b);
+        assert_eq!(a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    }
+    let head = text.lines().next().unwrap();
+    assert_eq!(head, "index,phi0_deg,theta0_deg,v10_m_s,converged,ending,time_s,final_phi_deg,final_theta_deg,final_v1_m_s,final_v2_m_s,final_v3_m_s,final_w1_rad_s,final_w2_rad_s,final_w3_rad_s,steps");
+
+    // the file run: the same bytes, nothing left beside it
+    let d = tmpdir("sinks");
+    let out = d.join("b.csv");
+    let mut again = MemorySink::default();
+    let job = FileJob { out: &out, fingerprint: "test", rows: map.sampling.len(), layout: &map.components };
+    let f = run_to_file(&job, |i| map.row(i), &mut again, &mut NoProgress, &FileOptions { block: 4, ..Default::default() }).unwrap();
+    assert_eq!(f, Finished::Complete);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), text);
+    assert_eq!(csv_of(&again.rows, &map.components), text);
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+}
+
+/// The summary as the command line computed it before the typed rows: from the CSV text,
+/// by splitting lines on commas.
+fn summary_from_csv(csv: &str) -> (usize, usize, usize, usize, f64, f64) {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (ie, it) = (col("ending"), col("time_s"));
+    let (mut times, mut limit, mut failed) = (Vec::new(), 0usize, 0usize);
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        match cells.get(ie).copied() {
+            Some("0") => times.push(cells.get(it).and_then(|c| c.parse::<f64>().ok()).unwrap_or(f64::NAN)),
+            Some("1") => limit += 1,
+            _ => failed += 1,
+        }
+    }
+    let n = times.len() + limit + failed;
+    times.sort_by(f64::total_cmp);
+    let q = |p: f64| times.get(((times.len() as f64 - 1.0) * p).round() as usize).copied().unwrap_or(f64::NAN);
+    (n, times.len(), limit, failed, q(0.5), q(0.9))
+}
+
+#[test]
+fn the_summary_from_typed_rows_equals_the_one_read_from_the_csv() {
+    let (m, u, s) = setup();
+    let map = small_map(&m, u, &s);
+    let mut memory = MemorySink::default();
+    let summary = basin_map::run(&map, &mut memory, &mut NoProgress, 2048).unwrap();
+    let (n, c, l, f, med, p90) = summary_from_csv(&csv_of(&memory.rows, &map.components));
+    assert_eq!((summary.starts, summary.converged, summary.time_limit, summary.failed), (n, c, l, f));
+    assert_eq!((summary.median_time_s.to_bits(), summary.p90_time_s.to_bits()), (med.to_bits(), p90.to_bits()));
+    // no converged start: NaN times, as before
+    let none = basin_map::summarize(&memory.rows.iter().filter(|r| r.ending != 0).cloned().collect::<Vec<_>>());
+    assert!(none.median_time_s.is_nan() && none.p90_time_s.is_nan() && none.converged == 0);
+}
+
+#[test]
+fn a_resumed_file_run_has_the_bytes_and_hands_every_row_to_the_sinks() {
+    let (m, u, s) = setup();
+    let map = small_map(&m, u, &s);
+    let d = tmpdir("resume");
+    let (full, part) = (d.join("full.csv"), d.join("part.csv"));
+    let run = |out: &std::path::Path, sink: &mut MemorySink<BasinRow>, progress: &mut Recorder, block: u64, resume: Resume, stop: Option<u64>| {
+        let fp = map.fingerprint(&"miniature-glider");
+        basin_map::run_to(&map, out, &fp, sink, progress, &FileOptions { block, resume, stop_after_rows: stop })
+    };
+    let mut all = MemorySink::default();
+    run(&full, &mut all, &mut Recorder::default(), 5, Resume::New, None).unwrap();
+    let mut first = MemorySink::default();
+    let stopped = run(&part, &mut first, &mut Recorder::default(), 5, Resume::New, Some(3)).unwrap();
+    assert_eq!(stopped, runner::Ran::Stopped { rows: 5 });
+    assert!(!part.exists());
+    // starting anew over an interrupted run, or resuming a run of other inputs, is refused
+    assert!(matches!(run(&part, &mut MemorySink::default(), &mut Recorder::default(), 5, Resume::New, None), Err(runner::RunnerError::Interrupted { .. })));
+    let job = FileJob { out: &part, fingerprint: "other", rows: 12, layout: &map.components };
+    let other = run_to_file(&job, |i| map.row(i), &mut MemorySink::default(), &mut NoProgress, &FileOptions { resume: Resume::Continue, ..Default::default() });
+    assert!(matches!(other, Err(runner::RunnerError::DifferentRun { .. })));
+    // a torn block after the checkpoint (a kill while writing) is cut off
+    let partial = d.join(".part.csv.partial");
+    let mut torn = std::fs::read(&partial).unwrap();
+    torn.extend_from_slice(b"5,0.1,0.2");
+    std::fs::write(&partial, torn).unwrap();
+    let mut rest = MemorySink::default();
+    let mut progress = Recorder::default();
+    let done = run(&part, &mut rest, &mut progress, 3, Resume::Continue, None).unwrap();
+    assert!(matches!(done, runner::Ran::Complete(_)));
+    assert_eq!(progress.0, ["started 12", "advanced 5", "advanced 8", "advanced 11", "advanced 12", "finished"]);
+    assert_eq!(std::fs::read(&full).unwrap(), std::fs::read(&part).unwrap());
+    // the rows of the first process were read back: the sink has all of them
+    assert_eq!(csv_of(&rest.rows, &map.components), csv_of(&all.rows, &map.components));
+    assert_eq!(basin_map::summarize(&rest.rows), basin_map::summarize(&all.rows));
+    let mut left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    left.sort();
+    assert_eq!(left, ["full.csv", "part.csv"]);
+}
+
+#[cfg(feature = "serde")]
+#[test]
+fn rows_serialize_under_their_csv_column_names() {
+    use glidefish::ensemble::component::GuessComponent;
+    use glidefish::ensemble::region_map::{Method, RegionMap, RegionRow};
+    let (m, u, s) = setup();
+    let map = small_map(&m, u, &s);
+    let row = map.row(3);
+    let json = serde_json::to_string(&row).unwrap();
+    let keys: Vec<String> = serde_json::from_str::<serde_json::Value>(&json).unwrap().as_object().unwrap().keys().cloned().collect();
+    let mut cols = BasinRow::columns(&map.components);
+    // in the CSV's order
+    let pos: Vec<usize> = cols.iter().map(|c| json.find(&format!("\"{c}\":")).unwrap_or_else(|| panic!("{c} not in {json}"))).collect();
+    assert!(pos.windows(2).all(|w| w[0] < w[1]), "{json}");
+    cols.sort();
+    assert_eq!(keys.len(), cols.len());
+
+    let region = RegionMap {
+        model: &m,
+        controls: u,
+        target: s.state(),
+        components: vec![GuessComponent::Phi, GuessComponent::V],
+        sampling: Sampling::Grid(vec![Axis { name: "phi".into(), values: vec![-10.0 * DEG] }, Axis { name: "V".into(), values: vec![0.3] }]),
+        methods: vec![Method::Plain, Method::Damped],
+        max_iterations: 50,
+    };
+    let row = region.row(0);
+    assert_eq!(row.results[0].1.outcome, 0, "the dissertation's guess reaches the target");
+    let json = serde_json::to_string(&row).unwrap();
+    let cols = RegionRow::columns(&region.layout());
+    let pos: Vec<usize> = cols.iter().map(|c| json.find(&format!("\"{c}\":")).unwrap_or_else(|| panic!("{c} not in {json}"))).collect();
+    assert!(pos.windows(2).all(|w| w[0] < w[1]), "{json}");
+    assert_eq!(cols.len(), 1 + 2 + 2 * 10);
+    let mut line = String::new();
+    row.write_csv(&mut line);
+    let back = RegionRow::parse_csv(&region.layout(), &line).unwrap();
+    let mut again = String::new();
+    back.write_csv(&mut again);
+    assert_eq!(line, again);
+}
+
+#[cfg(feature = "parquet")]
+#[test]
+fn parquet_output_has_the_columns_and_values_of_the_csv() {
+    use glidefish::ensemble::runner::parquet::read_table;
+    let (m, u, s) = setup();
+    let map = small_map(&m, u, &s);
+    let d = tmpdir("parquet");
+    let fp = map.fingerprint(&"x");
+    let (csv, pq) = (d.join("b.csv"), d.join("b.parquet"));
+    basin_map::run_to(&map, &csv, &fp, &mut runner::NoSink, &mut NoProgress, &FileOptions::default()).unwrap();
+    // interrupted and resumed: the Parquet file gets the rows of both processes
+    let stop = FileOptions { block: 5, stop_after_rows: Some(1), ..Default::default() };
+    basin_map::run_to(&map, &pq, &fp, &mut runner::NoSink, &mut NoProgress, &stop).unwrap();
+    assert!(!pq.exists());
+    let resume = FileOptions { block: 5, resume: Resume::Continue, ..Default::default() };
+    basin_map::run_to(&map, &pq, &fp, &mut runner::NoSink, &mut NoProgress, &resume).unwrap();
+    let t = read_table(&pq).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(t.names, lines.next().unwrap().split(',').collect::<Vec<_>>());
+    assert_eq!(t.row_groups, [12]);
+    // each value as the CSV → Parquet conversion read it: the CSV cell parsed as f64
+    for (i, line) in lines.enumerate() {
+        for (j, cell) in line.split(',').enumerate() {
+            let v: f64 = cell.parse().unwrap();
+            assert!(v.to_bits() == t.columns[j][i].to_bits() || (v.is_nan() && t.columns[j][i].is_nan()), "row {i} column {}", t.names[j]);
+        }
+    }
+    let mut left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    left.sort();
+    assert_eq!(left, ["b.csv", "b.parquet"]);
+}

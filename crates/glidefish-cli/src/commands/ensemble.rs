@@ -4,20 +4,21 @@ use std::path::PathBuf;
 
 use clap::Args;
 use glidefish::dynamics::{Controls, Model};
-use glidefish::ensemble::basin::{self, Band, BasinSpec, Ending};
-use glidefish::ensemble::newton_region::{classify, Outcome};
+use glidefish::ensemble::basin::{Band, BasinSpec};
+use glidefish::ensemble::basin_map::{self, BasinMap, BasinRow, BasinSummary};
+use glidefish::ensemble::component::{Component, GuessComponent, StartComponent};
+use glidefish::ensemble::heatmap::HeatMapSink;
+use glidefish::ensemble::region_map::{self, Method as NewtonMethod, RegionMap, RegionRow};
 use glidefish::ensemble::{Axis, Sampling};
-use glidefish::equilibrium::{spiral, Damping, NewtonOptions};
+use glidefish::equilibrium::{spiral, NewtonOptions};
 use glidefish::sim::dopri::DopriOptions;
 use glidefish::units::Dimension;
 
 use super::args::{positive_number, quantity, values};
-use super::ensemble_run::{self, Finished, Job, RunArgs};
+use super::ensemble_run::{report, Bar, RunArgs};
 use super::steady::check_range;
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
-
-const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The controls of the steady spiral whose region or basin is mapped.
 #[derive(Debug, Args, Clone)]
@@ -57,41 +58,39 @@ fn resolve_controls(c: &SpiralControls) -> CliResult<Resolved> {
     Ok(Resolved { vehicle, model, controls, target })
 }
 
-/// A component that can be varied: its name, dimension, display unit and factor SI → display.
-fn component(name: &str, allowed: &[(&'static str, Dimension, &'static str, f64)]) -> CliResult<(&'static str, Dimension, &'static str, f64)> {
-    allowed.iter().copied().find(|c| c.0 == name).ok_or_else(|| {
-        CliError::bad(format!(
-            "--vary {name}: unknown component; choose from {}",
-            allowed.iter().map(|c| c.0).collect::<Vec<_>>().join(", ")
-        ))
-    })
-}
-
-/// Parse `--vary NAME=FROM..TO:COUNT` flags into grid axes (SI values).
-fn parse_vary(vary: &[String], allowed: &[(&'static str, Dimension, &'static str, f64)]) -> CliResult<Vec<(Axis, &'static str, f64)>> {
+/// Parse `--vary NAME=FROM..TO:COUNT` flags into grid axes (SI values) of components `C`.
+fn parse_vary<C: Component>(vary: &[String]) -> CliResult<Vec<(Axis, C)>> {
     if vary.is_empty() || vary.len() > 3 {
         return Err(CliError::bad(format!("--vary: give one to three components (got {})", vary.len())));
     }
-    let mut axes = Vec::new();
+    let mut axes: Vec<(Axis, C)> = Vec::new();
     for v in vary {
         let (name, range) = v
             .split_once('=')
             .ok_or_else(|| CliError::bad(format!("--vary \"{v}\": expected NAME=FROM..TO:COUNT, e.g. phi=-90deg..90deg:91")))?;
-        let (n, dim, unit, k) = component(name.trim(), allowed)?;
-        if axes.iter().any(|(a, _, _): &(Axis, &str, f64)| a.name == n) {
-            return Err(CliError::bad(format!("--vary {n}: given twice")));
+        let c = C::from_name(name.trim()).map_err(|e| CliError::bad(format!("--vary {e}")))?;
+        if axes.iter().any(|(_, d)| *d == c) {
+            return Err(CliError::bad(format!("--vary {}: given twice", c.name())));
         }
-        let vals = values(&format!("--vary {n}"), range, dim)?;
-        axes.push((Axis { name: n.to_string(), values: vals }, unit, k));
+        let vals = values(&format!("--vary {}", c.name()), range, c.dimension())?;
+        axes.push((Axis { name: c.name().to_string(), values: vals }, c));
     }
     Ok(axes)
 }
 
-fn fmt(x: f64) -> String {
-    if x.is_nan() {
-        "NaN".into()
-    } else {
-        format!("{x:?}")
+/// The heat maps' axes: name with display unit, values in display units.
+fn axes_meta<C: Component>(axes: &[(Axis, C)]) -> Vec<(String, Vec<f64>)> {
+    axes.iter().map(|(a, c)| (format!("{}_{}", a.name, c.unit()), a.values.iter().map(|v| v * c.display_factor()).collect())).collect()
+}
+
+/// The heat-map sink for `plot` (if any), refused before the run if the grid cannot be mapped.
+fn heat_sink<R, F: FnMut(&R, &mut Vec<f64>) -> u64>(plot: &Option<PathBuf>, axes: &[(String, Vec<f64>)], n_values: usize, options: &crate::render::heatmap::MapOptions, f: F) -> CliResult<Option<HeatMapSink<F>>> {
+    match plot {
+        Some(p) => {
+            let map = crate::render::heatmap::grid(axes, n_values, options).map_err(|e| CliError::bad(format!("--plot {}: {e}", p.display())))?;
+            Ok(Some(HeatMapSink::new(map, f)))
+        }
+        None => Ok(None),
     }
 }
 
@@ -149,139 +148,61 @@ pub enum Method {
     Both,
 }
 
-fn guess_components() -> Vec<(&'static str, Dimension, &'static str, f64)> {
-    vec![
-        ("theta", Dimension::Angle, "deg", 1.0 / DEG),
-        ("phi", Dimension::Angle, "deg", 1.0 / DEG),
-        ("w3", Dimension::AngularRate, "rad_s", 1.0),
-        ("V", Dimension::Speed, "m_s", 1.0),
-        ("alpha", Dimension::Angle, "deg", 1.0 / DEG),
-        ("beta", Dimension::Angle, "deg", 1.0 / DEG),
-    ]
-}
-
 pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     let r = resolve_controls(&a.controls)?;
-    let comps = guess_components();
-    let axes = parse_vary(&a.vary, &comps)?;
+    let axes = parse_vary::<GuessComponent>(&a.vary)?;
     if let Some(p) = &a.plot {
         crate::render::check_figure_path(p)?;
     }
-    let idx: Vec<usize> = axes.iter().map(|(ax, _, _)| comps.iter().position(|c| c.0 == ax.name).unwrap()).collect();
-    let grid = Sampling::Grid(axes.iter().map(|(ax, _, _)| ax.clone()).collect());
-    let methods: Vec<(&str, Damping)> = match a.method {
-        Method::Plain => vec![("plain", Damping::None)],
-        Method::Damped => vec![("damped", Damping::TrustRegion)],
-        Method::Both => vec![("plain", Damping::None), ("damped", Damping::TrustRegion)],
+    let methods = match a.method {
+        Method::Plain => vec![NewtonMethod::Plain],
+        Method::Damped => vec![NewtonMethod::Damped],
+        Method::Both => vec![NewtonMethod::Plain, NewtonMethod::Damped],
     };
-    let mut header: Vec<String> = vec!["index".into()];
-    for (ax, unit, _) in &axes {
-        header.push(format!("{}_{unit}", ax.name));
-    }
-    for (m, _) in &methods {
-        for c in ["outcome", "reason", "iterations", "residual", "theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg"] {
-            header.push(format!("{m}_{c}"));
-        }
-    }
     let target = r.target.state();
-    let fingerprint = format!(
-        "newton-region v1; vehicle {:?}; controls {:?}; target {:?}; axes {:?}; methods {:?}; max_iterations {}",
-        r.vehicle, r.controls, target, axes.iter().map(|a| &a.0).collect::<Vec<_>>(), methods, a.max_iterations
-    );
-    let job = Job { fingerprint, rows: grid.len(), header: header.join(",") };
-    let (model, controls) = (&r.model, r.controls);
-    let eval = |i: u64| {
-        let p = grid.point(i);
-        let mut guess = spiral::DISSERTATION_GUESS;
-        for (k, &j) in idx.iter().enumerate() {
-            guess[j] = p[k];
-        }
-        let mut cells = vec![i.to_string()];
-        for (k, (_, _, f)) in axes.iter().enumerate() {
-            cells.push(fmt(p[k] * f));
-        }
-        for (_, damping) in &methods {
-            let o = NewtonOptions { damping: *damping, max_iterations: a.max_iterations, ..Default::default() };
-            let pt = classify(model, controls, &target, guess, &o, 1e-6);
-            let (code, reason, root) = match &pt.outcome {
-                Outcome::Target => (0, 0, Some(target)),
-                Outcome::Elsewhere { root, physical } => (if *physical { 1 } else { 2 }, 0, Some(*root)),
-                Outcome::Failed(fr) => (3, fr.code(), None),
-            };
-            cells.push(code.to_string());
-            cells.push(reason.to_string());
-            cells.push(pt.iterations.to_string());
-            cells.push(fmt(pt.residual));
-            let root = root.unwrap_or([f64::NAN; 6]);
-            for (j, v) in root.iter().enumerate() {
-                cells.push(fmt(if matches!(j, 0 | 1 | 4 | 5) { v / DEG } else { *v }));
-            }
-        }
-        cells.join(",")
+    let map = RegionMap {
+        model: &r.model,
+        controls: r.controls,
+        target,
+        components: axes.iter().map(|x| x.1).collect(),
+        sampling: Sampling::Grid(axes.iter().map(|(ax, _)| ax.clone()).collect()),
+        methods,
+        max_iterations: a.max_iterations,
     };
-    let cols: Vec<String> = methods.iter().map(|(m, _)| format!("{m}_outcome")).collect();
+    let fingerprint = map.fingerprint(&r.vehicle);
+    let cols: Vec<String> = map.methods.iter().map(|m| format!("{}_outcome", m.name())).collect();
     let title = format!("{}: Newton convergence region, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
-    let mut options = map_options(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| target[j] * k).collect());
+    let mut options = map_options(a.slices, axes.iter().map(|(_, c)| target[c.index()] * c.display_factor()).collect());
     options.categories = ["target", "other physical root", "non-physical root", "failed"].map(String::from).to_vec();
-    let finish = |csv: &std::path::Path| match &a.plot {
-        Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &cols, "Newton outcome", &title, &options)
-            .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
-        None => Ok(()),
+    let meta = axes_meta(&axes);
+    let outcomes = |row: &RegionRow, out: &mut Vec<f64>| {
+        out.extend(row.results.iter().map(|(_, m)| m.outcome as f64));
+        row.index
     };
-    report(ensemble_run::run(&job, &a.run, "newton-region", eval, finish)?, &a.run, &job)
+    let mut heat = heat_sink(&a.plot, &meta, cols.len(), &options, outcomes)?;
+    let opts = a.run.options()?;
+    let mut bar = Bar::new("newton-region", a.run.quiet);
+    let ran = region_map::run_to(&map, &a.run.out, &fingerprint, &mut heat, &mut bar, &opts);
+    report(ran, bar, &a.run, map.sampling.len(), |()| match (&a.plot, &heat) {
+        (Some(p), Some(h)) => crate::render::heatmap::draw_map(&h.map, p, &meta, &cols, "Newton outcome", &title, &options).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
+        _ => Ok(()),
+    })
 }
 
-/// One line on a finished basin map, read back from its results: how many starts converged
-/// (and the median and 90th percentile of their convergence times), reached the time limit,
-/// or failed.
-fn basin_summary(csv: &std::path::Path, max_time: f64) -> Result<String, String> {
-    use std::io::BufRead;
-    let f = std::fs::File::open(csv).map_err(|e| e.to_string())?;
-    let mut lines = std::io::BufReader::new(f).lines();
-    let header = lines.next().ok_or("empty results")?.map_err(|e| e.to_string())?;
-    let col = |name: &str| header.split(',').position(|h| h == name).ok_or(format!("no column {name}"));
-    let (ie, it) = (col("ending")?, col("time_s")?);
-    let (mut times, mut limit, mut failed) = (Vec::new(), 0usize, 0usize);
-    for line in lines {
-        let line = line.map_err(|e| e.to_string())?;
-        let cells: Vec<&str> = line.split(',').collect();
-        match cells.get(ie).copied() {
-            Some("0") => times.push(cells.get(it).and_then(|c| c.parse::<f64>().ok()).unwrap_or(f64::NAN)),
-            Some("1") => limit += 1,
-            _ => failed += 1,
-        }
-    }
-    let n = times.len() + limit + failed;
-    let pct = |k: usize| 100.0 * k as f64 / n.max(1) as f64;
-    times.sort_by(f64::total_cmp);
-    let q = |p: f64| times.get(((times.len() as f64 - 1.0) * p).round() as usize).copied().unwrap_or(f64::NAN);
-    Ok(format!(
-        "basin: {} of {n} starts converged ({:.1} %), median time {:.1} s, 90th percentile {:.1} s; {limit} reached the {max_time} s limit ({:.1} %); {failed} failed",
-        times.len(),
-        pct(times.len()),
-        q(0.5),
-        q(0.9),
-        pct(limit)
-    ))
-}
-
-fn axes_meta(axes: &[(Axis, &'static str, f64)]) -> Vec<(String, Vec<f64>)> {
-    axes.iter().map(|(a, unit, k)| (format!("{}_{unit}", a.name), a.values.iter().map(|v| v * k).collect())).collect()
-}
-
-fn report(f: Finished, a: &RunArgs, job: &Job) -> CliResult {
-    match f {
-        Finished::Complete => {
-            if !a.quiet {
-                eprintln!("wrote {} ({} rows)", a.out.display(), job.rows);
-            }
-            Ok(())
-        }
-        Finished::Stopped { rows } => Err(CliError::failed(format!(
-            "stopped after {rows} of {} rows as requested; continue with --resume",
-            job.rows
-        ))),
-    }
+/// One line on a finished basin map: how many starts converged (and the median and 90th
+/// percentile of their convergence times), reached the time limit, or failed.
+fn basin_summary(s: &BasinSummary, max_time: f64) -> String {
+    format!(
+        "basin: {} of {} starts converged ({:.1} %), median time {:.1} s, 90th percentile {:.1} s; {} reached the {max_time} s limit ({:.1} %); {} failed",
+        s.converged,
+        s.starts,
+        s.percent(s.converged),
+        s.median_time_s,
+        s.p90_time_s,
+        s.time_limit,
+        s.percent(s.time_limit),
+        s.failed
+    )
 }
 
 // ───────────────────────────── basin ─────────────────────────────
@@ -337,20 +258,6 @@ pub struct BasinArgs {
     pub run: RunArgs,
 }
 
-fn state_components() -> Vec<(&'static str, Dimension, &'static str, f64)> {
-    vec![
-        ("phi", Dimension::Angle, "deg", 1.0 / DEG),
-        ("theta", Dimension::Angle, "deg", 1.0 / DEG),
-        ("psi", Dimension::Angle, "deg", 1.0 / DEG),
-        ("v1", Dimension::Speed, "m_s", 1.0),
-        ("v2", Dimension::Speed, "m_s", 1.0),
-        ("v3", Dimension::Speed, "m_s", 1.0),
-        ("w1", Dimension::AngularRate, "rad_s", 1.0),
-        ("w2", Dimension::AngularRate, "rad_s", 1.0),
-        ("w3", Dimension::AngularRate, "rad_s", 1.0),
-    ]
-}
-
 fn parse_band(s: &str) -> CliResult<Band> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != 3 {
@@ -369,19 +276,12 @@ fn parse_band(s: &str) -> CliResult<Band> {
 
 pub fn run_basin(a: BasinArgs) -> CliResult {
     let r = resolve_controls(&a.controls)?;
-    let comps = state_components();
-    let axes = parse_vary(&a.vary, &comps)?;
-    let idx: Vec<usize> = axes.iter().map(|(ax, _, _)| comps.iter().position(|c| c.0 == ax.name).unwrap()).collect();
+    let axes = parse_vary::<StartComponent>(&a.vary)?;
+    let grid: Vec<Axis> = axes.iter().map(|(ax, _)| ax.clone()).collect();
     let sampling = match a.random {
-        None => Sampling::Grid(axes.iter().map(|(ax, _, _)| ax.clone()).collect()),
-        Some(n) => {
-            if n == 0 {
-                return Err(CliError::bad("--random: must be at least 1"));
-            }
-            let lo = axes.iter().map(|(ax, _, _)| ax.values.iter().cloned().fold(f64::INFINITY, f64::min)).collect();
-            let hi = axes.iter().map(|(ax, _, _)| ax.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max)).collect();
-            Sampling::Random { names: axes.iter().map(|(ax, _, _)| ax.name.clone()).collect(), lo, hi, n, seed: a.seed }
-        }
+        None => Sampling::Grid(grid),
+        Some(0) => return Err(CliError::bad("--random: must be at least 1")),
+        Some(n) => Sampling::random_in_box(&grid, n, a.seed),
     };
     if let Some(p) = &a.plot {
         if a.random.is_some() {
@@ -405,56 +305,28 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         check_interval: check,
         integrator: DopriOptions { rtol: positive_number("--rtol", &a.rtol)?, atol: positive_number("--atol", &a.atol)?, ..Default::default() },
     };
-    let t = spec.target;
-    // base initial state (φ, θ, ψ, v1, v2, v3, ω1, ω2, ω3) = the spiral's own
-    let base = [t[0], t[1], 0.0, t[2], t[3], t[4], t[5], t[6], t[7]];
-    let mut header: Vec<String> = vec!["index".into()];
-    for (ax, unit, _) in &axes {
-        header.push(format!("{}0_{unit}", ax.name));
-    }
-    for c in ["converged", "ending", "time_s", "final_phi_deg", "final_theta_deg", "final_v1_m_s", "final_v2_m_s", "final_v3_m_s", "final_w1_rad_s", "final_w2_rad_s", "final_w3_rad_s", "steps"] {
-        header.push(c.into());
-    }
-    let fingerprint = format!(
-        "basin v1; vehicle {:?}; controls {:?}; target {:?}; sampling {:?}; band {:?}; dwell {dwell}; max_time {max_time}; check {check}; integrator {:?}",
-        r.vehicle, r.controls, t, sampling, spec.band, spec.integrator
-    );
-    let job = Job { fingerprint, rows: sampling.len(), header: header.join(",") };
-    let eval = |i: u64| {
-        let p = sampling.point(i);
-        let mut s0 = base;
-        for (k, &j) in idx.iter().enumerate() {
-            s0[j] = p[k];
-        }
-        let o = basin::run(&spec, s0[0], s0[1], s0[2], [s0[3], s0[4], s0[5]], [s0[6], s0[7], s0[8]]);
-        let mut cells = vec![i.to_string()];
-        for (k, (_, _, f)) in axes.iter().enumerate() {
-            cells.push(fmt(p[k] * f));
-        }
-        let code = o.ending.code();
-        cells.push(((o.ending == Ending::Converged) as u8).to_string());
-        cells.push(code.to_string());
-        cells.push(fmt(o.time));
-        let f = o.final_state;
-        cells.push(fmt(f[0] / DEG));
-        cells.push(fmt(f[1] / DEG));
-        for v in &f[2..8] {
-            cells.push(fmt(*v));
-        }
-        cells.push(o.steps.to_string());
-        cells.join(",")
-    };
+    let map = BasinMap { spec, components: axes.iter().map(|x| x.1).collect(), sampling };
+    let fingerprint = map.fingerprint(&r.vehicle);
     let title = format!("{}: basin of the steady spiral, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);
-    let options = map_options(a.slices, idx.iter().zip(&axes).map(|(&j, (_, _, k))| base[j] * k).collect());
-    let finish = |csv: &std::path::Path| {
-        if !a.run.quiet {
-            eprintln!("{}", basin_summary(csv, max_time).map_err(|e| CliError::failed(format!("summary of {}: {e}", csv.display())))?);
-        }
-        match &a.plot {
-            Some(p) => crate::render::heatmap::from_csv(csv, p, &axes_meta(&axes), &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &options)
-                .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
-            None => Ok(()),
-        }
+    let base = map.base();
+    let options = map_options(a.slices, axes.iter().map(|(_, c)| base[c.index()] * c.display_factor()).collect());
+    let meta = axes_meta(&axes);
+    let time = |row: &BasinRow, out: &mut Vec<f64>| {
+        out.push(row.time_s);
+        row.index
     };
-    report(ensemble_run::run(&job, &a.run, "basin", eval, finish)?, &a.run, &job)
+    let mut heat = heat_sink(&a.plot, &meta, 1, &options, time)?;
+    let opts = a.run.options()?;
+    let mut bar = Bar::new("basin", a.run.quiet);
+    let ran = basin_map::run_to(&map, &a.run.out, &fingerprint, &mut heat, &mut bar, &opts);
+    report(ran, bar, &a.run, map.sampling.len(), |summary| {
+        if !a.run.quiet {
+            eprintln!("{}", basin_summary(&summary, max_time));
+        }
+        match (&a.plot, &heat) {
+            (Some(p), Some(h)) => crate::render::heatmap::draw_map(&h.map, p, &meta, &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &options)
+                .map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
+            _ => Ok(()),
+        }
+    })
 }

@@ -1,10 +1,11 @@
 //! Heat maps of ensemble results: 2-D grids, and three orthogonal slices of a 3-D grid (as
 //! in Figs 5.1–5.3; through a chosen point, by default the grid's middle), each with a
-//! colour bar and optionally a marker at the target. Read from the ensemble's CSV by
-//! streaming, keeping only the cells that are drawn.
+//! colour bar and optionally a marker at the target. The values come from the library's
+//! grid ([`glidefish::ensemble::heatmap::HeatMap`]), filled from the typed rows of the run.
 
-use std::io::BufRead;
 use std::path::Path;
+
+use glidefish::ensemble::heatmap::{HeatMap, SliceAt};
 
 use plotters::prelude::*;
 
@@ -57,51 +58,30 @@ fn category_colour(v: f64, n: usize) -> RGBColor {
     }
 }
 
-/// The index of the grid value nearest to `x`.
-fn nearest(values: &[f64], x: f64) -> usize {
-    (0..values.len()).min_by(|&i, &j| (values[i] - x).abs().total_cmp(&(values[j] - x).abs())).unwrap_or(0)
-}
-
-/// Plot `value_cols` of the CSV at `csv` over the grid `axes` (names with units, values in
-/// display units, in the grid's order: last axis fastest).
-pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str, options: &MapOptions) -> Result<(), String> {
-    let f = std::fs::File::open(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
-    let mut lines = std::io::BufReader::new(f).lines();
-    let header = lines.next().ok_or("empty results file")?.map_err(|e| e.to_string())?;
-    let cols: Vec<&str> = header.split(',').collect();
-    let vidx: Vec<usize> = value_cols
-        .iter()
-        .map(|c| cols.iter().position(|h| h == c).ok_or_else(|| format!("column {c} not in the results")))
-        .collect::<Result<_, _>>()?;
-    let iidx = cols.iter().position(|h| *h == "index").ok_or("column index not in the results")?;
-    let lens: Vec<usize> = axes.iter().map(|a| a.1.len()).collect();
-    if options.at.as_ref().is_some_and(|v| v.len() != axes.len()) || options.marker.as_ref().is_some_and(|v| v.len() != axes.len()) {
+/// The grid to fill for `n_values` value columns over `axes` (names with units, values in
+/// display units, in the grid's order: last axis fastest), sliced as `options` says.
+pub fn grid(axes: &[(String, Vec<f64>)], n_values: usize, options: &MapOptions) -> Result<HeatMap, String> {
+    if options.marker.as_ref().is_some_and(|v| v.len() != axes.len()) {
         return Err(format!("slice point and marker need one value per axis ({})", axes.len()));
     }
-    let mid: Vec<usize> = match &options.at {
-        Some(at) => axes.iter().zip(at).map(|(a, x)| nearest(&a.1, *x)).collect(),
-        None => lens.iter().map(|n| n / 2).collect(),
+    let at = match &options.at {
+        Some(p) => SliceAt::Nearest(p.clone()),
+        None => SliceAt::Middle,
     };
-    // panel layout: for 2 axes one panel per value column (x = axis 1, y = axis 0);
-    // for 3 axes, per value column three slices: fix axis 0, axis 1, axis 2 at `mid`.
-    let mut panels: Vec<(usize, Option<usize>, Panel)> = Vec::new(); // (value col, fixed axis, panel)
-    let pair = |fixed: Option<usize>| -> (usize, usize) {
-        match (axes.len(), fixed) {
-            (2, _) => (1, 0),
-            (3, Some(0)) => (2, 1),
-            (3, Some(1)) => (2, 0),
-            (3, Some(2)) => (1, 0),
-            _ => (0, 0),
-        }
-    };
-    if axes.len() < 2 || axes.len() > 3 {
-        return Err("heat maps need a grid over two or three components".into());
-    }
-    for (vi, vc) in value_cols.iter().enumerate() {
-        let fixes: Vec<Option<usize>> = if axes.len() == 2 { vec![None] } else { vec![Some(0), Some(1), Some(2)] };
-        for fx in fixes {
-            let (xa, ya) = pair(fx);
-            let t = match fx {
+    let values: Vec<Vec<f64>> = axes.iter().map(|a| a.1.clone()).collect();
+    HeatMap::new(&values, n_values, &at).map_err(|e| e.to_string())
+}
+
+/// Draw the filled `map` (made by [`grid`] from the same `axes` and `options`); one row of
+/// panels per name in `value_cols`.
+pub fn draw_map(map: &HeatMap, out: &Path, axes: &[(String, Vec<f64>)], value_cols: &[String], value_label: &str, title: &str, options: &MapOptions) -> Result<(), String> {
+    let mid = map.slice();
+    let panels: Vec<Panel> = map
+        .panels
+        .iter()
+        .map(|g| {
+            let vc = &value_cols[g.value];
+            let t = match g.fixed {
                 None => vc.clone(),
                 Some(k) => {
                     let (name, unit) = super::split_unit(&axes[k].0);
@@ -117,45 +97,18 @@ pub fn from_csv(csv: &Path, out: &Path, axes: &[(String, Vec<f64>)], value_cols:
                     }
                 }
             };
-            panels.push((
-                vi,
-                fx,
-                Panel {
-                    title: t,
-                    marker: options.marker.as_ref().map(|m| (m[xa], m[ya])),
-                    xl: super::axis_label(&axes[xa].0),
-                    yl: super::axis_label(&axes[ya].0),
-                    xs: axes[xa].1.clone(),
-                    ys: axes[ya].1.clone(),
-                    values: vec![f64::NAN; lens[xa] * lens[ya]],
-                },
-            ));
-        }
-    }
-    for line in lines {
-        let line = line.map_err(|e| e.to_string())?;
-        let cells: Vec<&str> = line.split(',').collect();
-        let i: usize = cells.get(iidx).and_then(|c| c.parse().ok()).ok_or("bad index cell")?;
-        // mixed radix, last axis fastest
-        let mut rem = i;
-        let mut ix = vec![0usize; axes.len()];
-        for k in (0..axes.len()).rev() {
-            ix[k] = rem % lens[k];
-            rem /= lens[k];
-        }
-        for (vi, fx, p) in panels.iter_mut() {
-            if let Some(k) = fx {
-                if ix[*k] != mid[*k] {
-                    continue;
-                }
+            Panel {
+                title: t,
+                marker: options.marker.as_ref().map(|m| (m[g.x], m[g.y])),
+                xl: super::axis_label(&axes[g.x].0),
+                yl: super::axis_label(&axes[g.y].0),
+                xs: axes[g.x].1.clone(),
+                ys: axes[g.y].1.clone(),
+                values: g.values.clone(),
             }
-            let (xa, ya) = pair(*fx);
-            let v: f64 = cells.get(vidx[*vi]).and_then(|c| c.parse().ok()).unwrap_or(f64::NAN);
-            p.values[ix[ya] * lens[xa] + ix[xa]] = v;
-        }
-    }
-    let ps: Vec<Panel> = panels.into_iter().map(|(_, _, p)| p).collect();
-    draw(out, title, value_label, &options.categories, &ps)
+        })
+        .collect();
+    draw(out, title, value_label, &options.categories, &panels)
 }
 
 fn draw(out: &Path, title: &str, value_label: &str, categories: &[String], panels: &[Panel]) -> Result<(), String> {

@@ -4,11 +4,26 @@
 //! Points are numbered 0..n. Point i's inputs are a pure function of i (a grid in mixed
 //! radix, or a counter-based random draw from (seed, i)), and its result is a pure function
 //! of its inputs, so results do not depend on the number of threads or on how the range is
-//! chunked: [`map_range`] returns them in index order. The caller (the CLI) streams blocks to
-//! disk, checkpoints and shows progress; the library does no I/O.
+//! chunked: [`map_range`] returns them in index order.
+//!
+//! - [`basin`] and [`newton_region`]: one point (a trajectory, a Newton run);
+//! - [`basin_map`] and [`region_map`]: the maps, as typed rows ([`basin_map::BasinRow`],
+//!   [`region_map::RegionRow`]) with the summary of a basin map;
+//! - [`component`]: the components that can be varied, by name;
+//! - [`runner`]: blocks evaluated in parallel, rows in index order to sinks (in memory, CSV,
+//!   Parquet), progress, and for file output checkpoints and resume (the only file I/O of
+//!   the library, in [`runner::file`], [`runner::checkpoint`] and [`runner::parquet`]);
+//! - [`heatmap`]: the grids of the heat maps, filled from the rows.
 
 pub mod basin;
+pub mod basin_map;
+pub mod component;
+pub mod heatmap;
 pub mod newton_region;
+pub mod region_map;
+pub mod runner;
+
+pub use component::{Component, GuessComponent, StartComponent, UnknownComponent};
 
 use rayon::prelude::*;
 
@@ -80,6 +95,16 @@ impl Sampling {
                 (0..lo.len()).map(|k| lo[k] + (hi[k] - lo[k]) * uniform(*seed, i, k as u64)).collect()
             }
         }
+    }
+}
+
+impl Sampling {
+    /// `n` points drawn uniformly in the box spanned by the values of each axis (from the
+    /// smallest to the largest), point i from (seed, i).
+    pub fn random_in_box(axes: &[Axis], n: u64, seed: u64) -> Sampling {
+        let lo = axes.iter().map(|ax| ax.values.iter().cloned().fold(f64::INFINITY, f64::min)).collect();
+        let hi = axes.iter().map(|ax| ax.values.iter().cloned().fold(f64::NEG_INFINITY, f64::max)).collect();
+        Sampling::Random { names: axes.iter().map(|ax| ax.name.clone()).collect(), lo, hi, n, seed }
     }
 }
 

@@ -1,0 +1,152 @@
+//! The ensemble runner: every point of a [`Sampling`](super::Sampling) evaluated into a typed
+//! row, block by block (each block in parallel with rayon), the rows handed in index order to
+//! a [`Sink`], progress reported through a [`Progress`].
+//!
+//! - [`run`] evaluates in memory (no files): sinks such as [`MemorySink`] or a tally.
+//! - [`file::run_to_file`] adds the durable output of the command line: the rows streamed to
+//!   a partial CSV file, a checkpoint after every block, resume after an interruption, and
+//!   the final CSV (or Parquet, feature `parquet`) file appearing only when complete.
+//!
+//! Rows are a pure function of their index, so the output does not depend on the number of
+//! threads, on the block size, or on how often the run was interrupted and resumed.
+//!
+//! The pure parts (block planning [`plan`], row formatting and parsing [`table`]) are apart
+//! from the file I/O ([`checkpoint`], [`file`], [`sink`]'s file sinks, [`parquet`]).
+
+pub mod checkpoint;
+pub mod file;
+#[cfg(feature = "parquet")]
+pub mod parquet;
+pub mod plan;
+pub mod sink;
+pub mod table;
+
+use std::path::PathBuf;
+
+pub use sink::{CsvSink, MemorySink, NoSink, Sink};
+pub use table::{ParseError, TableRow};
+
+/// Progress of a run, for a progress bar. The library calls it; it never prints.
+pub trait Progress {
+    /// The run has `total` rows.
+    fn started(&mut self, total: u64);
+    /// `done` rows are complete (written, and checkpointed when there is a checkpoint);
+    /// also called once after [`started`](Self::started) when a resumed run starts past 0.
+    fn advanced(&mut self, done: u64);
+    /// Every row is done. Not called when a run stops early ([`Finished::Stopped`]).
+    fn finished(&mut self);
+}
+
+/// No progress reporting.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn started(&mut self, _total: u64) {}
+    fn advanced(&mut self, _done: u64) {}
+    fn finished(&mut self) {}
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Finished {
+    /// Every row was evaluated and handed to the sinks (and the output is at its final name).
+    Complete,
+    /// Stopped on request (`stop_after_rows`) after this many rows; resumable from its
+    /// checkpoint.
+    Stopped { rows: u64 },
+}
+
+/// How a study's file run ended, with its result when complete.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Ran<T> {
+    Complete(T),
+    /// Stopped on request after this many rows; resumable.
+    Stopped { rows: u64 },
+}
+
+/// Why a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunnerError {
+    /// Zero points per block.
+    #[error("the block size must be at least 1")]
+    ZeroBlock,
+    /// A checkpoint of an interrupted run exists, and neither resume nor fresh was asked for.
+    #[error("{} holds an interrupted run of {}", checkpoint.display(), out.display())]
+    Interrupted { checkpoint: PathBuf, out: PathBuf },
+    /// Resume was asked for but there is no checkpoint.
+    #[error("no interrupted run of {} (no {})", out.display(), checkpoint.display())]
+    NothingToResume { checkpoint: PathBuf, out: PathBuf },
+    /// The checkpoint was written by a run with other inputs.
+    #[error("the checkpoint {} belongs to a different run", checkpoint.display())]
+    DifferentRun { checkpoint: PathBuf },
+    /// The checkpoint cannot be read or parsed.
+    #[error("checkpoint {}: {source}", path.display())]
+    Checkpoint { path: PathBuf, source: checkpoint::CheckpointError },
+    /// The partial results of the interrupted run cannot be opened or are shorter than the
+    /// checkpoint says.
+    #[error("cannot continue from {}: {source}", path.display())]
+    Partial { path: PathBuf, source: std::io::Error },
+    /// A row of the partial results does not parse.
+    #[error("{}, line {line}: {source}", path.display())]
+    PartialRow { path: PathBuf, line: u64, source: ParseError },
+    /// Reading or writing a file failed.
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io { action: &'static str, path: PathBuf, source: std::io::Error },
+    /// Writing the Parquet output failed.
+    #[cfg(feature = "parquet")]
+    #[error(transparent)]
+    Parquet(#[from] parquet::ParquetFileError),
+    /// Parquet output was asked for, but the library was built without the `parquet` feature.
+    #[cfg(not(feature = "parquet"))]
+    #[error("{}: Parquet output needs the `parquet` feature", out.display())]
+    ParquetUnavailable { out: PathBuf },
+    /// A caller's sink failed.
+    #[error("{0}")]
+    Sink(Box<dyn std::error::Error + Send + Sync>),
+}
+
+impl RunnerError {
+    pub(crate) fn io(action: &'static str, path: &std::path::Path, source: std::io::Error) -> Self {
+        RunnerError::Io { action, path: path.to_path_buf(), source }
+    }
+}
+
+/// Evaluate rows `start..total` in blocks of `block` points (each block in parallel), handing
+/// each block's rows in index order to `sink` and reporting to `progress`; stop early once
+/// `stop_after` rows are done (if given and less than `total`).
+pub fn run_range<R, E, S, P>(start: u64, total: u64, block: u64, eval: E, sink: &mut S, progress: &mut P, stop_after: Option<u64>) -> Result<Finished, RunnerError>
+where
+    R: Send,
+    E: Fn(u64) -> R + Sync + Send,
+    S: Sink<R> + ?Sized,
+    P: Progress + ?Sized,
+{
+    if block == 0 {
+        return Err(RunnerError::ZeroBlock);
+    }
+    for range in plan::blocks(start, total, block) {
+        let end = range.end;
+        let rows = super::map_range(range.clone(), &eval);
+        sink.write_block(range.start, &rows)?;
+        progress.advanced(end);
+        if stop_after.is_some_and(|n| end >= n && end < total) {
+            return Ok(Finished::Stopped { rows: end });
+        }
+    }
+    sink.finish()?;
+    progress.finished();
+    Ok(Finished::Complete)
+}
+
+/// Evaluate every row `0..total` in blocks (in parallel) into `sink`, in index order.
+pub fn run<R, E, S, P>(total: u64, block: u64, eval: E, sink: &mut S, progress: &mut P) -> Result<Finished, RunnerError>
+where
+    R: Send,
+    E: Fn(u64) -> R + Sync + Send,
+    S: Sink<R> + ?Sized,
+    P: Progress + ?Sized,
+{
+    progress.started(total);
+    run_range(0, total, block, eval, sink, progress, None)
+}
