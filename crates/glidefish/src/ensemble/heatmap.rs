@@ -152,7 +152,7 @@ mod tests {
         assert_eq!((p.x, p.y, p.nx, p.ny), (2, 1, 4, 3));
         assert_eq!(p.values[2 * 4 + 3], 23.0);
         // panel 2 holds axis 2 at 2: x = axis 1, y = axis 0; point (iy, ix, 2) = 12 iy + 4 ix + 2
-        assert_eq!(m.panels[2].values[1 * 3 + 2], 22.0);
+        assert_eq!(m.panels[2].values[3 + 2], 22.0); // (iy, ix) = (1, 2)
         assert_eq!(HeatMap::new(&axes[..1], 1, &SliceAt::Middle), Err(HeatMapError::Dimensions));
         let m = HeatMap::new(&axes[..2], 2, &SliceAt::Middle).unwrap();
         assert_eq!(m.panels.len(), 2);

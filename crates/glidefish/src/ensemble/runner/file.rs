@@ -1,5 +1,5 @@
 //! A run whose rows go to a file, durably: the rows streamed to `DIR/.NAME.partial` (CSV) in
-//! index order, flushed to disk and checkpointed after every block (see [`checkpoint`]), and
+//! index order, flushed to disk and checkpointed after every block (see [`super::checkpoint`]), and
 //! the output `DIR/NAME` appearing only when every row is written — the partial file renamed
 //! (CSV), or a Parquet file written directly from the typed rows (feature `parquet`; the
 //! partial CSV is then only the record a resume continues from, and is removed at the end).
@@ -122,7 +122,6 @@ fn replay<R: TableRow, S: Sink<R> + ?Sized>(files: &RunFiles, layout: &R::Layout
     let path = &files.partial;
     let f = File::open(path).map_err(|e| RunnerError::io("read", path, e))?;
     let mut lines = BufReader::new(f.take(c.bytes)).lines();
-    let mut line_no = 1u64;
     let header = lines.next().transpose().map_err(|e| RunnerError::io("read", path, e))?.unwrap_or_default();
     let want = R::columns(layout).join(",");
     if header != want {
@@ -130,8 +129,7 @@ fn replay<R: TableRow, S: Sink<R> + ?Sized>(files: &RunFiles, layout: &R::Layout
     }
     let mut rows = Vec::with_capacity(block.min(c.rows) as usize);
     let mut first = 0u64;
-    for line in lines {
-        line_no += 1;
+    for (line_no, line) in (2u64..).zip(lines) {
         let line = line.map_err(|e| RunnerError::io("read", path, e))?;
         rows.push(R::parse_csv(layout, &line).map_err(|source| RunnerError::PartialRow { path: path.clone(), line: line_no, source })?);
         if rows.len() as u64 == block {
