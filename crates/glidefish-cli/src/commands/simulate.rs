@@ -3,12 +3,13 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use glidefish::dynamics::{derived, Controls};
-use glidefish::sim::{ControlSchedule, InitialState, SimConfig, Simulator, StopReason, Trajectory};
+use glidefish::dynamics::derived;
+use glidefish::sim::scenario::{default_controls, Scenario};
+use glidefish::sim::{rate_about_vertical, ControlSchedule, InitialState, SimConfig, Simulator, StopReason, Trajectory};
 use glidefish::units::Dimension;
 
 use super::args::{positive_number, quantity};
-use super::scenario::{self, Scenario};
+use super::scenario;
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render;
@@ -93,9 +94,7 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
     };
     let vehicle = resolve(a.vehicle.as_deref().or(sc.vehicle.as_deref()).unwrap_or("miniature-glider"))?;
 
-    let mut schedule = sc.controls.clone().unwrap_or_else(|| {
-        ControlSchedule::constant(Controls::new(0.030, 0.005, 45f64.to_radians()))
-    });
+    let mut schedule = sc.controls.clone().unwrap_or_else(default_controls);
     if let Some(s) = &a.m0 {
         schedule.m0 = glidefish::sim::Schedule::constant(quantity("--m0", s, Dimension::Mass)?);
     }
@@ -121,9 +120,9 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
         // keep the rate about the vertical consistent with the (possibly new) attitude
         let r = match &a.yaw_rate0 {
             Some(s) => quantity("--yaw-rate0", s, Dimension::AngularRate)?,
-            None => scenario::vertical_rate_of(&init),
+            None => init.vertical_rate(),
         };
-        init.rate = scenario::rate_about_vertical(init.phi, init.theta, r);
+        init.rate = rate_about_vertical(init.phi, init.theta, r);
     }
 
     let mut config = sc.config.clone().unwrap_or_default();

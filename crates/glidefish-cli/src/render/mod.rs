@@ -1,6 +1,7 @@
 //! Rendering of results: CSV, tables, plots, and safe file writing.
 
 pub mod csv;
+pub mod flat;
 pub mod heatmap;
 pub mod json;
 pub mod lines;

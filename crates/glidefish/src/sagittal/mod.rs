@@ -39,6 +39,9 @@ pub mod observer;
 pub mod pi_loop;
 pub mod sampled;
 pub mod simulate;
+pub mod study;
+#[cfg(feature = "serde")]
+mod serial;
 
 pub use model::{Equilibrium, SagittalModel, SagittalParams};
 pub use nondim::Scaling;
@@ -70,14 +73,28 @@ pub enum SagittalError {
     Simulation(#[from] crate::sim::dopri::DopriError),
     #[error("invalid simulation setting {field} = {value}: {allowed}")]
     InvalidSetting { field: &'static str, value: f64, allowed: &'static str },
-    #[error("observer design failed: {0}")]
-    Observer(String),
+    #[error("observer design failed: {step}: {source}")]
+    Observer {
+        /// The step that failed ("observability of (A0, C0)", "filter Riccati equation (6.36)", …).
+        step: &'static str,
+        #[source]
+        source: crate::lti::LtiError,
+    },
+    #[error("observer design failed: (A0, C0) is not observable from the pitch: Kalman rank {rank} of {states}")]
+    NotObservable { rank: usize, states: usize },
     #[error(transparent)]
     Control(#[from] crate::control::glide::ControlError),
     #[error("the speed fell to {speed} m/s at t = {t} s: the glider stalled (the model (6.7) divides by V)")]
     Stalled { t: f64, speed: f64 },
     #[error("zero-order-hold discretisation failed: {0}")]
-    Discretisation(String),
+    Discretisation(#[source] crate::lti::LtiError),
+    #[error("{controller}: {source}")]
+    Run {
+        /// The controller of the run that failed.
+        controller: String,
+        #[source]
+        source: Box<SagittalError>,
+    },
     #[error("no stability change of the full closed loop in {what} ∈ [{lo}, {hi}]")]
     NoBoundary { what: &'static str, lo: f64, hi: f64 },
 }

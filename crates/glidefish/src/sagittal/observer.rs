@@ -111,19 +111,16 @@ pub fn design(model: &SagittalModel, eq: &Equilibrium, settings: &ObserverSettin
     let (a0, _) = model.linearise(&eq.x, eq.u_delta);
     let a = to_dmatrix(&a0);
     let c = DMatrix::from_row_slice(1, 4, &C0);
-    let observability = lti::observability_rank(&a, &c).map_err(|e| SagittalError::Observer(e.to_string()))?;
+    let observability = lti::observability_rank(&a, &c).map_err(|source| SagittalError::Observer { step: "observability of (A0, C0)", source })?;
     if !observability.is_full() {
-        return Err(SagittalError::Observer(format!(
-            "(A0, C0) is not observable from the pitch: Kalman rank {} of {}",
-            observability.rank, observability.states
-        )));
+        return Err(SagittalError::NotObservable { rank: observability.rank, states: observability.states });
     }
     let q = DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&settings.q));
     let r = DMatrix::from_element(1, 1, settings.r);
-    let sol = lti::care_filter(&a, &c, &q, &r).map_err(|e| SagittalError::Observer(format!("filter Riccati equation (6.36): {e}")))?;
+    let sol = lti::care_filter(&a, &c, &q, &r).map_err(|source| SagittalError::Observer { step: "filter Riccati equation (6.36)", source })?;
     let p = SMatrix::<f64, 4, 4>::from_fn(|i, j| sol.p[(i, j)]);
     let gain = [sol.gain[(0, 0)], sol.gain[(1, 0)], sol.gain[(2, 0)], sol.gain[(3, 0)]];
-    let eig_plant = lti::eigenvalues(&a).map_err(|e| SagittalError::Observer(e.to_string()))?;
+    let eig_plant = lti::eigenvalues(&a).map_err(|source| SagittalError::Observer { step: "eigenvalues of A0", source })?;
     Ok(ObserverDesign {
         settings: *settings,
         equilibrium: *eq,

@@ -110,7 +110,7 @@ pub fn hold_discretisation(f: &DMatrix<f64>, g: &DVector<f64>, period: f64) -> R
     let mut aug = DMatrix::zeros(n + 1, n + 1);
     aug.view_mut((0, 0), (n, n)).copy_from(&(f * period));
     aug.view_mut((0, n), (n, 1)).copy_from(&(g * period));
-    let e = expm(&aug).map_err(|e| SagittalError::Discretisation(e.to_string()))?;
+    let e = expm(&aug).map_err(SagittalError::Discretisation)?;
     Ok((e.view((0, 0), (n, n)).into_owned(), e.view((0, n), (n, 1)).column(0).into_owned()))
 }
 
@@ -145,6 +145,11 @@ pub struct SampledLoop {
 }
 
 impl SampledLoop {
+    /// The law is fed the observer's estimate (the observer's states are in the map).
+    pub fn observer_fed(&self) -> bool {
+        self.states.contains(&"theta_g_hat")
+    }
+
     fn new(law: String, period: f64, states: Vec<&'static str>, matrix: DMatrix<f64>) -> Self {
         let mut ev: Vec<Complex<f64>> = matrix.complex_eigenvalues().iter().copied().collect();
         ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));

@@ -6,6 +6,7 @@
 //! the sample grid does not constrain the step size.
 
 pub mod dopri;
+pub mod scenario;
 pub mod schedule;
 
 use nalgebra::SVector;
@@ -59,20 +60,25 @@ impl InitialState {
     pub fn dissertation_spiral_start() -> Self {
         let d = std::f64::consts::PI / 180.0;
         let (phi, theta) = (-10.0 * d, -10.0 * d);
-        let k = [-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()];
-        InitialState {
-            position: [0.0; 3],
-            phi,
-            theta,
-            psi: 0.0,
-            velocity: [0.3, 0.0, 0.0],
-            rate: [0.1 * k[0], 0.1 * k[1], 0.1 * k[2]],
-        }
+        InitialState { position: [0.0; 3], phi, theta, psi: 0.0, velocity: [0.3, 0.0, 0.0], rate: rate_about_vertical(phi, theta, 0.1) }
+    }
+
+    /// The component of the body rate along the inertial vertical (rad/s): ω_b · Rᵀk.
+    pub fn vertical_rate(&self) -> f64 {
+        let k = rate_about_vertical(self.phi, self.theta, 1.0);
+        self.rate[0] * k[0] + self.rate[1] * k[1] + self.rate[2] * k[2]
     }
 
     pub fn to_state(&self) -> State {
         dynamics::state_from_euler(self.position, self.phi, self.theta, self.psi, self.velocity, self.rate)
     }
+}
+
+/// Body rate ω_b = r·Rᵀk (rad/s) of a rotation at rate `r` about the inertial vertical at
+/// attitude (φ, θ); Rᵀk = (−sin θ, sin φ cos θ, cos φ cos θ).
+pub fn rate_about_vertical(phi: f64, theta: f64, r: f64) -> [f64; 3] {
+    let k = [-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()];
+    [r * k[0], r * k[1], r * k[2]]
 }
 
 /// When to stop besides the duration.
@@ -137,6 +143,9 @@ pub struct Trajectory {
 pub enum SimError {
     #[error("invalid simulation settings: {0}")]
     InvalidConfig(String),
+    /// The integrator refused its options (tolerances, step limits).
+    #[error("invalid simulation settings: {0}")]
+    IntegratorOptions(#[source] DopriError),
     #[error("simulation blew up at t = {t:.6} s: the state became non-finite; last finite state {}", describe(state))]
     NonFinite { t: f64, state: Vec<f64> },
     #[error("simulation stalled at t = {t:.6} s: step size underflow (h = {h:e} s) at rtol {rtol:e}; state {}", describe(state))]
@@ -157,7 +166,7 @@ impl From<DopriError> for SimError {
             DopriError::NonFinite { t, state } => SimError::NonFinite { t, state },
             DopriError::StepSizeUnderflow { t, h, rtol, state, .. } => SimError::StepSizeUnderflow { t, h, rtol, state },
             DopriError::TooManySteps { t, max_steps, state } => SimError::TooManySteps { t, max_steps, state },
-            DopriError::InvalidOptions(m) => SimError::InvalidConfig(m),
+            e @ DopriError::InvalidOptions(_) => SimError::IntegratorOptions(e),
         }
     }
 }

@@ -5,21 +5,19 @@ use std::fmt::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use glidefish::control::glide::GlideController;
-use glidefish::control::passivity::PassivityController;
-use glidefish::control::pid::{OpenLoop, PiController, PiGains};
-use glidefish::sagittal::closed_loop::{analyse, passivity_design};
-use glidefish::sagittal::{pi_loop, sampled};
-use glidefish::sagittal::simulate::{simulate, Feedback, Run, RunSettings, SettleBand};
-use glidefish::sagittal::{Equilibrium, SagittalModel};
+use glidefish::control::pid::PiGains;
+use glidefish::sagittal::sampled::Fed;
+use glidefish::sagittal::simulate::{Feedback, Run, RunSample, RunSettings, SettleBand};
+use glidefish::sagittal::study::run::{self as study, ControllerKind, ControllerRun, ControllerSpec, Preset, RunRequest, RunStudy};
 use glidefish::units::Dimension;
 
-use super::{map_sagittal, per_second, solve, ModelArgs, ObserverWeights};
+use super::{map_sagittal, per_second, ModelArgs, ObserverWeights};
 use crate::commands::args::quantity;
 use crate::error::{CliError, CliResult};
+use crate::render::flat;
 use crate::render::json::{self, Layout};
-use crate::render::record::{csv_header, csv_row, Format, Record};
 use crate::render::lines::{stacked, Look, Panel, Series};
+use crate::render::record::{csv_header, csv_row, Format};
 use crate::render::write_atomic;
 
 /// Preset runs.
@@ -164,98 +162,53 @@ fn settle_band(text: &str) -> CliResult<SettleBand> {
     Ok(SettleBand::Absolute(b))
 }
 
-enum Spec {
-    Open,
-    Passivity(f64),
-    P,
-    Pi,
+impl Scenario {
+    fn preset(self) -> Preset {
+        match self {
+            Scenario::Fig62 => Preset::Fig62,
+            Scenario::Fig6364 => Preset::Fig6364,
+            Scenario::Fig6566 => Preset::Fig6566,
+            Scenario::PPi => Preset::PPi,
+            Scenario::Custom => Preset::Custom,
+        }
+    }
 }
 
-fn specs(a: &RunArgs) -> CliResult<Vec<Spec>> {
-    let kcs = |default: &str| -> CliResult<Vec<f64>> {
-        let t = a.kc.clone().unwrap_or_else(|| default.to_string());
-        t.split(',')
-            .map(|p| {
-                p.trim().parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0).ok_or_else(|| CliError::bad(format!("--kc: \"{}\" is not a positive number", p.trim())))
-            })
-            .collect()
-    };
-    Ok(match a.scenario {
-        Scenario::Fig62 => vec![Spec::Open, Spec::Passivity(kcs("2")?[0])],
-        Scenario::Fig6364 => kcs("1,2,3,5,10")?.into_iter().map(Spec::Passivity).collect(),
-        Scenario::Fig6566 => kcs("2")?.into_iter().map(Spec::Passivity).collect(),
-        Scenario::PPi => vec![Spec::Open, Spec::Passivity(kcs("2")?[0]), Spec::P, Spec::Pi],
-        Scenario::Custom => {
-            let mut out = Vec::new();
-            for name in a.controllers.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-                match name {
-                    "open" => out.push(Spec::Open),
-                    "passivity" => out.extend(kcs("2")?.into_iter().map(Spec::Passivity)),
-                    "p" => out.push(Spec::P),
-                    "pi" => out.push(Spec::Pi),
-                    other => return Err(CliError::bad(format!("--controllers: unknown controller \"{other}\" (allowed: open, passivity, p, pi)"))),
-                }
+/// The controllers of the run: the preset's, or --controllers for a custom run.
+fn controllers(a: &RunArgs, preset: Preset) -> CliResult<Vec<ControllerSpec>> {
+    let mut kinds = Vec::new();
+    if preset == Preset::Custom {
+        for name in a.controllers.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            match ControllerKind::from_name(name) {
+                Some(k) => kinds.push(k),
+                None => return Err(CliError::bad(format!("--controllers: unknown controller \"{name}\" (allowed: open, passivity, p, pi)"))),
             }
-            if out.is_empty() {
-                return Err(CliError::bad("--controllers: name at least one of open, passivity, p, pi"));
-            }
-            out
         }
-    })
-}
-
-/// The linear verdicts of a run's loop: continuous, and sampled at the run's period.
-#[derive(Debug, Clone, Copy)]
-struct Linear {
-    /// The continuous full closed loop with actuator is stable.
-    stable: bool,
-    /// Its largest Re λ (1/s).
-    abscissa: f64,
-    /// The loop as sampled and fed back in the run (`sagittal::sampled`: true state, or the
-    /// observer's estimate with `--feedback observer`): ρ < 1.
-    sampled_stable: bool,
-    /// Spectral radius of its one-period map.
-    sampled_radius: f64,
-    /// ln ρ / T (1/s).
-    sampled_rate: f64,
-}
-
-/// The linear verdict of the full closed loop with actuator (the PI law with its integrator
-/// as a state, `sagittal::pi_loop`; with K_i = 0 it is the P law), continuous with true-state
-/// feedback, and sampled at `period` as the run feeds back (`sagittal::sampled`, `fed`).
-fn linear(m: &SagittalModel, eq: &Equilibrium, spec: &Spec, gains: &PiGains, period: f64, fed: &sampled::Fed) -> CliResult<Linear> {
-    let p_law = glidefish::sagittal::closed_loop::p_law(eq, gains.k_p);
-    let (st, sl) = match spec {
-        Spec::Open => {
-            let law = OpenLoop { u_delta: 0.0 };
-            (analyse(m, eq, &law, "").with_actuator, sampled::analyse_memoryless_fed(m, eq, &law, fed, period, ""))
+        if kinds.is_empty() {
+            return Err(CliError::bad("--controllers: name at least one of open, passivity, p, pi"));
         }
-        Spec::Passivity(k) => {
-            let d = passivity_design(m, eq, *k).map_err(map_sagittal)?;
-            (analyse(m, eq, &d, "").with_actuator, sampled::analyse_memoryless_fed(m, eq, &d, fed, period, ""))
-        }
-        Spec::Pi if gains.k_i > 0.0 => {
-            (pi_loop::analyse(m, eq, gains.k_p, gains.k_i).map_err(map_sagittal)?.with_actuator, sampled::analyse_pi_fed(m, eq, gains.k_p, gains.k_i, fed, period))
-        }
-        Spec::P | Spec::Pi => (analyse(m, eq, &p_law, "").with_actuator, sampled::analyse_memoryless_fed(m, eq, &p_law, fed, period, "")),
+    }
+    let kcs = match &a.kc {
+        Some(t) if preset.uses_k_c(&kinds) => Some(
+            t.split(',')
+                .map(|p| {
+                    p.trim().parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0).ok_or_else(|| CliError::bad(format!("--kc: \"{}\" is not a positive number", p.trim())))
+                })
+                .collect::<CliResult<Vec<f64>>>()?,
+        ),
+        _ => None,
     };
-    let sl = sl.map_err(map_sagittal)?;
-    Ok(Linear { stable: st.stable, abscissa: st.spectral_abscissa, sampled_stable: sl.stable, sampled_radius: sl.spectral_radius, sampled_rate: sl.max_rate })
+    Ok(preset.controllers(kcs.as_deref(), &kinds))
 }
 
-pub fn run(a: RunArgs) -> CliResult {
-    crate::commands::steady::print_output(a.format, execute(a))
-}
-
-/// Run the scenario, write its --csv and --plot files, and return the metrics in --format
-/// (what `run` prints); `glidefish reproduce figures` calls this for Figs 6.2–6.6.
-pub fn execute(a: RunArgs) -> CliResult<String> {
-    let p = a.model.params()?;
-    let (model, eq) = solve(&p)?;
-    let specs = specs(&a)?;
-    let gains = PiGains { k_p: a.kp, k_i: per_second("--ki", &a.ki)?, u_max: quantity("--u-max", &a.u_max, Dimension::Angle)? };
-    gains.validate().map_err(|e| CliError::bad(e.to_string()))?;
-    let mut s = RunSettings::dissertation();
+/// The request the arguments describe.
+fn request(a: &RunArgs) -> CliResult<RunRequest> {
+    let preset = a.scenario.preset();
+    let mut req = RunRequest::preset(preset, a.model.params()?);
+    req.controllers = controllers(a, preset)?;
+    req.gains = PiGains { k_p: a.kp, k_i: per_second("--ki", &a.ki)?, u_max: quantity("--u-max", &a.u_max, Dimension::Angle)? };
+    req.gains.validate().map_err(|e| CliError::bad(e.to_string()))?;
+    let s = &mut req.settings;
     s.initial = [
         quantity("--v0", &a.v0, Dimension::Speed)?,
         quantity("--theta-g0", &a.theta_g0, Dimension::Angle)?,
@@ -267,22 +220,32 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
     s.transient = quantity("--transient", &a.transient, Dimension::Time)?;
     s.settle_band = settle_band(&a.settle_band)?;
     s.seed = a.seed;
-    let noise_default = if a.scenario == Scenario::Fig6566 { Some("0.1rad^2".to_string()) } else { None };
-    s.noise_std = match a.noise_var.clone().or(noise_default) {
-        Some(t) => noise_std(&t)?,
-        None => 0.0,
-    };
+    if let Some(t) = &a.noise_var {
+        s.noise_std = noise_std(t)?;
+    }
     s.feedback = match a.feedback {
         FeedbackArg::TrueState => Feedback::TrueState,
         FeedbackArg::Observer => Feedback::Observer,
     };
-    let with_observer = a.observer || a.scenario == Scenario::Fig6566 || s.feedback == Feedback::Observer;
+    let with_observer = a.observer || preset.with_observer() || s.feedback == Feedback::Observer;
     if with_observer {
         s.observer = Some(a.weights.settings()?);
     } else if a.weights.observer_q.is_some() || a.weights.observer_r.is_some() {
         return Err(CliError::bad("--observer-q/--observer-r need the observer: add --observer"));
     }
     s.validate().map_err(map_sagittal)?;
+    Ok(req)
+}
+
+pub fn run(a: RunArgs) -> CliResult {
+    crate::commands::steady::print_output(a.format, execute(a))
+}
+
+/// Run the scenario, write its --csv and --plot files, and return the metrics in --format
+/// (what `run` prints); `glidefish reproduce figures` calls this for Figs 6.2–6.6. The runs
+/// themselves are [`glidefish::sagittal::study::run::run`].
+pub fn execute(a: RunArgs) -> CliResult<String> {
+    let req = request(&a)?;
     if let Some(path) = &a.plot {
         crate::render::check_figure_path(path)?;
     }
@@ -291,52 +254,20 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
             return Err(CliError::bad(format!("--csv {}: the file name must end in .csv", path.display())));
         }
     }
-
-    // what the law is fed, for the sampled verdict
-    let fed = match (s.feedback, &s.observer) {
-        (Feedback::Observer, Some(o)) => sampled::Fed::Observer(*o),
-        _ => sampled::Fed::TrueState,
-    };
-    let mut runs: Vec<(Run, Linear)> = Vec::new();
-    for spec in &specs {
-        let mut c: Box<dyn GlideController> = match spec {
-            Spec::Open => Box::new(OpenLoop { u_delta: 0.0 }),
-            Spec::Passivity(k) => Box::new(PassivityController::new(passivity_design(&model, &eq, *k).map_err(map_sagittal)?)),
-            Spec::P => Box::new(PiController::new(PiGains { k_i: 0.0, ..gains }, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
-            Spec::Pi => Box::new(PiController::new(gains, eq.x[1]).map_err(|e| CliError::bad(e.to_string()))?),
-        };
-        let lin = linear(&model, &eq, spec, &gains, s.sample_period, &fed)?;
-        let r = simulate(&model, &eq, c.as_mut(), &s).map_err(|e| CliError::failed(format!("{}: {e}", c.name())))?;
-        if !lin.stable {
-            let ab = lin.abscissa;
-            let hint = match spec {
-                Spec::Passivity(_) if (p.k_fd - 29.5).abs() < 1e-9 => "; the K_Fδ = 2.95 variant (--k-fd 2.95kg/m/rad) makes K_C ∈ (1, 10) stable",
-                Spec::Pi if gains.k_i > 0.0 => "; see `glidefish sagittal stability --kp K_p --ki K_i` for the K_i and K_p boundaries",
-                _ => "",
-            };
-            eprintln!("note: {} with K_Fδ = {} kg/m/rad: the full closed loop is not locally stable (largest Re λ = {ab:.4} 1/s){hint}", r.controller, p.k_fd);
-        } else if !lin.sampled_stable {
-            eprintln!(
-                "note: {} with K_Fδ = {} kg/m/rad: the continuous loop is stable, but sampled every {} s{} it is not (spectral radius {:.6}, ln ρ/T = {:.4} 1/s); see `glidefish sagittal stability --sample-period`",
-                r.controller,
-                p.k_fd,
-                s.sample_period,
-                if fed != sampled::Fed::TrueState { " with observer feedback" } else { "" },
-                lin.sampled_radius,
-                lin.sampled_rate
-            );
+    let st = study::run(&req).map_err(map_sagittal)?;
+    for r in &st.runs {
+        if let Some(n) = note(&st, r) {
+            eprintln!("{n}");
         }
-        runs.push((r, lin));
     }
-
-    let scenario = a.scenario.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default();
-    let records: Vec<Record> = runs.iter().map(|(r, lin)| metrics_record(&scenario, p.k_fd, r, *lin)).collect();
+    let records = st.records();
     let out = match a.format {
-        Format::Table => table(&scenario, &p, &eq, &s, &runs),
+        Format::Table => table(&st),
         Format::Json => json::to_string(&records, Layout::Records) + "\n",
         Format::Csv => {
-            let mut t = csv_header(&records[0]) + "\n";
-            for r in &records {
+            let rows: Vec<_> = records.iter().map(flat::record).collect();
+            let mut t = csv_header(&rows[0]) + "\n";
+            for r in &rows {
                 t += &csv_row(r);
                 t.push('\n');
             }
@@ -344,51 +275,42 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
         }
     };
     if let Some(path) = &a.csv {
-        write_atomic(path, samples_csv(&runs).as_bytes())?;
+        write_atomic(path, samples_csv(&st.runs).as_bytes())?;
     }
     if let Some(path) = &a.plot {
-        figure(path, &scenario, &p, &eq, &s, &runs).map_err(CliError::failed)?;
+        figure(path, &st).map_err(CliError::failed)?;
     }
     Ok(out)
 }
 
-fn metrics_record(scenario: &str, k_fd: f64, r: &Run, lin: Linear) -> Record {
-    let m = &r.metrics;
-    let s = &r.settings;
-    let mut rec = Record::new();
-    rec.text("scenario", "scenario", scenario);
-    rec.text("controller", "controller", r.controller.clone());
-    rec.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", k_fd);
-    rec.num("settling_time_s", "settling time (s)", m.settling_time.unwrap_or(f64::NAN));
-    rec.flag("settled", "settled within the run", m.settling_time.is_some());
-    rec.num("settle_band_deg", "settling band (deg)", m.band.to_degrees());
-    rec.num("overshoot_deg", "overshoot (deg)", m.overshoot.to_degrees());
-    rec.num("overshoot_percent", "overshoot (% of initial error)", m.overshoot_percent);
-    rec.num("peak_command_deg", "peak |u_δ| commanded (deg)", m.peak_command.to_degrees());
-    rec.num("peak_actuator_deg", "peak |δ| of the actuator (deg)", m.peak_actual.to_degrees());
-    rec.num("iae_deg_s", "∫|θ_g − θ_ge| dt (deg·s)", m.iae.to_degrees());
-    rec.num("initial_error_deg", "θ_g(0) − θ_ge (deg)", m.initial_error.to_degrees());
-    rec.num("final_error_deg", "θ_g(end) − θ_ge (deg)", m.final_error.to_degrees());
-    rec.flag("linear_stable", "full closed loop (with actuator) locally stable", lin.stable);
-    rec.num("abscissa_1_s", "largest Re λ of the full closed loop (1/s)", lin.abscissa);
-    rec.flag("sampled_stable", "the loop sampled at the run's period: locally stable", lin.sampled_stable);
-    rec.num("sampled_spectral_radius", "spectral radius of its one-period map", lin.sampled_radius);
-    rec.num("sampled_max_rate_1_s", "ln ρ / T (1/s)", lin.sampled_rate);
-    rec.text("feedback", "feedback", if s.feedback == Feedback::Observer { "observer" } else { "true-state" });
-    rec.num("sample_period_s", "sample period (s)", s.sample_period);
-    rec.num("noise_std_deg", "pitch noise σ (deg)", s.noise_std.to_degrees());
-    rec.num("noise_var_rad2", "pitch noise variance (rad²)", s.noise_std * s.noise_std);
-    if let Some(o) = &r.observer_metrics {
-        rec.num("transient_s", "observer errors after (s)", o.transient);
-        rec.num("observer_rms_theta_g_deg", "observer RMS error of θ_g (deg)", o.rms_glide_angle.to_degrees());
-        rec.num("observer_max_theta_g_deg", "observer max |error| of θ_g (deg)", o.max_glide_angle.to_degrees());
-        rec.num("observer_rms_V_m_s", "observer RMS error of V (m/s)", o.rms_speed);
-        rec.num("noise_rms_deg", "RMS of the drawn pitch noise (deg)", o.rms_noise.to_degrees());
+/// A note on a run whose linear loop is unstable (continuous, or as sampled).
+fn note(st: &RunStudy, r: &ControllerRun) -> Option<String> {
+    let (lin, p, s) = (&r.linear, &st.params, &st.settings);
+    let name = &r.run.controller;
+    if !lin.stable {
+        let ab = lin.abscissa;
+        let hint = match r.spec {
+            ControllerSpec::Passivity(_) if (p.k_fd - 29.5).abs() < 1e-9 => "; the K_Fδ = 2.95 variant (--k-fd 2.95kg/m/rad) makes K_C ∈ (1, 10) stable",
+            ControllerSpec::Pi if st.gains.k_i > 0.0 => "; see `glidefish sagittal stability --kp K_p --ki K_i` for the K_i and K_p boundaries",
+            _ => "",
+        };
+        Some(format!("note: {name} with K_Fδ = {} kg/m/rad: the full closed loop is not locally stable (largest Re λ = {ab:.4} 1/s){hint}", p.k_fd))
+    } else if !lin.sampled_stable {
+        Some(format!(
+            "note: {name} with K_Fδ = {} kg/m/rad: the continuous loop is stable, but sampled every {} s{} it is not (spectral radius {:.6}, ln ρ/T = {:.4} 1/s); see `glidefish sagittal stability --sample-period`",
+            p.k_fd,
+            s.sample_period,
+            if st.fed != Fed::TrueState { " with observer feedback" } else { "" },
+            lin.sampled_radius,
+            lin.sampled_rate
+        ))
+    } else {
+        None
     }
-    rec
 }
 
-fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Linear)]) -> String {
+fn table(st: &RunStudy) -> String {
+    let (scenario, p, eq, s) = (st.preset.name(), &st.params, &st.equilibrium, &st.settings);
     let mut t = String::new();
     let band = match s.settle_band {
         SettleBand::Relative(r) => format!("{}% of the initial error", r * 100.0),
@@ -414,13 +336,13 @@ fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibri
         s.noise_std * s.noise_std,
         if s.feedback == Feedback::Observer { "observer estimate" } else { "true state" }
     );
-    let obs = runs.iter().any(|(r, _)| r.observer_metrics.is_some());
+    let obs = st.runs.iter().any(|r| r.run.observer_metrics.is_some());
     let _ = write!(t, "{:<30} {:>11} {:>10} {:>9} {:>11} {:>11} {:>13} {:>13}", "controller", "settle (s)", "overshoot", "(%)", "peak u (°)", "IAE (°·s)", "linear loop", "sampled loop");
     if obs {
         let _ = write!(t, " {:>16} {:>14}", "obs. RMS θ_g (°)", "obs. max (°)");
     }
     t.push('\n');
-    for (r, lin) in runs {
+    for ControllerRun { run: r, linear: lin, .. } in &st.runs {
         let m = &r.metrics;
         let settle = m.settling_time.map_or("not settled".to_string(), |v| format!("{v:.3}"));
         let verdict = if lin.stable { "stable" } else { "UNSTABLE" };
@@ -448,11 +370,11 @@ fn table(scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibri
     t
 }
 
-fn samples_csv(runs: &[(Run, Linear)]) -> String {
+fn samples_csv(runs: &[ControllerRun]) -> String {
     let mut t = String::from(
         "run,controller,t_s,V_m_s,theta_g_deg,alpha_deg,omega2_deg_s,pitch_deg,u_command_deg,u_actuator_deg,pitch_measured_deg,V_est_m_s,theta_g_est_deg,alpha_est_deg,omega2_est_deg_s\n",
     );
-    for (i, (r, _)) in runs.iter().enumerate() {
+    for (i, r) in runs.iter().map(|r| &r.run).enumerate() {
         let name = if r.controller.contains(',') { format!("\"{}\"", r.controller) } else { r.controller.clone() };
         for smp in &r.samples {
             let x = smp.x;
@@ -480,12 +402,13 @@ fn samples_csv(runs: &[(Run, Linear)]) -> String {
     t
 }
 
-fn figure(path: &std::path::Path, scenario: &str, p: &glidefish::sagittal::SagittalParams, eq: &Equilibrium, s: &RunSettings, runs: &[(Run, Linear)]) -> Result<(), String> {
-    let series = |r: &Run, f: &dyn Fn(&glidefish::sagittal::simulate::RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
+fn figure(path: &std::path::Path, st: &RunStudy) -> Result<(), String> {
+    let (scenario, p, eq, s): (_, _, _, &RunSettings) = (st.preset.name(), &st.params, &st.equilibrium, &st.settings);
+    let series = |r: &Run, f: &dyn Fn(&RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
     let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), series: Vec::new() };
     let mut command = Panel { y_label: "u_δ command (deg)".into(), series: Vec::new() };
     let mut pitch = Panel { y_label: "pitch θ (deg)".into(), series: Vec::new() };
-    for (r, _) in runs {
+    for r in st.runs.iter().map(|r| &r.run) {
         glide.series.push(Series { label: format!("{} (true)", r.controller), points: series(r, &|x| x.x[1].to_degrees()) });
         if r.observer_metrics.is_some() {
             glide.series.push(Series { label: format!("{} (observer estimate)", r.controller), points: series(r, &|x| x.estimate.map_or(f64::NAN, |e| e[1].to_degrees())) });
