@@ -205,3 +205,30 @@ fn blow_up_is_an_error_with_time_and_state() {
     assert!(t > 0.1 && t < 1.0, "blow-up time {t} s");
     assert!(matches!(e, glidefish::sim::SimError::NonFinite { .. } | glidefish::sim::SimError::StepSizeUnderflow { .. }), "{msg}");
 }
+
+#[test]
+fn trajectory_records_carry_the_csv_columns_and_serialize_with_them() {
+    use glidefish::sim::record::SampleRecord;
+    let sim = Simulator::new(&miniature());
+    let sched = ControlSchedule::constant(Controls::new(0.030, 0.005, deg(45.0)));
+    let init = InitialState::dissertation_spiral_start();
+    let cfg = SimConfig { duration: 5.0, sample_interval: 1.0, ..Default::default() };
+    let t = sim.simulate(&init, &sched, &cfg).unwrap();
+    let rec = t.records();
+    assert_eq!(rec.len(), t.samples.len());
+    let r0 = rec[0];
+    assert_eq!(r0.t_s, 0.0);
+    assert!((r0.theta_deg + 10.0).abs() < 1e-12 && (r0.phi_deg + 10.0).abs() < 1e-12, "{r0:?}");
+    assert!((r0.V_m_s - 0.3).abs() < 1e-12 && (r0.tail_deg - 45.0).abs() < 1e-12);
+    // the vertical component of the initial body rate is the 0.1 rad/s of §5.2.1
+    assert!((init.vertical_rate() - 0.1).abs() < 1e-15);
+    assert!((r0.yaw_rate_rad_s - 0.1).abs() < 1e-12, "{r0:?}");
+    let v = serde_json::to_value(&t).unwrap();
+    let s0 = &v["samples"][0];
+    for (k, x) in SampleRecord::COLUMNS.iter().zip(r0.values()) {
+        assert_eq!(s0[k].as_f64(), Some(x), "{k}");
+    }
+    assert_eq!(v["samples"].as_array().unwrap().len(), rec.len());
+    assert_eq!(v["stop"], "Duration");
+    assert!(v["stats"]["accepted"].as_u64().unwrap() > 0);
+}

@@ -26,6 +26,7 @@ use crate::scalar::Scalar;
 
 /// The constants of (6.30): gain K_C, the model's K_Fδ and K_De, and the equilibrium.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PassivityDesign {
     /// K_C (dimensionless, > 0): larger means a smaller, gentler command.
     pub k_c: f64,

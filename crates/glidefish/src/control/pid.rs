@@ -28,6 +28,7 @@ use crate::scalar::{c, Scalar};
 
 /// Gains and limit of the P/PI laws.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PiGains {
     /// Proportional gain K_p (rad of u_δ per rad of glide-angle error).
     pub k_p: f64,

@@ -97,14 +97,19 @@ fn scaled(st: &Stability, k: f64) -> Stability {
 /// The two 2×2 tests of §6.2.2 on A = [[A11, A12], [A21, A22]] (ξ = (V̄, θ̄_g) first,
 /// η = (ᾱ, ω̄2) second), eigenvalues in 1/s.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct BlockTest {
     /// A22 (1/t_s).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub a22: SMatrix<f64, 2, 2>,
     /// A11 − A12 A22⁻¹ A21 (1/t_s).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub schur: SMatrix<f64, 2, 2>,
     /// Eigenvalues of A22 / T_s (1/s): the fast (α, ω2) modes as μ → 0.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::stability"))]
     pub fast: Stability,
     /// Eigenvalues of the Schur complement / T_s (1/s): the slow (phugoid) modes as μ → 0.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::stability"))]
     pub slow: Stability,
 }
 
@@ -126,6 +131,7 @@ impl BlockTest {
 
 /// The full closed loop beside the time-scale argument, for one law.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ClosedLoopAnalysis {
     /// Which law ("passivity (K_C = 2)", ...).
     pub law: String,
@@ -133,10 +139,13 @@ pub struct ClosedLoopAnalysis {
     pub equilibrium: Equilibrium,
     pub scaling: Scaling,
     /// Full model with the actuator lag τ = `params.actuator_tau` (5 states; 4 if τ = 0), 1/s.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::stability"))]
     pub with_actuator: Stability,
     /// Full model, ideal actuator (4 states), 1/s.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::stability"))]
     pub without_actuator: Stability,
     /// The non-dimensional Jacobian A of (6.32) (1/t_s).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub nondim_jacobian: SMatrix<f64, 4, 4>,
     /// The two 2×2 tests of §6.2.2 (`None` if A22 is singular).
     pub blocks: Option<BlockTest>,
@@ -196,6 +205,7 @@ pub fn p_law(eq: &Equilibrium, k_p: f64) -> crate::control::pid::ProportionalLaw
 
 /// Which verdict a boundary search follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Criterion {
     /// Largest real part of the full closed loop with actuator.
     WithActuator,
@@ -225,6 +235,7 @@ impl Criterion {
 
 /// A change of the stability verdict along a parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Boundary {
     /// Where the largest real part crosses zero (bisection to `tol` relative).
     pub value: f64,

@@ -15,6 +15,7 @@ use crate::scalar::{c, Scalar};
 /// Parameters of the sagittal model, SI. Hydrodynamic coefficients are dimensional
 /// (force = K·V², moment = K·V²), as in §6.1.1.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SagittalParams {
     /// m = m1 = m3: body plus added mass, equal along Ox_b and Oz_b (kg).
     pub m: f64,
@@ -125,6 +126,7 @@ pub struct SagittalModel {
 
 /// A solved equilibrium of (6.6)–(6.9) at a constant `u_δ`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Equilibrium {
     /// (V_e, θ_ge, α_e, ω2e) (m/s, rad, rad, rad/s).
     pub x: [f64; 4],
@@ -134,6 +136,7 @@ pub struct Equilibrium {
     pub k_de: f64,
     pub k_le: f64,
     /// Newton diagnostics.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::newton"))]
     pub newton: NewtonReport<4>,
 }
 

@@ -23,6 +23,7 @@ use crate::scalar::{c, Scalar};
 
 /// The scaling of §6.1.2 about an open-loop equilibrium, with the small parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Scaling {
     pub p: SagittalParams,
     /// Equilibrium speed (m/s), glide angle (rad), angle of attack (rad).

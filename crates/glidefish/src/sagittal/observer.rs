@@ -34,6 +34,7 @@ impl ObserverModel<4> for SagittalModel {
 
 /// Weights of the filter Riccati equation (6.36).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ObserverSettings {
     /// Diagonal of Q: process-noise intensities of (V, θ_g, α, ω2) in
     /// ((m/s)²/s, rad²/s, rad²/s, (rad/s)²/s).
@@ -69,25 +70,33 @@ impl ObserverSettings {
 
 /// The observer design at an equilibrium.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ObserverDesign {
     pub settings: ObserverSettings,
     /// The equilibrium the design linearises about.
     pub equilibrium: Equilibrium,
     /// A0 = ∂f/∂x at the equilibrium, exact (AD) (1/s and mixed units).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub a0: SMatrix<f64, 4, 4>,
     /// A0 typed in from §6.3 as printed.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub a0_printed: SMatrix<f64, 4, 4>,
     /// Eigenvalues of A0 (the open-loop plant, 1/s).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::eigenvalues"))]
     pub eig_plant: Vec<Complex<f64>>,
     /// The Kalman rank test of (A0, C0).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::kalman_rank"))]
     pub observability: KalmanRank,
     /// The stabilising solution P of (6.36).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub p: SMatrix<f64, 4, 4>,
     /// H0 = P C0ᵀ R⁻¹ (6.37), in (m/s, rad, rad, rad/s) per rad of pitch innovation, per second.
     pub gain: [f64; 4],
     /// Residual of (6.36) at P.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::residual"))]
     pub residual: Residual,
     /// Eigenvalues of A0 − H0 C0, the linear error dynamics (6.41) (1/s).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::eigenvalues"))]
     pub eig_error: Vec<Complex<f64>>,
 }
 

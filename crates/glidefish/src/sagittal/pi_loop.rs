@@ -90,6 +90,7 @@ pub fn jacobian_without_actuator(model: &SagittalModel, law: &PiLaw, eq: &Equili
 
 /// The PI closed loop linearised about one equilibrium.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PiLoopAnalysis {
     /// "PI (K_p = …, K_i = … 1/s)".
     pub law: String,
@@ -99,8 +100,10 @@ pub struct PiLoopAnalysis {
     pub params: SagittalParams,
     pub equilibrium: Equilibrium,
     /// Full model with the actuator lag and the integrator (6 states; 5 if τ = 0), 1/s.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::stability"))]
     pub with_actuator: Stability,
     /// Full model, ideal actuator, with the integrator (5 states), 1/s.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::stability"))]
     pub without_actuator: Stability,
 }
 

@@ -123,6 +123,7 @@ pub fn held_plant(model: &SagittalModel, eq: &Equilibrium, period: f64) -> Resul
 
 /// The sampled closed loop linearised about the equilibrium: its one-period map and verdict.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SampledLoop {
     /// Which law.
     pub law: String,
@@ -131,10 +132,13 @@ pub struct SampledLoop {
     /// Names of the discrete states, in the order of `matrix`.
     pub states: Vec<&'static str>,
     /// The one-period map M: w_{k+1} = M w_k (deviations from the equilibrium).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub matrix: DMatrix<f64>,
     /// Eigenvalues z of M, by decreasing |z| (then imaginary part).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::eigenvalues"))]
     pub eigenvalues: Vec<Complex<f64>>,
     /// Equivalent continuous rates ln z / T (1/s, principal logarithm), in the same order.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::eigenvalues"))]
     pub rates: Vec<Complex<f64>>,
     /// ρ(M) = max |z|.
     pub spectral_radius: f64,
@@ -309,6 +313,7 @@ fn observed_matrix(h: &HeldPlant, o: &ObserverPeriod, kx: [f64; 2], pi: Option<(
 /// What the sampled law is fed: the true (V, θ_g), or the estimate of the observer of §6.3
 /// designed with these weights (at the open-loop equilibrium, as `simulate` designs it).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Fed {
     TrueState,
     Observer(ObserverSettings),

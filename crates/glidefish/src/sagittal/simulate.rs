@@ -29,6 +29,7 @@ use crate::sim::dopri::{Dopri5, DopriOptions};
 
 /// What the controller is fed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Feedback {
     /// The true (V, θ_g) at the sample time (full-state feedback, as in §6.2.3 and Figs 6.5–6.6).
     TrueState,
@@ -38,6 +39,7 @@ pub enum Feedback {
 
 /// The band a settling time refers to.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum SettleBand {
     /// A fraction of the initial glide-angle error |θ_g(0) − θ_ge| (e.g. 0.02 for 2 %).
     Relative(f64),
@@ -47,6 +49,7 @@ pub enum SettleBand {
 
 /// Settings of one closed-loop run.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RunSettings {
     /// Initial (V, θ_g, α, ω2) (m/s, rad, rad, rad/s).
     pub initial: [f64; 4],
@@ -134,6 +137,7 @@ impl RunSettings {
 
 /// One recorded sample (at a sample time).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RunSample {
     /// Time (s).
     pub t: f64,
@@ -151,6 +155,7 @@ pub struct RunSample {
 
 /// Performance of a run, on the true glide angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Metrics {
     /// The settling band on |θ_g − θ_ge| (rad).
     pub band: f64,
@@ -174,6 +179,7 @@ pub struct Metrics {
 
 /// How well the observer tracked, over t ≥ `transient`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ObserverMetrics {
     /// Start of the window (s).
     pub transient: f64,
@@ -191,6 +197,7 @@ pub struct ObserverMetrics {
 
 /// The result of one run.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Run {
     /// The controller's name.
     pub controller: String,

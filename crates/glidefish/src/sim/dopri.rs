@@ -23,6 +23,7 @@ use nalgebra::SVector;
 
 /// Tolerances and limits of the integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DopriOptions {
     /// Relative tolerance.
     pub rtol: f64,
@@ -44,6 +45,7 @@ impl Default for DopriOptions {
 
 /// Counters of one integration.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DopriStats {
     pub accepted: u64,
     pub rejected: u64,

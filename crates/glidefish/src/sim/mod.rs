@@ -6,6 +6,7 @@
 //! the sample grid does not constrain the step size.
 
 pub mod dopri;
+pub mod record;
 pub mod scenario;
 pub mod schedule;
 
@@ -123,6 +124,7 @@ pub struct Sample {
 
 /// Why a simulation ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum StopReason {
     Duration,
     DepthLimit { depth: f64 },

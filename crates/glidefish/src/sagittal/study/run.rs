@@ -19,6 +19,7 @@ use crate::sagittal::{pi_loop, Equilibrium, SagittalError, SagittalModel, Sagitt
 
 /// The preset runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Preset {
     /// Fig. 6.2: open loop against passivity control (K_C = 2).
     Fig62,
@@ -99,6 +100,7 @@ impl Preset {
 
 /// A kind of controller, as a user names it (`open`, `passivity`, `p`, `pi`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum ControllerKind {
     Open,
     Passivity,
@@ -126,6 +128,7 @@ impl ControllerKind {
 
 /// One controller of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum ControllerSpec {
     /// u_δ = 0.
     Open,
@@ -172,6 +175,7 @@ impl ControllerSpec {
 
 /// The linear verdicts of a run's loop: continuous, and sampled at the run's period.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct LinearVerdict {
     /// The continuous full closed loop with actuator is stable.
     pub stable: bool,
@@ -188,6 +192,7 @@ pub struct LinearVerdict {
 
 /// What to run.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RunRequest {
     /// The preset (its name goes into the rows).
     pub preset: Preset,
@@ -224,6 +229,7 @@ impl RunRequest {
 
 /// One controller's run.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ControllerRun {
     pub spec: ControllerSpec,
     pub run: Run,
@@ -232,6 +238,7 @@ pub struct ControllerRun {
 
 /// The runs of a request.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct RunStudy {
     pub preset: Preset,
     pub params: SagittalParams,

@@ -20,6 +20,7 @@ use crate::stability::Stability;
 
 /// What to study. Gains are SI: K_Fδ in kg/m/rad, K_C dimensionless, K_p rad/rad, K_i 1/s.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct StabilityRequest {
     /// The models: [`SagittalParams::CHAPTER6`] with each of these K_Fδ (kg/m/rad).
     pub k_fd: Vec<f64>,
@@ -107,6 +108,7 @@ impl StabilityRequest {
 
 /// The whole study: one [`ModelStudy`] per K_Fδ.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct StabilityStudy {
     pub sample_period: Option<f64>,
     pub fed: Fed,
@@ -119,6 +121,7 @@ pub struct StabilityStudy {
 
 /// The study of one model (one K_Fδ).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ModelStudy {
     pub params: SagittalParams,
     pub equilibrium: Equilibrium,
@@ -137,6 +140,7 @@ pub struct ModelStudy {
 
 /// The passivity law (6.30) at one K_C.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PassivityCase {
     pub k_c: f64,
     pub analysis: ClosedLoopAnalysis,
@@ -149,6 +153,7 @@ pub struct PassivityCase {
 
 /// Boundaries of the continuous loop (full model with actuator) and of the sampled loop.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct GainBoundaries {
     pub continuous: Vec<Boundary>,
     pub sampled: Option<Vec<Boundary>>,
@@ -156,6 +161,7 @@ pub struct GainBoundaries {
 
 /// The P law u_δ = −K_p(θ_g − θ_ge).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PLawStudy {
     /// Its boundaries in K_p.
     pub kp_boundaries: GainBoundaries,
@@ -164,6 +170,7 @@ pub struct PLawStudy {
 
 /// The P law at one K_p.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PCase {
     pub k_p: f64,
     pub analysis: ClosedLoopAnalysis,
@@ -174,6 +181,7 @@ pub struct PCase {
 
 /// The PI law at one K_p and several K_i.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PiGroup {
     pub k_p: f64,
     /// Boundaries in K_i at this K_p (1/s).
@@ -183,6 +191,7 @@ pub struct PiGroup {
 
 /// The PI law at one (K_p, K_i), its integrator a state of the loop.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PiCase {
     pub k_i: f64,
     pub analysis: PiLoopAnalysis,
