@@ -110,7 +110,7 @@ pub fn hold_discretisation(f: &DMatrix<f64>, g: &DVector<f64>, period: f64) -> R
     let mut aug = DMatrix::zeros(n + 1, n + 1);
     aug.view_mut((0, 0), (n, n)).copy_from(&(f * period));
     aug.view_mut((0, n), (n, 1)).copy_from(&(g * period));
-    let e = expm(&aug).map_err(|e| SagittalError::Discretisation(e.to_string()))?;
+    let e = expm(&aug).map_err(SagittalError::Discretisation)?;
     Ok((e.view((0, 0), (n, n)).into_owned(), e.view((0, n), (n, 1)).column(0).into_owned()))
 }
 
@@ -123,6 +123,7 @@ pub fn held_plant(model: &SagittalModel, eq: &Equilibrium, period: f64) -> Resul
 
 /// The sampled closed loop linearised about the equilibrium: its one-period map and verdict.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SampledLoop {
     /// Which law.
     pub law: String,
@@ -131,10 +132,13 @@ pub struct SampledLoop {
     /// Names of the discrete states, in the order of `matrix`.
     pub states: Vec<&'static str>,
     /// The one-period map M: w_{k+1} = M w_k (deviations from the equilibrium).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::matrix"))]
     pub matrix: DMatrix<f64>,
     /// Eigenvalues z of M, by decreasing |z| (then imaginary part).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::eigenvalues"))]
     pub eigenvalues: Vec<Complex<f64>>,
     /// Equivalent continuous rates ln z / T (1/s, principal logarithm), in the same order.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::sagittal::serial::eigenvalues"))]
     pub rates: Vec<Complex<f64>>,
     /// ρ(M) = max |z|.
     pub spectral_radius: f64,
@@ -145,6 +149,11 @@ pub struct SampledLoop {
 }
 
 impl SampledLoop {
+    /// The law is fed the observer's estimate (the observer's states are in the map).
+    pub fn observer_fed(&self) -> bool {
+        self.states.contains(&"theta_g_hat")
+    }
+
     fn new(law: String, period: f64, states: Vec<&'static str>, matrix: DMatrix<f64>) -> Self {
         let mut ev: Vec<Complex<f64>> = matrix.complex_eigenvalues().iter().copied().collect();
         ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
@@ -304,6 +313,7 @@ fn observed_matrix(h: &HeldPlant, o: &ObserverPeriod, kx: [f64; 2], pi: Option<(
 /// What the sampled law is fed: the true (V, θ_g), or the estimate of the observer of §6.3
 /// designed with these weights (at the open-loop equilibrium, as `simulate` designs it).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Fed {
     TrueState,
     Observer(ObserverSettings),
