@@ -49,6 +49,10 @@ fn library_includes_stay_inside_the_crate() {
     for p in src.iter().filter(|p| p.extension().is_some_and(|x| x == "rs")) {
         let text = std::fs::read_to_string(p).unwrap();
         for (i, _) in text.match_indices("include_str!(") {
+            // a doctest-only include (the README's example) is not compiled by `cargo package`
+            if text[..i].rsplit_once("#[cfg(doctest)]").is_some_and(|(_, between)| between.lines().count() <= 2) {
+                continue;
+            }
             let rest = &text[i + "include_str!(".len()..];
             // include_str!("path") and include_str!(concat!("dir/", $file)): check the literal prefix
             let Some(start) = rest.find('"') else { continue };

@@ -8,7 +8,7 @@
 //! ```
 //! use glidefish::identify::request::{identify, Request};
 //! use glidefish::identify::{file::DataSpec, FitOptions, Parameter};
-//! let vehicle = glidefish::vehicle::builtin::load("miniature-glider").unwrap().unwrap();
+//! let vehicle = glidefish::vehicle::builtin::load("miniature-glider").unwrap();
 //! let data = glidefish::reference::TABLE_5_2.data().unwrap();
 //! let fit = vec![(Parameter::parse("mw_rw3", &vehicle).unwrap(), None)];
 //! let req = Request { vehicle: &vehicle, data: &data, fit, spec: DataSpec::default(), zcg_mass: None, options: FitOptions::default() };
@@ -273,7 +273,7 @@ mod tests {
 
     #[test]
     fn bad_requests_are_named() {
-        let v = builtin::load("miniature-glider").unwrap().unwrap();
+        let v = builtin::load("miniature-glider").unwrap();
         let t41 = crate::reference::TABLE_4_1.data().unwrap();
         let large = DataSpec { select: vec![("wings".into(), "large".into())], ..Default::default() };
         let cd0 = vec![(Parameter::parse("CD0", &v).unwrap(), None)];
