@@ -25,195 +25,145 @@
 //!
 //! ```
 //! use glidefish::units::{parse_quantity, Dimension};
-//! assert_eq!(parse_quantity("30g", Dimension::Mass).unwrap(), 0.03);
-//! assert!((parse_quantity("45deg", Dimension::Angle).unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
-//! assert_eq!(parse_quantity("-2 rad⁻¹", Dimension::PerRad).unwrap(), -2.0);
-//! assert!(parse_quantity("30", Dimension::Mass).is_err()); // a mass needs its unit
+//! assert_eq!(parse_quantity("30g", Dimension::MASS).unwrap(), 0.03);
+//! assert!((parse_quantity("45deg", Dimension::ANGLE).unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+//! assert_eq!(parse_quantity("-2 rad⁻¹", Dimension::PER_RAD).unwrap(), -2.0);
+//! assert!(parse_quantity("30", Dimension::MASS).is_err()); // a mass needs its unit
 //! ```
 
 use std::f64::consts::PI;
 use std::fmt;
 
 /// Powers of the base units kg, m, s, rad.
-type Signature = [i32; 4];
+pub type Signature = [i32; 4];
 
 /// Index of the metre in a [`Signature`].
 const METRE: usize = 1;
 
-/// The kind of quantity a number stands for.
+/// The kind of quantity a number stands for: the powers of kg, m, s and rad its unit must
+/// reduce to (its [`Signature`]), with a name, its SI unit and the usual spellings for
+/// messages. The quantities of the model are named constants (`Dimension::MASS`,
+/// `Dimension::PER_TIME`, `Dimension::ANGLE_SQUARED`, ...); [`Dimension::new`] makes any other.
+/// Two dimensions with the same signature read the same units (`MASS` and `MASS_MOMENT`
+/// both take `kg`) and differ only in how messages name them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Dimension {
-    /// A pure number (drag coefficient C_D0, ...).
-    Dimensionless,
-    /// kg.
-    Mass,
-    /// m.
-    Length,
-    /// s.
-    Time,
-    /// rad.
-    Angle,
-    /// m/s.
-    Speed,
-    /// rad/s.
-    AngularRate,
-    /// kg/s (pumping rate of the excess mass).
-    MassRate,
-    /// m/s² (gravity).
-    Acceleration,
-    /// kg/m³.
-    Density,
-    /// m² (characteristic area S).
-    Area,
-    /// kg·m² (moments of inertia).
-    Inertia,
-    /// kg·m (point mass times its position, m_w·r_w).
-    MassLength,
-    /// 1/rad (C_L^α, C_S^β, ...).
-    PerRad,
-    /// 1/rad² (C_D^α, C_D^δ).
-    PerRad2,
-    /// m/rad (dimensionless-form moment slopes C_MP^α, C_MR^β, ...).
-    LengthPerRad,
-    /// m·s/rad (dimensionless-form rotational damping K_q).
-    LengthTimePerRad,
-    /// kg/m (dimensional force coefficients K_D0, K_L0).
-    MassPerLength,
-    /// kg/(m·rad) (K_Lα, K_Sβ, K_Sδ).
-    MassPerLengthPerRad,
-    /// kg/(m·rad²) (K_Dα, K_Dδ).
-    MassPerLengthPerRad2,
-    /// kg, as a moment coefficient N·m/(m/s)² (K_M0).
-    MassMoment,
-    /// kg/rad (K_MPα, K_MRβ, K_MYβ, K_MYδ).
-    MassPerRad,
-    /// kg·s/rad (dimensional rotational damping K_q).
-    MassTimePerRad,
-    /// 1/m (curvature, torsion).
-    PerLength,
+pub struct Dimension {
+    signature: Signature,
+    name: &'static str,
+    si_unit: &'static str,
+    accepted: &'static [&'static str],
 }
 
 impl Dimension {
-    /// Every dimension, in declaration order.
-    pub const ALL: [Dimension; 24] = [
-        Dimension::Dimensionless,
-        Dimension::Mass,
-        Dimension::Length,
-        Dimension::Time,
-        Dimension::Angle,
-        Dimension::Speed,
-        Dimension::AngularRate,
-        Dimension::MassRate,
-        Dimension::Acceleration,
-        Dimension::Density,
-        Dimension::Area,
-        Dimension::Inertia,
-        Dimension::MassLength,
-        Dimension::PerRad,
-        Dimension::PerRad2,
-        Dimension::LengthPerRad,
-        Dimension::LengthTimePerRad,
-        Dimension::MassPerLength,
-        Dimension::MassPerLengthPerRad,
-        Dimension::MassPerLengthPerRad2,
-        Dimension::MassMoment,
-        Dimension::MassPerRad,
-        Dimension::MassTimePerRad,
-        Dimension::PerLength,
+    /// A dimension of these powers of (kg, m, s, rad), named `name` in messages, with its SI
+    /// unit and the usual spellings (the first being SI; `si_unit` must read back as
+    /// `signature` with factor 1).
+    pub const fn new(signature: Signature, name: &'static str, si_unit: &'static str, accepted: &'static [&'static str]) -> Self {
+        Dimension { signature, name, si_unit, accepted }
+    }
+
+    /// A pure number (drag coefficient C_D0, ...).
+    pub const DIMENSIONLESS: Dimension = Dimension::new([0, 0, 0, 0], "dimensionless number", "", &["(no unit)", "1"]);
+    /// kg.
+    pub const MASS: Dimension = Dimension::new([1, 0, 0, 0], "mass", "kg", &["kg", "g", "mg"]);
+    /// m.
+    pub const LENGTH: Dimension = Dimension::new([0, 1, 0, 0], "length", "m", &["m", "cm", "mm"]);
+    /// s.
+    pub const TIME: Dimension = Dimension::new([0, 0, 1, 0], "time", "s", &["s", "ms", "min"]);
+    /// rad.
+    pub const ANGLE: Dimension = Dimension::new([0, 0, 0, 1], "angle", "rad", &["rad", "deg"]);
+    /// m/s.
+    pub const SPEED: Dimension = Dimension::new([0, 1, -1, 0], "speed", "m/s", &["m/s", "cm/s", "mm/s"]);
+    /// rad/s.
+    pub const ANGULAR_RATE: Dimension = Dimension::new([0, 0, -1, 1], "angular rate", "rad/s", &["rad/s", "deg/s"]);
+    /// kg/s (pumping rate of the excess mass).
+    pub const MASS_RATE: Dimension = Dimension::new([1, 0, -1, 0], "mass rate", "kg/s", &["kg/s", "g/s"]);
+    /// m/s² (gravity).
+    pub const ACCELERATION: Dimension = Dimension::new([0, 1, -2, 0], "acceleration", "m/s^2", &["m/s^2"]);
+    /// kg/m³.
+    pub const DENSITY: Dimension = Dimension::new([1, -3, 0, 0], "density", "kg/m^3", &["kg/m^3", "g/cm^3"]);
+    /// m² (characteristic area S).
+    pub const AREA: Dimension = Dimension::new([0, 2, 0, 0], "area", "m^2", &["m^2", "cm^2"]);
+    /// kg·m² (moments of inertia).
+    pub const INERTIA: Dimension = Dimension::new([1, 2, 0, 0], "moment of inertia", "kg*m^2", &["kg*m^2", "g*cm^2"]);
+    /// kg·m (point mass times its position, m_w·r_w).
+    pub const MASS_LENGTH: Dimension = Dimension::new([1, 1, 0, 0], "mass times length", "kg*m", &["kg*m", "g*cm"]);
+    /// 1/rad (C_L^α, C_S^β, ...).
+    pub const PER_RAD: Dimension = Dimension::new([0, 0, 0, -1], "coefficient per radian", "1/rad", &["1/rad", "rad^-1", "1/deg"]);
+    /// 1/rad² (C_D^α, C_D^δ).
+    pub const PER_RAD2: Dimension = Dimension::new([0, 0, 0, -2], "coefficient per radian squared", "1/rad^2", &["1/rad^2", "rad^-2"]);
+    /// m/rad (dimensionless-form moment slopes C_MP^α, C_MR^β, ...).
+    pub const LENGTH_PER_RAD: Dimension = Dimension::new([0, 1, 0, -1], "length per radian", "m/rad", &["m/rad", "cm/rad"]);
+    /// m·s/rad (dimensionless-form rotational damping K_q).
+    pub const LENGTH_TIME_PER_RAD: Dimension = Dimension::new([0, 1, 1, -1], "length times time per radian", "m*s/rad", &["m*s/rad"]);
+    /// kg/m (dimensional force coefficients K_D0, K_L0).
+    pub const MASS_PER_LENGTH: Dimension = Dimension::new([1, -1, 0, 0], "mass per length", "kg/m", &["kg/m"]);
+    /// kg/(m·rad) (K_Lα, K_Sβ, K_Sδ).
+    pub const MASS_PER_LENGTH_PER_RAD: Dimension = Dimension::new([1, -1, 0, -1], "mass per length per radian", "kg/m/rad", &["kg/m/rad"]);
+    /// kg/(m·rad²) (K_Dα, K_Dδ).
+    pub const MASS_PER_LENGTH_PER_RAD2: Dimension = Dimension::new([1, -1, 0, -2], "mass per length per radian squared", "kg/m/rad^2", &["kg/m/rad^2"]);
+    /// kg, as a moment coefficient N·m/(m/s)² (K_M0).
+    pub const MASS_MOMENT: Dimension = Dimension::new([1, 0, 0, 0], "moment coefficient (N*m per (m/s)^2)", "kg", &["kg", "N*m*s^2/m^2"]);
+    /// kg/rad (K_MPα, K_MRβ, K_MYβ, K_MYδ).
+    pub const MASS_PER_RAD: Dimension = Dimension::new([1, 0, 0, -1], "mass per radian", "kg/rad", &["kg/rad"]);
+    /// kg·s/rad (dimensional rotational damping K_q).
+    pub const MASS_TIME_PER_RAD: Dimension = Dimension::new([1, 0, 1, -1], "mass times time per radian", "kg*s/rad", &["kg*s/rad"]);
+    /// 1/m (curvature, torsion).
+    pub const PER_LENGTH: Dimension = Dimension::new([0, -1, 0, 0], "curvature (per length)", "1/m", &["1/m", "1/cm"]);
+    /// 1/s (integral gains K_i, eigenvalues).
+    pub const PER_TIME: Dimension = Dimension::new([0, 0, -1, 0], "rate (per time)", "1/s", &["1/s", "/s"]);
+    /// rad² (the variance of an angle measurement).
+    pub const ANGLE_SQUARED: Dimension = Dimension::new([0, 0, 0, 2], "squared angle", "rad^2", &["rad^2", "deg^2"]);
+
+    /// Every named dimension.
+    pub const ALL: [Dimension; 26] = [
+        Dimension::DIMENSIONLESS,
+        Dimension::MASS,
+        Dimension::LENGTH,
+        Dimension::TIME,
+        Dimension::ANGLE,
+        Dimension::SPEED,
+        Dimension::ANGULAR_RATE,
+        Dimension::MASS_RATE,
+        Dimension::ACCELERATION,
+        Dimension::DENSITY,
+        Dimension::AREA,
+        Dimension::INERTIA,
+        Dimension::MASS_LENGTH,
+        Dimension::PER_RAD,
+        Dimension::PER_RAD2,
+        Dimension::LENGTH_PER_RAD,
+        Dimension::LENGTH_TIME_PER_RAD,
+        Dimension::MASS_PER_LENGTH,
+        Dimension::MASS_PER_LENGTH_PER_RAD,
+        Dimension::MASS_PER_LENGTH_PER_RAD2,
+        Dimension::MASS_MOMENT,
+        Dimension::MASS_PER_RAD,
+        Dimension::MASS_TIME_PER_RAD,
+        Dimension::PER_LENGTH,
+        Dimension::PER_TIME,
+        Dimension::ANGLE_SQUARED,
     ];
+
+    /// The powers of (kg, m, s, rad).
+    pub fn signature(self) -> Signature {
+        self.signature
+    }
 
     /// The SI unit, in a spelling that [`parse_quantity`] accepts ("" for dimensionless).
     pub fn si_unit(self) -> &'static str {
-        use Dimension::*;
-        match self {
-            Dimensionless => "",
-            Mass => "kg",
-            Length => "m",
-            Time => "s",
-            Angle => "rad",
-            Speed => "m/s",
-            AngularRate => "rad/s",
-            MassRate => "kg/s",
-            Acceleration => "m/s^2",
-            Density => "kg/m^3",
-            Area => "m^2",
-            Inertia => "kg*m^2",
-            MassLength => "kg*m",
-            PerRad => "1/rad",
-            PerRad2 => "1/rad^2",
-            LengthPerRad => "m/rad",
-            LengthTimePerRad => "m*s/rad",
-            MassPerLength => "kg/m",
-            MassPerLengthPerRad => "kg/m/rad",
-            MassPerLengthPerRad2 => "kg/m/rad^2",
-            MassMoment => "kg",
-            MassPerRad => "kg/rad",
-            MassTimePerRad => "kg*s/rad",
-            PerLength => "1/m",
-        }
+        self.si_unit
     }
 
     /// The usual spellings of units for this dimension (the first is SI). Any other spelling
     /// that reduces to the same powers of kg, m, s and rad is accepted as well.
     pub fn accepted(self) -> &'static [&'static str] {
-        use Dimension::*;
-        match self {
-            Dimensionless => &["(no unit)", "1"],
-            Mass => &["kg", "g", "mg"],
-            Length => &["m", "cm", "mm"],
-            Time => &["s", "ms", "min"],
-            Angle => &["rad", "deg"],
-            Speed => &["m/s", "cm/s", "mm/s"],
-            AngularRate => &["rad/s", "deg/s"],
-            MassRate => &["kg/s", "g/s"],
-            Acceleration => &["m/s^2"],
-            Density => &["kg/m^3", "g/cm^3"],
-            Area => &["m^2", "cm^2"],
-            Inertia => &["kg*m^2", "g*cm^2"],
-            MassLength => &["kg*m", "g*cm"],
-            PerRad => &["1/rad", "rad^-1", "1/deg"],
-            PerRad2 => &["1/rad^2", "rad^-2"],
-            LengthPerRad => &["m/rad", "cm/rad"],
-            LengthTimePerRad => &["m*s/rad"],
-            MassPerLength => &["kg/m"],
-            MassPerLengthPerRad => &["kg/m/rad"],
-            MassPerLengthPerRad2 => &["kg/m/rad^2"],
-            MassMoment => &["kg", "N*m*s^2/m^2"],
-            MassPerRad => &["kg/rad"],
-            MassTimePerRad => &["kg*s/rad"],
-            PerLength => &["1/m", "1/cm"],
-        }
+        self.accepted
     }
 
     /// A short description for messages ("mass", "angular rate", ...).
     pub fn name(self) -> &'static str {
-        use Dimension::*;
-        match self {
-            Dimensionless => "dimensionless number",
-            Mass => "mass",
-            Length => "length",
-            Time => "time",
-            Angle => "angle",
-            Speed => "speed",
-            AngularRate => "angular rate",
-            MassRate => "mass rate",
-            Acceleration => "acceleration",
-            Density => "density",
-            Area => "area",
-            Inertia => "moment of inertia",
-            MassLength => "mass times length",
-            PerRad => "coefficient per radian",
-            PerRad2 => "coefficient per radian squared",
-            LengthPerRad => "length per radian",
-            LengthTimePerRad => "length times time per radian",
-            MassPerLength => "mass per length",
-            MassPerLengthPerRad => "mass per length per radian",
-            MassPerLengthPerRad2 => "mass per length per radian squared",
-            MassMoment => "moment coefficient (N*m per (m/s)^2)",
-            MassPerRad => "mass per radian",
-            MassTimePerRad => "mass times time per radian",
-            PerLength => "curvature (per length)",
-        }
+        self.name
     }
 
     /// "a mass", "an angle".
@@ -225,35 +175,6 @@ impl Dimension {
             "a"
         };
         format!("{article} {name}")
-    }
-
-    fn signature(self) -> Signature {
-        use Dimension::*;
-        match self {
-            Dimensionless => [0, 0, 0, 0],
-            Mass | MassMoment => [1, 0, 0, 0],
-            Length => [0, 1, 0, 0],
-            Time => [0, 0, 1, 0],
-            Angle => [0, 0, 0, 1],
-            Speed => [0, 1, -1, 0],
-            AngularRate => [0, 0, -1, 1],
-            MassRate => [1, 0, -1, 0],
-            Acceleration => [0, 1, -2, 0],
-            Density => [1, -3, 0, 0],
-            Area => [0, 2, 0, 0],
-            Inertia => [1, 2, 0, 0],
-            MassLength => [1, 1, 0, 0],
-            PerRad => [0, 0, 0, -1],
-            PerRad2 => [0, 0, 0, -2],
-            LengthPerRad => [0, 1, 0, -1],
-            LengthTimePerRad => [0, 1, 1, -1],
-            MassPerLength => [1, -1, 0, 0],
-            MassPerLengthPerRad => [1, -1, 0, -1],
-            MassPerLengthPerRad2 => [1, -1, 0, -2],
-            MassPerRad => [1, 0, 0, -1],
-            MassTimePerRad => [1, 0, 1, -1],
-            PerLength => [0, -1, 0, 0],
-        }
     }
 
     fn from_signature(sig: Signature) -> Option<Dimension> {
@@ -272,7 +193,7 @@ impl Dimension {
     fn example(self, number: &str) -> String {
         let number = if number.is_empty() { "1" } else { number };
         match self {
-            Dimension::Dimensionless => number.to_string(),
+            Dimension::DIMENSIONLESS => number.to_string(),
             _ => format!("{number} {}", self.accepted()[0]),
         }
     }
@@ -329,7 +250,7 @@ pub enum UnitError {
 /// "a mass needs one of: kg, g, mg" / "a dimensionless number takes no unit (or "1")".
 fn needs(d: Dimension) -> String {
     match d {
-        Dimension::Dimensionless => format!("{} takes no unit (or \"1\")", d.with_article()),
+        Dimension::DIMENSIONLESS => format!("{} takes no unit (or \"1\")", d.with_article()),
         _ => format!("{} needs one of: {}", d.with_article(), d.accepted_list()),
     }
 }
@@ -386,7 +307,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
     }
     let unit = unit_text.trim();
     let (factor, sig) = if unit.is_empty() {
-        if dim != Dimension::Dimensionless {
+        if dim != Dimension::DIMENSIONLESS {
             return Err(UnitError::MissingUnit {
                 text: text.trim().to_string(),
                 expected: dim,
@@ -485,7 +406,7 @@ pub fn format_number(value: f64) -> String {
 /// Describe a unit's powers for a message: "a length unit", "a unit of kg*m^-1*s^2".
 fn describe_signature(sig: Signature) -> String {
     match Dimension::from_signature(sig) {
-        Some(Dimension::Dimensionless) => "dimensionless".to_string(),
+        Some(Dimension::DIMENSIONLESS) => "dimensionless".to_string(),
         Some(d) => format!("{} unit", d.with_article()),
         None => {
             let names = ["kg", "m", "s", "rad"];
@@ -888,7 +809,6 @@ fn parse_unit(unit: &str) -> Result<Unit, UnitSyntax> {
 
 #[cfg(test)]
 mod tests {
-    use super::Dimension::*;
     use super::*;
 
     fn close(a: f64, b: f64) -> bool {
@@ -907,170 +827,170 @@ mod tests {
 
     #[test]
     fn examples_from_the_design() {
-        ok("30g", Mass, 0.03);
-        ok("0.5cm", Length, 0.005);
-        ok("45deg", Angle, PI / 4.0);
-        ok("120s", Time, 120.0);
-        ok("0.3m/s", Speed, 0.3);
-        ok("3.88 kg", Mass, 3.88);
-        ok("0.8 kg*m^2", Inertia, 0.8);
-        ok("0.8 kg·m²", Inertia, 0.8);
-        ok("2 1/rad", PerRad, 2.0);
-        ok("2 rad^-1", PerRad, 2.0);
-        ok("2/rad", PerRad, 2.0);
-        ok("-0.1 m*s/rad", LengthTimePerRad, -0.1);
-        ok("1000 kg/m^3", Density, 1000.0);
-        ok("9.8 m/s^2", Acceleration, 9.8);
-        ok("1.2/m", PerLength, 1.2);
-        ok("-2 rad^-1", PerRad, -2.0);
-        ok("1e-3 kg", Mass, 1e-3);
+        ok("30g", Dimension::MASS, 0.03);
+        ok("0.5cm", Dimension::LENGTH, 0.005);
+        ok("45deg", Dimension::ANGLE, PI / 4.0);
+        ok("120s", Dimension::TIME, 120.0);
+        ok("0.3m/s", Dimension::SPEED, 0.3);
+        ok("3.88 kg", Dimension::MASS, 3.88);
+        ok("0.8 kg*m^2", Dimension::INERTIA, 0.8);
+        ok("0.8 kg·m²", Dimension::INERTIA, 0.8);
+        ok("2 1/rad", Dimension::PER_RAD, 2.0);
+        ok("2 rad^-1", Dimension::PER_RAD, 2.0);
+        ok("2/rad", Dimension::PER_RAD, 2.0);
+        ok("-0.1 m*s/rad", Dimension::LENGTH_TIME_PER_RAD, -0.1);
+        ok("1000 kg/m^3", Dimension::DENSITY, 1000.0);
+        ok("9.8 m/s^2", Dimension::ACCELERATION, 9.8);
+        ok("1.2/m", Dimension::PER_LENGTH, 1.2);
+        ok("-2 rad^-1", Dimension::PER_RAD, -2.0);
+        ok("1e-3 kg", Dimension::MASS, 1e-3);
     }
 
     #[test]
     fn unicode_and_spacing() {
-        ok("0.8 kg⋅m²", Inertia, 0.8);
-        ok("−2 rad⁻¹", PerRad, -2.0);
-        ok("17.59 rad⁻²", PerRad2, 17.59);
-        ok("1000 kg/m³", Density, 1000.0);
-        ok("1000 kg m^-3", Density, 1000.0);
-        ok("45°", Angle, PI / 4.0);
-        ok("  3.88\u{a0}kg  ", Mass, 3.88);
-        ok("9.8 m s^-2", Acceleration, 9.8);
-        ok("9.8 m/s**2", Acceleration, 9.8);
-        ok("9.8 m/s2", Acceleration, 9.8);
-        ok("0.5 m s/rad", LengthTimePerRad, 0.5);
-        ok("2.7 kg/(m*rad^2)", MassPerLengthPerRad2, 2.7);
-        ok("2.7 kg/m/rad^2", MassPerLengthPerRad2, 2.7);
-        ok("2.7 kg*m^-1*rad^(-2)", MassPerLengthPerRad2, 2.7);
-        ok("0.45", Dimensionless, 0.45);
-        ok("0.45 1", Dimensionless, 0.45);
-        ok("+7", Dimensionless, 7.0);
-        ok(".5", Dimensionless, 0.5);
-        ok("5.", Dimensionless, 5.0);
+        ok("0.8 kg⋅m²", Dimension::INERTIA, 0.8);
+        ok("−2 rad⁻¹", Dimension::PER_RAD, -2.0);
+        ok("17.59 rad⁻²", Dimension::PER_RAD2, 17.59);
+        ok("1000 kg/m³", Dimension::DENSITY, 1000.0);
+        ok("1000 kg m^-3", Dimension::DENSITY, 1000.0);
+        ok("45°", Dimension::ANGLE, PI / 4.0);
+        ok("  3.88\u{a0}kg  ", Dimension::MASS, 3.88);
+        ok("9.8 m s^-2", Dimension::ACCELERATION, 9.8);
+        ok("9.8 m/s**2", Dimension::ACCELERATION, 9.8);
+        ok("9.8 m/s2", Dimension::ACCELERATION, 9.8);
+        ok("0.5 m s/rad", Dimension::LENGTH_TIME_PER_RAD, 0.5);
+        ok("2.7 kg/(m*rad^2)", Dimension::MASS_PER_LENGTH_PER_RAD2, 2.7);
+        ok("2.7 kg/m/rad^2", Dimension::MASS_PER_LENGTH_PER_RAD2, 2.7);
+        ok("2.7 kg*m^-1*rad^(-2)", Dimension::MASS_PER_LENGTH_PER_RAD2, 2.7);
+        ok("0.45", Dimension::DIMENSIONLESS, 0.45);
+        ok("0.45 1", Dimension::DIMENSIONLESS, 0.45);
+        ok("+7", Dimension::DIMENSIONLESS, 7.0);
+        ok(".5", Dimension::DIMENSIONLESS, 0.5);
+        ok("5.", Dimension::DIMENSIONLESS, 5.0);
     }
 
     #[test]
     fn non_si_units_convert() {
-        ok("25 g", Mass, 0.025);
-        ok("800 mg", Mass, 8e-4);
-        ok("7 mm", Length, 0.007);
-        ok("10 ms", Time, 0.01);
-        ok("2 min", Time, 120.0);
-        ok("90 deg/s", AngularRate, PI / 2.0);
-        ok("2 g/s", MassRate, 0.002);
-        ok("1.5 cm/s", Speed, 0.015);
-        ok("1 g/cm^3", Density, 1000.0);
-        ok("120 cm^2", Area, 0.012);
-        ok("600 g*cm", MassLength, 0.006);
-        ok("1 /deg", PerRad, 180.0 / PI);
-        ok("2.7 N*s^2/m^2", MassPerLength, 2.7);
-        ok("0.39 N*m*s^2/m^2", MassMoment, 0.39);
+        ok("25 g", Dimension::MASS, 0.025);
+        ok("800 mg", Dimension::MASS, 8e-4);
+        ok("7 mm", Dimension::LENGTH, 0.007);
+        ok("10 ms", Dimension::TIME, 0.01);
+        ok("2 min", Dimension::TIME, 120.0);
+        ok("90 deg/s", Dimension::ANGULAR_RATE, PI / 2.0);
+        ok("2 g/s", Dimension::MASS_RATE, 0.002);
+        ok("1.5 cm/s", Dimension::SPEED, 0.015);
+        ok("1 g/cm^3", Dimension::DENSITY, 1000.0);
+        ok("120 cm^2", Dimension::AREA, 0.012);
+        ok("600 g*cm", Dimension::MASS_LENGTH, 0.006);
+        ok("1 /deg", Dimension::PER_RAD, 180.0 / PI);
+        ok("2.7 N*s^2/m^2", Dimension::MASS_PER_LENGTH, 2.7);
+        ok("0.39 N*m*s^2/m^2", Dimension::MASS_MOMENT, 0.39);
     }
 
     #[test]
     fn bare_number_message_lists_units() {
-        let e = parse_quantity("30", Mass).unwrap_err();
+        let e = parse_quantity("30", Dimension::MASS).unwrap_err();
         assert!(matches!(e, UnitError::MissingUnit { .. }));
         let msg = e.to_string();
         assert!(msg.contains("\"30\" has no unit"), "{msg}");
         assert!(msg.contains("a mass needs one of: kg, g, mg"), "{msg}");
-        let msg = parse_quantity("45", Angle).unwrap_err().to_string();
+        let msg = parse_quantity("45", Dimension::ANGLE).unwrap_err().to_string();
         assert!(msg.contains("an angle needs one of: rad, deg"), "{msg}");
     }
 
     #[test]
     fn wrong_unit_message_says_what_was_given() {
-        let e = parse_quantity("3 cm", Mass).unwrap_err();
+        let e = parse_quantity("3 cm", Dimension::MASS).unwrap_err();
         let msg = e.to_string();
         assert!(matches!(e, UnitError::WrongUnit { .. }));
         assert!(msg.contains("\"cm\" is a length unit"), "{msg}");
         assert!(msg.contains("a mass needs one of: kg, g, mg"), "{msg}");
-        let msg = parse_quantity("0.45 rad", Dimensionless)
+        let msg = parse_quantity("0.45 rad", Dimension::DIMENSIONLESS)
             .unwrap_err()
             .to_string();
         assert!(msg.contains("no unit"), "{msg}");
-        let msg = parse_quantity("-0.1 ms/rad", LengthTimePerRad)
+        let msg = parse_quantity("-0.1 ms/rad", Dimension::LENGTH_TIME_PER_RAD)
             .unwrap_err()
             .to_string();
         assert!(msg.contains("millisecond"), "{msg}");
-        let msg = parse_quantity("1 kg/m^2", Mass).unwrap_err().to_string();
+        let msg = parse_quantity("1 kg/m^2", Dimension::MASS).unwrap_err().to_string();
         assert!(msg.contains("kg*m^-2"), "{msg}");
         // Angles are not dimensionless: an angular rate needs rad, not 1/s.
-        assert!(parse_quantity("1 1/s", AngularRate).is_err());
-        assert!(parse_quantity("1 m/s", AngularRate).is_err());
+        assert!(parse_quantity("1 1/s", Dimension::ANGULAR_RATE).is_err());
+        assert!(parse_quantity("1 m/s", Dimension::ANGULAR_RATE).is_err());
     }
 
     #[test]
     fn other_errors_have_their_own_variants() {
         assert!(matches!(
-            parse_quantity("", Mass),
+            parse_quantity("", Dimension::MASS),
             Err(UnitError::Empty { .. })
         ));
         assert!(matches!(
-            parse_quantity("   ", Mass),
+            parse_quantity("   ", Dimension::MASS),
             Err(UnitError::Empty { .. })
         ));
         assert!(matches!(
-            parse_quantity("heavy", Mass),
+            parse_quantity("heavy", Dimension::MASS),
             Err(UnitError::NotANumber { .. })
         ));
         assert!(matches!(
-            parse_quantity("kg", Mass),
+            parse_quantity("kg", Dimension::MASS),
             Err(UnitError::NotANumber { .. })
         ));
         assert!(matches!(
-            parse_quantity("NaN kg", Mass),
+            parse_quantity("NaN kg", Dimension::MASS),
             Err(UnitError::NonFinite { .. })
         ));
         assert!(matches!(
-            parse_quantity("inf", Dimensionless),
+            parse_quantity("inf", Dimension::DIMENSIONLESS),
             Err(UnitError::NonFinite { .. })
         ));
         assert!(matches!(
-            parse_quantity("-Infinity g", Mass),
+            parse_quantity("-Infinity g", Dimension::MASS),
             Err(UnitError::NonFinite { .. })
         ));
         assert!(matches!(
-            parse_quantity("1e999 kg", Mass),
+            parse_quantity("1e999 kg", Dimension::MASS),
             Err(UnitError::NonFinite { .. })
         ));
         assert!(matches!(
-            parse_quantity("1e308 km", Length),
+            parse_quantity("1e308 km", Dimension::LENGTH),
             Err(UnitError::NonFinite { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 lb", Mass),
+            parse_quantity("3 lb", Dimension::MASS),
             Err(UnitError::UnknownUnit { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 kg^", Mass),
+            parse_quantity("3 kg^", Dimension::MASS),
             Err(UnitError::MalformedUnit { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 (kg", Mass),
+            parse_quantity("3 (kg", Dimension::MASS),
             Err(UnitError::MalformedUnit { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 kg)", Mass),
+            parse_quantity("3 kg)", Dimension::MASS),
             Err(UnitError::MalformedUnit { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 kg/", Mass),
+            parse_quantity("3 kg/", Dimension::MASS),
             Err(UnitError::MalformedUnit { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 2kg", Mass),
+            parse_quantity("3 2kg", Dimension::MASS),
             Err(UnitError::MalformedUnit { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 kg^99999999999", Mass),
+            parse_quantity("3 kg^99999999999", Dimension::MASS),
             Err(UnitError::MalformedUnit { .. })
         ));
         assert!(matches!(
-            parse_quantity("3 kg#", Mass),
+            parse_quantity("3 kg#", Dimension::MASS),
             Err(UnitError::MalformedUnit { .. })
         ));
-        let msg = parse_quantity("3 克", Mass).unwrap_err().to_string();
+        let msg = parse_quantity("3 克", Dimension::MASS).unwrap_err().to_string();
         assert!(msg.contains("克"), "{msg}");
     }
 
@@ -1105,7 +1025,7 @@ mod tests {
                 } else {
                     let e = r.expect_err(&format!("{text} as {a:?} must fail"));
                     let msg = e.to_string();
-                    assert!(msg.contains(a.accepted()[0]) || a == Dimensionless, "{msg}");
+                    assert!(msg.contains(a.accepted()[0]) || a == Dimension::DIMENSIONLESS, "{msg}");
                 }
             }
         }
@@ -1127,12 +1047,12 @@ mod tests {
                 );
             }
         }
-        assert_eq!(format_si(0.012, Area), "0.012 m^2");
+        assert_eq!(format_si(0.012, Dimension::AREA), "0.012 m^2");
         assert_eq!(
-            format_si(0.5 * 1000.0 * 0.012 * 0.45275, MassPerLength),
+            format_si(0.5 * 1000.0 * 0.012 * 0.45275, Dimension::MASS_PER_LENGTH),
             "2.7165 kg/m"
         );
-        assert_eq!(format_si(0.45275, Dimensionless), "0.45275");
+        assert_eq!(format_si(0.45275, Dimension::DIMENSIONLESS), "0.45275");
         assert_eq!(format_number(-1.0e-9), "-1e-9");
         assert_eq!(format_number(2.5e6), "2.5e6");
         assert_eq!(format_number(100.0), "100");
@@ -1155,18 +1075,18 @@ mod tests {
             "7.",
         ];
         let units: [(&str, Dimension, f64); 12] = [
-            ("kg", Mass, 1.0),
-            ("g", Mass, 1e-3),
-            ("mg", Mass, 1e-6),
-            ("cm", Length, 1e-2),
-            ("mm", Length, 1e-3),
-            ("deg", Angle, PI / 180.0),
-            ("ms", Time, 1e-3),
-            ("cm/s", Speed, 1e-2),
-            ("deg/s", AngularRate, PI / 180.0),
-            ("g/s", MassRate, 1e-3),
-            ("g*cm", MassLength, 1e-5),
-            ("kg*m^2", Inertia, 1.0),
+            ("kg", Dimension::MASS, 1.0),
+            ("g", Dimension::MASS, 1e-3),
+            ("mg", Dimension::MASS, 1e-6),
+            ("cm", Dimension::LENGTH, 1e-2),
+            ("mm", Dimension::LENGTH, 1e-3),
+            ("deg", Dimension::ANGLE, PI / 180.0),
+            ("ms", Dimension::TIME, 1e-3),
+            ("cm/s", Dimension::SPEED, 1e-2),
+            ("deg/s", Dimension::ANGULAR_RATE, PI / 180.0),
+            ("g/s", Dimension::MASS_RATE, 1e-3),
+            ("g*cm", Dimension::MASS_LENGTH, 1e-5),
+            ("kg*m^2", Dimension::INERTIA, 1.0),
         ];
         let seps = ["", " ", "  ", "\t", "\u{a0}"];
         for n in numbers {
@@ -1210,7 +1130,7 @@ mod tests {
             let len = rng.below(24);
             let bytes: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
             let text = String::from_utf8_lossy(&bytes);
-            for dim in [Mass, Dimensionless, LengthTimePerRad, PerRad2] {
+            for dim in [Dimension::MASS, Dimension::DIMENSIONLESS, Dimension::LENGTH_TIME_PER_RAD, Dimension::PER_RAD2] {
                 if let Err(e) = parse_quantity(&text, dim) {
                     let _ = e.to_string();
                 }
@@ -1268,5 +1188,22 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn rates_squared_angles_and_custom_dimensions_need_no_hand_parsing() {
+        assert_eq!(parse_quantity("0.1/s", Dimension::PER_TIME).unwrap(), 0.1);
+        assert_eq!(parse_quantity("1.2 1/s", Dimension::PER_TIME).unwrap(), 1.2);
+        assert!(close(parse_quantity("60/min", Dimension::PER_TIME).unwrap(), 1.0));
+        assert!(close(parse_quantity("0.1deg^2", Dimension::ANGLE_SQUARED).unwrap(), 0.1 * (PI / 180.0).powi(2)));
+        assert_eq!(parse_quantity("0.1rad²", Dimension::ANGLE_SQUARED).unwrap(), 0.1);
+        assert!(parse_quantity("0.1rad", Dimension::ANGLE_SQUARED).is_err());
+        assert!(parse_quantity("0.1", Dimension::PER_TIME).is_err());
+        // any other combination of kg, m, s, rad
+        const JERK: Dimension = Dimension::new([0, 1, -3, 0], "jerk", "m/s^3", &["m/s^3"]);
+        assert_eq!(parse_quantity("2 cm/s^3", JERK).unwrap(), 0.02);
+        let msg = parse_quantity("2 m/s", JERK).unwrap_err().to_string();
+        assert!(msg.contains("a jerk needs one of: m/s^3"), "{msg}");
+        assert_eq!(JERK.signature(), [0, 1, -3, 0]);
     }
 }

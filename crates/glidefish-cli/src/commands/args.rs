@@ -61,16 +61,16 @@ mod tests {
 
     #[test]
     fn value_lists_and_ranges() {
-        let v = values("--m0", "10g..40g:5g", Dimension::Mass).unwrap();
+        let v = values("--m0", "10g..40g:5g", Dimension::MASS).unwrap();
         assert_eq!(v.len(), 7);
         assert!((v[6] - 0.040).abs() < 1e-15);
-        let v = values("--phi", "-90deg..90deg:91", Dimension::Angle).unwrap();
+        let v = values("--phi", "-90deg..90deg:91", Dimension::ANGLE).unwrap();
         assert_eq!(v.len(), 91);
         assert!((v[45]).abs() < 1e-15);
-        assert_eq!(values("--m0", "10g,20g", Dimension::Mass).unwrap().len(), 2);
-        assert!(values("--m0", "10..40:5", Dimension::Mass).is_err());
-        assert!(values("--m0", "10g..40g", Dimension::Mass).is_err());
-        assert!(values("--m0", "10g..40g:0g", Dimension::Mass).is_err());
-        assert!(values("--m0", "10g..40g:1", Dimension::Mass).is_err());
+        assert_eq!(values("--m0", "10g,20g", Dimension::MASS).unwrap().len(), 2);
+        assert!(values("--m0", "10..40:5", Dimension::MASS).is_err());
+        assert!(values("--m0", "10g..40g", Dimension::MASS).is_err());
+        assert!(values("--m0", "10g..40g:0g", Dimension::MASS).is_err());
+        assert!(values("--m0", "10g..40g:1", Dimension::MASS).is_err());
     }
 }

@@ -46,9 +46,9 @@ struct Resolved {
 
 fn resolve_controls(c: &SpiralControls) -> CliResult<Resolved> {
     let vehicle = resolve(&c.vehicle)?;
-    let m0 = quantity("--m0", &c.m0, Dimension::Mass)?;
-    let rp1 = quantity("--rp1", &c.rp1, Dimension::Length)?;
-    let tail = quantity("--tail", &c.tail, Dimension::Angle)?;
+    let m0 = quantity("--m0", &c.m0, Dimension::MASS)?;
+    let rp1 = quantity("--rp1", &c.rp1, Dimension::LENGTH)?;
+    let tail = quantity("--tail", &c.tail, Dimension::ANGLE)?;
     check_range(&vehicle, "m0", m0)?;
     check_range(&vehicle, "r_p1", rp1)?;
     check_range(&vehicle, "tail", tail)?;
@@ -264,9 +264,9 @@ fn parse_band(s: &str) -> CliResult<Band> {
         return Err(CliError::bad(format!("--band \"{s}\": expected ANGLE,SPEED,RATE, e.g. 0.5deg,0.005m/s,0.01rad/s")));
     }
     let b = Band {
-        angle: quantity("--band angle", parts[0], Dimension::Angle)?,
-        speed: quantity("--band speed", parts[1], Dimension::Speed)?,
-        rate: quantity("--band rate", parts[2], Dimension::AngularRate)?,
+        angle: quantity("--band angle", parts[0], Dimension::ANGLE)?,
+        speed: quantity("--band speed", parts[1], Dimension::SPEED)?,
+        rate: quantity("--band rate", parts[2], Dimension::ANGULAR_RATE)?,
     };
     if !(b.angle > 0.0 && b.speed > 0.0 && b.rate > 0.0) {
         return Err(CliError::bad(format!("--band \"{s}\": every half-width must be positive")));
@@ -289,9 +289,9 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         }
         crate::render::check_figure_path(p)?;
     }
-    let max_time = quantity("--max-time", &a.max_time, Dimension::Time)?;
-    let dwell = quantity("--dwell", &a.dwell, Dimension::Time)?;
-    let check = quantity("--check-interval", &a.check_interval, Dimension::Time)?;
+    let max_time = quantity("--max-time", &a.max_time, Dimension::TIME)?;
+    let dwell = quantity("--dwell", &a.dwell, Dimension::TIME)?;
+    let check = quantity("--check-interval", &a.check_interval, Dimension::TIME)?;
     if !(max_time > 0.0 && dwell >= 0.0 && check > 0.0) || dwell > max_time {
         return Err(CliError::bad("--max-time and --check-interval must be positive, and --dwell between 0 and --max-time"));
     }

@@ -55,8 +55,8 @@ fn compute(a: GlideArgs) -> CliResult<String> {
             return Err(CliError::bad("give --rp1 0.5cm --m0 30g (forward) or --glide-angle -30deg --speed 0.2m/s (inverse)"))
         }
         (true, false) => {
-            let rp1 = quantity("--rp1", a.rp1.as_deref().ok_or_else(|| CliError::bad("--rp1 is required with --m0"))?, Dimension::Length)?;
-            let m0 = quantity("--m0", a.m0.as_deref().ok_or_else(|| CliError::bad("--m0 is required with --rp1"))?, Dimension::Mass)?;
+            let rp1 = quantity("--rp1", a.rp1.as_deref().ok_or_else(|| CliError::bad("--rp1 is required with --m0"))?, Dimension::LENGTH)?;
+            let m0 = quantity("--m0", a.m0.as_deref().ok_or_else(|| CliError::bad("--m0 is required with --rp1"))?, Dimension::MASS)?;
             check_range(&vehicle, "m0", m0)?;
             check_range(&vehicle, "r_p1", rp1)?;
             glide::solve(&model, m0, rp1, &opts).map_err(map_err)?
@@ -65,9 +65,9 @@ fn compute(a: GlideArgs) -> CliResult<String> {
             let ga = quantity(
                 "--glide-angle",
                 a.glide_angle.as_deref().ok_or_else(|| CliError::bad("--glide-angle is required with --speed"))?,
-                Dimension::Angle,
+                Dimension::ANGLE,
             )?;
-            let v = quantity("--speed", a.speed.as_deref().ok_or_else(|| CliError::bad("--speed is required with --glide-angle"))?, Dimension::Speed)?;
+            let v = quantity("--speed", a.speed.as_deref().ok_or_else(|| CliError::bad("--speed is required with --glide-angle"))?, Dimension::SPEED)?;
             let g = glide::solve_inverse(&model, ga, v, &opts).map_err(map_err)?;
             check_range(&vehicle, "m0", g.m0).map_err(|e| CliError::failed(format!("this glide needs {e}")))?;
             check_range(&vehicle, "r_p1", g.r_p1).map_err(|e| CliError::failed(format!("this glide needs {e}")))?;

@@ -145,7 +145,7 @@ pub fn run(a: ReproduceArgs) -> CliResult {
         Some(d) => Reference::Dir(check_reference_dir(d)?),
         None => Reference::Embedded,
     };
-    let zcg_mass = quantity("--zcg-mass", &a.zcg_mass, Dimension::Mass)?;
+    let zcg_mass = quantity("--zcg-mass", &a.zcg_mass, Dimension::MASS)?;
     if !(zcg_mass > 0.0) {
         return Err(CliError::bad(format!("--zcg-mass: must be positive (got {})", a.zcg_mass)));
     }

@@ -60,7 +60,7 @@ pub struct ModelArgs {
 
 /// Parse a K_Fδ value: kg/m/rad, or kg/m (u_δ is in rad).
 pub(crate) fn parse_kfd(what: &str, text: &str) -> CliResult<f64> {
-    quantity(what, text, Dimension::MassPerLengthPerRad).or_else(|e| quantity(what, text, Dimension::MassPerLength).map_err(|_| e))
+    quantity(what, text, Dimension::MASS_PER_LENGTH_PER_RAD).or_else(|e| quantity(what, text, Dimension::MASS_PER_LENGTH).map_err(|_| e))
 }
 
 impl ModelArgs {
@@ -70,7 +70,7 @@ impl ModelArgs {
     }
 
     fn base(&self) -> CliResult<SagittalParams> {
-        let tau = quantity("--actuator-tau", &self.actuator_tau, Dimension::Time)?;
+        let tau = quantity("--actuator-tau", &self.actuator_tau, Dimension::TIME)?;
         let p = SagittalParams::CHAPTER6.with_actuator_tau(tau);
         p.validate().map_err(|e| CliError::bad(format!("--actuator-tau: {e}")))?;
         Ok(p)

@@ -96,30 +96,30 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
 
     let mut schedule = sc.controls.clone().unwrap_or_else(default_controls);
     if let Some(s) = &a.m0 {
-        schedule.m0 = glidefish::sim::Schedule::constant(quantity("--m0", s, Dimension::Mass)?);
+        schedule.m0 = glidefish::sim::Schedule::constant(quantity("--m0", s, Dimension::MASS)?);
     }
     if let Some(s) = &a.rp1 {
-        schedule.r_p1 = glidefish::sim::Schedule::constant(quantity("--rp1", s, Dimension::Length)?);
+        schedule.r_p1 = glidefish::sim::Schedule::constant(quantity("--rp1", s, Dimension::LENGTH)?);
     }
     if let Some(s) = &a.tail {
-        schedule.tail = glidefish::sim::Schedule::constant(quantity("--tail", s, Dimension::Angle)?);
+        schedule.tail = glidefish::sim::Schedule::constant(quantity("--tail", s, Dimension::ANGLE)?);
     }
     check_ranges(&vehicle, &schedule)?;
 
     let mut init = sc.initial.unwrap_or_else(InitialState::dissertation_spiral_start);
     if let Some(s) = &a.theta0 {
-        init.theta = quantity("--theta0", s, Dimension::Angle)?;
+        init.theta = quantity("--theta0", s, Dimension::ANGLE)?;
     }
     if let Some(s) = &a.phi0 {
-        init.phi = quantity("--phi0", s, Dimension::Angle)?;
+        init.phi = quantity("--phi0", s, Dimension::ANGLE)?;
     }
     if let Some(s) = &a.speed0 {
-        init.velocity = [quantity("--speed0", s, Dimension::Speed)?, 0.0, 0.0];
+        init.velocity = [quantity("--speed0", s, Dimension::SPEED)?, 0.0, 0.0];
     }
     if a.yaw_rate0.is_some() || a.theta0.is_some() || a.phi0.is_some() {
         // keep the rate about the vertical consistent with the (possibly new) attitude
         let r = match &a.yaw_rate0 {
-            Some(s) => quantity("--yaw-rate0", s, Dimension::AngularRate)?,
+            Some(s) => quantity("--yaw-rate0", s, Dimension::ANGULAR_RATE)?,
             None => init.vertical_rate(),
         };
         init.rate = rate_about_vertical(init.phi, init.theta, r);
@@ -127,10 +127,10 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
 
     let mut config = sc.config.clone().unwrap_or_default();
     if let Some(s) = &a.duration {
-        config.duration = quantity("--duration", s, Dimension::Time)?;
+        config.duration = quantity("--duration", s, Dimension::TIME)?;
     }
     if let Some(s) = &a.sample {
-        config.sample_interval = quantity("--sample", s, Dimension::Time)?;
+        config.sample_interval = quantity("--sample", s, Dimension::TIME)?;
     }
     if let Some(s) = &a.rtol {
         config.integrator.rtol = positive_number("--rtol", s)?;
@@ -139,7 +139,7 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
         config.integrator.atol = positive_number("--atol", s)?;
     }
     if let Some(s) = &a.depth_limit {
-        config.stop.depth_limit = Some(quantity("--depth-limit", s, Dimension::Length)?);
+        config.stop.depth_limit = Some(quantity("--depth-limit", s, Dimension::LENGTH)?);
     }
     config.stop.surfacing |= a.stop_at_surface;
     if !(config.duration > 0.0 && config.duration.is_finite()) {

@@ -73,7 +73,7 @@ pub enum Turn {
 pub fn parse_guess(text: &str) -> CliResult<[f64; 6]> {
     let mut g = spiral::DISSERTATION_GUESS;
     let names = ["theta", "phi", "w3", "V", "alpha", "beta"];
-    let dims = [Dimension::Angle, Dimension::Angle, Dimension::AngularRate, Dimension::Speed, Dimension::Angle, Dimension::Angle];
+    let dims = [Dimension::ANGLE, Dimension::ANGLE, Dimension::ANGULAR_RATE, Dimension::SPEED, Dimension::ANGLE, Dimension::ANGLE];
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
         let (k, v) = part
             .split_once('=')
@@ -111,9 +111,9 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
         }
         (true, false) => {
             let need = |o: &Option<String>, f: &str| o.clone().ok_or_else(|| CliError::bad(format!("{f} is required with the controls")));
-            let m0 = quantity("--m0", &need(&a.m0, "--m0")?, Dimension::Mass)?;
-            let rp1 = quantity("--rp1", &need(&a.rp1, "--rp1")?, Dimension::Length)?;
-            let tail = quantity("--tail", &need(&a.tail, "--tail")?, Dimension::Angle)?;
+            let m0 = quantity("--m0", &need(&a.m0, "--m0")?, Dimension::MASS)?;
+            let rp1 = quantity("--rp1", &need(&a.rp1, "--rp1")?, Dimension::LENGTH)?;
+            let tail = quantity("--tail", &need(&a.tail, "--tail")?, Dimension::ANGLE)?;
             check_range(&vehicle, "m0", m0)?;
             check_range(&vehicle, "r_p1", rp1)?;
             check_range(&vehicle, "tail", tail)?;
@@ -122,9 +122,9 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
         }
         (false, true) => {
             let need = |o: &Option<String>, f: &str| o.clone().ok_or_else(|| CliError::bad(format!("{f} is required with the helix")));
-            let k = quantity("--curvature", &need(&a.curvature, "--curvature")?, Dimension::PerLength)?;
-            let t = quantity("--torsion", &need(&a.torsion, "--torsion")?, Dimension::PerLength)?;
-            let v = quantity("--speed", &need(&a.speed, "--speed")?, Dimension::Speed)?;
+            let k = quantity("--curvature", &need(&a.curvature, "--curvature")?, Dimension::PER_LENGTH)?;
+            let t = quantity("--torsion", &need(&a.torsion, "--torsion")?, Dimension::PER_LENGTH)?;
+            let v = quantity("--speed", &need(&a.speed, "--speed")?, Dimension::SPEED)?;
             let turn = if a.turn == Turn::Negative { -1.0 } else { 1.0 };
             let inv = spiral::solve_inverse(&model, k, t, v, turn, None, &opts).map_err(map_err)?;
             let u = inv.spiral.controls;

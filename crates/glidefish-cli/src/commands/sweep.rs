@@ -105,9 +105,9 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
     let vehicle = resolve(&a.vehicle)?;
     let opts = a.solver.options()?;
     let axes = [
-        ("m0_kg", values("--m0", &a.m0, Dimension::Mass)?),
-        ("r_p1_m", values("--rp1", &a.rp1, Dimension::Length)?),
-        ("tail_deg", values("--tail", &a.tail, Dimension::Angle)?),
+        ("m0_kg", values("--m0", &a.m0, Dimension::MASS)?),
+        ("r_p1_m", values("--rp1", &a.rp1, Dimension::LENGTH)?),
+        ("tail_deg", values("--tail", &a.tail, Dimension::ANGLE)?),
     ];
     let points = sweep::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &opts).map_err(sweep_err)?;
     let recs: Vec<Row> = points
@@ -125,7 +125,7 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
 pub fn run_glide(a: SweepGlideArgs) -> CliResult<Counts> {
     let vehicle = resolve(&a.vehicle)?;
     let opts = a.solver.options()?;
-    let axes = [("m0_kg", values("--m0", &a.m0, Dimension::Mass)?), ("r_p1_m", values("--rp1", &a.rp1, Dimension::Length)?)];
+    let axes = [("m0_kg", values("--m0", &a.m0, Dimension::MASS)?), ("r_p1_m", values("--rp1", &a.rp1, Dimension::LENGTH)?)];
     let points = sweep::glide_grid(&vehicle, &axes[0].1, &axes[1].1, &opts).map_err(sweep_err)?;
     let recs: Vec<Row> = points
         .par_iter()

@@ -29,15 +29,15 @@ pub trait Component: Copy + Eq + std::fmt::Debug + Send + Sync + 'static {
     /// The display unit's suffix (`deg`, `m_s`, `rad_s`).
     fn unit(self) -> &'static str {
         match self.dimension() {
-            Dimension::Angle => "deg",
-            Dimension::Speed => "m_s",
+            Dimension::ANGLE => "deg",
+            Dimension::SPEED => "m_s",
             _ => "rad_s",
         }
     }
     /// Factor from SI to the display unit (1/DEG for angles, 1 otherwise).
     fn display_factor(self) -> f64 {
         match self.dimension() {
-            Dimension::Angle => 1.0 / DEG,
+            Dimension::ANGLE => 1.0 / DEG,
             _ => 1.0,
         }
     }
@@ -76,9 +76,9 @@ impl Component for StartComponent {
     }
     fn dimension(self) -> Dimension {
         match self.index() {
-            0..=2 => Dimension::Angle,
-            3..=5 => Dimension::Speed,
-            _ => Dimension::AngularRate,
+            0..=2 => Dimension::ANGLE,
+            3..=5 => Dimension::SPEED,
+            _ => Dimension::ANGULAR_RATE,
         }
     }
     fn column(self) -> &'static str {
@@ -108,9 +108,9 @@ impl Component for GuessComponent {
     }
     fn dimension(self) -> Dimension {
         match self {
-            Self::W3 => Dimension::AngularRate,
-            Self::V => Dimension::Speed,
-            _ => Dimension::Angle,
+            Self::W3 => Dimension::ANGULAR_RATE,
+            Self::V => Dimension::SPEED,
+            _ => Dimension::ANGLE,
         }
     }
     fn column(self) -> &'static str {

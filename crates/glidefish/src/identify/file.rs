@@ -142,24 +142,24 @@ struct Quantity {
 
 /// Every column quantity (matched longest name first, so that `theta_g_deg` is θ_g, not θ).
 const QUANTITIES: [Quantity; 18] = [
-    Quantity { base: "V_vertical_dissertation", role: Role::Output(Output::VerticalSpeedDissertation), dim: Dimension::Speed },
-    Quantity { base: "R_dissertation", role: Role::Output(Output::RadiusDissertation), dim: Dimension::Length },
-    Quantity { base: "V_vertical", role: Role::Output(Output::VerticalSpeed), dim: Dimension::Speed },
-    Quantity { base: "theta_g", role: Role::Output(Output::GlideAngle), dim: Dimension::Angle },
-    Quantity { base: "theta", role: Role::Output(Output::Theta), dim: Dimension::Angle },
-    Quantity { base: "alpha", role: Role::Output(Output::Alpha), dim: Dimension::Angle },
-    Quantity { base: "delta", role: Role::Tail, dim: Dimension::Angle },
-    Quantity { base: "r_p1", role: Role::Rp1, dim: Dimension::Length },
-    Quantity { base: "z_cg", role: Role::Zcg, dim: Dimension::Length },
-    Quantity { base: "beta", role: Role::Output(Output::Beta), dim: Dimension::Angle },
-    Quantity { base: "tail", role: Role::Tail, dim: Dimension::Angle },
-    Quantity { base: "phi", role: Role::Output(Output::Phi), dim: Dimension::Angle },
-    Quantity { base: "rp1", role: Role::Rp1, dim: Dimension::Length },
-    Quantity { base: "zcg", role: Role::Zcg, dim: Dimension::Length },
-    Quantity { base: "m0", role: Role::M0, dim: Dimension::Mass },
-    Quantity { base: "w3", role: Role::Output(Output::W3), dim: Dimension::AngularRate },
-    Quantity { base: "V", role: Role::Output(Output::Speed), dim: Dimension::Speed },
-    Quantity { base: "R", role: Role::Output(Output::Radius), dim: Dimension::Length },
+    Quantity { base: "V_vertical_dissertation", role: Role::Output(Output::VerticalSpeedDissertation), dim: Dimension::SPEED },
+    Quantity { base: "R_dissertation", role: Role::Output(Output::RadiusDissertation), dim: Dimension::LENGTH },
+    Quantity { base: "V_vertical", role: Role::Output(Output::VerticalSpeed), dim: Dimension::SPEED },
+    Quantity { base: "theta_g", role: Role::Output(Output::GlideAngle), dim: Dimension::ANGLE },
+    Quantity { base: "theta", role: Role::Output(Output::Theta), dim: Dimension::ANGLE },
+    Quantity { base: "alpha", role: Role::Output(Output::Alpha), dim: Dimension::ANGLE },
+    Quantity { base: "delta", role: Role::Tail, dim: Dimension::ANGLE },
+    Quantity { base: "r_p1", role: Role::Rp1, dim: Dimension::LENGTH },
+    Quantity { base: "z_cg", role: Role::Zcg, dim: Dimension::LENGTH },
+    Quantity { base: "beta", role: Role::Output(Output::Beta), dim: Dimension::ANGLE },
+    Quantity { base: "tail", role: Role::Tail, dim: Dimension::ANGLE },
+    Quantity { base: "phi", role: Role::Output(Output::Phi), dim: Dimension::ANGLE },
+    Quantity { base: "rp1", role: Role::Rp1, dim: Dimension::LENGTH },
+    Quantity { base: "zcg", role: Role::Zcg, dim: Dimension::LENGTH },
+    Quantity { base: "m0", role: Role::M0, dim: Dimension::MASS },
+    Quantity { base: "w3", role: Role::Output(Output::W3), dim: Dimension::ANGULAR_RATE },
+    Quantity { base: "V", role: Role::Output(Output::Speed), dim: Dimension::SPEED },
+    Quantity { base: "R", role: Role::Output(Output::Radius), dim: Dimension::LENGTH },
 ];
 
 /// The derived outputs: fitted only when named in `--outputs`.
@@ -216,11 +216,11 @@ fn recognise(origin: &str, name: &str) -> Result<Option<(Quantity, f64)>, Observ
 
 fn example_unit(d: Dimension) -> &'static str {
     match d {
-        Dimension::Mass => "g",
-        Dimension::Length => "cm",
-        Dimension::Angle => "deg",
-        Dimension::AngularRate => "rad_s",
-        Dimension::Speed => "m_s",
+        Dimension::MASS => "g",
+        Dimension::LENGTH => "cm",
+        Dimension::ANGLE => "deg",
+        Dimension::ANGULAR_RATE => "rad_s",
+        Dimension::SPEED => "m_s",
         _ => "SI",
     }
 }
@@ -507,7 +507,7 @@ mod tests {
         assert!((o[1].sigma - 0.01).abs() < 1e-15);
         assert_eq!(ds.observations[1].measurements.len(), 1, "an empty cell is not measured");
         assert!(output_dimension("m0").unwrap_err().to_string().contains("control"));
-        assert_eq!(output_dimension("w3").unwrap(), Dimension::AngularRate);
+        assert_eq!(output_dimension("w3").unwrap(), Dimension::ANGULAR_RATE);
         assert!(output_dimension("thetta").unwrap_err().to_string().contains("unknown output"));
         assert_eq!(sigma_rule("theta", -1.0, "-1deg").unwrap_err().to_string(), "--sigma theta: must be positive (got -1deg)");
     }

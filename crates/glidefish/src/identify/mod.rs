@@ -176,16 +176,16 @@ impl Output {
     /// The dimension of the output.
     pub fn dimension(self) -> Dimension {
         match self {
-            Output::Theta | Output::Phi | Output::Alpha | Output::Beta | Output::GlideAngle => Dimension::Angle,
-            Output::W3 => Dimension::AngularRate,
-            Output::Speed | Output::VerticalSpeed | Output::VerticalSpeedDissertation => Dimension::Speed,
-            Output::Radius | Output::RadiusDissertation => Dimension::Length,
+            Output::Theta | Output::Phi | Output::Alpha | Output::Beta | Output::GlideAngle => Dimension::ANGLE,
+            Output::W3 => Dimension::ANGULAR_RATE,
+            Output::Speed | Output::VerticalSpeed | Output::VerticalSpeedDissertation => Dimension::SPEED,
+            Output::Radius | Output::RadiusDissertation => Dimension::LENGTH,
         }
     }
 
     /// Whether the output is an angle (residuals are wrapped to (−π, π]).
     pub fn is_angle(self) -> bool {
-        self.dimension() == Dimension::Angle
+        self.dimension() == Dimension::ANGLE
     }
 
     /// Whether a motion of `kind` has this output.
@@ -281,21 +281,21 @@ pub enum Target {
 /// `Kq1..3` have one name: the dimensional K_q (kg·s/rad); a dimensionless-form file
 /// stores K_q/(½ρS) in m·s/rad under the same name.
 pub const HYDRO: [(&str, &str, Dimension, Dimension, &str); 15] = [
-    ("KD0", "CD0", Dimension::MassPerLength, Dimension::Dimensionless, "drag at zero angle (3.9)"),
-    ("KD_alpha", "CD_alpha", Dimension::MassPerLengthPerRad2, Dimension::PerRad2, "drag growth with α² (3.9)"),
-    ("KD_delta", "CD_delta", Dimension::MassPerLengthPerRad2, Dimension::PerRad2, "drag growth with δ² (3.9)"),
-    ("KS_beta", "CS_beta", Dimension::MassPerLengthPerRad, Dimension::PerRad, "side force per sideslip (3.10)"),
-    ("KS_delta", "CS_delta", Dimension::MassPerLengthPerRad, Dimension::PerRad, "side force per tail angle (3.10)"),
-    ("KL0", "CL0", Dimension::MassPerLength, Dimension::Dimensionless, "lift at zero angle (3.11)"),
-    ("KL_alpha", "CL_alpha", Dimension::MassPerLengthPerRad, Dimension::PerRad, "lift slope (3.11)"),
-    ("KM0", "CM0", Dimension::MassMoment, Dimension::Length, "pitch moment at zero angle (3.13)"),
-    ("KMP_alpha", "CMP_alpha", Dimension::MassPerRad, Dimension::LengthPerRad, "pitch moment slope (3.13)"),
-    ("KMR_beta", "CMR_beta", Dimension::MassPerRad, Dimension::LengthPerRad, "roll moment per sideslip (3.12)"),
-    ("KMY_beta", "CMY_beta", Dimension::MassPerRad, Dimension::LengthPerRad, "yaw moment per sideslip (3.14)"),
-    ("KMY_delta", "CMY_delta", Dimension::MassPerRad, Dimension::LengthPerRad, "yaw moment per tail angle (3.14)"),
-    ("Kq1", "Kq1", Dimension::MassTimePerRad, Dimension::LengthTimePerRad, "roll damping (3.12)"),
-    ("Kq2", "Kq2", Dimension::MassTimePerRad, Dimension::LengthTimePerRad, "pitch damping (3.13)"),
-    ("Kq3", "Kq3", Dimension::MassTimePerRad, Dimension::LengthTimePerRad, "yaw damping (3.14)"),
+    ("KD0", "CD0", Dimension::MASS_PER_LENGTH, Dimension::DIMENSIONLESS, "drag at zero angle (3.9)"),
+    ("KD_alpha", "CD_alpha", Dimension::MASS_PER_LENGTH_PER_RAD2, Dimension::PER_RAD2, "drag growth with α² (3.9)"),
+    ("KD_delta", "CD_delta", Dimension::MASS_PER_LENGTH_PER_RAD2, Dimension::PER_RAD2, "drag growth with δ² (3.9)"),
+    ("KS_beta", "CS_beta", Dimension::MASS_PER_LENGTH_PER_RAD, Dimension::PER_RAD, "side force per sideslip (3.10)"),
+    ("KS_delta", "CS_delta", Dimension::MASS_PER_LENGTH_PER_RAD, Dimension::PER_RAD, "side force per tail angle (3.10)"),
+    ("KL0", "CL0", Dimension::MASS_PER_LENGTH, Dimension::DIMENSIONLESS, "lift at zero angle (3.11)"),
+    ("KL_alpha", "CL_alpha", Dimension::MASS_PER_LENGTH_PER_RAD, Dimension::PER_RAD, "lift slope (3.11)"),
+    ("KM0", "CM0", Dimension::MASS_MOMENT, Dimension::LENGTH, "pitch moment at zero angle (3.13)"),
+    ("KMP_alpha", "CMP_alpha", Dimension::MASS_PER_RAD, Dimension::LENGTH_PER_RAD, "pitch moment slope (3.13)"),
+    ("KMR_beta", "CMR_beta", Dimension::MASS_PER_RAD, Dimension::LENGTH_PER_RAD, "roll moment per sideslip (3.12)"),
+    ("KMY_beta", "CMY_beta", Dimension::MASS_PER_RAD, Dimension::LENGTH_PER_RAD, "yaw moment per sideslip (3.14)"),
+    ("KMY_delta", "CMY_delta", Dimension::MASS_PER_RAD, Dimension::LENGTH_PER_RAD, "yaw moment per tail angle (3.14)"),
+    ("Kq1", "Kq1", Dimension::MASS_TIME_PER_RAD, Dimension::LENGTH_TIME_PER_RAD, "roll damping (3.12)"),
+    ("Kq2", "Kq2", Dimension::MASS_TIME_PER_RAD, Dimension::LENGTH_TIME_PER_RAD, "pitch damping (3.13)"),
+    ("Kq3", "Kq3", Dimension::MASS_TIME_PER_RAD, Dimension::LENGTH_TIME_PER_RAD, "yaw damping (3.14)"),
 ];
 
 fn hydro_mut(h: &mut Hydrodynamics, i: usize) -> &mut f64 {
@@ -320,19 +320,19 @@ fn hydro_mut(h: &mut Hydrodynamics, i: usize) -> &mut f64 {
 
 /// (name, target, dimension, what) of the mass and environment parameters.
 const BODY: [(&str, Target, Dimension, &str); 13] = [
-    ("m1", Target::Mass(0), Dimension::Mass, "body + added mass along x"),
-    ("m2", Target::Mass(1), Dimension::Mass, "body + added mass along y"),
-    ("m3", Target::Mass(2), Dimension::Mass, "body + added mass along z"),
-    ("movable", Target::Movable, Dimension::Mass, "movable mass m̄"),
-    ("rp2", Target::MovableOffset(0), Dimension::Length, "y offset of the movable mass"),
-    ("rp3", Target::MovableOffset(1), Dimension::Length, "z offset of the movable mass"),
-    ("mw_rw1", Target::MwRw(0), Dimension::MassLength, "m_w·r_w1"),
-    ("mw_rw2", Target::MwRw(1), Dimension::MassLength, "m_w·r_w2"),
-    ("mw_rw3", Target::MwRw(2), Dimension::MassLength, "m_w·r_w3 (bottom-heaviness)"),
-    ("J1", Target::Inertia(0), Dimension::Inertia, "roll inertia"),
-    ("J2", Target::Inertia(1), Dimension::Inertia, "pitch inertia"),
-    ("J3", Target::Inertia(2), Dimension::Inertia, "yaw inertia"),
-    ("g", Target::Gravity, Dimension::Acceleration, "gravitational acceleration"),
+    ("m1", Target::Mass(0), Dimension::MASS, "body + added mass along x"),
+    ("m2", Target::Mass(1), Dimension::MASS, "body + added mass along y"),
+    ("m3", Target::Mass(2), Dimension::MASS, "body + added mass along z"),
+    ("movable", Target::Movable, Dimension::MASS, "movable mass m̄"),
+    ("rp2", Target::MovableOffset(0), Dimension::LENGTH, "y offset of the movable mass"),
+    ("rp3", Target::MovableOffset(1), Dimension::LENGTH, "z offset of the movable mass"),
+    ("mw_rw1", Target::MwRw(0), Dimension::MASS_LENGTH, "m_w·r_w1"),
+    ("mw_rw2", Target::MwRw(1), Dimension::MASS_LENGTH, "m_w·r_w2"),
+    ("mw_rw3", Target::MwRw(2), Dimension::MASS_LENGTH, "m_w·r_w3 (bottom-heaviness)"),
+    ("J1", Target::Inertia(0), Dimension::INERTIA, "roll inertia"),
+    ("J2", Target::Inertia(1), Dimension::INERTIA, "pitch inertia"),
+    ("J3", Target::Inertia(2), Dimension::INERTIA, "yaw inertia"),
+    ("g", Target::Gravity, Dimension::ACCELERATION, "gravitational acceleration"),
 ];
 
 /// A named parameter of the fit. Its value is in SI units of its own name: `CD0` is the
@@ -405,7 +405,7 @@ impl Parameter {
             name: "zcg_mass".into(),
             target: Target::ZcgMass,
             scale: 1.0,
-            dimension: Dimension::Mass,
+            dimension: Dimension::MASS,
             description: "mass M in m_w·r_w3 = z_cg·M of rows that give z_cg",
         }
     }

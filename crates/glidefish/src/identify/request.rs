@@ -243,7 +243,7 @@ impl Identification {
 }
 
 fn dimension_of(si_unit: &str) -> Dimension {
-    Dimension::ALL.iter().copied().find(|d| d.si_unit() == si_unit).unwrap_or(Dimension::Dimensionless)
+    Dimension::ALL.iter().copied().find(|d| d.si_unit() == si_unit).unwrap_or(Dimension::DIMENSIONLESS)
 }
 
 /// Round `value` to two significant digits of its standard error (all digits if the error

@@ -212,7 +212,7 @@ impl Reader<'_> {
                 let mut knots = Vec::with_capacity(pts.len());
                 for (i, [t, v]) in pts.iter().enumerate() {
                     let f = format!("{field}[{i}]");
-                    knots.push((q(f.clone(), t, Dimension::Time)?, q(f, v, dim)?));
+                    knots.push((q(f.clone(), t, Dimension::TIME)?, q(f, v, dim)?));
                 }
                 Schedule::piecewise_linear(knots).map_err(|source| ScenarioError::Schedule { line, field, source })
             }
@@ -230,9 +230,9 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
         Some(c) => {
             let d = default_controls();
             Some(ControlSchedule {
-                m0: c.m0.as_ref().map(|r| rd.schedule("m0", r, Dimension::Mass)).transpose()?.unwrap_or(d.m0),
-                r_p1: c.r_p1.as_ref().map(|r| rd.schedule("r_p1", r, Dimension::Length)).transpose()?.unwrap_or(d.r_p1),
-                tail: c.tail.as_ref().map(|r| rd.schedule("tail", r, Dimension::Angle)).transpose()?.unwrap_or(d.tail),
+                m0: c.m0.as_ref().map(|r| rd.schedule("m0", r, Dimension::MASS)).transpose()?.unwrap_or(d.m0),
+                r_p1: c.r_p1.as_ref().map(|r| rd.schedule("r_p1", r, Dimension::LENGTH)).transpose()?.unwrap_or(d.r_p1),
+                tail: c.tail.as_ref().map(|r| rd.schedule("tail", r, Dimension::ANGLE)).transpose()?.unwrap_or(d.tail),
             })
         }
     };
@@ -244,31 +244,31 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
             let vr = init.vertical_rate();
             if let Some(p) = &r.position {
                 for i in 0..3 {
-                    init.position[i] = rd.quantity(&format!("initial.position[{i}]"), &p[i], Dimension::Length)?;
+                    init.position[i] = rd.quantity(&format!("initial.position[{i}]"), &p[i], Dimension::LENGTH)?;
                 }
             }
             if let Some(s) = &r.phi {
-                init.phi = rd.quantity("initial.phi", s, Dimension::Angle)?;
+                init.phi = rd.quantity("initial.phi", s, Dimension::ANGLE)?;
             }
             if let Some(s) = &r.theta {
-                init.theta = rd.quantity("initial.theta", s, Dimension::Angle)?;
+                init.theta = rd.quantity("initial.theta", s, Dimension::ANGLE)?;
             }
             if let Some(s) = &r.psi {
-                init.psi = rd.quantity("initial.psi", s, Dimension::Angle)?;
+                init.psi = rd.quantity("initial.psi", s, Dimension::ANGLE)?;
             }
             if let Some(v) = &r.velocity {
                 for i in 0..3 {
-                    init.velocity[i] = rd.quantity(&format!("initial.velocity[{i}]"), &v[i], Dimension::Speed)?;
+                    init.velocity[i] = rd.quantity(&format!("initial.velocity[{i}]"), &v[i], Dimension::SPEED)?;
                 }
             }
             match (&r.rate, &r.vertical_rate) {
                 (Some(_), Some(s)) => return Err(ScenarioError::Conflict { line: rd.line(s), field: "initial.vertical_rate", other: "initial.rate" }),
                 (Some(w), None) => {
                     for i in 0..3 {
-                        init.rate[i] = rd.quantity(&format!("initial.rate[{i}]"), &w.get_ref()[i], Dimension::AngularRate)?;
+                        init.rate[i] = rd.quantity(&format!("initial.rate[{i}]"), &w.get_ref()[i], Dimension::ANGULAR_RATE)?;
                     }
                 }
-                (None, Some(s)) => init.rate = rate_about_vertical(init.phi, init.theta, rd.quantity("initial.vertical_rate", s, Dimension::AngularRate)?),
+                (None, Some(s)) => init.rate = rate_about_vertical(init.phi, init.theta, rd.quantity("initial.vertical_rate", s, Dimension::ANGULAR_RATE)?),
                 (None, None) => init.rate = rate_about_vertical(init.phi, init.theta, vr),
             }
             Some(init)
@@ -278,11 +278,11 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
     let mut cfg = SimConfig::default();
     let mut any_cfg = false;
     if let Some(s) = &raw.duration {
-        cfg.duration = rd.quantity("duration", s, Dimension::Time)?;
+        cfg.duration = rd.quantity("duration", s, Dimension::TIME)?;
         any_cfg = true;
     }
     if let Some(s) = &raw.sample_interval {
-        cfg.sample_interval = rd.quantity("sample_interval", s, Dimension::Time)?;
+        cfg.sample_interval = rd.quantity("sample_interval", s, Dimension::TIME)?;
         any_cfg = true;
     }
     if let Some(i) = &raw.integrator {
@@ -301,7 +301,7 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
             cfg.integrator.atol = *v.get_ref();
         }
         if let Some(s) = &i.max_step {
-            cfg.integrator.h_max = rd.quantity("integrator.max_step", s, Dimension::Time)?;
+            cfg.integrator.h_max = rd.quantity("integrator.max_step", s, Dimension::TIME)?;
         }
         if let Some(n) = i.max_steps {
             cfg.integrator.max_steps = n;
@@ -310,7 +310,7 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
     if let Some(st) = &raw.stop {
         any_cfg = true;
         if let Some(s) = &st.depth_limit {
-            cfg.stop.depth_limit = Some(rd.quantity("stop.depth_limit", s, Dimension::Length)?);
+            cfg.stop.depth_limit = Some(rd.quantity("stop.depth_limit", s, Dimension::LENGTH)?);
         }
         cfg.stop.surfacing = st.surfacing.unwrap_or(false);
     }

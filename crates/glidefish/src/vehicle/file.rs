@@ -417,63 +417,63 @@ use Dimension as D;
 
 #[rustfmt::skip]
 const ENVIRONMENT: [Spec; 2] = [
-    spec("g", D::Acceleration, Rule::Positive, "gravitational acceleration g"),
-    spec("rho", D::Density, Rule::Positive, "water density ρ"),
+    spec("g", D::ACCELERATION, Rule::Positive, "gravitational acceleration g"),
+    spec("rho", D::DENSITY, Rule::Positive, "water density ρ"),
 ];
 
 #[rustfmt::skip]
 const MASS: [Spec; 12] = [
-    spec("m1", D::Mass, Rule::Positive, "body + added mass along body x, excluding the movable mass"),
-    spec("m2", D::Mass, Rule::Positive, "body + added mass along body y, excluding the movable mass"),
-    spec("m3", D::Mass, Rule::Positive, "body + added mass along body z, excluding the movable mass"),
-    spec("movable", D::Mass, Rule::Positive, "movable (sliding) mass m̄"),
-    spec("rp2", D::Length, Rule::Any, "fixed y offset r_p2 of the movable mass from the geometric centre"),
-    spec("rp3", D::Length, Rule::Any, "fixed z offset r_p3 of the movable mass (positive down)"),
-    spec("mw_rw1", D::MassLength, Rule::Any, "stationary point mass times its x position, m_w·r_w1"),
-    spec("mw_rw2", D::MassLength, Rule::Any, "stationary point mass times its y position, m_w·r_w2"),
-    spec("mw_rw3", D::MassLength, Rule::Any, "stationary point mass times its z position, m_w·r_w3 (positive: bottom-heavy)"),
-    spec("J1", D::Inertia, Rule::Positive, "roll inertia J1 (body + added)"),
-    spec("J2", D::Inertia, Rule::Positive, "pitch inertia J2 (body + added)"),
-    spec("J3", D::Inertia, Rule::Positive, "yaw inertia J3 (body + added)"),
+    spec("m1", D::MASS, Rule::Positive, "body + added mass along body x, excluding the movable mass"),
+    spec("m2", D::MASS, Rule::Positive, "body + added mass along body y, excluding the movable mass"),
+    spec("m3", D::MASS, Rule::Positive, "body + added mass along body z, excluding the movable mass"),
+    spec("movable", D::MASS, Rule::Positive, "movable (sliding) mass m̄"),
+    spec("rp2", D::LENGTH, Rule::Any, "fixed y offset r_p2 of the movable mass from the geometric centre"),
+    spec("rp3", D::LENGTH, Rule::Any, "fixed z offset r_p3 of the movable mass (positive down)"),
+    spec("mw_rw1", D::MASS_LENGTH, Rule::Any, "stationary point mass times its x position, m_w·r_w1"),
+    spec("mw_rw2", D::MASS_LENGTH, Rule::Any, "stationary point mass times its y position, m_w·r_w2"),
+    spec("mw_rw3", D::MASS_LENGTH, Rule::Any, "stationary point mass times its z position, m_w·r_w3 (positive: bottom-heavy)"),
+    spec("J1", D::INERTIA, Rule::Positive, "roll inertia J1 (body + added)"),
+    spec("J2", D::INERTIA, Rule::Positive, "pitch inertia J2 (body + added)"),
+    spec("J3", D::INERTIA, Rule::Positive, "yaw inertia J3 (body + added)"),
 ];
 
 #[rustfmt::skip]
 const HYDRO_DIMENSIONLESS: [Spec; 16] = [
-    spec("S", D::Area, Rule::Positive, "characteristic area S"),
-    spec("CD0", D::Dimensionless, Rule::Any, "drag at zero angle C_D0 (3.9)"),
-    spec("CD_alpha", D::PerRad2, Rule::Any, "drag growth with α², C_D^α (3.9)"),
-    spec("CD_delta", D::PerRad2, Rule::Any, "drag growth with δ², C_D^δ (3.9)"),
-    spec("CS_beta", D::PerRad, Rule::Any, "side force per sideslip, C_S^β (3.10)"),
-    spec("CS_delta", D::PerRad, Rule::Any, "side force per tail angle, C_S^δ (3.10)"),
-    spec("CL0", D::Dimensionless, Rule::Any, "lift at zero angle C_L0 (3.11)"),
-    spec("CL_alpha", D::PerRad, Rule::Any, "lift slope C_L^α (3.11)"),
-    spec("CM0", D::Length, Rule::Any, "pitch moment at zero angle C_M0 (3.13)"),
-    spec("CMP_alpha", D::LengthPerRad, Rule::Any, "pitch moment slope C_MP^α (3.13)"),
-    spec("CMR_beta", D::LengthPerRad, Rule::Any, "roll moment per sideslip C_MR^β (3.12)"),
-    spec("CMY_beta", D::LengthPerRad, Rule::Any, "yaw moment per sideslip C_MY^β (3.14)"),
-    spec("CMY_delta", D::LengthPerRad, Rule::Any, "yaw moment per tail angle C_MY^δ (3.14)"),
-    spec("Kq1", D::LengthTimePerRad, Rule::Any, "roll damping K_q1 (3.12)"),
-    spec("Kq2", D::LengthTimePerRad, Rule::Any, "pitch damping K_q2 (3.13)"),
-    spec("Kq3", D::LengthTimePerRad, Rule::Any, "yaw damping K_q3 (3.14)"),
+    spec("S", D::AREA, Rule::Positive, "characteristic area S"),
+    spec("CD0", D::DIMENSIONLESS, Rule::Any, "drag at zero angle C_D0 (3.9)"),
+    spec("CD_alpha", D::PER_RAD2, Rule::Any, "drag growth with α², C_D^α (3.9)"),
+    spec("CD_delta", D::PER_RAD2, Rule::Any, "drag growth with δ², C_D^δ (3.9)"),
+    spec("CS_beta", D::PER_RAD, Rule::Any, "side force per sideslip, C_S^β (3.10)"),
+    spec("CS_delta", D::PER_RAD, Rule::Any, "side force per tail angle, C_S^δ (3.10)"),
+    spec("CL0", D::DIMENSIONLESS, Rule::Any, "lift at zero angle C_L0 (3.11)"),
+    spec("CL_alpha", D::PER_RAD, Rule::Any, "lift slope C_L^α (3.11)"),
+    spec("CM0", D::LENGTH, Rule::Any, "pitch moment at zero angle C_M0 (3.13)"),
+    spec("CMP_alpha", D::LENGTH_PER_RAD, Rule::Any, "pitch moment slope C_MP^α (3.13)"),
+    spec("CMR_beta", D::LENGTH_PER_RAD, Rule::Any, "roll moment per sideslip C_MR^β (3.12)"),
+    spec("CMY_beta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per sideslip C_MY^β (3.14)"),
+    spec("CMY_delta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per tail angle C_MY^δ (3.14)"),
+    spec("Kq1", D::LENGTH_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"),
+    spec("Kq2", D::LENGTH_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"),
+    spec("Kq3", D::LENGTH_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"),
 ];
 
 #[rustfmt::skip]
 const HYDRO_DIMENSIONAL: [Spec; 15] = [
-    spec("KD0", D::MassPerLength, Rule::Any, "drag at zero angle K_D0 (3.9)"),
-    spec("KD_alpha", D::MassPerLengthPerRad2, Rule::Any, "drag growth with α², K_Dα (3.9)"),
-    spec("KD_delta", D::MassPerLengthPerRad2, Rule::Any, "drag growth with δ², K_Dδ (3.9)"),
-    spec("KS_beta", D::MassPerLengthPerRad, Rule::Any, "side force per sideslip K_Sβ (3.10)"),
-    spec("KS_delta", D::MassPerLengthPerRad, Rule::Any, "side force per tail angle K_Sδ (3.10)"),
-    spec("KL0", D::MassPerLength, Rule::Any, "lift at zero angle K_L0 (3.11)"),
-    spec("KL_alpha", D::MassPerLengthPerRad, Rule::Any, "lift slope K_Lα (3.11)"),
-    spec("KM0", D::MassMoment, Rule::Any, "pitch moment at zero angle K_M0 (3.13)"),
-    spec("KMP_alpha", D::MassPerRad, Rule::Any, "pitch moment slope K_MPα (3.13)"),
-    spec("KMR_beta", D::MassPerRad, Rule::Any, "roll moment per sideslip K_MRβ (3.12)"),
-    spec("KMY_beta", D::MassPerRad, Rule::Any, "yaw moment per sideslip K_MYβ (3.14)"),
-    spec("KMY_delta", D::MassPerRad, Rule::Any, "yaw moment per tail angle K_MYδ (3.14)"),
-    spec("Kq1", D::MassTimePerRad, Rule::Any, "roll damping K_q1 (3.12)"),
-    spec("Kq2", D::MassTimePerRad, Rule::Any, "pitch damping K_q2 (3.13)"),
-    spec("Kq3", D::MassTimePerRad, Rule::Any, "yaw damping K_q3 (3.14)"),
+    spec("KD0", D::MASS_PER_LENGTH, Rule::Any, "drag at zero angle K_D0 (3.9)"),
+    spec("KD_alpha", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with α², K_Dα (3.9)"),
+    spec("KD_delta", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with δ², K_Dδ (3.9)"),
+    spec("KS_beta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per sideslip K_Sβ (3.10)"),
+    spec("KS_delta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per tail angle K_Sδ (3.10)"),
+    spec("KL0", D::MASS_PER_LENGTH, Rule::Any, "lift at zero angle K_L0 (3.11)"),
+    spec("KL_alpha", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "lift slope K_Lα (3.11)"),
+    spec("KM0", D::MASS_MOMENT, Rule::Any, "pitch moment at zero angle K_M0 (3.13)"),
+    spec("KMP_alpha", D::MASS_PER_RAD, Rule::Any, "pitch moment slope K_MPα (3.13)"),
+    spec("KMR_beta", D::MASS_PER_RAD, Rule::Any, "roll moment per sideslip K_MRβ (3.12)"),
+    spec("KMY_beta", D::MASS_PER_RAD, Rule::Any, "yaw moment per sideslip K_MYβ (3.14)"),
+    spec("KMY_delta", D::MASS_PER_RAD, Rule::Any, "yaw moment per tail angle K_MYδ (3.14)"),
+    spec("Kq1", D::MASS_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"),
+    spec("Kq2", D::MASS_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"),
+    spec("Kq3", D::MASS_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"),
 ];
 
 struct ActuatorSpec {
@@ -497,7 +497,7 @@ const fn actuator_spec(
         rate_limit: spec("rate_limit", rate, Rule::Positive, texts[2]),
         time_constant: spec(
             "time_constant",
-            D::Time,
+            D::TIME,
             Rule::NonNegative,
             "first-order lag τ of the actuator (0 or absent: ideal)",
         ),
@@ -507,8 +507,8 @@ const fn actuator_spec(
 const ACTUATORS: [ActuatorSpec; 3] = [
     actuator_spec(
         "m0",
-        D::Mass,
-        D::MassRate,
+        D::MASS,
+        D::MASS_RATE,
         [
             "least excess mass m0 (negative: positively buoyant, ascends)",
             "largest excess mass m0 (positive: sinks)",
@@ -517,8 +517,8 @@ const ACTUATORS: [ActuatorSpec; 3] = [
     ),
     actuator_spec(
         "rp1",
-        D::Length,
-        D::Speed,
+        D::LENGTH,
+        D::SPEED,
         [
             "rearmost movable-mass position r_p1 (negative: aft)",
             "foremost movable-mass position r_p1",
@@ -527,8 +527,8 @@ const ACTUATORS: [ActuatorSpec; 3] = [
     ),
     actuator_spec(
         "tail",
-        D::Angle,
-        D::AngularRate,
+        D::ANGLE,
+        D::ANGULAR_RATE,
         [
             "least tail angle δ (about body z)",
             "largest tail angle δ",
@@ -1036,7 +1036,7 @@ impl<'s> Parser<'s> {
             DeValue::String(s) => Ok(s.to_string()),
             DeValue::Integer(_) | DeValue::Float(_) => {
                 let lit = self.literal(span.clone());
-                if dim != Dimension::Dimensionless {
+                if dim != Dimension::DIMENSIONLESS {
                     return Err(VehicleError::BareNumber {
                         at: self.at(span),
                         path: path.to_string(),
@@ -1337,7 +1337,7 @@ impl<'s> Parser<'s> {
 
 fn example(dim: Dimension) -> String {
     match dim {
-        Dimension::Dimensionless => "0.45".to_string(),
+        Dimension::DIMENSIONLESS => "0.45".to_string(),
         _ => format!("1 {}", dim.accepted()[0]),
     }
 }

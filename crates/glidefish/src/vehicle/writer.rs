@@ -184,5 +184,5 @@ pub fn update_vehicle_source(source: &str, origin: &str, updates: &[FieldUpdate]
 }
 
 fn dimension_of(si_unit: &str) -> Dimension {
-    Dimension::ALL.iter().copied().find(|d| d.si_unit() == si_unit).unwrap_or(Dimension::Dimensionless)
+    Dimension::ALL.iter().copied().find(|d| d.si_unit() == si_unit).unwrap_or(Dimension::DIMENSIONLESS)
 }

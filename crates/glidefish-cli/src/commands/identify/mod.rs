@@ -122,7 +122,7 @@ pub fn parse_fit(flag: &str, vehicle: &Vehicle) -> CliResult<(Parameter, Option<
         None => None,
         Some(s) => {
             let v = parse_quantity(s, p.dimension).map_err(|e| {
-                let unit = if p.dimension == Dimension::Dimensionless { "no unit".to_string() } else { p.unit().to_string() };
+                let unit = if p.dimension == Dimension::DIMENSIONLESS { "no unit".to_string() } else { p.unit().to_string() };
                 CliError::bad(format!("--fit {name}: start \"{s}\": {e} (the parameter is in {unit})"))
             })?;
             Some(v)
@@ -169,7 +169,7 @@ fn compute(a: IdentifyArgs) -> CliResult<String> {
     let spec = DataSpec { outputs: a.outputs.clone(), sigma: parse_sigma(&a.sigma)?, select: parse_select(&a.select)?, vertical: a.vertical.into() };
     let zcg_mass = match &a.zcg_mass {
         Some(t) => {
-            let m = quantity("--zcg-mass", t, Dimension::Mass)?;
+            let m = quantity("--zcg-mass", t, Dimension::MASS)?;
             if !(m > 0.0) {
                 return Err(CliError::bad(format!("--zcg-mass: must be positive (got {t})")));
             }

@@ -21,9 +21,9 @@ const DEG: f64 = 180.0 / std::f64::consts::PI;
 /// (factor from SI, key suffix, unit for people) of an output.
 pub fn display_unit(o: Output) -> (f64, &'static str, &'static str) {
     match o.dimension() {
-        Dimension::Angle => (DEG, "deg", "deg"),
-        Dimension::AngularRate => (1.0, "rad_s", "rad/s"),
-        Dimension::Speed => (1.0, "m_s", "m/s"),
+        Dimension::ANGLE => (DEG, "deg", "deg"),
+        Dimension::ANGULAR_RATE => (1.0, "rad_s", "rad/s"),
+        Dimension::SPEED => (1.0, "m_s", "m/s"),
         _ => (1.0, "m", "m"),
     }
 }

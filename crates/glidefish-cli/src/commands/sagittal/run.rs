@@ -155,7 +155,7 @@ fn settle_band(text: &str) -> CliResult<SettleBand> {
         }
         return Ok(SettleBand::Relative(v / 100.0));
     }
-    let b = quantity("--settle-band", t, Dimension::Angle)?;
+    let b = quantity("--settle-band", t, Dimension::ANGLE)?;
     if !(b > 0.0) {
         return Err(CliError::bad("--settle-band: the band must be positive"));
     }
@@ -206,18 +206,18 @@ fn request(a: &RunArgs) -> CliResult<RunRequest> {
     let preset = a.scenario.preset();
     let mut req = RunRequest::preset(preset, a.model.params()?);
     req.controllers = controllers(a, preset)?;
-    req.gains = PiGains { k_p: a.kp, k_i: per_second("--ki", &a.ki)?, u_max: quantity("--u-max", &a.u_max, Dimension::Angle)? };
+    req.gains = PiGains { k_p: a.kp, k_i: per_second("--ki", &a.ki)?, u_max: quantity("--u-max", &a.u_max, Dimension::ANGLE)? };
     req.gains.validate().map_err(|e| CliError::bad(e.to_string()))?;
     let s = &mut req.settings;
     s.initial = [
-        quantity("--v0", &a.v0, Dimension::Speed)?,
-        quantity("--theta-g0", &a.theta_g0, Dimension::Angle)?,
-        quantity("--alpha0", &a.alpha0, Dimension::Angle)?,
-        quantity("--omega2-0", &a.omega2_0, Dimension::AngularRate)?,
+        quantity("--v0", &a.v0, Dimension::SPEED)?,
+        quantity("--theta-g0", &a.theta_g0, Dimension::ANGLE)?,
+        quantity("--alpha0", &a.alpha0, Dimension::ANGLE)?,
+        quantity("--omega2-0", &a.omega2_0, Dimension::ANGULAR_RATE)?,
     ];
-    s.duration = quantity("--duration", &a.duration, Dimension::Time)?;
-    s.sample_period = quantity("--sample-period", &a.sample_period, Dimension::Time)?;
-    s.transient = quantity("--transient", &a.transient, Dimension::Time)?;
+    s.duration = quantity("--duration", &a.duration, Dimension::TIME)?;
+    s.sample_period = quantity("--sample-period", &a.sample_period, Dimension::TIME)?;
+    s.transient = quantity("--transient", &a.transient, Dimension::TIME)?;
     s.settle_band = settle_band(&a.settle_band)?;
     s.seed = a.seed;
     if let Some(t) = &a.noise_var {

@@ -119,7 +119,7 @@ fn request(a: &StabilityArgs) -> CliResult<StabilityRequest> {
     }
     let period = match &a.sample_period {
         Some(t) => {
-            let v = quantity("--sample-period", t, Dimension::Time)?;
+            let v = quantity("--sample-period", t, Dimension::TIME)?;
             if !(v > 0.0 && v.is_finite()) {
                 return Err(CliError::bad(format!("--sample-period: \"{t}\" must be a positive time, e.g. 20ms")));
             }
