@@ -284,7 +284,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
 }
 
 /// A note on a run whose linear loop is unstable (continuous, or as sampled).
-fn note(st: &RunStudy, r: &ControllerRun) -> Option<String> {
+pub fn note(st: &RunStudy, r: &ControllerRun) -> Option<String> {
     let (lin, p, s) = (&r.linear, &st.params, &st.settings);
     let name = &r.run.controller;
     if !lin.stable {
@@ -309,7 +309,8 @@ fn note(st: &RunStudy, r: &ControllerRun) -> Option<String> {
     }
 }
 
-fn table(st: &RunStudy) -> String {
+/// The metrics table of `sagittal run` for people.
+pub fn table(st: &RunStudy) -> String {
     let (scenario, p, eq, s) = (st.preset.name(), &st.params, &st.equilibrium, &st.settings);
     let mut t = String::new();
     let band = match s.settle_band {
@@ -370,7 +371,8 @@ fn table(st: &RunStudy) -> String {
     t
 }
 
-fn samples_csv(runs: &[ControllerRun]) -> String {
+/// Every sample of every run, long format (`--csv`).
+pub fn samples_csv(runs: &[ControllerRun]) -> String {
     let mut t = String::from(
         "run,controller,t_s,V_m_s,theta_g_deg,alpha_deg,omega2_deg_s,pitch_deg,u_command_deg,u_actuator_deg,pitch_measured_deg,V_est_m_s,theta_g_est_deg,alpha_est_deg,omega2_est_deg_s\n",
     );
@@ -402,7 +404,8 @@ fn samples_csv(runs: &[ControllerRun]) -> String {
     t
 }
 
-fn figure(path: &std::path::Path, st: &RunStudy) -> Result<(), String> {
+/// The figure of the runs (`--plot`): pitch (with noise), glide angle and command.
+pub fn figure(path: &std::path::Path, st: &RunStudy) -> Result<(), String> {
     let (scenario, p, eq, s): (_, _, _, &RunSettings) = (st.preset.name(), &st.params, &st.equilibrium, &st.settings);
     let series = |r: &Run, f: &dyn Fn(&RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
     let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), series: Vec::new() };
