@@ -27,8 +27,11 @@ use super::identify::{self, Summary};
 use glidefish::identify::file::DataSpec;
 use glidefish::identify::request::{identify as run_identify, Request as IdentifyRequest};
 use crate::error::{CliError, CliResult};
+use crate::render::json::{self, Layout};
 use crate::render::record::Format;
 use crate::render::write_atomic;
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
 
 /// Reproduce the dissertation's tables beside the computed ones, and its figures.
 ///
@@ -519,50 +522,80 @@ fn render_table_text(t: &Table) -> String {
     s
 }
 
-fn json_value(c: &Cell) -> String {
-    match c {
-        Cell::Num(x, _) if x.is_finite() => format!("{x:?}"),
-        Cell::Num(..) => "null".into(),
-        Cell::Text(t) => serde_json::to_string(t).unwrap_or_default(),
-        Cell::Flag(b) => b.to_string(),
+// JSON: serde through render::json (the records layout: one line); rows and the summary keep
+// the columns' order.
+
+/// A cell's JSON value: a number (null if not finite), a text or a flag.
+struct CellJson<'a>(&'a Cell);
+
+impl Serialize for CellJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self.0 {
+            Cell::Num(x, _) => s.serialize_f64(*x),
+            Cell::Text(t) => s.serialize_str(t),
+            Cell::Flag(b) => s.serialize_bool(*b),
+        }
     }
 }
 
-fn render_table_json(t: &Table) -> String {
-    let key = |k: &str| serde_json::to_string(k).unwrap_or_default();
-    let mut s = String::from("{");
-    let _ = write!(s, "\"table\": {}, \"title\": {}, \"notes\": [", key(t.name), key(&t.title));
-    s.push_str(&t.notes.iter().map(|n| key(n)).collect::<Vec<_>>().join(", "));
-    s.push_str("], \"rows\": [");
-    for (i, r) in t.rows.iter().enumerate() {
-        if i > 0 {
-            s.push_str(", ");
+/// One row: every column's key and value, then `flagged`.
+struct RowJson<'a>(&'a Table, usize);
+
+impl Serialize for RowJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (t, i) = (self.0, self.1);
+        let mut m = s.serialize_map(Some(t.columns.len() + 1))?;
+        for (c, v) in t.columns.iter().zip(&t.rows[i]) {
+            m.serialize_entry(&c.key, &CellJson(v))?;
         }
-        s.push('{');
-        let mut parts: Vec<String> = t.columns.iter().zip(r).map(|(c, v)| format!("{}: {}", key(&c.key), json_value(v))).collect();
-        parts.push(format!("\"flagged\": {}", t.flagged[i]));
-        s.push_str(&parts.join(", "));
-        s.push('}');
+        m.serialize_entry("flagged", &t.flagged[i])?;
+        m.end()
     }
-    s.push_str("], \"summary\": {");
-    let mut parts = Vec::new();
-    for (c, col) in t.columns.iter().enumerate() {
-        if col.diff {
-            let v = t.max_abs(c, false).map(|m| format!("{m:?}")).unwrap_or("null".into());
-            parts.push(format!("{}: {v}", key(&format!("max_abs_{}", col.key))));
-            if t.any_flagged() {
-                let v = t.max_abs(c, true).map(|m| format!("{m:?}")).unwrap_or("null".into());
-                parts.push(format!("{}: {v}", key(&format!("max_abs_{}_without_flagged", col.key))));
+}
+
+/// `max_abs_KEY` of every difference column (and `max_abs_KEY_without_flagged` when rows are
+/// flagged).
+struct SummaryJson<'a>(&'a Table);
+
+impl Serialize for SummaryJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let t = self.0;
+        let mut m = s.serialize_map(None)?;
+        for (c, col) in t.columns.iter().enumerate() {
+            if col.diff {
+                m.serialize_entry(&format!("max_abs_{}", col.key), &t.max_abs(c, false))?;
+                if t.any_flagged() {
+                    m.serialize_entry(&format!("max_abs_{}_without_flagged", col.key), &t.max_abs(c, true))?;
+                }
             }
         }
+        m.end()
     }
-    s.push_str(&parts.join(", "));
-    s.push_str("}, \"identification\": [");
-    s.push_str(&t.identification.iter().map(|i| serde_json::to_string(&i.json).unwrap_or_default()).collect::<Vec<_>>().join(", "));
-    s.push_str("], \"failures\": [");
-    s.push_str(&t.failures.iter().map(|f| key(f)).collect::<Vec<_>>().join(", "));
-    s.push_str("]}");
-    s
+}
+
+/// A table as JSON: name, title, notes, rows, summary, identification, failures.
+struct TableJson<'a>(&'a Table);
+
+impl Serialize for TableJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let t = self.0;
+        let mut m = s.serialize_map(Some(7))?;
+        m.serialize_entry("table", t.name)?;
+        m.serialize_entry("title", &t.title)?;
+        m.serialize_entry("notes", &t.notes)?;
+        let rows: Vec<RowJson> = (0..t.rows.len()).map(|i| RowJson(t, i)).collect();
+        m.serialize_entry("rows", &rows)?;
+        m.serialize_entry("summary", &SummaryJson(t))?;
+        let ids: Vec<&identify::SummaryJson> = t.identification.iter().map(|i| &i.json).collect();
+        m.serialize_entry("identification", &ids)?;
+        m.serialize_entry("failures", &t.failures)?;
+        m.end()
+    }
+}
+
+#[derive(Serialize)]
+struct AllJson<'a> {
+    tables: Vec<TableJson<'a>>,
 }
 
 fn csv_cell(c: &Cell) -> String {
@@ -620,9 +653,9 @@ fn render_all(tables: &[Table], f: Format) -> String {
         Format::Table => tables.iter().map(render_table_text).collect::<Vec<_>>().join("\n"),
         Format::Json => {
             if tables.len() == 1 {
-                render_table_json(&tables[0]) + "\n"
+                json::to_string(&TableJson(&tables[0]), Layout::Records) + "\n"
             } else {
-                format!("{{\"tables\": [{}]}}\n", tables.iter().map(render_table_json).collect::<Vec<_>>().join(", "))
+                json::to_string(&AllJson { tables: tables.iter().map(TableJson).collect() }, Layout::Records) + "\n"
             }
         }
         Format::Csv => {

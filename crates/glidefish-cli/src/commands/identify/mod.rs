@@ -16,7 +16,7 @@ use glidefish::units::{format_number, parse_quantity, Dimension};
 use glidefish::vehicle::writer::update_vehicle_source;
 use glidefish::Vehicle;
 
-pub use report::{summary, Summary};
+pub use report::{summary, Summary, SummaryJson};
 
 use super::args::quantity;
 use super::steady::print_output;
