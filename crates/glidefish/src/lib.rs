@@ -24,6 +24,7 @@ pub mod scalar;
 pub mod scaling;
 pub mod sim;
 pub mod stability;
+pub mod study;
 pub mod units;
 pub mod vehicle;
 

@@ -13,8 +13,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use glidefish::dynamics::{Controls, Model};
-use glidefish::equilibrium::{glide, spiral, NewtonOptions};
+use glidefish::dynamics::Model;
+use glidefish::equilibrium::{glide, NewtonOptions};
 use glidefish::scaling::{self, Design, ScalingLaw};
 use glidefish::units::Dimension;
 use glidefish::vehicle::builtin;
@@ -23,6 +23,7 @@ use glidefish::Vehicle;
 use super::args::quantity;
 use glidefish::datafile::DataFile as Csv;
 use glidefish::reference::{self, Table as RefTable};
+use glidefish::study::table_5_2;
 use super::identify::{self, Summary};
 use glidefish::identify::file::DataSpec;
 use glidefish::identify::request::{identify as run_identify, Request as IdentifyRequest};
@@ -967,7 +968,6 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
     let csv = dir.load(reference::TABLE_5_2)?;
     let opts = NewtonOptions::default();
     let v = builtin_vehicle("miniature-glider")?;
-    let model = Model::new(&v);
     let mut b = TableBuilder::new("table-5.2", "steady spirals of the miniature glider (Table 5.2), eqs (5.7)–(5.8)");
     b.id("m0_g", "m0 g").id("r_p1_cm", "r_p1 cm").id("delta_deg", "δ deg");
     b.group("A. states: table, computed (built-in miniature-glider, spiral::solve), difference");
@@ -1004,56 +1004,35 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
         .col("max_re_eigenvalue_as_printed_per_s", "max Re λ (5.24)")
         .col("fastest_eigenvalue_as_printed_per_s", "min Re λ (5.24)");
     let mut t = b.finish();
-    t.notes.push("Angles in degrees, ω3 in rad/s, V and V_vert in m/s, R in m. 'diss' = the body velocity projected without its v2 component, as Table 5.2 was computed (PARAMETERS.md).".into());
-    t.notes.push("The row (25 g, 0.7 cm, 45°) is flagged: its V_vertical and R are inconsistent with its own states (a typo in the table).".into());
-    for r in reference::spiral_rows(&csv)? {
-        let m0 = r.m0_g * 1e-3;
-        let rp = r.r_p1_cm * 1e-2;
-        let delta = r.delta_deg * DEG;
+    let study = table_5_2::compare(&v, &reference::spiral_rows(&csv)?, &opts);
+    t.notes = study.notes;
+    t.failures = study.failures;
+    for row in &study.rows {
+        let r = &row.table;
         let tab = [r.theta_deg, r.phi_deg, r.w3_rad_s, r.v_m_s, r.alpha_deg, r.beta_deg];
-        let vz_t = r.v_vertical_m_s;
-        let r_t = r.r_m;
-        let flagged = (m0 - 0.025).abs() < 1e-9 && (rp - 0.007).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9;
-        let mut cells = vec![num(m0 * 1e3, 0), num(rp * 1e2, 1), num(delta / DEG, 0)];
-        let mut stability = None;
-        let mut printed = None;
-        match spiral::solve(&model, Controls { m0, r_p1: rp, tail: delta }, None, &opts) {
-            Ok(sp) => {
-                let comp = [sp.theta / DEG, sp.phi / DEG, sp.w3, sp.speed, sp.alpha / DEG, sp.beta / DEG];
+        let (vz_t, r_t) = (r.v_vertical_m_s, r.r_m);
+        // the id columns through SI and back, as every computed value is
+        let mut cells = vec![num(r.m0_g * 1e-3 * 1e3, 0), num(r.r_p1_cm * 1e-2 * 1e2, 1), num(r.delta_deg * DEG / DEG, 0)];
+        match &row.computed {
+            Some(c) => {
                 for (i, (_, _, d)) in states.iter().enumerate() {
-                    cells.extend([num(tab[i], *d), num(comp[i], *d + 1), num(comp[i] - tab[i], *d + 1)]);
+                    cells.extend([num(tab[i], *d), num(c.states[i], *d + 1), num(c.difference[i], *d + 1)]);
                 }
                 cells.extend([
                     num(vz_t, 3),
-                    num(sp.vertical_speed, 4),
-                    num(sp.vertical_speed - vz_t, 4),
-                    num(sp.vertical_speed_dissertation, 4),
-                    num(sp.vertical_speed_dissertation - vz_t, 4),
+                    num(c.vertical_speed_m_s, 4),
+                    num(c.vertical_speed_m_s - vz_t, 4),
+                    num(c.vertical_speed_dissertation_m_s, 4),
+                    num(c.vertical_speed_dissertation_m_s - vz_t, 4),
                     num(r_t, 3),
-                    num(sp.radius, 4),
-                    num(sp.radius - r_t, 4),
-                    num(sp.radius_dissertation, 4),
-                    num(sp.radius_dissertation - r_t, 4),
-                    text(sp.start.to_string()),
+                    num(c.radius_m, 4),
+                    num(c.radius_m - r_t, 4),
+                    num(c.radius_dissertation_m, 4),
+                    num(c.radius_dissertation_m - r_t, 4),
+                    text(c.start.clone()),
                 ]);
-                let st = sp.stability(&model);
-                let min_re = |ev: &[nalgebra::Complex<f64>]| ev.iter().map(|z| z.re).fold(f64::INFINITY, f64::min);
-                stability = Some((st.stable, st.spectral_abscissa, min_re(&st.eigenvalues), st.slowest_time_constant));
-                let as_printed = sp.stability_as_printed(&model);
-                match &as_printed {
-                    Ok(p) => printed = Some((p.stable, p.spectral_abscissa, min_re(&p.eigenvalues))),
-                    Err(e) => t.failures.push(format!("{}g {}cm {}deg, recipe (5.24): {e}", m0 * 1e3, rp * 1e2, delta / DEG)),
-                }
-                if (m0 - 0.025).abs() < 1e-9 && (rp - 0.003).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9 {
-                    let p = as_printed.as_ref().map(|p| eigen_list(&p.eigenvalues)).unwrap_or_else(|e| e.to_string());
-                    t.notes.push(format!(
-                        "Eigenvalues at (25 g, 0.3 cm, 45°): §5.2.3 quotes −6.69, −2.09, −0.91±5.02i, −0.42±0.090i (recipe 5.24); the recipe here gives {p}; the true linearisation (8 states) gives {}.",
-                        eigen_list(&st.eigenvalues)
-                    ));
-                }
             }
-            Err(e) => {
-                t.failures.push(format!("{}g {}cm {}deg: {e}", m0 * 1e3, rp * 1e2, delta / DEG));
+            None => {
                 for (i, (_, _, d)) in states.iter().enumerate() {
                     cells.extend([num(tab[i], *d), num(f64::NAN, *d + 1), num(f64::NAN, *d + 1)]);
                 }
@@ -1061,33 +1040,23 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
                 cells.extend([num(r_t, 3), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), text("failed")]);
             }
         }
-        cells.push(text(if flagged { "typo in the table (V_vert, R)" } else { "" }));
+        cells.push(text(if row.flagged { "typo in the table (V_vert, R)" } else { "" }));
         let yes_no = Cell::Flag;
-        match stability {
-            Some((stable, abscissa, fastest, tau)) => cells.extend([yes_no(stable), num(abscissa, 4), num(fastest, 3), num(tau, 1)]),
+        match row.computed.as_ref().map(|c| c.stability) {
+            Some(s) => cells.extend([yes_no(s.stable), num(s.max_re_eigenvalue_per_s, 4), num(s.fastest_eigenvalue_per_s, 3), num(s.slowest_time_constant_s, 1)]),
             None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3), num(f64::NAN, 1)]),
         }
-        match printed {
-            Some((stable, abscissa, fastest)) => cells.extend([yes_no(stable), num(abscissa, 4), num(fastest, 3)]),
+        match row.computed.as_ref().and_then(|c| c.stability_as_printed) {
+            Some(p) => cells.extend([yes_no(p.stable), num(p.max_re_eigenvalue_per_s, 4), num(p.fastest_eigenvalue_per_s, 3)]),
             None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3)]),
         }
-        t.push(cells, flagged);
+        t.push(cells, row.flagged);
     }
     match identification(&csv, &v, "miniature-glider", &["mw_rw3"], None, None) {
         Ok(s) => t.identification.push(s),
         Err(e) => t.failures.push(e.to_string()),
     }
     Ok(t)
-}
-
-/// Eigenvalues for a note: "−6.377, −1.127±4.136i, …" (conjugate pairs once).
-fn eigen_list(ev: &[nalgebra::Complex<f64>]) -> String {
-    ev.iter()
-        .filter(|z| z.im >= 0.0)
-        .map(|z| if z.im.abs() < 1e-12 { format!("{:.3}", z.re) } else { format!("{:.3}±{:.3}i", z.re, z.im) })
-        .collect::<Vec<_>>()
-        .join(", ")
-        .replace('-', "−")
 }
 
 // ---------------------------------------------------------------------------------------
