@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use glidefish::dynamics::Model;
-use glidefish::equilibrium::{glide, NewtonOptions};
+use glidefish::equilibrium::NewtonOptions;
 use glidefish::scaling::{self, Design, ScalingLaw};
 use glidefish::units::Dimension;
 use glidefish::vehicle::builtin;
@@ -23,7 +23,7 @@ use glidefish::Vehicle;
 use super::args::quantity;
 use glidefish::datafile::DataFile as Csv;
 use glidefish::reference::{self, Table as RefTable};
-use glidefish::study::table_5_2;
+use glidefish::study::{table_4_1, table_5_2};
 use super::identify::{self, Summary};
 use glidefish::identify::file::DataSpec;
 use glidefish::identify::request::{identify as run_identify, Request as IdentifyRequest};
@@ -230,15 +230,6 @@ fn builtin_vehicle(name: &str) -> CliResult<Vehicle> {
     builtin::load(name)
         .ok_or_else(|| CliError::failed(format!("built-in vehicle {name} is missing")))?
         .map_err(|e| CliError::failed(format!("built-in vehicle {name}: {e}")))
-}
-
-/// The characteristic area S of a vehicle written in the dimensionless form.
-fn reference_area(v: &Vehicle) -> CliResult<f64> {
-    v.fields
-        .iter()
-        .find(|f| f.path == "hydrodynamics.S")
-        .map(|f| f.si_value)
-        .ok_or_else(|| CliError::failed(format!("{}: no characteristic area S (dimensional hydrodynamics)", v.name)))
 }
 
 /// Fit `fit` to a reference table with `glidefish identify`'s code and summarise it; the
@@ -676,9 +667,6 @@ fn render_all(tables: &[Table], f: Format) -> String {
 // ---------------------------------------------------------------------------------------
 // Table 4.1
 
-/// Rows whose α contradicts their own force balance (implied C_L off the printed law by
-/// more than 20 times its rounding): probable typos.
-const CL_TYPO_FACTOR: f64 = 20.0;
 
 fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
     let csv = dir.load(reference::TABLE_4_1)?;
@@ -688,41 +676,8 @@ fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
     large.name = "large".into();
     small.name = "small".into();
 
-    struct Row {
-        wings: String,
-        zcg: f64,
-        rp: f64,
-        m0: f64,
-        v: f64,
-        alpha: f64,
-        tg: f64,
-    }
-    let mut rows = Vec::new();
-    for r in reference::glide_rows(&csv)? {
-        rows.push(Row {
-            wings: r.wings.as_str().to_string(),
-            zcg: r.z_cg_cm * 1e-2,
-            rp: r.r_p1_cm * 1e-2,
-            m0: r.m0_g * 1e-3,
-            v: r.v_m_s,
-            alpha: r.alpha_deg * DEG,
-            tg: r.theta_g_deg * DEG,
-        });
-    }
-
-    // The force balance of every row, read in the dimensionless coefficients of the vehicle
-    // (V is printed to 4 decimals).
-    let mut readings = Vec::new();
-    for r in &rows {
-        let v = if r.wings == "large" { &large } else { &small };
-        readings.push(scaling::read_glide(&Model::new(v), v.environment.rho, reference_area(v)?, r.m0, r.rp, r.v, 0.5e-4, r.alpha, r.tg));
-    }
-    let typo = |rd: &scaling::GlideReading| rd.lift_inconsistent(CL_TYPO_FACTOR);
-    let mean_cd0 = |w: &str| {
-        let xs: Vec<f64> = rows.iter().zip(&readings).filter(|(r, rd)| r.wings == w && !typo(rd)).map(|(_, rd)| rd.cd0).collect();
-        xs.iter().sum::<f64>() / xs.len().max(1) as f64
-    };
-    let (cd0_large, cd0_small) = (mean_cd0("large"), mean_cd0("small"));
+    let study = table_4_1::compare(&large, &small, &reference::glide_rows(&csv)?, zcg_mass, &opts).map_err(|e| CliError::failed(e.to_string()))?;
+    let (cd0_large, cd0_small) = (study.cd0_large, study.cd0_small);
 
     let mut b = TableBuilder::new("table-4.1", "steady glides in the sagittal plane (Table 4.1), eqs (4.7)–(4.9)");
     b.id("wings", "wings").id("z_cg_cm", "z_cg cm").id("r_p1_cm", "r_p1 cm").id("m0_g", "m0 g");
@@ -763,52 +718,46 @@ fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
         "z_cg → m_w·r_w3 with m = {zcg_mass} kg (Table 4.3: the glider's weight; eq 4.10's mass is illegible). Table 4.1 does not follow from the printed coefficients: see docs/discrepancies.md."
     ));
     t.notes.push(format!(
-        "Rows flagged 'typo?': α contradicts the row's own force balance (implied C_L off the printed law by > {CL_TYPO_FACTOR}× the rounding of V)."
+        "Rows flagged 'typo?': α contradicts the row's own force balance (implied C_L off the printed law by > {}× the rounding of V).",
+        table_4_1::CL_TYPO_FACTOR
     ));
 
-    for (r, rd) in rows.iter().zip(&readings) {
-        let v = if r.wings == "large" { &large } else { &small };
-        let mut model = Model::new(v);
-        model.mw_rw[2] = scaling::mw_rw3_from_zcg(r.zcg, zcg_mass);
-        let (rho, area) = (v.environment.rho, reference_area(v)?);
-        let cd0_printed = scaling::SagittalCoefficients::of(&model, rho, area).cd0;
-        let fit = scaling::with_cd0(&model, if r.wings == "large" { cd0_large } else { cd0_small }, rho, area);
-        let id = format!("{} {}cm {}cm {}g", r.wings, r.zcg * 1e2, r.rp * 1e2, r.m0 * 1e3);
-        let flagged = typo(rd);
-        let mut cells = vec![text(&r.wings), num(r.zcg * 1e2, 1), num(r.rp * 1e2, 1), num(r.m0 * 1e3, 0)];
-        let solved = |m: &Model, what: &str, t: &mut Table| -> [Cell; 6] {
-            match glide::solve(m, r.m0, r.rp, &opts) {
-                Ok(g) => [
-                    num(g.speed, 4),
-                    num(g.speed - r.v, 4),
-                    num(g.alpha / DEG, 4),
-                    num((g.alpha - r.alpha) / DEG, 4),
-                    num(g.glide_angle / DEG, 4),
-                    num((g.glide_angle - r.tg) / DEG, 4),
+    t.failures = study.failures;
+    for row in &study.rows {
+        let (r, rd) = (&row.table, &row.reading);
+        // the id columns through SI and back, as every computed value is
+        let mut cells = vec![text(r.wings.as_str()), num(r.z_cg_cm * 1e-2 * 1e2, 1), num(r.r_p1_cm * 1e-2 * 1e2, 1), num(r.m0_g * 1e-3 * 1e3, 0)];
+        let glide = |g: Option<table_4_1::ComputedGlide>| -> [Cell; 6] {
+            match g {
+                Some(g) => [
+                    num(g.speed_m_s, 4),
+                    num(g.dspeed_m_s, 4),
+                    num(g.alpha_deg, 4),
+                    num(g.dalpha_deg, 4),
+                    num(g.theta_g_deg, 4),
+                    num(g.dtheta_g_deg, 4),
                 ],
-                Err(e) => {
-                    t.failures.push(format!("{id} ({what}): {e}"));
-                    std::array::from_fn(|_| num(f64::NAN, 4))
-                }
+                None => std::array::from_fn(|_| num(f64::NAN, 4)),
             }
         };
-        let a = solved(&model, "printed coefficients", &mut t);
-        let c = solved(&fit, "fitted C_D0", &mut t);
-        cells.extend([num(r.v, 4), a[0].clone(), a[1].clone(), num(r.alpha / DEG, 4), a[2].clone(), a[3].clone(), num(r.tg / DEG, 4), a[4].clone(), a[5].clone()]);
+        let a = glide(row.printed_coefficients);
+        let c = glide(row.fitted_cd0);
+        let (alpha, tg) = (r.alpha_deg * DEG, r.theta_g_deg * DEG);
+        cells.extend([num(r.v_m_s, 4), a[0].clone(), a[1].clone(), num(alpha / DEG, 4), a[2].clone(), a[3].clone(), num(tg / DEG, 4), a[4].clone(), a[5].clone()]);
         cells.extend([
             num(rd.forces.drag, 4),
             num(rd.cd0, 4),
-            num(cd0_printed, 5),
-            num(rd.cd0 - cd0_printed, 4),
+            num(row.cd0_printed, 5),
+            num(rd.cd0 - row.cd0_printed, 4),
             num(rd.forces.lift, 4),
             num(rd.lift_law, 4),
             num(rd.forces.lift - rd.lift_law, 4),
             num(rd.mw_rw3, 5),
-            num(rd.mw_rw3 / r.zcg, 3),
-            text(if flagged { "typo? α inconsistent with its C_L" } else { "" }),
+            num(rd.mw_rw3 / (r.z_cg_cm * 1e-2), 3),
+            text(if row.flagged { "typo? α inconsistent with its C_L" } else { "" }),
         ]);
         cells.extend(c);
-        t.push(cells, flagged);
+        t.push(cells, row.flagged);
     }
     // What the table implies: C_D0 with the pitch balance's free constants (the mass M of
     // eq 4.10 and C_MP^α), one wing set at a time.

@@ -1,5 +1,7 @@
 //! Studies: the computations behind `glidefish reproduce`, as typed results that any front
-//! end can render. [`table_5_2`] sets the dissertation's steady spirals (Table 5.2, from
-//! [`crate::reference`]) beside the spirals the library computes.
+//! end can render. [`table_4_1`] and [`table_5_2`] set the dissertation's steady glides and
+//! spirals (Tables 4.1 and 5.2, from
+//! [`crate::reference`]) beside the ones the library computes.
 
+pub mod table_4_1;
 pub mod table_5_2;
