@@ -13,8 +13,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use glidefish::dynamics::{Controls, Model};
-use glidefish::equilibrium::{glide, spiral, NewtonOptions};
+use glidefish::dynamics::Model;
+use glidefish::equilibrium::NewtonOptions;
 use glidefish::scaling::{self, Design, ScalingLaw};
 use glidefish::units::Dimension;
 use glidefish::vehicle::builtin;
@@ -23,12 +23,16 @@ use glidefish::Vehicle;
 use super::args::quantity;
 use glidefish::datafile::DataFile as Csv;
 use glidefish::reference::{self, Table as RefTable};
+use glidefish::study::{table_4_1, table_5_2};
 use super::identify::{self, Summary};
 use glidefish::identify::file::DataSpec;
 use glidefish::identify::request::{identify as run_identify, Request as IdentifyRequest};
 use crate::error::{CliError, CliResult};
+use crate::render::json::{self, Layout};
 use crate::render::record::Format;
 use crate::render::write_atomic;
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
 
 /// Reproduce the dissertation's tables beside the computed ones, and its figures.
 ///
@@ -224,15 +228,6 @@ fn check_reference_dir(dir: &Path) -> CliResult<PathBuf> {
 
 fn builtin_vehicle(name: &str) -> CliResult<Vehicle> {
     builtin::load(name).map_err(|e| CliError::failed(format!("built-in vehicle {name}: {e}")))
-}
-
-/// The characteristic area S of a vehicle written in the dimensionless form.
-fn reference_area(v: &Vehicle) -> CliResult<f64> {
-    v.fields
-        .iter()
-        .find(|f| f.path == "hydrodynamics.S")
-        .map(|f| f.si_value)
-        .ok_or_else(|| CliError::failed(format!("{}: no characteristic area S (dimensional hydrodynamics)", v.name)))
 }
 
 /// Fit `fit` to a reference table with `glidefish identify`'s code and summarise it; the
@@ -517,50 +512,80 @@ fn render_table_text(t: &Table) -> String {
     s
 }
 
-fn json_value(c: &Cell) -> String {
-    match c {
-        Cell::Num(x, _) if x.is_finite() => format!("{x:?}"),
-        Cell::Num(..) => "null".into(),
-        Cell::Text(t) => serde_json::to_string(t).unwrap_or_default(),
-        Cell::Flag(b) => b.to_string(),
+// JSON: serde through render::json (the records layout: one line); rows and the summary keep
+// the columns' order.
+
+/// A cell's JSON value: a number (null if not finite), a text or a flag.
+struct CellJson<'a>(&'a Cell);
+
+impl Serialize for CellJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self.0 {
+            Cell::Num(x, _) => s.serialize_f64(*x),
+            Cell::Text(t) => s.serialize_str(t),
+            Cell::Flag(b) => s.serialize_bool(*b),
+        }
     }
 }
 
-fn render_table_json(t: &Table) -> String {
-    let key = |k: &str| serde_json::to_string(k).unwrap_or_default();
-    let mut s = String::from("{");
-    let _ = write!(s, "\"table\": {}, \"title\": {}, \"notes\": [", key(t.name), key(&t.title));
-    s.push_str(&t.notes.iter().map(|n| key(n)).collect::<Vec<_>>().join(", "));
-    s.push_str("], \"rows\": [");
-    for (i, r) in t.rows.iter().enumerate() {
-        if i > 0 {
-            s.push_str(", ");
+/// One row: every column's key and value, then `flagged`.
+struct RowJson<'a>(&'a Table, usize);
+
+impl Serialize for RowJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (t, i) = (self.0, self.1);
+        let mut m = s.serialize_map(Some(t.columns.len() + 1))?;
+        for (c, v) in t.columns.iter().zip(&t.rows[i]) {
+            m.serialize_entry(&c.key, &CellJson(v))?;
         }
-        s.push('{');
-        let mut parts: Vec<String> = t.columns.iter().zip(r).map(|(c, v)| format!("{}: {}", key(&c.key), json_value(v))).collect();
-        parts.push(format!("\"flagged\": {}", t.flagged[i]));
-        s.push_str(&parts.join(", "));
-        s.push('}');
+        m.serialize_entry("flagged", &t.flagged[i])?;
+        m.end()
     }
-    s.push_str("], \"summary\": {");
-    let mut parts = Vec::new();
-    for (c, col) in t.columns.iter().enumerate() {
-        if col.diff {
-            let v = t.max_abs(c, false).map(|m| format!("{m:?}")).unwrap_or("null".into());
-            parts.push(format!("{}: {v}", key(&format!("max_abs_{}", col.key))));
-            if t.any_flagged() {
-                let v = t.max_abs(c, true).map(|m| format!("{m:?}")).unwrap_or("null".into());
-                parts.push(format!("{}: {v}", key(&format!("max_abs_{}_without_flagged", col.key))));
+}
+
+/// `max_abs_KEY` of every difference column (and `max_abs_KEY_without_flagged` when rows are
+/// flagged).
+struct SummaryJson<'a>(&'a Table);
+
+impl Serialize for SummaryJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let t = self.0;
+        let mut m = s.serialize_map(None)?;
+        for (c, col) in t.columns.iter().enumerate() {
+            if col.diff {
+                m.serialize_entry(&format!("max_abs_{}", col.key), &t.max_abs(c, false))?;
+                if t.any_flagged() {
+                    m.serialize_entry(&format!("max_abs_{}_without_flagged", col.key), &t.max_abs(c, true))?;
+                }
             }
         }
+        m.end()
     }
-    s.push_str(&parts.join(", "));
-    s.push_str("}, \"identification\": [");
-    s.push_str(&t.identification.iter().map(|i| serde_json::to_string(&i.json).unwrap_or_default()).collect::<Vec<_>>().join(", "));
-    s.push_str("], \"failures\": [");
-    s.push_str(&t.failures.iter().map(|f| key(f)).collect::<Vec<_>>().join(", "));
-    s.push_str("]}");
-    s
+}
+
+/// A table as JSON: name, title, notes, rows, summary, identification, failures.
+struct TableJson<'a>(&'a Table);
+
+impl Serialize for TableJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let t = self.0;
+        let mut m = s.serialize_map(Some(7))?;
+        m.serialize_entry("table", t.name)?;
+        m.serialize_entry("title", &t.title)?;
+        m.serialize_entry("notes", &t.notes)?;
+        let rows: Vec<RowJson> = (0..t.rows.len()).map(|i| RowJson(t, i)).collect();
+        m.serialize_entry("rows", &rows)?;
+        m.serialize_entry("summary", &SummaryJson(t))?;
+        let ids: Vec<&identify::SummaryJson> = t.identification.iter().map(|i| &i.json).collect();
+        m.serialize_entry("identification", &ids)?;
+        m.serialize_entry("failures", &t.failures)?;
+        m.end()
+    }
+}
+
+#[derive(Serialize)]
+struct AllJson<'a> {
+    tables: Vec<TableJson<'a>>,
 }
 
 fn csv_cell(c: &Cell) -> String {
@@ -618,9 +643,9 @@ fn render_all(tables: &[Table], f: Format) -> String {
         Format::Table => tables.iter().map(render_table_text).collect::<Vec<_>>().join("\n"),
         Format::Json => {
             if tables.len() == 1 {
-                render_table_json(&tables[0]) + "\n"
+                json::to_string(&TableJson(&tables[0]), Layout::Records) + "\n"
             } else {
-                format!("{{\"tables\": [{}]}}\n", tables.iter().map(render_table_json).collect::<Vec<_>>().join(", "))
+                json::to_string(&AllJson { tables: tables.iter().map(TableJson).collect() }, Layout::Records) + "\n"
             }
         }
         Format::Csv => {
@@ -640,9 +665,6 @@ fn render_all(tables: &[Table], f: Format) -> String {
 // ---------------------------------------------------------------------------------------
 // Table 4.1
 
-/// Rows whose α contradicts their own force balance (implied C_L off the printed law by
-/// more than 20 times its rounding): probable typos.
-const CL_TYPO_FACTOR: f64 = 20.0;
 
 fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
     let csv = dir.load(reference::TABLE_4_1)?;
@@ -652,41 +674,8 @@ fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
     large.name = "large".into();
     small.name = "small".into();
 
-    struct Row {
-        wings: String,
-        zcg: f64,
-        rp: f64,
-        m0: f64,
-        v: f64,
-        alpha: f64,
-        tg: f64,
-    }
-    let mut rows = Vec::new();
-    for r in reference::glide_rows(&csv)? {
-        rows.push(Row {
-            wings: r.wings.as_str().to_string(),
-            zcg: r.z_cg_cm * 1e-2,
-            rp: r.r_p1_cm * 1e-2,
-            m0: r.m0_g * 1e-3,
-            v: r.v_m_s,
-            alpha: r.alpha_deg * DEG,
-            tg: r.theta_g_deg * DEG,
-        });
-    }
-
-    // The force balance of every row, read in the dimensionless coefficients of the vehicle
-    // (V is printed to 4 decimals).
-    let mut readings = Vec::new();
-    for r in &rows {
-        let v = if r.wings == "large" { &large } else { &small };
-        readings.push(scaling::read_glide(&Model::new(v), v.environment.rho, reference_area(v)?, r.m0, r.rp, r.v, 0.5e-4, r.alpha, r.tg));
-    }
-    let typo = |rd: &scaling::GlideReading| rd.lift_inconsistent(CL_TYPO_FACTOR);
-    let mean_cd0 = |w: &str| {
-        let xs: Vec<f64> = rows.iter().zip(&readings).filter(|(r, rd)| r.wings == w && !typo(rd)).map(|(_, rd)| rd.cd0).collect();
-        xs.iter().sum::<f64>() / xs.len().max(1) as f64
-    };
-    let (cd0_large, cd0_small) = (mean_cd0("large"), mean_cd0("small"));
+    let study = table_4_1::compare(&large, &small, &reference::glide_rows(&csv)?, zcg_mass, &opts).map_err(|e| CliError::failed(e.to_string()))?;
+    let (cd0_large, cd0_small) = (study.cd0_large, study.cd0_small);
 
     let mut b = TableBuilder::new("table-4.1", "steady glides in the sagittal plane (Table 4.1), eqs (4.7)–(4.9)");
     b.id("wings", "wings").id("z_cg_cm", "z_cg cm").id("r_p1_cm", "r_p1 cm").id("m0_g", "m0 g");
@@ -727,52 +716,46 @@ fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
         "z_cg → m_w·r_w3 with m = {zcg_mass} kg (Table 4.3: the glider's weight; eq 4.10's mass is illegible). Table 4.1 does not follow from the printed coefficients: see docs/discrepancies.md."
     ));
     t.notes.push(format!(
-        "Rows flagged 'typo?': α contradicts the row's own force balance (implied C_L off the printed law by > {CL_TYPO_FACTOR}× the rounding of V)."
+        "Rows flagged 'typo?': α contradicts the row's own force balance (implied C_L off the printed law by > {}× the rounding of V).",
+        table_4_1::CL_TYPO_FACTOR
     ));
 
-    for (r, rd) in rows.iter().zip(&readings) {
-        let v = if r.wings == "large" { &large } else { &small };
-        let mut model = Model::new(v);
-        model.mw_rw[2] = scaling::mw_rw3_from_zcg(r.zcg, zcg_mass);
-        let (rho, area) = (v.environment.rho, reference_area(v)?);
-        let cd0_printed = scaling::SagittalCoefficients::of(&model, rho, area).cd0;
-        let fit = scaling::with_cd0(&model, if r.wings == "large" { cd0_large } else { cd0_small }, rho, area);
-        let id = format!("{} {}cm {}cm {}g", r.wings, r.zcg * 1e2, r.rp * 1e2, r.m0 * 1e3);
-        let flagged = typo(rd);
-        let mut cells = vec![text(&r.wings), num(r.zcg * 1e2, 1), num(r.rp * 1e2, 1), num(r.m0 * 1e3, 0)];
-        let solved = |m: &Model, what: &str, t: &mut Table| -> [Cell; 6] {
-            match glide::solve(m, r.m0, r.rp, &opts) {
-                Ok(g) => [
-                    num(g.speed, 4),
-                    num(g.speed - r.v, 4),
-                    num(g.alpha / DEG, 4),
-                    num((g.alpha - r.alpha) / DEG, 4),
-                    num(g.glide_angle / DEG, 4),
-                    num((g.glide_angle - r.tg) / DEG, 4),
+    t.failures = study.failures;
+    for row in &study.rows {
+        let (r, rd) = (&row.table, &row.reading);
+        // the id columns through SI and back, as every computed value is
+        let mut cells = vec![text(r.wings.as_str()), num(r.z_cg_cm * 1e-2 * 1e2, 1), num(r.r_p1_cm * 1e-2 * 1e2, 1), num(r.m0_g * 1e-3 * 1e3, 0)];
+        let glide = |g: Option<table_4_1::ComputedGlide>| -> [Cell; 6] {
+            match g {
+                Some(g) => [
+                    num(g.speed_m_s, 4),
+                    num(g.dspeed_m_s, 4),
+                    num(g.alpha_deg, 4),
+                    num(g.dalpha_deg, 4),
+                    num(g.theta_g_deg, 4),
+                    num(g.dtheta_g_deg, 4),
                 ],
-                Err(e) => {
-                    t.failures.push(format!("{id} ({what}): {e}"));
-                    std::array::from_fn(|_| num(f64::NAN, 4))
-                }
+                None => std::array::from_fn(|_| num(f64::NAN, 4)),
             }
         };
-        let a = solved(&model, "printed coefficients", &mut t);
-        let c = solved(&fit, "fitted C_D0", &mut t);
-        cells.extend([num(r.v, 4), a[0].clone(), a[1].clone(), num(r.alpha / DEG, 4), a[2].clone(), a[3].clone(), num(r.tg / DEG, 4), a[4].clone(), a[5].clone()]);
+        let a = glide(row.printed_coefficients);
+        let c = glide(row.fitted_cd0);
+        let (alpha, tg) = (r.alpha_deg * DEG, r.theta_g_deg * DEG);
+        cells.extend([num(r.v_m_s, 4), a[0].clone(), a[1].clone(), num(alpha / DEG, 4), a[2].clone(), a[3].clone(), num(tg / DEG, 4), a[4].clone(), a[5].clone()]);
         cells.extend([
             num(rd.forces.drag, 4),
             num(rd.cd0, 4),
-            num(cd0_printed, 5),
-            num(rd.cd0 - cd0_printed, 4),
+            num(row.cd0_printed, 5),
+            num(rd.cd0 - row.cd0_printed, 4),
             num(rd.forces.lift, 4),
             num(rd.lift_law, 4),
             num(rd.forces.lift - rd.lift_law, 4),
             num(rd.mw_rw3, 5),
-            num(rd.mw_rw3 / r.zcg, 3),
-            text(if flagged { "typo? α inconsistent with its C_L" } else { "" }),
+            num(rd.mw_rw3 / (r.z_cg_cm * 1e-2), 3),
+            text(if row.flagged { "typo? α inconsistent with its C_L" } else { "" }),
         ]);
         cells.extend(c);
-        t.push(cells, flagged);
+        t.push(cells, row.flagged);
     }
     // What the table implies: C_D0 with the pitch balance's free constants (the mass M of
     // eq 4.10 and C_MP^α), one wing set at a time.
@@ -932,7 +915,6 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
     let csv = dir.load(reference::TABLE_5_2)?;
     let opts = NewtonOptions::default();
     let v = builtin_vehicle("miniature-glider")?;
-    let model = Model::new(&v);
     let mut b = TableBuilder::new("table-5.2", "steady spirals of the miniature glider (Table 5.2), eqs (5.7)–(5.8)");
     b.id("m0_g", "m0 g").id("r_p1_cm", "r_p1 cm").id("delta_deg", "δ deg");
     b.group("A. states: table, computed (built-in miniature-glider, spiral::solve), difference");
@@ -969,56 +951,35 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
         .col("max_re_eigenvalue_as_printed_per_s", "max Re λ (5.24)")
         .col("fastest_eigenvalue_as_printed_per_s", "min Re λ (5.24)");
     let mut t = b.finish();
-    t.notes.push("Angles in degrees, ω3 in rad/s, V and V_vert in m/s, R in m. 'diss' = the body velocity projected without its v2 component, as Table 5.2 was computed (PARAMETERS.md).".into());
-    t.notes.push("The row (25 g, 0.7 cm, 45°) is flagged: its V_vertical and R are inconsistent with its own states (a typo in the table).".into());
-    for r in reference::spiral_rows(&csv)? {
-        let m0 = r.m0_g * 1e-3;
-        let rp = r.r_p1_cm * 1e-2;
-        let delta = r.delta_deg * DEG;
+    let study = table_5_2::compare(&v, &reference::spiral_rows(&csv)?, &opts);
+    t.notes = study.notes;
+    t.failures = study.failures;
+    for row in &study.rows {
+        let r = &row.table;
         let tab = [r.theta_deg, r.phi_deg, r.w3_rad_s, r.v_m_s, r.alpha_deg, r.beta_deg];
-        let vz_t = r.v_vertical_m_s;
-        let r_t = r.r_m;
-        let flagged = (m0 - 0.025).abs() < 1e-9 && (rp - 0.007).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9;
-        let mut cells = vec![num(m0 * 1e3, 0), num(rp * 1e2, 1), num(delta / DEG, 0)];
-        let mut stability = None;
-        let mut printed = None;
-        match spiral::solve(&model, Controls { m0, r_p1: rp, tail: delta }, None, &opts) {
-            Ok(sp) => {
-                let comp = [sp.theta / DEG, sp.phi / DEG, sp.w3, sp.speed, sp.alpha / DEG, sp.beta / DEG];
+        let (vz_t, r_t) = (r.v_vertical_m_s, r.r_m);
+        // the id columns through SI and back, as every computed value is
+        let mut cells = vec![num(r.m0_g * 1e-3 * 1e3, 0), num(r.r_p1_cm * 1e-2 * 1e2, 1), num(r.delta_deg * DEG / DEG, 0)];
+        match &row.computed {
+            Some(c) => {
                 for (i, (_, _, d)) in states.iter().enumerate() {
-                    cells.extend([num(tab[i], *d), num(comp[i], *d + 1), num(comp[i] - tab[i], *d + 1)]);
+                    cells.extend([num(tab[i], *d), num(c.states[i], *d + 1), num(c.difference[i], *d + 1)]);
                 }
                 cells.extend([
                     num(vz_t, 3),
-                    num(sp.vertical_speed, 4),
-                    num(sp.vertical_speed - vz_t, 4),
-                    num(sp.vertical_speed_dissertation, 4),
-                    num(sp.vertical_speed_dissertation - vz_t, 4),
+                    num(c.vertical_speed_m_s, 4),
+                    num(c.vertical_speed_m_s - vz_t, 4),
+                    num(c.vertical_speed_dissertation_m_s, 4),
+                    num(c.vertical_speed_dissertation_m_s - vz_t, 4),
                     num(r_t, 3),
-                    num(sp.radius, 4),
-                    num(sp.radius - r_t, 4),
-                    num(sp.radius_dissertation, 4),
-                    num(sp.radius_dissertation - r_t, 4),
-                    text(sp.start.to_string()),
+                    num(c.radius_m, 4),
+                    num(c.radius_m - r_t, 4),
+                    num(c.radius_dissertation_m, 4),
+                    num(c.radius_dissertation_m - r_t, 4),
+                    text(c.start.clone()),
                 ]);
-                let st = sp.stability(&model);
-                let min_re = |ev: &[nalgebra::Complex<f64>]| ev.iter().map(|z| z.re).fold(f64::INFINITY, f64::min);
-                stability = Some((st.stable, st.spectral_abscissa, min_re(&st.eigenvalues), st.slowest_time_constant));
-                let as_printed = sp.stability_as_printed(&model);
-                match &as_printed {
-                    Ok(p) => printed = Some((p.stable, p.spectral_abscissa, min_re(&p.eigenvalues))),
-                    Err(e) => t.failures.push(format!("{}g {}cm {}deg, recipe (5.24): {e}", m0 * 1e3, rp * 1e2, delta / DEG)),
-                }
-                if (m0 - 0.025).abs() < 1e-9 && (rp - 0.003).abs() < 1e-9 && (delta - 45.0 * DEG).abs() < 1e-9 {
-                    let p = as_printed.as_ref().map(|p| eigen_list(&p.eigenvalues)).unwrap_or_else(|e| e.to_string());
-                    t.notes.push(format!(
-                        "Eigenvalues at (25 g, 0.3 cm, 45°): §5.2.3 quotes −6.69, −2.09, −0.91±5.02i, −0.42±0.090i (recipe 5.24); the recipe here gives {p}; the true linearisation (8 states) gives {}.",
-                        eigen_list(&st.eigenvalues)
-                    ));
-                }
             }
-            Err(e) => {
-                t.failures.push(format!("{}g {}cm {}deg: {e}", m0 * 1e3, rp * 1e2, delta / DEG));
+            None => {
                 for (i, (_, _, d)) in states.iter().enumerate() {
                     cells.extend([num(tab[i], *d), num(f64::NAN, *d + 1), num(f64::NAN, *d + 1)]);
                 }
@@ -1026,33 +987,23 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
                 cells.extend([num(r_t, 3), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), text("failed")]);
             }
         }
-        cells.push(text(if flagged { "typo in the table (V_vert, R)" } else { "" }));
+        cells.push(text(if row.flagged { "typo in the table (V_vert, R)" } else { "" }));
         let yes_no = Cell::Flag;
-        match stability {
-            Some((stable, abscissa, fastest, tau)) => cells.extend([yes_no(stable), num(abscissa, 4), num(fastest, 3), num(tau, 1)]),
+        match row.computed.as_ref().map(|c| c.stability) {
+            Some(s) => cells.extend([yes_no(s.stable), num(s.max_re_eigenvalue_per_s, 4), num(s.fastest_eigenvalue_per_s, 3), num(s.slowest_time_constant_s, 1)]),
             None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3), num(f64::NAN, 1)]),
         }
-        match printed {
-            Some((stable, abscissa, fastest)) => cells.extend([yes_no(stable), num(abscissa, 4), num(fastest, 3)]),
+        match row.computed.as_ref().and_then(|c| c.stability_as_printed) {
+            Some(p) => cells.extend([yes_no(p.stable), num(p.max_re_eigenvalue_per_s, 4), num(p.fastest_eigenvalue_per_s, 3)]),
             None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3)]),
         }
-        t.push(cells, flagged);
+        t.push(cells, row.flagged);
     }
     match identification(&csv, &v, "miniature-glider", &["mw_rw3"], None, None) {
         Ok(s) => t.identification.push(s),
         Err(e) => t.failures.push(e.to_string()),
     }
     Ok(t)
-}
-
-/// Eigenvalues for a note: "−6.377, −1.127±4.136i, …" (conjugate pairs once).
-fn eigen_list(ev: &[nalgebra::Complex<f64>]) -> String {
-    ev.iter()
-        .filter(|z| z.im >= 0.0)
-        .map(|z| if z.im.abs() < 1e-12 { format!("{:.3}", z.re) } else { format!("{:.3}±{:.3}i", z.re, z.im) })
-        .collect::<Vec<_>>()
-        .join(", ")
-        .replace('-', "−")
 }
 
 // ---------------------------------------------------------------------------------------
