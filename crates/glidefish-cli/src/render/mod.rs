@@ -1,7 +1,6 @@
 //! Rendering of results: CSV, tables, plots, and safe file writing.
 
 pub mod csv;
-pub mod flat;
 pub mod heatmap;
 pub mod json;
 pub mod lines;

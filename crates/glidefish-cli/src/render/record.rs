@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
@@ -40,22 +41,43 @@ pub enum Value {
 }
 
 impl Value {
-    fn from_json(v: &serde_json::Value) -> Value {
+    fn from_json(v: serde_json::Value) -> Value {
         use serde_json::Value as J;
         match v {
             J::Null => Value::Missing,
-            J::Bool(b) => Value::Bool(*b),
-            J::Number(n) if !n.is_f64() && n.as_u64().is_some() => Value::Int(n.as_u64().unwrap_or_default()),
-            J::Number(n) => Value::Num(n.as_f64().unwrap_or(f64::NAN)),
-            J::String(s) => Value::Text(s.clone()),
+            J::Bool(b) => Value::Bool(b),
+            J::Number(n) => match n.as_u64() {
+                Some(u) if !n.is_f64() => Value::Int(u),
+                _ => Value::Num(n.as_f64().unwrap_or(f64::NAN)),
+            },
+            J::String(s) => Value::Text(s),
             J::Array(items) => Value::Eigen(
                 items
                     .iter()
                     .map(|z| Complex::new(z["re"].as_f64().unwrap_or(f64::NAN), z["im"].as_f64().unwrap_or(f64::NAN)))
                     .collect(),
             ),
-            J::Object(_) => Value::Text(v.to_string()),
+            o @ J::Object(_) => Value::Text(o.to_string()),
         }
+    }
+}
+
+/// A JSON object's keys in their order.
+struct Keys;
+
+impl<'de> Visitor<'de> for Keys {
+    type Value = Vec<String>;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a JSON object")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut out = Vec::new();
+        while let Some((k, IgnoredAny)) = map.next_entry::<String, IgnoredAny>()? {
+            out.push(k);
+        }
+        Ok(out)
     }
 }
 
@@ -69,22 +91,33 @@ impl Record {
     pub fn new() -> Self {
         Record::default()
     }
-    /// A typed library record, its fields in the order of `T::LABELS` (the order they
-    /// serialize in), each with its label; an absent optional field is left out, a JSON
-    /// `null` (a non-finite number) becomes NaN.
-    pub fn of<T: Serialize + Labelled>(t: &T) -> Record {
-        let map = match serde_json::to_value(t) {
+    /// A typed result row (a library type serializing as one flat object) as a record: its
+    /// keys in the order they serialize, each its own label, the values exactly as serde
+    /// gives them (no text round trip for numbers); a JSON `null` (an absent quantity, or a
+    /// non-finite number) is [`Value::Missing`].
+    pub fn of_row<T: Serialize + ?Sized>(row: &T) -> Record {
+        let mut values = match serde_json::to_value(row) {
             Ok(serde_json::Value::Object(map)) => map,
-            other => unreachable!("a record serializes to a JSON object, not {other:?}"),
+            other => unreachable!("a result row serializes to one JSON object, not {other:?}"),
         };
-        debug_assert!(map.keys().all(|k| T::LABELS.iter().any(|(key, _)| key == k)), "a key without a label: {:?}", map.keys());
-        let fields = T::LABELS
-            .iter()
-            .filter_map(|(key, label)| map.get(*key).map(|v| (key.to_string(), label.to_string(), Value::from_json(v))))
-            .collect();
+        // serde_json's map is sorted: read the order off the text
+        let text = serde_json::to_string(row).unwrap_or_default();
+        let keys = serde_json::Deserializer::from_str(&text).deserialize_map(Keys).unwrap_or_default();
+        let fields = keys.into_iter().map(|k| (k.clone(), k.clone(), Value::from_json(values.remove(&k).unwrap_or_default()))).collect();
         Record { fields }
     }
-    /// Add a number; `label` is the human-readable name for the table.
+
+    /// A typed library record with the human labels of `T::LABELS` (for tables).
+    pub fn of<T: Serialize + Labelled>(t: &T) -> Record {
+        let mut r = Record::of_row(t);
+        for (key, label, _) in &mut r.fields {
+            match T::LABELS.iter().find(|(k, _)| k == key) {
+                Some((_, l)) => *label = l.to_string(),
+                None => debug_assert!(false, "the key {key} has no label"),
+            }
+        }
+        r
+    }
     pub fn num(&mut self, key: &str, label: &str, v: f64) -> &mut Self {
         self.fields.push((key.into(), label.into(), Value::Num(v)));
         self
@@ -214,4 +247,35 @@ pub fn render(r: &Record, f: Format) -> String {
 /// An error as a JSON object (for `--format json`).
 pub fn error_json(kind: &str, message: &str) -> String {
     json::line(&json::ErrorObject { error: message, kind })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Serialize)]
+    struct Row {
+        z_first: f64,
+        missing: Option<f64>,
+        n: u64,
+        ok: bool,
+        name: &'static str,
+        ev: Vec<serde_json::Value>,
+    }
+
+    #[test]
+    fn numbers_are_exact() {
+        let x = 0.16908521453163639;
+        let r = Record::of_row(&Row { z_first: x, missing: Some(-0.19173749395094614), n: 0, ok: false, name: "", ev: vec![] });
+        assert_eq!(csv_row(&r), format!("{x:?},{:?},0,false,,\"\"", -0.19173749395094614));
+    }
+
+    #[test]
+    fn keys_keep_their_order_and_absent_values_are_missing() {
+        let r = Record::of_row(&Row { z_first: 3.0, missing: None, n: 7, ok: true, name: "a,b", ev: vec![serde_json::json!({"re": -1.0, "im": 0.5})] });
+        assert_eq!(csv_header(&r), "z_first,missing,n,ok,name,ev");
+        assert_eq!(csv_row(&r), "3.0,,7,true,\"a,b\",\"-1.00000+0.50000i\"");
+        assert!(to_table(&r).lines().any(|l| l.starts_with("missing") && l.ends_with("none")));
+        assert_eq!(to_json(&r), "{\"z_first\": 3.0, \"missing\": null, \"n\": 7, \"ok\": true, \"name\": \"a,b\", \"ev\": [{\"re\": -1.0, \"im\": 0.5}]}");
+    }
 }

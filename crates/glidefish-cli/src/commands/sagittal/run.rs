@@ -14,7 +14,7 @@ use glidefish::units::Dimension;
 use super::{map_sagittal, per_second, ModelArgs, ObserverWeights};
 use crate::commands::args::quantity;
 use crate::error::{CliError, CliResult};
-use crate::render::flat;
+use crate::render::record::Record;
 use crate::render::json::{self, Layout};
 use crate::render::lines::{stacked, Look, Panel, Series};
 use crate::render::record::{csv_header, csv_row, Format};
@@ -265,7 +265,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
         Format::Table => table(&st),
         Format::Json => json::to_string(&records, Layout::Records) + "\n",
         Format::Csv => {
-            let rows: Vec<_> = records.iter().map(flat::record).collect();
+            let rows: Vec<_> = records.iter().map(Record::of_row).collect();
             let mut t = csv_header(&rows[0]) + "\n";
             for r in &rows {
                 t += &csv_row(r);

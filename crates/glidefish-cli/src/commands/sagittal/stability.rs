@@ -13,7 +13,7 @@ use super::run::FeedbackArg;
 use super::{eigen_text, map_sagittal, parse_kfd, per_second, ModelArgs, ObserverWeights};
 use crate::commands::args::quantity;
 use crate::error::{CliError, CliResult};
-use crate::render::flat;
+use crate::render::record::Record;
 use crate::render::json;
 use crate::render::record::{csv_header, csv_row, Format};
 
@@ -163,7 +163,7 @@ pub(super) fn stability(a: StabilityArgs) -> CliResult<String> {
             let mut s = String::new();
             let mut last_header = String::new();
             for row in &study.report().rows {
-                let r = flat::record(row);
+                let r = Record::of_row(row);
                 let h = csv_header(&r);
                 if h != last_header {
                     if !s.is_empty() {
