@@ -183,17 +183,13 @@ fn equilibrium(a: EquilibriumArgs) -> CliResult<String> {
     })
 }
 
-/// A rate in 1/s written with its unit, "0.1/s" or "0.1 1/s" (≥ 0).
+/// A non-negative rate in 1/s written with its unit: "0.1/s", "0.1 1/s", "6/min".
 pub(crate) fn per_second(what: &str, text: &str) -> CliResult<f64> {
-    let t = text.trim();
-    let num = t.strip_suffix("/s").ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" needs its unit 1/s, e.g. 0.1/s")))?;
-    let num = num.trim_end();
-    let num = num.strip_suffix(" 1").unwrap_or(num);
-    num.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite() && *v >= 0.0)
-        .ok_or_else(|| CliError::bad(format!("{what}: \"{text}\" is not a non-negative number per second")))
+    let v = quantity(what, text, Dimension::PER_TIME)?;
+    if v < 0.0 {
+        return Err(CliError::bad(format!("{what}: \"{text}\" is negative; give a rate ≥ 0, e.g. 0.1/s")));
+    }
+    Ok(v)
 }
 
 // ---------------------------------------------------------------- observer

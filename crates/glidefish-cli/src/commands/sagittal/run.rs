@@ -128,22 +128,13 @@ pub struct RunArgs {
     pub format: Format,
 }
 
-/// A variance with its unit, returned as a standard deviation in rad.
+/// A variance with its unit (0.1rad^2, 0.1deg^2, 0.1rad²), returned as a standard deviation in rad.
 fn noise_std(text: &str) -> CliResult<f64> {
-    let t = text.trim();
-    for u in ["rad^2", "rad2", "rad²", "deg^2", "deg2", "deg²"] {
-        if let Some(num) = t.strip_suffix(u) {
-            let v: f64 = num
-                .trim()
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite() && *v >= 0.0)
-                .ok_or_else(|| CliError::bad(format!("--noise-var: \"{text}\" is not a non-negative number with its unit")))?;
-            let sd = v.sqrt();
-            return Ok(if u.starts_with("deg") { sd.to_radians() } else { sd });
-        }
+    let v = quantity("--noise-var", text, Dimension::ANGLE_SQUARED)?;
+    if v < 0.0 {
+        return Err(CliError::bad(format!("--noise-var: \"{text}\" is negative; a variance is ≥ 0, e.g. 0.1rad^2")));
     }
-    Err(CliError::bad(format!("--noise-var: \"{text}\" needs a unit: a variance in rad^2 or deg^2, e.g. 0.1rad^2")))
+    Ok(v.sqrt())
 }
 
 fn settle_band(text: &str) -> CliResult<SettleBand> {
