@@ -35,16 +35,14 @@
 
 pub mod control;
 pub mod datafile;
-pub mod dynamics;
 pub mod ensemble;
 pub mod equilibrium;
-pub mod frames;
-pub mod hydro;
 pub mod identify;
 pub mod lti;
+pub mod model;
+pub mod numerics;
 pub mod reference;
 pub mod sagittal;
-pub mod scalar;
 pub mod scaling;
 pub mod sim;
 pub mod stability;
@@ -52,6 +50,9 @@ pub mod study;
 pub mod units;
 pub mod vehicle;
 
+// The model (model/) and the general numerics (numerics/) are folders of their own; their
+// modules keep their public paths at the crate root and where they are used.
+pub use model::{dynamics, frames, hydro, scalar};
 pub use scalar::Scalar;
 pub use vehicle::Vehicle;
 

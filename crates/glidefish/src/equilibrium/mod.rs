@@ -2,11 +2,11 @@
 //! inverse problems (§4.2, §8.3.1), and the Newton solver they share.
 
 pub mod glide;
-pub mod newton;
 pub mod record;
 pub mod spiral;
 pub mod sweep;
 
+pub use crate::numerics::newton;
 pub use newton::{Damping, NewtonError, NewtonOptions, NewtonReport};
 
 /// Wrap an angle to (−π, π].

@@ -5,7 +5,6 @@
 //! command). Output is sampled on a fixed interval from the integrator's dense output, so
 //! the sample grid does not constrain the step size.
 
-pub mod dopri;
 pub mod record;
 pub mod scenario;
 pub mod schedule;
@@ -15,6 +14,7 @@ use nalgebra::SVector;
 use crate::dynamics::{self, idx, Controls, Model, State};
 use crate::vehicle::{Actuator, Vehicle};
 use dopri::{Dopri5, DopriError, DopriOptions, DopriStats};
+pub use crate::numerics::dopri;
 pub use schedule::{Schedule, ScheduleError};
 
 /// Length of the simulated state: 13 model states + 3 actuator states.
