@@ -81,7 +81,7 @@ fn benches(c: &mut Criterion) {
         g.finish();
     }
 
-    c.bench_function("glide/solve/30g_0.5cm", |b| b.iter(|| glide::solve(&model, black_box(0.030), 0.005, &dogleg).unwrap()));
+    c.bench_function("glide/solve/30g_0.5cm", |b| b.iter(|| glide::solve(&model, Controls::new(black_box(0.030), 0.005, 0.0), None, &dogleg).unwrap()));
     c.bench_function("spiral/solve_inverse/30g_0.5cm_45deg", |b| {
         b.iter(|| spiral::solve_inverse(&model, black_box(s30.curvature), s30.torsion, s30.speed, 1.0, None, &dogleg).unwrap())
     });

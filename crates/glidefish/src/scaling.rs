@@ -336,7 +336,7 @@ pub fn scaled_glide(base: &Vehicle, law: &ScalingLaw, design: &Design, s: f64, o
     let vehicle = scale_vehicle(base, s, law)?;
     let model = Model::new(&vehicle);
     let (m0, r_p1) = (design.m0 * f.mass, design.r_p1 * f.length);
-    let g = glide::solve(&model, m0, r_p1, opts).map_err(|source| ScalingError::Glide { scale: s, source })?;
+    let g = glide::solve(&model, Controls::new(m0, r_p1, 0.0), None, opts).map_err(|source| ScalingError::Glide { scale: s, source })?;
     let performance = performance(&g);
     Ok(ScaledGlide { scale: s, total_mass: design.total_mass * f.mass, m0, r_p1, vehicle, glide: g, performance })
 }
@@ -522,7 +522,7 @@ mod tests {
     fn force_balance_roundtrip() {
         let v = builtin::load("miniature-glider").unwrap();
         let model = Model::new(&v);
-        let g = glide::solve(&model, 0.03, 0.005, &NewtonOptions::default()).unwrap();
+        let g = glide::solve(&model, Controls::new(0.03, 0.005, 0.0), None, &NewtonOptions::default()).unwrap();
         let fb = glide_from_force_balance(&model, 0.03, g.glide_angle).unwrap();
         assert!((fb.alpha - g.alpha).abs() < 1e-9, "{} vs {}", fb.alpha, g.alpha);
         assert!((fb.speed - g.speed).abs() < 1e-9);
@@ -540,7 +540,7 @@ mod tests {
         let v = builtin::load("miniature-glider").unwrap();
         let model = Model::new(&v);
         let (rho, area) = (v.environment.rho, 0.02);
-        let g = glide::solve(&model, 0.03, 0.005, &NewtonOptions::default()).unwrap();
+        let g = glide::solve(&model, Controls::new(0.03, 0.005, 0.0), None, &NewtonOptions::default()).unwrap();
         let r = read_glide(&model, rho, area, 0.03, 0.005, g.speed, 0.5e-4, g.alpha, g.glide_angle);
         let c = SagittalCoefficients::of(&model, rho, area);
         assert!((r.cd0 - c.cd0).abs() < 1e-9 * c.cd0, "{} vs {}", r.cd0, c.cd0);

@@ -254,7 +254,7 @@ fn synthetic_glides_recover_zcg_mass_and_kd0() {
         let mut m = Model::new(&v);
         m.hydro.k_d0 = kd0;
         m.mw_rw[2] = z * 1e-2 * mass;
-        let g = glide::solve(&m, m0 * 1e-3, rp1 * 1e-2, &opts).unwrap();
+        let g = glide::solve(&m, Controls::new(m0 * 1e-3, rp1 * 1e-2, 0.0), None, &opts).unwrap();
         observations.push(Observation {
             label: format!("glide {}", i + 1),
             kind: MotionKind::Glide,

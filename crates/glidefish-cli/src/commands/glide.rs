@@ -1,7 +1,7 @@
 //! `glidefish glide`: steady glides in the sagittal plane, forward or inverse.
 
 use clap::Args;
-use glidefish::dynamics::Model;
+use glidefish::dynamics::{Controls, Model};
 use glidefish::equilibrium::glide;
 use glidefish::units::Dimension;
 
@@ -59,7 +59,7 @@ fn compute(a: GlideArgs) -> CliResult<String> {
             let m0 = quantity("--m0", a.m0.as_deref().ok_or_else(|| CliError::bad("--m0 is required with --rp1"))?, Dimension::MASS)?;
             check_range(&vehicle, "m0", m0)?;
             check_range(&vehicle, "r_p1", rp1)?;
-            glide::solve(&model, m0, rp1, &opts).map_err(map_err)?
+            glide::solve(&model, Controls::new(m0, rp1, 0.0), None, &opts).map_err(map_err)?
         }
         (false, true) => {
             let ga = quantity(

@@ -126,51 +126,64 @@ fn physical_glide(m0: f64, theta: f64, speed: f64, alpha: f64) -> Result<(), Str
     Ok(())
 }
 
-/// Forward glide: (m0, r_p1) → (θ, V, α, …). The guess is θ = ∓30°, α = ±2° and the speed
-/// of a drag-only balance, mirrored for an ascending glide (m0 < 0).
-pub fn solve(model: &Model, m0: f64, r_p1: f64, opts: &NewtonOptions) -> Result<Glide, EquilibriumError> {
+fn check_glide_controls(controls: &Controls) -> Result<(), EquilibriumError> {
+    let Controls { m0, r_p1, tail } = *controls;
     if !(m0.is_finite() && r_p1.is_finite()) {
         return Err(EquilibriumError::InvalidRequest(format!("m0 and r_p1 must be finite (got {m0} kg, {r_p1} m)")));
     }
     if m0 == 0.0 {
-        return Err(EquilibriumError::InvalidRequest(
-            "m0 = 0 (neutral buoyancy): there is no gliding equilibrium".into(),
-        ));
+        return Err(EquilibriumError::InvalidRequest("m0 = 0 (neutral buoyancy): there is no gliding equilibrium".into()));
     }
-    check_symmetric(model)?;
-    let s = m0.signum();
-    let v0 = (m0.abs() * model.g / (model.hydro.k_d0 + model.hydro.k_l0.abs() + 1e-12)).sqrt().clamp(0.02, 2.0);
-    let eqs = GlideEquations { model, m0, r_p1 };
-    let what = Motion::SteadyGlide;
-    let mut attempts = Vec::new();
-    for (i, (th, al)) in [(-30.0, 2.0), (-45.0, 1.0), (-15.0, 5.0), (-60.0, 0.5)].iter().enumerate() {
-        let guess = [s * th * DEG, v0, s * al * DEG];
-        let error = match newton::solve(&eqs, guess, opts) {
-            Ok(r) => match physical_glide(m0, r.x[0], r.x[1], r.x[2]) {
-                Ok(()) => {
-                    let start = if i == 0 { Start::DefaultGuess } else { Start::Continuation { from: format!("fall-back guess {}", i + 1), steps: 1 } };
-                    return Ok(Glide::new(m0, r_p1, r.x[0], r.x[1], r.x[2], r, start));
-                }
-                Err(why) => EquilibriumError::NonPhysical { what, why, x: r.x.to_vec() },
-            },
-            Err(source) => EquilibriumError::Newton { what, source },
-        };
-        attempts.push(Attempt { start: AttemptStart::Guess(i + 1), error });
+    if tail != 0.0 {
+        return Err(EquilibriumError::InvalidRequest(format!(
+            "tail angle {:.3}°: a straight glide has the tail at 0; solve a spiral instead",
+            tail / DEG
+        )));
     }
-    Err(EquilibriumError::AllStartsFailed { what, attempts })
+    Ok(())
 }
 
-/// Forward glide from a given guess (θ, V, α), e.g. a neighbouring solution.
-pub fn solve_from(model: &Model, m0: f64, r_p1: f64, guess: [f64; 3], opts: &NewtonOptions) -> Result<Glide, EquilibriumError> {
-    if m0 == 0.0 || !m0.is_finite() || !r_p1.is_finite() {
-        return solve(model, m0, r_p1, opts);
-    }
+/// Forward glide: controls (m0, r_p1, tail = 0) → (θ, V, α, …), with the same shape as
+/// [`crate::equilibrium::spiral::solve`]: a user guess (θ, V, α) first if given, then
+/// θ = ∓30°, α = ±2° and the speed of a drag-only balance (mirrored for an ascending glide,
+/// m0 < 0), then three fall-back guesses. Every failed start is kept in
+/// [`EquilibriumError::AllStartsFailed`].
+pub fn solve(model: &Model, controls: Controls, user_guess: Option<[f64; 3]>, opts: &NewtonOptions) -> Result<Glide, EquilibriumError> {
+    check_glide_controls(&controls)?;
     check_symmetric(model)?;
+    let m0 = controls.m0;
+    let mut attempts = Vec::new();
+    if let Some(g) = user_guess {
+        match solve_from(model, controls, g, opts, Start::UserGuess) {
+            Ok(glide) => return Ok(glide),
+            Err(error) => attempts.push(Attempt { start: AttemptStart::UserGuess, error }),
+        }
+    }
+    let s = m0.signum();
+    let v0 = (m0.abs() * model.g / (model.hydro.k_d0 + model.hydro.k_l0.abs() + 1e-12)).sqrt().clamp(0.02, 2.0);
+    for (i, (th, al)) in [(-30.0, 2.0), (-45.0, 1.0), (-15.0, 5.0), (-60.0, 0.5)].iter().enumerate() {
+        let guess = [s * th * DEG, v0, s * al * DEG];
+        let start = if i == 0 { Start::DefaultGuess } else { Start::Continuation { from: format!("fall-back guess {}", i + 1), steps: 1 } };
+        match solve_from(model, controls, guess, opts, start) {
+            Ok(glide) => return Ok(glide),
+            Err(error) => attempts.push(Attempt { start: AttemptStart::Guess(i + 1), error }),
+        }
+    }
+    Err(EquilibriumError::AllStartsFailed { what: Motion::SteadyGlide, attempts })
+}
+
+/// Forward glide from one guess (θ, V, α), e.g. a neighbouring solution; `start` says where
+/// the guess came from. The root must be physical (V > 0, |α| ≤ 45°, gliding the way m0
+/// drives it).
+pub fn solve_from(model: &Model, controls: Controls, guess: [f64; 3], opts: &NewtonOptions, start: Start) -> Result<Glide, EquilibriumError> {
+    check_glide_controls(&controls)?;
+    check_symmetric(model)?;
+    let Controls { m0, r_p1, .. } = controls;
     let eqs = GlideEquations { model, m0, r_p1 };
     let what = Motion::SteadyGlide;
     let r = newton::solve(&eqs, guess, opts).map_err(|source| EquilibriumError::Newton { what, source })?;
     physical_glide(m0, r.x[0], r.x[1], r.x[2]).map_err(|why| EquilibriumError::NonPhysical { what, why, x: r.x.to_vec() })?;
-    Ok(Glide::new(m0, r_p1, r.x[0], r.x[1], r.x[2], r, Start::Continuation { from: "the previous sweep point".into(), steps: 1 }))
+    Ok(Glide::new(m0, r_p1, r.x[0], r.x[1], r.x[2], r, start))
 }
 
 /// The best lift-to-drag ratio of the vehicle and its angle of attack (rad), from

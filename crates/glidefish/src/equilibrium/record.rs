@@ -264,7 +264,7 @@ mod tests {
         let plain = keys_in_order(&SpiralRecord::new("m", &s, &st, None));
         let expect: Vec<String> = labels::<SpiralRecord>().into_iter().filter(|k| k != "eigenvalues_as_printed" && k != "inverse_iterations").collect();
         assert_eq!(plain, expect);
-        let g = glide::solve(&model, 0.03, 0.005, &opts).unwrap();
+        let g = glide::solve(&model, Controls::new(0.03, 0.005, 0.0), None, &opts).unwrap();
         assert_eq!(keys_in_order(&GlideRecord::new("m", &g, &g.stability(&model))), labels::<GlideRecord>());
     }
 

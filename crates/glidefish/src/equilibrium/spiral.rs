@@ -235,7 +235,7 @@ fn check_controls(controls: &Controls) -> Result<(), EquilibriumError> {
 /// straight glide of the same (m0, r_p1), to the requested one, each step starting from the
 /// previous solution.
 pub fn continuation_from_glide(model: &Model, controls: Controls, opts: &NewtonOptions) -> Result<Spiral, EquilibriumError> {
-    let g = glide::solve(model, controls.m0, controls.r_p1, opts)?;
+    let g = glide::solve(model, Controls { tail: 0.0, ..controls }, None, opts)?;
     let target = controls.tail;
     let step = 2.5 * DEG;
     let n = ((target.abs() / step).ceil() as usize).max(2);

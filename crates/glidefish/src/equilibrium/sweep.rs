@@ -72,7 +72,7 @@ pub fn spirals_parallel(model: &Model, points: &[Controls], opts: &NewtonOptions
 /// [`spirals_parallel`].
 pub fn glides_parallel(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec<Result<Glide, EquilibriumError>> {
     chains_then_repair(points, |chain| glides(model, chain, opts), |g: &Glide, &(m0, rp1)| {
-        (g.m0.signum() == m0.signum()).then(|| glide::solve_from(model, m0, rp1, [g.theta, g.speed, g.alpha], opts).ok()).flatten()
+        (g.m0.signum() == m0.signum()).then(|| glide::solve_from(model, Controls::new(m0, rp1, 0.0), [g.theta, g.speed, g.alpha], opts, from_previous_point()).ok()).flatten()
     })
 }
 
@@ -113,10 +113,11 @@ pub fn glides(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec
     let mut out = Vec::with_capacity(points.len());
     let mut prev: Option<Glide> = None;
     for &(m0, rp1) in points {
+        let u = Controls::new(m0, rp1, 0.0);
         let r = match &prev {
-            Some(g) if g.m0.signum() == m0.signum() => glide::solve_from(model, m0, rp1, [g.theta, g.speed, g.alpha], opts)
-                .or_else(|_| glide::solve(model, m0, rp1, opts)),
-            _ => glide::solve(model, m0, rp1, opts),
+            Some(g) if g.m0.signum() == m0.signum() => glide::solve_from(model, u, [g.theta, g.speed, g.alpha], opts, from_previous_point())
+                .or_else(|_| glide::solve(model, u, None, opts)),
+            _ => glide::solve(model, u, None, opts),
         };
         prev = r.as_ref().ok().cloned();
         out.push(r);

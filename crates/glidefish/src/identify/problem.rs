@@ -307,6 +307,7 @@ pub(super) fn solve_spiral(model: &Model, controls: Controls, warm: Option<&Vec<
 pub(super) fn solve_glide(model: &Model, controls: Controls, warm: Option<&Vec<f64>>, opts: &NewtonOptions) -> Result<[f64; 3], EquilibriumError> {
     let guess: Option<[f64; 3]> = warm.and_then(|w| w.as_slice().try_into().ok());
     // from the warm start when it gives a physical glide, else from the default start
-    let warm_solved = guess.and_then(|g| glide::solve_from(model, controls.m0, controls.r_p1, g, opts).ok());
-    warm_solved.map_or_else(|| glide::solve(model, controls.m0, controls.r_p1, opts), Ok).map(|g| [g.theta, g.speed, g.alpha])
+    let glide_controls = Controls { tail: 0.0, ..controls };
+    let warm_solved = guess.and_then(|g| glide::solve_from(model, glide_controls, g, opts, Start::UserGuess).ok());
+    warm_solved.map_or_else(|| glide::solve(model, glide_controls, None, opts), Ok).map(|g| [g.theta, g.speed, g.alpha])
 }

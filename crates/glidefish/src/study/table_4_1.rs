@@ -5,7 +5,7 @@
 //! balance implies. Rows whose α contradicts their own force balance are flagged as typos
 //! ([`CL_TYPO_FACTOR`]) and left out of that mean.
 
-use crate::dynamics::Model;
+use crate::dynamics::{Controls, Model};
 use crate::equilibrium::{glide, NewtonOptions};
 use crate::reference::{GlideRow, Wings};
 use crate::scaling::{self, GlideReading};
@@ -105,7 +105,7 @@ pub fn compare(large: &Vehicle, small: &Vehicle, rows: &[GlideRow], zcg_mass: f6
         let cd0_printed = scaling::SagittalCoefficients::of(&model, rho, area).cd0;
         let fit = scaling::with_cd0(&model, if r.wings == Wings::Large { cd0_large } else { cd0_small }, rho, area);
         let id = format!("{} {}cm {}cm {}g", r.wings.as_str(), zcg * 1e2, rp * 1e2, m0 * 1e3);
-        let mut solved = |m: &Model, what: &str| match glide::solve(m, m0, rp, opts) {
+        let mut solved = |m: &Model, what: &str| match glide::solve(m, Controls::new(m0, rp, 0.0), None, opts) {
             Ok(g) => Some(ComputedGlide {
                 speed_m_s: g.speed,
                 dspeed_m_s: g.speed - speed,
