@@ -38,6 +38,7 @@ pub mod datafile;
 pub mod dynamics;
 pub mod ensemble;
 pub mod equilibrium;
+pub mod figures;
 pub mod frames;
 pub mod hydro;
 pub mod identify;

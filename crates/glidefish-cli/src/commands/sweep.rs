@@ -110,6 +110,12 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
         ("tail_deg", values("--tail", &a.tail, Dimension::Angle)?),
     ];
     let points = sweep::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &opts).map_err(sweep_err)?;
+    write_spiral(&vehicle.name, &axes, &points, &a.output)
+}
+
+/// Write a spiral sweep's points as `--format`, `--out` and `--plot` say (also the sweep
+/// figures of `reproduce figures`); failed points are in the output, not an error.
+pub fn write_spiral(vehicle: &str, axes: &[(&str, Vec<f64>)], points: &[sweep::SweepPoint<glidefish::equilibrium::record::SpiralRecord>], output: &SweepOutput) -> CliResult<Counts> {
     let recs: Vec<Row> = points
         .par_iter()
         .map(|p| match &p.outcome {
@@ -118,7 +124,7 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
         })
         .collect();
     let (template, failures) = template_and_failures(&recs);
-    finish(&vehicle.name, "spiral", &axes, recs, template, failures, &a.output, "R_m")
+    finish(vehicle, "spiral", axes, recs, template, failures, output, "R_m")
 }
 
 /// Run a glide sweep and write its output; failed points are in the output, not an error.

@@ -242,7 +242,7 @@ pub fn run(a: RunArgs) -> CliResult {
 }
 
 /// Run the scenario, write its --csv and --plot files, and return the metrics in --format
-/// (what `run` prints); `glidefish reproduce figures` calls this for Figs 6.2–6.6. The runs
+/// (what `run` prints). The runs
 /// themselves are [`glidefish::sagittal::study::run::run`].
 pub fn execute(a: RunArgs) -> CliResult<String> {
     let req = request(&a)?;
@@ -370,7 +370,7 @@ fn table(st: &RunStudy) -> String {
     t
 }
 
-fn samples_csv(runs: &[ControllerRun]) -> String {
+pub fn samples_csv(runs: &[ControllerRun]) -> String {
     let mut t = String::from(
         "run,controller,t_s,V_m_s,theta_g_deg,alpha_deg,omega2_deg_s,pitch_deg,u_command_deg,u_actuator_deg,pitch_measured_deg,V_est_m_s,theta_g_est_deg,alpha_est_deg,omega2_est_deg_s\n",
     );
@@ -402,7 +402,7 @@ fn samples_csv(runs: &[ControllerRun]) -> String {
     t
 }
 
-fn figure(path: &std::path::Path, st: &RunStudy) -> Result<(), String> {
+pub fn figure(path: &std::path::Path, st: &RunStudy) -> Result<(), String> {
     let (scenario, p, eq, s): (_, _, _, &RunSettings) = (st.preset.name(), &st.params, &st.equilibrium, &st.settings);
     let series = |r: &Run, f: &dyn Fn(&RunSample) -> f64| r.samples.iter().map(|x| (x.t, f(x))).collect::<Vec<_>>();
     let mut glide = Panel { y_label: "glide angle θ_g (deg)".into(), series: Vec::new() };
