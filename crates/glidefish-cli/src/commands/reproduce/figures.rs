@@ -266,3 +266,41 @@ fn sagittal_files(st: &RunStudy, csv: &Path, svg: &Path) -> CliResult {
     write_atomic(csv, crate::commands::sagittal::run::samples_csv(&st.runs).as_bytes())?;
     crate::commands::sagittal::run::figure(svg, st).map_err(CliError::failed)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::{Cli, Command};
+    use clap::Parser;
+
+    #[test]
+    fn selection() {
+        assert_eq!(select(&[]).unwrap().len(), lib::FIGURES.len());
+        assert_eq!(select(&["5.1".into()]).unwrap(), ["5.1a", "5.1b"]);
+        assert_eq!(select(&["fig-6.2".into(), "4.1-4.2".into()]).unwrap(), ["4.1-4.2", "6.2"]);
+        let e = select(&["5.4".into()]).unwrap_err().to_string();
+        assert!(e.contains("--only 5.4: no such figure; choose from 4.1-4.2, 5.1a"), "{e}");
+    }
+
+    #[test]
+    fn every_figure_command_parses_with_the_cli_grammar() {
+        // the index prints these for a user to type: the grammar must accept each of them
+        for res in [Resolution::Quick, Resolution::Default, Resolution::Fine] {
+            for spec in lib::FIGURES {
+                let text = spec.command(&CommandContext { dir: Path::new("out/figs"), resolution: res.lib(), reference_flag: " --reference ../data" });
+                let argv: Vec<&str> = text.split_whitespace().collect();
+                assert_eq!(argv[0], "glidefish");
+                let cli = Cli::try_parse_from(&argv).unwrap_or_else(|e| panic!("`{text}` does not parse: {e}"));
+                let ok = match (spec.kind, &cli.command) {
+                    (Kind::Scaling, Command::Reproduce(_)) => true,
+                    (Kind::NewtonRegion, Command::NewtonRegion(a)) => a.run.out == Path::new("out/figs").join(format!("{}.csv", spec.stems[0])),
+                    (Kind::Basin, Command::Basin(a)) => a.plot.as_deref() == Some(Path::new("out/figs").join(format!("{}.svg", spec.stems[0])).as_path()),
+                    (Kind::Sweep, Command::Sweep(crate::commands::sweep::SweepCmd::Spiral(a))) => a.output.format == Format::Csv,
+                    (Kind::Sagittal, Command::Sagittal(crate::commands::sagittal::SagittalCmd::Run(_))) => true,
+                    _ => false,
+                };
+                assert!(ok, "{}: `{text}` is not the figure's command", spec.id);
+            }
+        }
+    }
+}
