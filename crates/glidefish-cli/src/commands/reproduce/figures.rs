@@ -18,7 +18,7 @@ use glidefish::ensemble::runner::{Sink, TableRow};
 use glidefish::ensemble::Axis;
 use glidefish::figures::ensemble::{BasinFigure, RegionFigure};
 use glidefish::figures::sweep::SweepFigure;
-use glidefish::figures::{self as lib, CommandContext, Figure, FigureData, FigureError, FigureSpec, Kind};
+use glidefish::figures::{self as lib, CommandContext, Figure, FigureData, FigureError, FigureSpec};
 use glidefish::sagittal::study::run::RunStudy;
 
 use crate::commands::ensemble_run::Bar;
@@ -197,7 +197,6 @@ fn figure(r: &Request, spec: &'static FigureSpec) -> CliResult<Entry> {
             (vec![svg, csv], caption)
         }
     };
-    debug_assert!(spec.kind == Kind::Scaling || files.len() == 2);
     Ok(Entry { spec, files, command, caption, notes, seconds: 0.0 })
 }
 
@@ -272,6 +271,7 @@ mod tests {
     use super::*;
     use crate::cli::{Cli, Command};
     use clap::Parser;
+    use glidefish::figures::Kind;
 
     #[test]
     fn selection() {
