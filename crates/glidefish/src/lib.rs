@@ -37,6 +37,7 @@ pub mod control;
 pub mod datafile;
 pub mod ensemble;
 pub mod equilibrium;
+pub mod figures;
 pub mod identify;
 pub mod lti;
 pub mod model;

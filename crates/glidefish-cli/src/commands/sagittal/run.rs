@@ -233,7 +233,7 @@ pub fn run(a: RunArgs) -> CliResult {
 }
 
 /// Run the scenario, write its --csv and --plot files, and return the metrics in --format
-/// (what `run` prints); `glidefish reproduce figures` calls this for Figs 6.2–6.6. The runs
+/// (what `run` prints). The runs
 /// themselves are [`glidefish::sagittal::study::run::run`].
 pub fn execute(a: RunArgs) -> CliResult<String> {
     let req = request(&a)?;
