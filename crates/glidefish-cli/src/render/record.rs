@@ -107,16 +107,23 @@ impl Record {
         Record { fields }
     }
 
-    /// A typed library record with the human labels of `T::LABELS` (for tables).
+    /// A typed library record with the human labels of `T::LABELS` (for tables), in the
+    /// labels' order, which is the order the fields serialize in (the library tests that); an
+    /// absent optional field is left out. Cheaper than [`Record::of_row`]: the key order needs
+    /// no second serialization (it matters in sweeps of 10⁵ rows).
     pub fn of<T: Serialize + Labelled>(t: &T) -> Record {
-        let mut r = Record::of_row(t);
-        for (key, label, _) in &mut r.fields {
-            match T::LABELS.iter().find(|(k, _)| k == key) {
-                Some((_, l)) => *label = l.to_string(),
-                None => debug_assert!(false, "the key {key} has no label"),
+        let mut values = match serde_json::to_value(t) {
+            Ok(serde_json::Value::Object(map)) => map,
+            other => unreachable!("a record serializes to one JSON object, not {other:?}"),
+        };
+        let mut fields = Vec::with_capacity(values.len());
+        for (key, label) in T::LABELS {
+            if let Some(v) = values.remove(*key) {
+                fields.push((key.to_string(), label.to_string(), Value::from_json(v)));
             }
         }
-        r
+        debug_assert!(values.is_empty(), "keys without a label: {:?}", values.keys().collect::<Vec<_>>());
+        Record { fields }
     }
     pub fn num(&mut self, key: &str, label: &str, v: f64) -> &mut Self {
         self.fields.push((key.into(), label.into(), Value::Num(v)));
