@@ -8,11 +8,11 @@ pub mod stability;
 use std::fmt::Write;
 
 use clap::{Args, Subcommand};
-use glidefish::lti::eigenvalues;
 use glidefish::sagittal::observer::{design, ObserverDesign, ObserverSettings, C0};
-use glidefish::sagittal::{Equilibrium, SagittalError, SagittalModel, SagittalParams, Scaling};
+use glidefish::sagittal::study::equilibrium::EquilibriumRecord;
+use glidefish::sagittal::{Equilibrium, SagittalError, SagittalModel, SagittalParams};
 use glidefish::units::Dimension;
-use nalgebra::{Complex, DMatrix, SMatrix};
+use nalgebra::{Complex, SMatrix};
 
 use super::args::quantity;
 use super::steady::print_output;
@@ -151,32 +151,7 @@ fn params_record(r: &mut Record, p: &SagittalParams) {
 
 fn equilibrium(a: EquilibriumArgs) -> CliResult<String> {
     let p = a.model.params()?;
-    let (m, eq) = solve(&p)?;
-    let s = Scaling::new(&m, &eq);
-    let (a0, _) = m.linearise(&eq.x, 0.0);
-    let ev = eigenvalues(&DMatrix::from_fn(4, 4, |i, j| a0[(i, j)])).map_err(|e| CliError::failed(e.to_string()))?;
-    let mut r = Record::new();
-    params_record(&mut r, &p);
-    r.num("V_e_m_s", "speed V_e (m/s)", eq.x[0]);
-    r.num("theta_ge_deg", "glide angle θ_ge (deg)", eq.x[1].to_degrees());
-    r.num("alpha_e_deg", "angle of attack α_e (deg)", eq.x[2].to_degrees());
-    r.num("omega2e_rad_s", "pitch rate ω2e (rad/s)", eq.x[3]);
-    r.num("pitch_e_deg", "pitch θ_e = θ_ge + α_e (deg)", eq.pitch().to_degrees());
-    r.num("theta_ge_rad", "glide angle θ_ge (rad)", eq.x[1]);
-    r.num("alpha_e_rad", "angle of attack α_e (rad)", eq.x[2]);
-    r.num("quoted_V_e_m_s", "quoted in §6.2.3: V_e (m/s)", 0.24);
-    r.num("quoted_theta_ge_deg", "quoted in §6.2.3: θ_ge (deg)", -22.5);
-    r.num("quoted_alpha_e_deg", "quoted in §6.2.3: α_e (deg)", 1.52);
-    r.num("K_De_kg_m", "K_De = K_D0 + K_D α_e² (kg/m)", eq.k_de);
-    r.num("K_Le_kg_m", "K_Le = K_L0 + K_L α_e (kg/m)", eq.k_le);
-    r.num("T_s_s", "time scale T_s = m/(K_De V_e) (s)", s.t_s);
-    r.num("eps1", "ε1 = K_q/(K_M T_s)", s.eps1);
-    r.num("eps2", "ε2 = −J2/(K_q V_e² T_s)", s.eps2);
-    r.num("mu", "μ = max(ε1, ε2)", s.mu);
-    r.eigen("eigenvalues_open_loop", "open-loop eigenvalues (1/s)", &ev);
-    r.flag("stable", "open loop locally stable", ev.iter().all(|z| z.re < 0.0));
-    r.int("iterations", "Newton iterations", eq.newton.iterations as u64);
-    r.num("residual_norm", "residual ‖f‖∞", eq.newton.residual_norm);
+    let r = Record::of(&EquilibriumRecord::compute(&p).map_err(map_sagittal)?);
     Ok(match a.format {
         Format::Table => full_table(&r),
         f => render(&r, f),

@@ -86,6 +86,8 @@ pub enum SagittalError {
     Control(#[from] crate::control::glide::ControlError),
     #[error("the speed fell to {speed} m/s at t = {t} s: the glider stalled (the model (6.7) divides by V)")]
     Stalled { t: f64, speed: f64 },
+    #[error("open-loop eigenvalues: {0}")]
+    Eigenvalues(#[source] crate::lti::LtiError),
     #[error("zero-order-hold discretisation failed: {0}")]
     Discretisation(#[source] crate::lti::LtiError),
     #[error("{controller}: {source}")]
