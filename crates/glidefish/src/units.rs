@@ -363,6 +363,16 @@ pub fn format_si(value: f64, dim: Dimension) -> String {
     }
 }
 
+/// `x` rounded to 6 significant digits, for messages (0 and non-finite values unchanged).
+pub fn round6(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let d = 6 - x.abs().log10().ceil() as i32;
+    let p = 10f64.powi(d);
+    (x * p).round() / p
+}
+
 /// A number to 6 significant digits without trailing zeros; scientific notation outside
 /// 1e-4 ≤ |x| < 1e6.
 pub fn format_number(value: f64) -> String {

@@ -163,22 +163,10 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
 
 /// Commands outside an actuator's range are bad input, not silently clamped.
 fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
-    let checks = [
-        ("m0", &s.m0, &v.actuators.m0, 1e3, "g"),
-        ("r_p1", &s.r_p1, &v.actuators.r_p1, 1e2, "cm"),
-        ("tail", &s.tail, &v.actuators.tail, 180.0 / std::f64::consts::PI, "deg"),
-    ];
-    for (name, sched, act, k, unit) in checks {
+    use glidefish::vehicle::Control;
+    for (c, sched) in [(Control::M0, &s.m0), (Control::RP1, &s.r_p1), (Control::Tail, &s.tail)] {
         for &(t, u) in sched.knots() {
-            if u < act.min || u > act.max {
-                return Err(CliError::bad(format!(
-                    "{name}: {:.6}{unit} at t = {t} s is outside the actuator range of {} [{:.6}{unit}, {:.6}{unit}]",
-                    u * k,
-                    v.name,
-                    act.min * k,
-                    act.max * k
-                )));
-            }
+            v.check_control(c, u).map_err(|e| CliError::bad(format!("{e}, commanded at t = {t} s")))?;
         }
     }
     Ok(())

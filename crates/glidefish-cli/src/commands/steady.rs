@@ -87,11 +87,4 @@ pub fn check_range(v: &Vehicle, which: &str, value: f64) -> CliResult {
 }
 
 /// Six significant digits for messages.
-pub fn round(x: f64) -> f64 {
-    if x == 0.0 {
-        return 0.0;
-    }
-    let d = 6 - x.abs().log10().ceil() as i32;
-    let p = 10f64.powi(d);
-    (x * p).round() / p
-}
+pub use glidefish::units::round6 as round;

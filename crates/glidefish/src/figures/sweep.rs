@@ -4,6 +4,7 @@
 use super::args::Values;
 use super::{Figure, FigureData, FigureError, Resolution};
 use crate::equilibrium::record::SpiralRecord;
+use crate::units::round6;
 use crate::equilibrium::sweep::{spiral_grid, SweepPoint};
 use crate::equilibrium::NewtonOptions;
 use crate::units::Dimension;
@@ -115,16 +116,6 @@ pub fn value(r: &SpiralRecord, key: &str) -> f64 {
         "V_m_s" => r.speed_m_s,
         _ => f64::NAN,
     }
-}
-
-/// `x` to six significant digits.
-fn round6(x: f64) -> f64 {
-    if x == 0.0 {
-        return 0.0;
-    }
-    let d = 6 - x.abs().log10().ceil() as i32;
-    let p = 10f64.powi(d);
-    (x * p).round() / p
 }
 
 /// Fig. 5.5, 5.6, 8.1, 8.2 or 8.3, solved with the default Newton options; a point that

@@ -22,7 +22,7 @@ use crate::datafile::DataFile;
 use crate::dynamics::Model;
 use crate::units::{format_number, format_si, Dimension};
 use crate::vehicle::writer::FieldUpdate;
-use crate::vehicle::{Actuator, Vehicle};
+use crate::vehicle::{Control, OutOfRange, Vehicle};
 
 /// What to fit, to what, and how.
 #[derive(Debug, Clone)]
@@ -61,8 +61,12 @@ pub enum RequestError {
     #[error("give at least one parameter to fit with --fit NAME (allowed: {})", Parameter::names().join(", "))]
     NoParameters,
     /// A row's control outside the vehicle's actuator range (as for steady spirals and glides).
-    #[error("{at}: {control} = {}{unit} is outside the actuator range of {vehicle} [{}{unit}, {}{unit}] (vehicle file [actuators])", round6(*value), round6(*min), round6(*max))]
-    OutsideActuatorRange { at: String, control: &'static str, value: f64, unit: &'static str, vehicle: String, min: f64, max: f64 },
+    #[error("{at}: {source}")]
+    OutsideActuatorRange {
+        at: String,
+        #[source]
+        source: OutOfRange,
+    },
     #[error("{origin}: the rows give z_cg, and m_w·r_w3 = z_cg·M (eq 4.10) needs the mass M: give {} with --zcg-mass (e.g. 4.2kg, the glider's weight in Table 4.3)", if *fitted { "its starting value" } else { "it" })]
     ZcgMassNeeded { origin: String, fitted: bool },
     #[error("--zcg-mass: {origin} has no z_cg column, so the mass is not used")]
@@ -105,37 +109,6 @@ impl IdentifyError {
 }
 
 /// Six significant digits, for messages.
-fn round6(x: f64) -> f64 {
-    if x == 0.0 {
-        return 0.0;
-    }
-    let d = 6 - x.abs().log10().ceil() as i32;
-    let p = 10f64.powi(d);
-    (x * p).round() / p
-}
-
-/// A control inside its actuator range, or the error naming the row, in the unit of the
-/// table (g, cm, deg).
-fn check_actuator(at: &str, vehicle: &Vehicle, control: &'static str, a: &Actuator, value: f64) -> Result<(), RequestError> {
-    let (k, unit) = match control {
-        "m0" => (1e3, "g"),
-        "r_p1" => (1e2, "cm"),
-        _ => (180.0 / std::f64::consts::PI, "deg"),
-    };
-    if value < a.min || value > a.max {
-        return Err(RequestError::OutsideActuatorRange {
-            at: at.to_string(),
-            control,
-            value: value * k,
-            unit,
-            vehicle: vehicle.name.clone(),
-            min: a.min * k,
-            max: a.max * k,
-        });
-    }
-    Ok(())
-}
-
 /// Read the observations, check the request, build the problem and fit it.
 pub fn identify(req: &Request) -> Result<Identification, RequestError> {
     if req.fit.is_empty() {
@@ -143,13 +116,13 @@ pub fn identify(req: &Request) -> Result<Identification, RequestError> {
     }
     let dataset = observations(req.data, &req.spec)?;
     // every row's controls inside the vehicle's actuator ranges, as for steady spirals and glides
-    let act = &req.vehicle.actuators;
     for (o, line) in dataset.observations.iter().zip(&dataset.lines) {
         let at = format!("{}:{line}", req.data.origin);
-        check_actuator(&at, req.vehicle, "m0", &act.m0, o.controls.m0)?;
-        check_actuator(&at, req.vehicle, "r_p1", &act.r_p1, o.controls.r_p1)?;
+        let in_range = |c: Control, x: f64| req.vehicle.check_control(c, x).map_err(|source| RequestError::OutsideActuatorRange { at: at.clone(), source });
+        in_range(Control::M0, o.controls.m0)?;
+        in_range(Control::RP1, o.controls.r_p1)?;
         if o.kind == MotionKind::Spiral {
-            check_actuator(&at, req.vehicle, "tail", &act.tail, o.controls.tail)?;
+            in_range(Control::Tail, o.controls.tail)?;
         }
     }
     let parameters: Vec<Parameter> = req.fit.iter().map(|(p, _)| p.clone()).collect();
@@ -286,7 +259,7 @@ mod tests {
         small.actuators.m0.max = 0.005;
         let r = Request { vehicle: &small, ..req(cd0.clone(), Some(4.2)) };
         let e = identify(&r).unwrap_err().to_string();
-        assert_eq!(e, "crates/glidefish/data/dissertation/table_4_1_steady_glide.csv:6: m0 = 10g is outside the actuator range of miniature-glider [-30g, 5g] (vehicle file [actuators])".replace("-30g", &format!("{}g", round6(v.actuators.m0.min * 1e3))));
+        assert_eq!(e, "crates/glidefish/data/dissertation/table_4_1_steady_glide.csv:6: m0 = 10g is outside the actuator range of miniature-glider [-30g, 5g] (vehicle file [actuators])".replace("-30g", &format!("{}g", crate::units::round6(v.actuators.m0.min * 1e3))));
         let zm = vec![(Parameter::zcg_mass(), None)];
         assert_eq!(check_writable(&zm, &v, "x.toml").unwrap_err(), RequestError::NothingToWrite);
         assert!(check_writable(&cd0, &v, "x.toml").is_ok());

@@ -157,26 +157,18 @@ impl Control {
     }
 }
 
+use crate::units::round6;
+
 /// A control value outside the vehicle's actuator range (values SI; shown in g, cm, deg to
 /// six significant digits).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{} = {}{unit} is outside the actuator range of {vehicle} [{}{unit}, {}{unit}] (vehicle file [actuators])", control.name(), six(*value * control.display_unit().1), six(*min * control.display_unit().1), six(*max * control.display_unit().1), unit = control.display_unit().0)]
+#[error("{} = {}{unit} is outside the actuator range of {vehicle} [{}{unit}, {}{unit}] (vehicle file [actuators])", control.name(), round6(*value * control.display_unit().1), round6(*min * control.display_unit().1), round6(*max * control.display_unit().1), unit = control.display_unit().0)]
 pub struct OutOfRange {
     pub vehicle: String,
     pub control: Control,
     pub value: f64,
     pub min: f64,
     pub max: f64,
-}
-
-/// Six significant digits, for messages.
-fn six(x: f64) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let d = 6 - x.abs().log10().ceil() as i32;
-    let p = 10f64.powi(d);
-    (x * p).round() / p
 }
 
 impl Actuators {
