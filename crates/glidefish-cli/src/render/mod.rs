@@ -1,5 +1,6 @@
 //! Rendering of results: CSV, tables, plots, and safe file writing.
 
+pub mod collect;
 pub mod csv;
 pub mod heatmap;
 pub mod json;

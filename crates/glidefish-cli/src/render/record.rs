@@ -3,12 +3,12 @@
 
 use std::fmt::Write;
 
-use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 use glidefish::equilibrium::record::Labelled;
 
+use super::collect;
 use super::json::{self, Layout};
 
 use clap::ValueEnum;
@@ -41,7 +41,7 @@ pub enum Value {
 }
 
 impl Value {
-    fn from_json(v: serde_json::Value) -> Value {
+    pub(crate) fn from_json(v: serde_json::Value) -> Value {
         use serde_json::Value as J;
         match v {
             J::Null => Value::Missing,
@@ -62,25 +62,6 @@ impl Value {
     }
 }
 
-/// A JSON object's keys in their order.
-struct Keys;
-
-impl<'de> Visitor<'de> for Keys {
-    type Value = Vec<String>;
-
-    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        f.write_str("a JSON object")
-    }
-
-    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
-        let mut out = Vec::new();
-        while let Some((k, IgnoredAny)) = map.next_entry::<String, IgnoredAny>()? {
-            out.push(k);
-        }
-        Ok(out)
-    }
-}
-
 /// An ordered record: (key with unit, human label, value).
 #[derive(Debug, Clone, Default)]
 pub struct Record {
@@ -96,33 +77,25 @@ impl Record {
     /// gives them (no text round trip for numbers); a JSON `null` (an absent quantity, or a
     /// non-finite number) is [`Value::Missing`].
     pub fn of_row<T: Serialize + ?Sized>(row: &T) -> Record {
-        let mut values = match serde_json::to_value(row) {
-            Ok(serde_json::Value::Object(map)) => map,
-            other => unreachable!("a result row serializes to one JSON object, not {other:?}"),
-        };
-        // serde_json's map is sorted: read the order off the text
-        let text = serde_json::to_string(row).unwrap_or_default();
-        let keys = serde_json::Deserializer::from_str(&text).deserialize_map(Keys).unwrap_or_default();
-        let fields = keys.into_iter().map(|k| (k.clone(), k.clone(), Value::from_json(values.remove(&k).unwrap_or_default()))).collect();
-        Record { fields }
+        let fields = collect::fields(row).unwrap_or_else(|e| unreachable!("a result row serializes as named fields: {e}"));
+        Record { fields: fields.into_iter().map(|(k, v)| (k.clone(), k, v)).collect() }
     }
 
     /// A typed library record with the human labels of `T::LABELS` (for tables), in the
-    /// labels' order, which is the order the fields serialize in (the library tests that); an
-    /// absent optional field is left out. Cheaper than [`Record::of_row`]: the key order needs
-    /// no second serialization (it matters in sweeps of 10⁵ rows).
+    /// order the fields serialize (the library tests that it is the labels' order); an
+    /// absent optional field is left out. The fields are collected straight from serde (no
+    /// JSON tree per row: it matters in sweeps of 10⁵ rows).
     pub fn of<T: Serialize + Labelled>(t: &T) -> Record {
-        let mut values = match serde_json::to_value(t) {
-            Ok(serde_json::Value::Object(map)) => map,
-            other => unreachable!("a record serializes to one JSON object, not {other:?}"),
-        };
-        let mut fields = Vec::with_capacity(values.len());
-        for (key, label) in T::LABELS {
-            if let Some(v) = values.remove(*key) {
-                fields.push((key.to_string(), label.to_string(), Value::from_json(v)));
-            }
-        }
-        debug_assert!(values.is_empty(), "keys without a label: {:?}", values.keys().collect::<Vec<_>>());
+        let values = collect::fields(t).unwrap_or_else(|e| unreachable!("a record serializes as named fields: {e}"));
+        let fields = values
+            .into_iter()
+            .map(|(key, v)| {
+                let label = T::LABELS.iter().find(|(k, _)| *k == key).map(|(_, l)| l.to_string());
+                debug_assert!(label.is_some(), "key without a label: {key}");
+                let label = label.unwrap_or_else(|| key.clone());
+                (key, label, v)
+            })
+            .collect();
         Record { fields }
     }
     pub fn num(&mut self, key: &str, label: &str, v: f64) -> &mut Self {
