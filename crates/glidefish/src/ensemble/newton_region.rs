@@ -89,7 +89,9 @@ pub fn classify(model: &Model, controls: Controls, target: &[f64; 6], guess: [f6
                 NewtonError::MaxIterations { iterations, residual_norm, .. } => (FailReason::MaxIterations, iterations, residual_norm),
                 NewtonError::SingularJacobian { iteration, .. } => (FailReason::SingularJacobian, iteration, f64::NAN),
                 NewtonError::LineSearchFailed { iteration, residual_norm, .. } => (FailReason::LineSearch, iteration, residual_norm),
-                NewtonError::TrustRegionCollapsed { iteration, residual_norm, .. } => (FailReason::TrustRegion, iteration, residual_norm),
+                NewtonError::TrustRegionCollapsed { iteration, residual_norm, .. } | NewtonError::NoProgress { iteration, residual_norm, .. } => {
+                    (FailReason::TrustRegion, iteration, residual_norm)
+                }
                 NewtonError::NonFinite { iteration, .. } => (FailReason::NonFinite, iteration, f64::NAN),
             };
             RegionPoint { outcome: Outcome::Failed(reason), iterations, residual }

@@ -40,11 +40,15 @@ pub struct NewtonOptions {
     pub damping: Damping,
     /// A Jacobian whose estimated condition number exceeds this is treated as singular.
     pub max_condition: f64,
+    /// Trust region only: this many accepted steps in a row, each reducing ‖f‖² by less than
+    /// 10 % of itself, end the solve as [`NewtonError::NoProgress`] (MINPACK `hybrj`'s
+    /// progress test, which uses 5); 0 turns the test off. Default 20.
+    pub max_slow_steps: usize,
 }
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        NewtonOptions { max_iterations: 100, residual_tolerance: 1e-11, damping: Damping::TrustRegion, max_condition: 1e13 }
+        NewtonOptions { max_iterations: 100, residual_tolerance: 1e-11, damping: Damping::TrustRegion, max_condition: 1e13, max_slow_steps: 20 }
     }
 }
 
@@ -75,6 +79,11 @@ pub enum NewtonError {
     NonFinite { iteration: usize, x: Vec<f64> },
     #[error("trust region collapsed at iteration {iteration} (radius {radius:.3e}): stuck at a local minimum of ‖f‖ = {residual_norm:.3e} at x = {x:?}")]
     TrustRegionCollapsed { iteration: usize, radius: f64, residual_norm: f64, x: Vec<f64> },
+    /// MINPACK `hybrj`'s progress test (its `info = 4`): the last steps each reduced
+    /// ‖f‖² by less than a fraction of itself, so the iteration is creeping along a valley of
+    /// ‖f‖ towards a minimum that is not a root.
+    #[error("no progress at iteration {iteration}: {steps} steps in a row each reduced ‖f‖² by less than {min_reduction}, stuck near a local minimum of ‖f‖ = {residual_norm:.3e} at x = {x:?}")]
+    NoProgress { iteration: usize, steps: usize, min_reduction: f64, residual_norm: f64, x: Vec<f64> },
 }
 
 impl NewtonError {
@@ -85,7 +94,8 @@ impl NewtonError {
             | NewtonError::SingularJacobian { x, .. }
             | NewtonError::LineSearchFailed { x, .. }
             | NewtonError::NonFinite { x, .. }
-            | NewtonError::TrustRegionCollapsed { x, .. } => x,
+            | NewtonError::TrustRegionCollapsed { x, .. }
+            | NewtonError::NoProgress { x, .. } => x,
         }
     }
 }
@@ -252,6 +262,18 @@ pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOption
     unreachable!("the loop returns at it == max_iterations")
 }
 
+/// `hybrj`'s progress test (its `nslow2`, `info = 4`, with the exact Jacobian at every step):
+/// [`NewtonOptions::max_slow_steps`] accepted steps in a row that each reduce ‖f‖² by less
+/// than 10 % of itself end the solve as [`NewtonError::NoProgress`]. Near a root Newton's
+/// steps reduce ‖f‖² by nearly 100 %, so a converging solve rarely trips it; a failing one no
+/// longer runs to the iteration limit. `hybrj` stops after 5 such steps. The default here is
+/// 20, measured on a 9,656-point spiral sweep of the miniature glider (m0 5–40 g, r_p1
+/// 0.1–0.9 cm, tail 5–60°): without the test 9,292 points converge; with 5, 6 of them are
+/// lost (they converge after a slow stretch), with 10, 3; with 20 none, and the sweep costs
+/// 18 % fewer instructions. (`hybrj`'s `nslow1`, ten steps below 0.1 %, cannot trip before
+/// this one here, since every step counted is an accepted step.)
+const SLOW_REDUCTION: f64 = 0.1;
+
 /// Powell's dogleg with scaling D = diag(column norms of J, never decreasing), as in
 /// MINPACK `hybrj` (Moré, Garbow & Hillstrom 1980) but with the exact Jacobian every step.
 fn solve_dogleg<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOptions) -> Result<NewtonReport<N>, NewtonError> {
@@ -261,9 +283,14 @@ fn solve_dogleg<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOpt
     let mut d = SVector::<f64, N>::zeros();
     let mut radius = 0.0;
     let mut damped = 0;
+    // consecutive accepted steps with a relative reduction of ‖f‖² below SLOW_REDUCTION
+    let mut slow = 0usize;
     for it in 0..=o.max_iterations {
         if let Some(end) = stopping_tests(o, it, &x, &f, &j, damped) {
             return end;
+        }
+        if o.max_slow_steps > 0 && slow >= o.max_slow_steps {
+            return Err(NewtonError::NoProgress { iteration: it, steps: slow, min_reduction: SLOW_REDUCTION, residual_norm: inf_norm(&f), x: x.to_vec() });
         }
         let fnorm = inf_norm(&f);
         // scaling: column norms, kept non-decreasing
@@ -327,6 +354,8 @@ fn solve_dogleg<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOpt
                 if gn.is_none_or(|pg| (pg - p).norm() > 1e-14 * pg.norm()) {
                     damped += 1;
                 }
+                let reduction = actual / fv.norm_squared();
+                slow = if reduction < SLOW_REDUCTION { slow + 1 } else { 0 };
                 break xt;
             }
             let xs = SVector::from(x).component_mul(&d).norm().max(1.0);
@@ -354,6 +383,24 @@ mod tests {
         }
     }
 
+    /// x² + 1 (`NoRoot`) has no real root; ‖f‖ has its minimum 1 at x = 0.
+    #[test]
+    fn the_trust_region_stops_when_it_makes_no_progress() {
+        // hybrj's 5 (with the default 20, this one collapses its trust region first)
+        let o = NewtonOptions { max_slow_steps: 5, ..Default::default() };
+        match solve(&NoRoot, [3.0], &o) {
+            Err(NewtonError::NoProgress { iteration, steps, residual_norm, .. }) => {
+                assert_eq!(steps, o.max_slow_steps);
+                assert!(iteration < o.max_iterations, "stopped at {iteration}");
+                assert!((residual_norm - 1.0).abs() < 0.1, "‖f‖ = {residual_norm}");
+            }
+            other => panic!("expected NoProgress, got {other:?}"),
+        }
+        // with the test off, the same solve runs into another limit
+        let off = NewtonOptions { max_slow_steps: 0, ..o };
+        assert!(!matches!(solve(&NoRoot, [3.0], &off), Err(NewtonError::NoProgress { .. }) | Ok(_)));
+    }
+
     #[test]
     fn converges_quadratically_and_reports() {
         let r = solve(&Circle, [3.0, 1.0], &NewtonOptions::default()).unwrap();
@@ -378,7 +425,7 @@ mod tests {
     #[test]
     fn no_root_fails_with_a_reason() {
         let e = solve(&NoRoot, [0.5], &NewtonOptions::default()).unwrap_err();
-        assert!(matches!(e, NewtonError::TrustRegionCollapsed { .. } | NewtonError::SingularJacobian { .. } | NewtonError::MaxIterations { .. }), "{e}");
+        assert!(matches!(e, NewtonError::TrustRegionCollapsed { .. } | NewtonError::NoProgress { .. } | NewtonError::SingularJacobian { .. } | NewtonError::MaxIterations { .. }), "{e}");
         let ls = NewtonOptions { damping: Damping::LineSearch, ..Default::default() };
         assert!(matches!(solve(&NoRoot, [0.5], &ls).unwrap_err(), NewtonError::LineSearchFailed { .. } | NewtonError::SingularJacobian { .. }));
         let o = NewtonOptions { damping: Damping::None, max_iterations: 20, ..Default::default() };
