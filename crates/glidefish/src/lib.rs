@@ -38,6 +38,7 @@ pub mod datafile;
 pub mod ensemble;
 pub mod equilibrium;
 pub mod figures;
+pub mod files;
 pub mod identify;
 pub mod lti;
 pub mod model;

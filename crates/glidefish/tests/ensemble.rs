@@ -336,7 +336,7 @@ fn a_resumed_file_run_has_the_bytes_and_hands_every_row_to_the_sinks() {
     let (full, part) = (d.join("full.csv"), d.join("part.csv"));
     let run = |out: &std::path::Path, sink: &mut MemorySink<BasinRow>, progress: &mut Recorder, block: u64, resume: Resume, stop: Option<u64>| {
         let fp = map.fingerprint(&"miniature-glider");
-        basin_map::run_to(&map, out, &fp, sink, progress, &FileOptions { block, resume, stop_after_rows: stop })
+        basin_map::run_to(&map, out, &fp, sink, progress, &FileOptions { block, resume, stop_after_rows: stop, ..Default::default() })
     };
     let mut all = MemorySink::default();
     run(&full, &mut all, &mut Recorder::default(), 5, Resume::New, None).unwrap();

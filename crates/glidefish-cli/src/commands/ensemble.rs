@@ -182,7 +182,7 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
     let mut heat = heat_sink(&a.plot, &meta, cols.len(), &options, outcomes)?;
     let opts = a.run.options()?;
     let mut bar = Bar::new("newton-region", a.run.quiet);
-    let ran = region_map::run_to(&map, &a.run.out, &fingerprint, &mut heat, &mut bar, &opts);
+    let ran = region_map::run_to(&map, a.run.out_path(), &fingerprint, &mut heat, &mut bar, &opts);
     report(ran, bar, &a.run, map.sampling.len(), |()| match (&a.plot, &heat) {
         (Some(p), Some(h)) => crate::render::heatmap::draw_map(&h.map, p, &meta, &cols, "Newton outcome", &title, &options).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display()))),
         _ => Ok(()),
@@ -318,7 +318,7 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
     let mut heat = heat_sink(&a.plot, &meta, 1, &options, time)?;
     let opts = a.run.options()?;
     let mut bar = Bar::new("basin", a.run.quiet);
-    let ran = basin_map::run_to(&map, &a.run.out, &fingerprint, &mut heat, &mut bar, &opts);
+    let ran = basin_map::run_to(&map, a.run.out_path(), &fingerprint, &mut heat, &mut bar, &opts);
     report(ran, bar, &a.run, map.sampling.len(), |summary| {
         if !a.run.quiet {
             eprintln!("{}", basin_summary(&summary, max_time));

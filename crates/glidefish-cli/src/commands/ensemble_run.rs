@@ -3,7 +3,7 @@
 //! runner's errors in the words of the flags.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use glidefish::ensemble::runner::file::{FileOptions, Resume};
 use glidefish::ensemble::runner::{Progress, Ran, RunnerError};
@@ -14,7 +14,11 @@ use crate::error::{CliError, CliResult};
 /// Run settings from the command line.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RunArgs {
-    /// Output file (.csv, or .parquet with the `parquet` feature).
+    /// Output file (.csv, or .parquet with the `parquet` feature), written as .NAME.partial
+    /// beside it and renamed when complete; a symbolic link is followed to its target. A
+    /// character device or FIFO (/dev/null, a named pipe), or `-` for standard output, gets
+    /// the CSV rows streamed straight in (no checkpoint, no --resume). One run at a time per
+    /// output: a second one is refused while the first holds .NAME.lock.
     #[arg(long)]
     pub out: PathBuf,
     /// Continue an interrupted run of the same output.
@@ -29,6 +33,10 @@ pub struct RunArgs {
     /// Stop (as if interrupted) once this many rows are written; for testing resume.
     #[arg(long, hide = true)]
     pub stop_after_rows: Option<u64>,
+    /// Fail at this step of the write path (1 = the first), leaving the files as a kill
+    /// there would; for testing that every stop can be resumed or rerun.
+    #[arg(long, hide = true)]
+    pub fail_at_step: Option<u64>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
@@ -43,8 +51,40 @@ impl RunArgs {
             (false, true) => Resume::Fresh,
             (false, false) => Resume::New,
         };
-        Ok(FileOptions { block: self.block, resume, stop_after_rows: self.stop_after_rows })
+        Ok(FileOptions { block: self.block, resume, stop_after_rows: self.stop_after_rows, holder: holder(), fail_at_step: self.fail_at_step })
     }
+
+    /// The path the runner writes: `-` is standard output (`/dev/stdout`).
+    pub fn out_path(&self) -> &Path {
+        if crate::render::output::is_stdout(&self.out) {
+            Path::new("/dev/stdout")
+        } else {
+            &self.out
+        }
+    }
+}
+
+/// Who runs, for the lock file: the start time (UTC) and the command line.
+fn holder() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let command: Vec<String> = std::env::args().collect();
+    format!("started {}; command: {}", utc(secs), command.join(" "))
+}
+
+/// Seconds since 1970 as `YYYY-MM-DD HH:MM:SS UTC` (the proleptic Gregorian calendar; days
+/// to a civil date after H. Hinnant's `civil_from_days`).
+fn utc(secs: u64) -> String {
+    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC", rem / 3600, rem / 60 % 60, rem % 60)
 }
 
 /// The progress bar: shown on a terminal unless `--quiet`.
@@ -96,7 +136,16 @@ pub fn runner_error(e: RunnerError) -> CliError {
             "--resume: the checkpoint {} belongs to a different run (its inputs differ from this command's); use --fresh to start over",
             checkpoint.display()
         )),
-        e @ (RunnerError::Checkpoint { .. } | RunnerError::Partial { .. } | RunnerError::PartialRow { .. }) => CliError::bad(format!("--resume: {e}; use --fresh")),
+        e @ (RunnerError::Checkpoint { .. } | RunnerError::Partial { .. } | RunnerError::PartialChanged { .. } | RunnerError::PartialRow { .. }) => {
+            CliError::bad(format!("--resume: {e}; use --fresh"))
+        }
+        RunnerError::Locked { out, lock, holder } => CliError::bad(format!(
+            "--out {}: another run is writing it ({holder}; it holds {}): wait for it to finish, or choose another --out",
+            out.display(),
+            lock.display()
+        )),
+        e @ RunnerError::StreamResume { .. } => CliError::bad(format!("--resume: {e}")),
+        RunnerError::Output(e) => crate::render::output::output_error(e),
         e => CliError::failed(e.to_string()),
     }
 }

@@ -4,7 +4,6 @@
 mod matrix_json;
 
 use std::fmt::Write;
-use std::io::Read;
 
 use clap::{Args, Subcommand, ValueEnum};
 use glidefish::lti::{self, CareSolution, LtiError};
@@ -96,15 +95,17 @@ fn care(a: &CareArgs) -> CliResult<String> {
     })
 }
 
+/// The input's name and text: a file, or `-` for standard input; at most
+/// [`INPUT_CAP`](glidefish::files::input::INPUT_CAP) bytes (16 MiB) of UTF-8.
 fn read_input(file: &str) -> CliResult<(String, String)> {
-    if file == "-" {
-        let mut text = String::new();
-        std::io::stdin().read_to_string(&mut text).map_err(|e| CliError::bad(format!("standard input: {e}")))?;
-        Ok(("standard input".into(), text))
-    } else {
-        let text = std::fs::read_to_string(file).map_err(|e| CliError::bad(format!("{file}: {e}")))?;
-        Ok((file.to_string(), text))
-    }
+    use glidefish::files::input::{self, InputError, INPUT_CAP};
+    let name = if file == "-" { "standard input" } else { file };
+    let bytes = if file == "-" { input::read_capped(std::io::stdin().lock(), name, INPUT_CAP) } else { input::read_file(std::path::Path::new(file)) };
+    let text = bytes.and_then(|b| input::text(b, name)).map_err(|e| match e {
+        InputError::Io { source, .. } => CliError::bad(format!("{name}: {source}")),
+        e => CliError::bad(e.to_string()),
+    })?;
+    Ok((name.to_string(), text))
 }
 
 /// Bad matrices (shape, symmetry, definiteness, non-finite) are the user's input: exit 2.

@@ -10,7 +10,10 @@ use crate::error::{CliError, CliResult};
 
 /// Read and check a scenario file.
 pub fn load(path: &Path) -> CliResult<Scenario> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::bad(format!("scenario {}: cannot read: {e}", path.display())))?;
+    let text = glidefish::files::input::read_text(path).map_err(|e| match e {
+        glidefish::files::input::InputError::Io { source, .. } => CliError::bad(format!("scenario {}: cannot read: {source}", path.display())),
+        e => CliError::bad(format!("scenario {e}")),
+    })?;
     let mut sc = scenario::parse(&text).map_err(|e| CliError::bad(format!("scenario {}: {e}", path.display())))?;
     // a vehicle file named relative to the scenario file
     sc.vehicle = sc.vehicle.map(|v| {

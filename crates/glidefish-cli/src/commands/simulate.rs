@@ -177,6 +177,10 @@ pub fn run(a: SimulateArgs) -> CliResult {
     if let Some(p) = run.out.as_deref().filter(|p| p.as_os_str() != "-") {
         render::check_output_path(p)?;
     }
+    // a figure that cannot be written is refused before the CSV is written
+    if let Some(p) = &run.plot {
+        render::check_figure_path(p)?;
+    }
     let sim = Simulator::new(&run.vehicle);
     let traj = sim
         .simulate(&run.init, &run.schedule, &run.config)

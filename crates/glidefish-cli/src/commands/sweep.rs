@@ -82,6 +82,13 @@ pub struct SweepGlideArgs {
 }
 
 pub fn run(cmd: SweepCmd) -> CliResult {
+    // a figure that cannot be written is refused before anything is computed or written
+    if let Some(p) = match &cmd {
+        SweepCmd::Spiral(a) => &a.output.plot,
+        SweepCmd::Glide(a) => &a.output.plot,
+    } {
+        crate::render::check_figure_path(p)?;
+    }
     let (kind, c) = match cmd {
         SweepCmd::Spiral(a) => ("spiral", run_spiral(a)?),
         SweepCmd::Glide(a) => ("glide", run_glide(a)?),

@@ -39,16 +39,18 @@ pub fn read_source(name_or_path: &str) -> CliResult<(String, String)> {
     if let Some(source) = builtin::source(name_or_path) {
         return Ok((source.to_string(), builtin::origin(name_or_path)));
     }
-    let bytes = std::fs::read(name_or_path).map_err(|e| {
+    let bytes = glidefish::files::input::read_file(std::path::Path::new(name_or_path)).map_err(|e| {
         let builtins = builtin::names().join(", ");
-        if e.kind() == std::io::ErrorKind::NotFound {
+        if e.io_kind() == Some(std::io::ErrorKind::NotFound) {
             CliError::bad(format!(
                 "no vehicle file `{name_or_path}` and no built-in vehicle of that name; built-in vehicles: {builtins}"
             ))
-        } else {
+        } else if let glidefish::files::input::InputError::Io { source, .. } = e {
             CliError::bad(format!(
-                "cannot read vehicle file `{name_or_path}`: {e} (built-in vehicles: {builtins})"
+                "cannot read vehicle file `{name_or_path}`: {source} (built-in vehicles: {builtins})"
             ))
+        } else {
+            CliError::bad(format!("vehicle file {e}"))
         }
     })?;
     let source = String::from_utf8(bytes).map_err(|e| {

@@ -4,6 +4,7 @@ pub mod csv;
 pub mod heatmap;
 pub mod json;
 pub mod lines;
+pub mod output;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod plot;
@@ -11,6 +12,7 @@ pub mod record;
 
 use std::path::Path;
 
+pub use output::{render_atomic, write_atomic};
 use plotters::style::RGBColor;
 
 /// Line colours of every chart: the Okabe–Ito colour-blind-safe set, with grey last.
@@ -78,8 +80,9 @@ pub fn axis_label(col: &str) -> String {
 }
 
 /// Check that `path` names an output format this build can write (by extension, any case):
-/// .csv always, .parquet with the `parquet` feature. Called before any work is done, so that
-/// a bad name costs nothing and writes nothing.
+/// .csv always, .parquet with the `parquet` feature; a character device, FIFO or `-`
+/// (standard output) takes CSV under any name. Called before any work is done, so that a
+/// bad name costs nothing and writes nothing.
 pub fn check_output_path(path: &Path) -> CliResult {
     let ext = path.extension().map(|e| e.to_string_lossy());
     match ext.as_deref().map(str::to_ascii_lowercase).as_deref() {
@@ -91,6 +94,7 @@ pub fn check_output_path(path: &Path) -> CliResult {
             "{}: Parquet output needs the `parquet` feature: cargo build --release -p glidefish-cli --features parquet",
             path.display()
         ))),
+        _ if output::is_stream(path) => Ok(()),
         _ => Err(CliError::bad(format!(
             "{}: unknown output extension {}; accepted: .csv, .parquet",
             path.display(),
@@ -107,36 +111,8 @@ pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliRe
     check_output_path(path)?;
     #[cfg(feature = "parquet")]
     if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet")) {
-        return parquet::write_trajectory(traj, path).map_err(CliError::failed);
+        return parquet::write_trajectory(traj, path);
     }
     write_atomic(path, csv::trajectory_csv(traj).as_bytes())
 }
 
-/// Write a file so that it never exists half-written under its final name: write a
-/// temporary sibling, then rename.
-/// Render a figure to `path` through a temporary sibling with the same extension (the PNG
-/// encoder goes by it), renamed into place only when `render` succeeded, so that a failed
-/// render never leaves a half-written figure under `path`.
-pub fn render_atomic(path: &Path, render: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), String> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}.{ext}", std::process::id()));
-    let result = render(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(|e| format!("cannot write figure {}: {e}", path.display()))
-}
-
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| CliError::bad(format!("{}: not a file name", path.display())))?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    std::fs::write(&tmp, bytes)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            CliError::failed(format!("cannot write {}: {e}", path.display()))
-        })
-}

@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use glidefish::ensemble::runner::parquet::ParquetFile;
+use glidefish::ensemble::runner::parquet::{ParquetFile, ParquetFileError};
+
+use crate::error::{CliError, CliResult};
 
 use super::csv::{trajectory_row, TRAJECTORY_COLUMNS};
 
@@ -13,13 +15,21 @@ pub const TRAJECTORY_ROWS_PER_GROUP: usize = 65_536;
 
 /// Write a trajectory as Parquet: the same columns (with units) and the same values as the
 /// CSV ([`trajectory_row`]).
-pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> Result<(), String> {
+pub fn write_trajectory(traj: &glidefish::sim::Trajectory, path: &Path) -> CliResult {
     let rows = traj.samples.len().clamp(1, TRAJECTORY_ROWS_PER_GROUP);
-    let mut file = ParquetFile::create(path, &TRAJECTORY_COLUMNS[..], rows).map_err(|e| e.to_string())?;
+    let mut file = ParquetFile::create(path, &TRAJECTORY_COLUMNS[..], rows).map_err(parquet_error)?;
     for smp in &traj.samples {
-        file.write_row(&trajectory_row(smp)).map_err(|e| e.to_string())?;
+        file.write_row(&trajectory_row(smp)).map_err(parquet_error)?;
     }
-    file.finish().map_err(|e| e.to_string())
+    file.finish().map_err(parquet_error)
+}
+
+/// A path that cannot be an output is bad input (exit 2); a failed write exit 1.
+fn parquet_error(e: ParquetFileError) -> CliError {
+    match e {
+        ParquetFileError::Output(e) => super::output::output_error(e),
+        e => CliError::failed(e.to_string()),
+    }
 }
 
 #[cfg(test)]

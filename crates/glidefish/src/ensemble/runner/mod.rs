@@ -11,10 +11,14 @@
 //! threads, on the block size, or on how often the run was interrupted and resumed.
 //!
 //! The pure parts (block planning [`plan`], row formatting and parsing [`table`]) are apart
-//! from the file I/O ([`checkpoint`], [`file`], [`sink`]'s file sinks, [`parquet`]).
+//! from the file I/O ([`checkpoint`], [`file`], [`lock`], [`sink`]'s file sinks, [`parquet`],
+//! all writing through [`crate::files::output`]); [`fault`] injects failures into the write
+//! path for the tests.
 
 pub mod checkpoint;
+pub mod fault;
 pub mod file;
+pub mod lock;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod plan;
@@ -83,10 +87,27 @@ pub enum RunnerError {
     /// The checkpoint cannot be read or parsed.
     #[error("checkpoint {}: {source}", path.display())]
     Checkpoint { path: PathBuf, source: checkpoint::CheckpointError },
-    /// The partial results of the interrupted run cannot be opened or are shorter than the
-    /// checkpoint says.
+    /// The partial results of the interrupted run cannot be opened or read.
     #[error("cannot continue from {}: {source}", path.display())]
     Partial { path: PathBuf, source: std::io::Error },
+    /// The partial results are not what the checkpoint recorded (shorter, or other bytes).
+    #[error(
+        "cannot continue from {}: its first {expected_bytes} bytes are not those the checkpoint recorded ({bytes} bytes with CRC-32 {crc32:08x}, the checkpoint says {expected_bytes} bytes with CRC-32 {expected_crc32:08x})",
+        path.display()
+    )]
+    PartialChanged { path: PathBuf, bytes: u64, expected_bytes: u64, crc32: u32, expected_crc32: u32 },
+    /// Another run holds the lock of this output.
+    #[error("{} is being written by another run ({holder}; lock {})", out.display(), lock.display())]
+    Locked { out: PathBuf, lock: PathBuf, holder: String },
+    /// Resume was asked for an output that is a device or FIFO (no checkpoint there).
+    #[error("{}: a device or FIFO gets its rows streamed, with no checkpoint to resume from", out.display())]
+    StreamResume { out: PathBuf },
+    /// The output cannot be written.
+    #[error(transparent)]
+    Output(#[from] crate::files::output::OutputError),
+    /// A fault injected for testing ([`file::FileOptions::fail_at_step`]).
+    #[error("injected fault at write-path step {n} ({step:?})")]
+    Injected { step: fault::Step, n: u64 },
     /// A row of the partial results does not parse.
     #[error("{}, line {line}: {source}", path.display())]
     PartialRow { path: PathBuf, line: u64, source: ParseError },

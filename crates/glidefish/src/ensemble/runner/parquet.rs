@@ -4,10 +4,10 @@
 //!
 //! [`ParquetFile`] buffers at most one row group (`rows_per_group` rows) and writes it out
 //! when full, so that memory stays flat however many rows are written (ensembles of millions
-//! of rows). The file is written under a hidden temporary sibling `.<name>.tmp<pid>` and
-//! renamed into place by [`ParquetFile::finish`]: it never exists half-written under its
-//! final name, and a writer dropped without `finish` (an error on the way) removes its
-//! temporary file.
+//! of rows). The file is written through [`crate::files::output::OutputFile`]: under a hidden
+//! temporary sibling `.<name>.tmp<pid>` renamed into place by [`ParquetFile::finish`] (so it
+//! never exists half-written under its final name, and a writer dropped without `finish`
+//! removes its temporary file), or straight into a device or FIFO.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -25,6 +25,7 @@ use parquet::schema::types::Type;
 use super::sink::Sink;
 use super::table::TableRow;
 use super::RunnerError;
+use crate::files::output::{OutputError, OutputFile};
 
 /// Rows per row group of an ensemble's Parquet output.
 pub const ROWS_PER_GROUP: usize = 65_536;
@@ -50,6 +51,8 @@ pub enum ParquetFileError {
     NotDouble { path: PathBuf, name: String },
     #[error("cannot write {}: {source}", path.display())]
     Io { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Output(#[from] OutputError),
     #[error("cannot write {}: {source}", path.display())]
     Parquet { path: PathBuf, source: parquet::errors::ParquetError },
     #[error("cannot read {}: {source}", path.display())]
@@ -60,14 +63,11 @@ pub enum ParquetFileError {
 #[derive(Debug)]
 pub struct ParquetFile {
     /// `None` once finished (or after a failed flush).
-    writer: Option<SerializedFileWriter<BufWriter<File>>>,
+    writer: Option<SerializedFileWriter<BufWriter<OutputFile>>>,
     /// One buffer per column, each holding the rows of the current row group.
     columns: Vec<Vec<f64>>,
     rows_per_group: usize,
-    tmp: PathBuf,
     path: PathBuf,
-    /// Set when the temporary file has been renamed into place (nothing to clean up).
-    done: bool,
 }
 
 impl ParquetFile {
@@ -90,9 +90,7 @@ impl ParquetFile {
                 return Err(ParquetFileError::Twice { path: p(), name: c.to_string() });
             }
         }
-        let name = path.file_name().ok_or_else(|| ParquetFileError::NotAFile { path: p() })?;
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
+        path.file_name().ok_or_else(|| ParquetFileError::NotAFile { path: p() })?;
 
         let schema_error = |source| ParquetFileError::Parquet { path: p(), source };
         let fields = columns
@@ -115,19 +113,10 @@ impl ParquetFile {
             .set_encoding(Encoding::PLAIN)
             .build();
 
-        let file = File::create(&tmp).map_err(|source| ParquetFileError::Io { path: p(), source })?;
-        // From here on, `Drop` removes the temporary file if anything fails.
-        let mut sink = ParquetFile {
-            writer: None,
-            columns: columns.iter().map(|_| Vec::with_capacity(rows_per_group)).collect(),
-            rows_per_group,
-            tmp,
-            path: p(),
-            done: false,
-        };
+        // From here on, the output file's `Drop` removes the temporary file if anything fails.
+        let file = OutputFile::create(path)?;
         let writer = SerializedFileWriter::new(BufWriter::new(file), Arc::new(schema), Arc::new(props)).map_err(schema_error)?;
-        sink.writer = Some(writer);
-        Ok(sink)
+        Ok(ParquetFile { writer: Some(writer), columns: columns.iter().map(|_| Vec::with_capacity(rows_per_group)).collect(), rows_per_group, path: p() })
     }
 
     /// Append one row (one value per column, in the order of the names given to
@@ -150,11 +139,8 @@ impl ParquetFile {
         self.flush_group()?;
         let writer = self.writer.take().ok_or_else(|| ParquetFileError::Closed { path: self.path.clone() })?;
         let file = writer.into_inner().map_err(|source| ParquetFileError::Parquet { path: self.path.clone(), source })?;
-        let io = |source| ParquetFileError::Io { path: self.path.clone(), source };
-        file.into_inner().map_err(|e| io(e.into_error())).and_then(|f| f.sync_all().map_err(io))?;
-        std::fs::rename(&self.tmp, &self.path).map_err(io)?;
-        self.done = true;
-        Ok(())
+        let file = file.into_inner().map_err(|e| ParquetFileError::Io { path: self.path.clone(), source: e.into_error() })?;
+        Ok(file.commit()?)
     }
 
     /// Write the buffered rows (if any) as one row group.
@@ -182,15 +168,6 @@ impl ParquetFile {
             values.clear();
         }
         Ok(())
-    }
-}
-
-impl Drop for ParquetFile {
-    fn drop(&mut self) {
-        if !self.done {
-            self.writer = None; // close the file before removing it
-            let _ = std::fs::remove_file(&self.tmp);
-        }
     }
 }
 
