@@ -226,6 +226,8 @@ fn stale_temporaries_of_killed_runs_are_cleaned() {
     for n in [".out.csv.tmp4194304", "..out.csv.ckpt.tmp4194304"] {
         std::fs::write(d.join(n), b"left by a killed run").unwrap();
     }
+    // the lock file of a killed run: its flock died with it, so it blocks nothing
+    std::fs::write(d.join(".out.csv.lock"), b"pid 4194304; killed\n").unwrap();
     let (r, _) = go(&d.join("out.csv"), opts(Resume::New, None));
     assert_eq!(r.unwrap(), Finished::Complete);
     assert_eq!(listing(&d), ["out.csv"]);

@@ -30,7 +30,8 @@ pub struct SweepOutput {
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
-    /// Write the results to this file instead of standard output.
+    /// Write the results to this file instead of standard output (`-`: standard output; a
+    /// device or FIFO is written into, a symbolic link followed to its target).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Plot an output against an input (.svg or .png); one curve per value of the other inputs.
