@@ -218,3 +218,51 @@ fn input_files_are_read_with_a_cap() {
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert!(err(&o).contains("standard input") && err(&o).contains("16 MiB"), "{}", err(&o));
 }
+
+/// With `strace -e inject=SYSCALL:signal=KILL:when=N` (where strace can trace): the run
+/// killed by SIGKILL at each call of each file-system call of its write path, then
+/// `--resume` (or, where it refuses, a plain rerun) gives exactly the uninterrupted output
+/// and leaves no other file.
+#[test]
+fn a_sigkill_at_every_system_call_of_the_write_path_is_recovered_exactly() {
+    let traced = Command::new("strace").args(["-qq", "-o", "/dev/null", "true"]).status().is_ok_and(|s| s.success());
+    if !traced {
+        eprintln!("strace cannot trace here: skipped (the --fail-at-step test covers every step)");
+        return;
+    }
+    let d = tmpdir("sigkill");
+    assert!(basin(&d.join("ref.csv"), &[]).status.success());
+    let want = std::fs::read(d.join("ref.csv")).unwrap();
+    let exe = env!("CARGO_BIN_EXE_glidefish");
+    let args = ["basin", "--vary", "phi=-20deg..20deg:8", "--max-time", "20s", "--block", "2", "-q", "--out", "map.csv"];
+    let mut kills = 0;
+    for call in ["openat", "write", "fdatasync", "fsync", "ftruncate", "rename", "unlink"] {
+        // how many times the run makes this call
+        let s = tmpdir(&format!("count-{call}"));
+        let o = Command::new("strace").current_dir(&s).args(["-f", "-qq", "-o", "trace", "-e", &format!("trace={call}"), exe]).args(args).output().unwrap();
+        assert!(o.status.success(), "{}", err(&o));
+        let calls = std::fs::read_to_string(s.join("trace")).unwrap().lines().filter(|l| l.contains(&format!("{call}("))).count();
+        for n in 1..=calls {
+            let s = tmpdir(&format!("kill-{call}-{n}"));
+            let o = Command::new("strace")
+                .current_dir(&s)
+                .args(["-f", "-qq", "-o", "/dev/null", "-e", &format!("inject={call}:signal=KILL:when={n}"), exe])
+                .args(args)
+                .output()
+                .unwrap();
+            if o.status.success() {
+                continue; // that call was not made this time
+            }
+            kills += 1;
+            let r = bin().current_dir(&s).args(args).arg("--resume").output().unwrap();
+            if !r.status.success() {
+                assert_eq!(r.status.code(), Some(2), "{call} #{n}, --resume: {}", err(&r));
+                let r = bin().current_dir(&s).args(args).output().unwrap();
+                assert!(r.status.success(), "{call} #{n}: neither --resume nor a rerun: {}", err(&r));
+            }
+            assert_eq!(std::fs::read(s.join("map.csv")).unwrap(), want, "{call} #{n}");
+            assert_eq!(listing(&s), ["map.csv"], "{call} #{n}");
+        }
+    }
+    assert!(kills > 30, "only {kills} kills");
+}
