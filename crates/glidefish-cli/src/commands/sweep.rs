@@ -30,7 +30,8 @@ pub struct SweepOutput {
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
-    /// Write the results to this file instead of standard output.
+    /// Write the results to this file instead of standard output (`-`: standard output; a
+    /// device or FIFO is written into, a symbolic link followed to its target).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Plot an output against an input (.svg or .png); one curve per value of the other inputs.
@@ -82,6 +83,13 @@ pub struct SweepGlideArgs {
 }
 
 pub fn run(cmd: SweepCmd) -> CliResult {
+    // a figure that cannot be written is refused before anything is computed or written
+    if let Some(p) = match &cmd {
+        SweepCmd::Spiral(a) => &a.output.plot,
+        SweepCmd::Glide(a) => &a.output.plot,
+    } {
+        crate::render::check_figure_path(p)?;
+    }
     let (kind, c) = match cmd {
         SweepCmd::Spiral(a) => ("spiral", run_spiral(a)?),
         SweepCmd::Glide(a) => ("glide", run_glide(a)?),
