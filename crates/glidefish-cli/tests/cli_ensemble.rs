@@ -142,7 +142,8 @@ fn parquet_output_with_a_heat_map_or_a_clear_refusal_before_any_work() {
             assert_eq!(t.names, lines.next().unwrap().split(',').collect::<Vec<_>>());
             for (i, line) in lines.enumerate() {
                 for (j, cell) in line.split(',').enumerate() {
-                    let v: f64 = cell.parse().unwrap();
+                    // an empty cell (an absent quantity) is a null in Parquet, read as NaN
+            let v: f64 = if cell.is_empty() { f64::NAN } else { cell.parse().unwrap() };
                     assert!(v.to_bits() == t.columns[j][i].to_bits() || (v.is_nan() && t.columns[j][i].is_nan()), "row {i}, {}", t.names[j]);
                 }
             }
@@ -235,4 +236,33 @@ fn a_finished_basin_map_says_how_many_starts_converged() {
     let converged = rows.lines().skip(1).filter(|l| l.split(',').nth(4) == Some("0")).count();
     assert!(line.contains(&format!("{converged} of 6 starts converged")), "{line}");
     assert!(line.contains("reached the 150 s limit") && line.ends_with("0 failed"), "{line}");
+}
+
+/// Issue 16: a quantity that does not exist (the root of a failed start) is an empty cell,
+/// never `NaN` or `inf`.
+#[test]
+fn failed_starts_have_empty_cells_not_nan() {
+    let d = tmpdir("nr-nan");
+    let out = d.join("nr.csv");
+    // (φ, θ) = (−80°, 80°) fails with the trust region (Fig 5.1a)
+    let o = bin().args(["newton-region", "--vary", "phi=-10deg,-80deg", "--vary", "theta=-10deg,80deg", "--quiet"]).arg("--out").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let mut failed = 0;
+    for line in text.lines().skip(1) {
+        let row: Vec<&str> = line.split(',').collect();
+        for m in ["plain", "damped"] {
+            if row[col(&format!("{m}_outcome"))] == "3" {
+                failed += 1;
+                assert_eq!(row[col(&format!("{m}_theta_deg"))], "", "{line}");
+                assert_eq!(row[col(&format!("{m}_V_m_s"))], "", "{line}");
+            } else {
+                assert!(row[col(&format!("{m}_theta_deg"))].parse::<f64>().unwrap().is_finite(), "{line}");
+            }
+        }
+    }
+    assert!(failed > 0, "the grid has a failed start: {text}");
 }

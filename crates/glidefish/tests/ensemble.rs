@@ -433,7 +433,8 @@ fn parquet_output_has_the_columns_and_values_of_the_csv() {
     // each value as the CSV → Parquet conversion read it: the CSV cell parsed as f64
     for (i, line) in lines.enumerate() {
         for (j, cell) in line.split(',').enumerate() {
-            let v: f64 = cell.parse().unwrap();
+            // an empty cell (an absent quantity) is a null in Parquet, read as NaN
+            let v: f64 = if cell.is_empty() { f64::NAN } else { cell.parse().unwrap() };
             assert!(v.to_bits() == t.columns[j][i].to_bits() || (v.is_nan() && t.columns[j][i].is_nan()), "row {i} column {}", t.names[j]);
         }
     }

@@ -81,7 +81,7 @@ impl Ending {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BasinOutcome {
     pub ending: Ending,
-    /// Convergence time (s); NaN unless converged.
+    /// Convergence time (s); NaN unless converged (an empty cell in CSV, a null in Parquet).
     pub time: f64,
     /// Time at which the run stopped (s).
     pub final_time: f64,

@@ -69,7 +69,7 @@ pub struct MethodResult {
     pub reason: u8,
     pub iterations: u64,
     pub residual: f64,
-    /// The root found (NaN unless converged).
+    /// The root found (NaN unless converged: an empty cell in CSV, a null in Parquet).
     pub theta_deg: f64,
     pub phi_deg: f64,
     pub w3_rad_s: f64,

@@ -59,7 +59,8 @@ pub enum ParquetFileError {
     Read { path: PathBuf, source: parquet::errors::ParquetError },
 }
 
-/// A Parquet file being written: all columns DOUBLE, REQUIRED, named at creation.
+/// A Parquet file being written: all columns DOUBLE, OPTIONAL, named at creation. A
+/// non-finite value (an absent quantity: the CSV's empty cell) is written as a null.
 #[derive(Debug)]
 pub struct ParquetFile {
     /// `None` once finished (or after a failed flush).
@@ -97,7 +98,7 @@ impl ParquetFile {
             .iter()
             .map(|c| {
                 Type::primitive_type_builder(c.as_ref(), PhysicalType::DOUBLE)
-                    .with_repetition(Repetition::REQUIRED)
+                    .with_repetition(Repetition::OPTIONAL)
                     .build()
                     .map(Arc::new)
             })
@@ -151,9 +152,20 @@ impl ParquetFile {
         let writer = self.writer.as_mut().ok_or_else(|| ParquetFileError::Closed { path: self.path.clone() })?;
         let result = (|| -> parquet::errors::Result<()> {
             let mut group = writer.next_row_group()?;
+            let (mut present, mut levels) = (Vec::new(), Vec::new());
             for values in &self.columns {
+                present.clear();
+                levels.clear();
+                for &v in values {
+                    if v.is_finite() {
+                        present.push(v);
+                        levels.push(1i16);
+                    } else {
+                        levels.push(0);
+                    }
+                }
                 let mut col = group.next_column()?.expect("one column writer per schema column");
-                col.typed::<DoubleType>().write_batch(values, None, None)?;
+                col.typed::<DoubleType>().write_batch(&present, Some(&levels), None)?;
                 col.close()?;
             }
             group.close()?;
@@ -195,12 +207,7 @@ impl<R: TableRow> Sink<R> for ParquetSink<R> {
         for r in rows {
             self.values.clear();
             r.write_values(&mut self.values);
-            // one NaN, as the CSV's `NaN` reads back (computed NaNs may carry other bits)
-            for v in &mut self.values {
-                if v.is_nan() {
-                    *v = f64::NAN;
-                }
-            }
+            // a NaN (an absent quantity) becomes a null, as the CSV's empty cell
             file.write_row(&self.values)?;
         }
         Ok(())
@@ -223,7 +230,7 @@ pub struct Table {
     pub row_groups: Vec<i64>,
 }
 
-/// Read a Parquet file of required DOUBLE columns (as [`ParquetFile`] writes them).
+/// Read a Parquet file of DOUBLE columns (as [`ParquetFile`] writes them); a null reads as NaN.
 pub fn read_table(path: &Path) -> Result<Table, ParquetFileError> {
     let read = |source| ParquetFileError::Read { path: path.to_path_buf(), source };
     let file = File::open(path).map_err(|source| ParquetFileError::Io { path: path.to_path_buf(), source })?;
@@ -232,7 +239,8 @@ pub fn read_table(path: &Path) -> Result<Table, ParquetFileError> {
     let schema = meta.file_metadata().schema_descr();
     let names: Vec<String> = schema.columns().iter().map(|c| c.name().to_string()).collect();
     for c in schema.columns() {
-        if c.physical_type() != PhysicalType::DOUBLE || c.self_type().get_basic_info().repetition() != Repetition::REQUIRED {
+        let repetition = c.self_type().get_basic_info().repetition();
+        if c.physical_type() != PhysicalType::DOUBLE || !matches!(repetition, Repetition::REQUIRED | Repetition::OPTIONAL) {
             return Err(ParquetFileError::NotDouble { path: path.to_path_buf(), name: c.name().to_string() });
         }
     }
@@ -244,9 +252,14 @@ pub fn read_table(path: &Path) -> Result<Table, ParquetFileError> {
         row_groups.push(n);
         for (j, col) in columns.iter_mut().enumerate() {
             let mut r = get_typed_column_reader::<DoubleType>(rg.get_column_reader(j).map_err(read)?);
-            let mut buf = Vec::new();
-            r.read_records(n as usize, None, None, &mut buf).map_err(read)?;
-            col.extend(buf);
+            let (mut buf, mut levels) = (Vec::new(), Vec::new());
+            r.read_records(n as usize, Some(&mut levels), None, &mut buf).map_err(read)?;
+            if levels.is_empty() {
+                col.extend(buf); // a REQUIRED column
+            } else {
+                let mut present = buf.into_iter();
+                col.extend(levels.iter().map(|&l| if l > 0 { present.next().unwrap_or(f64::NAN) } else { f64::NAN }));
+            }
         }
     }
     Ok(Table { names, columns, row_groups })
@@ -273,7 +286,7 @@ mod tests {
     }
 
     #[test]
-    fn many_rows_stream_in_row_groups_bit_for_bit() {
+    fn many_rows_stream_in_row_groups_bit_for_bit_with_absent_values_null() {
         let d = tmpdir("many");
         let path = d.join("ensemble.parquet");
         let names = ["k", "sin_rad", "tiny", "special"];
@@ -295,9 +308,19 @@ mod tests {
         assert_eq!(t.row_groups, vec![per_group as i64; n / per_group]);
         for k in 0..n {
             for (j, v) in row(k).iter().enumerate() {
-                assert_eq!(t.columns[j][k].to_bits(), v.to_bits(), "row {k}, column {}", names[j]);
+                let got = t.columns[j][k];
+                if v.is_finite() {
+                    assert_eq!(got.to_bits(), v.to_bits(), "row {k}, column {}", names[j]);
+                } else {
+                    assert!(got.is_nan(), "row {k}, column {}: a non-finite value is a null, read as NaN, not {got}", names[j]);
+                }
             }
         }
+        // the nulls are real nulls in the file (what pandas and pyarrow read as missing)
+        let reader = SerializedFileReader::new(File::open(&path).unwrap()).unwrap();
+        let stats = reader.metadata().row_group(0).column(3).statistics().and_then(|s| s.null_count_opt());
+        // rows 0..10,000 of group 0: k % 6 in {0, 1, 2} is non-finite, 1,666 × 3 + 3 of them
+        assert_eq!(stats, Some(5001));
         no_temp_files(&d);
 
         // a last, partial row group

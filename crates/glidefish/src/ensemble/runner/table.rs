@@ -1,5 +1,6 @@
 //! Rows as table lines: the column names, the CSV line of a row (numbers as Rust prints them
-//! with `{:?}`, shortest round-trip, `NaN` for not-a-number), the row as numbers (Parquet),
+//! with `{:?}`, shortest round-trip; an empty cell where a quantity does not exist, such as
+//! the convergence time of a start that did not converge), the row as numbers (Parquet),
 //! and the typed reader of the runner's own CSV lines (for rows written by an earlier,
 //! interrupted process). Pure: no I/O.
 
@@ -32,12 +33,12 @@ pub enum ParseError {
 }
 
 /// Append a number as the tables print it: `{:?}` (shortest representation that reads back
-/// to the same bits), `NaN` for not-a-number.
+/// to the same bits). A row's NaN means "does not exist here" (no root, no convergence
+/// time): it is an empty cell, never the text `NaN` or `inf` (issue 16: no inf or NaN passed
+/// off as a result); a non-finite number is absent too.
 #[inline]
 pub fn push_f64(out: &mut String, x: f64) {
-    if x.is_nan() {
-        out.push_str("NaN");
-    } else {
+    if x.is_finite() {
         let _ = write!(out, "{x:?}");
     }
 }
@@ -76,8 +77,12 @@ impl<'a> Cells<'a> {
         self.next += 1;
         (k, self.cells[k])
     }
+    /// A number; an empty cell (an absent quantity) reads as NaN.
     pub fn f64(&mut self) -> Result<f64, ParseError> {
         let (column, t) = self.take();
+        if t.is_empty() {
+            return Ok(f64::NAN);
+        }
         t.parse().map_err(|_| ParseError::Cell { column, text: t.to_string(), expected: "a number" })
     }
     pub fn u64(&mut self) -> Result<u64, ParseError> {
@@ -98,12 +103,18 @@ mod tests {
     #[test]
     fn numbers_print_and_read_back_bit_for_bit() {
         let mut s = String::new();
-        for x in [0.1, -0.0, 1e-300, f64::NAN, f64::INFINITY, -1.5e22, 3.0] {
+        for x in [0.1, -0.0, 1e-300, f64::NAN, -1.5e22, 3.0, f64::MAX] {
             s.clear();
             push_f64(&mut s, x);
             let mut c = Cells::new(&s, 1).unwrap();
             let y = c.f64().unwrap();
             assert!(x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()), "{s}");
+        }
+        // absent quantities are empty cells, never `NaN` or `inf`
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            s.clear();
+            push_cell_f64(&mut s, x);
+            assert_eq!(s, ",");
         }
         assert_eq!(Cells::new("1,2", 3).err(), Some(ParseError::Count { found: 2, expected: 3 }));
         let mut c = Cells::new("7,x", 2).unwrap();
