@@ -5,12 +5,25 @@ use clap::{Parser, Subcommand};
 /// Modelling, steady motions and simulation of gliding robotic fish.
 ///
 /// Quantities carry their unit: `30g`, `0.5cm`, `45deg`, `120s`, `0.3m/s`.
+/// The largest `--threads`.
+pub const MAX_THREADS: u16 = 256;
+
+/// Worker threads started per core at most, whatever `--threads` asks for.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// The worker threads started for `--threads requested` on a machine with `cores` cores:
+/// min(requested, 4 × cores).
+pub fn worker_threads(requested: u16, cores: usize) -> usize {
+    (requested as usize).min(THREADS_PER_CORE * cores.max(1))
+}
+
 #[derive(Debug, Parser)]
 #[command(name = "glidefish", version, about, long_about = None)]
 pub struct Cli {
-    /// Worker threads for ensembles and sweeps [default: every core, or RAYON_NUM_THREADS].
-    /// Results do not depend on it.
-    #[arg(long, global = true, value_parser = clap::value_parser!(u16).range(1..))]
+    /// Worker threads for ensembles and sweeps, 1 to 256 [default: every core, or
+    /// RAYON_NUM_THREADS]. At most four per core are started (more would only wait for a
+    /// core). Results do not depend on it.
+    #[arg(long, global = true, value_parser = clap::value_parser!(u16).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u16>,
     #[command(subcommand)]
     pub command: Command,

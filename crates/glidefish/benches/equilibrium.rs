@@ -77,7 +77,7 @@ fn benches(c: &mut Criterion) {
         g.bench_function("solve_from_default_guess_plain_newton/30g_0.5cm_45deg", |b| {
             b.iter(|| spiral::solve_from(&model, black_box(u30), DISSERTATION_GUESS, &plain, Start::DefaultGuess).unwrap())
         });
-        g.bench_function("stability_eigenvalues/30g_0.5cm_45deg", |b| b.iter(|| black_box(&s30).stability(&model)));
+        g.bench_function("stability_eigenvalues/30g_0.5cm_45deg", |b| b.iter(|| black_box(&s30).stability(&model).unwrap()));
         g.finish();
     }
 
@@ -116,7 +116,7 @@ fn benches(c: &mut Criterion) {
         let red = s30.reduced_state();
         g.bench_function("stability_linearise_ad_8x8", |b| b.iter(|| stability::linearise(&model, black_box(&red), &u30)));
         let a = stability::linearise(&model, &red, &u30);
-        g.bench_function("stability_eigenvalues_8x8", |b| b.iter(|| stability::assess(black_box(&a))));
+        g.bench_function("stability_eigenvalues_8x8", |b| b.iter(|| stability::assess(black_box(&a)).unwrap()));
         g.finish();
     }
 }

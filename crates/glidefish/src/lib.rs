@@ -23,7 +23,7 @@
 //! let controls = Controls::new(0.030, 0.005, 45f64.to_radians());
 //! let s = spiral::solve(&model, controls, None, &NewtonOptions::default())?;
 //! assert!((s.theta.to_degrees() + 42.12).abs() < 0.01 && s.newton.residual_norm < 1e-11);
-//! assert!(s.stability(&model).stable);
+//! assert!(s.stability(&model)?.stable);
 //!
 //! // 60 s of the 6-DOF model from the dissertation's initial state, at the same controls.
 //! let cfg = SimConfig { duration: 60.0, ..SimConfig::default() };

@@ -57,17 +57,54 @@ pub struct Stability {
     pub slowest_time_constant: f64,
 }
 
-/// Eigenvalues of a square matrix and the Hurwitz verdict.
-pub fn assess<const N: usize>(a: &SMatrix<f64, N, N>) -> Stability {
+/// Why the eigenvalues of a linearisation could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StabilityError {
+    /// The matrix has a NaN or infinite entry (checked before any decomposition: the
+    /// eigenvalue iteration would never end on it).
+    #[error("the linearisation has a non-finite entry {value} at row {row}, column {col} (counting from 1)")]
+    NonFinite { row: usize, col: usize, value: f64 },
+    /// The Schur (Francis QR) iteration did not converge within its cap, or gave non-finite
+    /// eigenvalues (entries so large that the iteration overflows).
+    #[error("the eigenvalues of the {n}×{n} linearisation did not converge in {iterations} QR iterations (largest entry {largest:e})")]
+    NotConverged { n: usize, iterations: usize, largest: f64 },
+}
+
+/// Iteration cap of the eigenvalue computation of an n×n matrix: 100·max(n, 4) Francis QR
+/// steps (a converging matrix takes two to four per eigenvalue).
+pub fn eigen_iteration_cap(n: usize) -> usize {
+    100 * n.max(4)
+}
+
+/// Eigenvalues of a square matrix and the Hurwitz verdict. The matrix must be finite, and
+/// the eigenvalue iteration is capped ([`eigen_iteration_cap`]).
+pub fn assess<const N: usize>(a: &SMatrix<f64, N, N>) -> Result<Stability, StabilityError> {
+    let mut largest = 0.0f64;
+    for c in 0..N {
+        for r in 0..N {
+            let v = a[(r, c)];
+            if !v.is_finite() {
+                return Err(StabilityError::NonFinite { row: r + 1, col: c + 1, value: v });
+            }
+            largest = largest.max(v.abs());
+        }
+    }
     let d = nalgebra::DMatrix::from_fn(N, N, |r, c| a[(r, c)]);
-    let mut ev: Vec<Complex<f64>> = d.complex_eigenvalues().iter().copied().collect();
+    let cap = eigen_iteration_cap(N);
+    let not_converged = StabilityError::NotConverged { n: N, iterations: cap, largest };
+    let schur = nalgebra::linalg::Schur::try_new(d, f64::EPSILON, cap).ok_or_else(|| not_converged.clone())?;
+    let mut ev: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    if !ev.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+        return Err(not_converged);
+    }
     ev.sort_by(|x, y| y.re.partial_cmp(&x.re).unwrap_or(std::cmp::Ordering::Equal).then(y.im.partial_cmp(&x.im).unwrap_or(std::cmp::Ordering::Equal)));
     let abscissa = ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
     let stable = abscissa < 0.0;
-    Stability {
+    Ok(Stability {
         eigenvalues: ev,
         stable,
         spectral_abscissa: abscissa,
         slowest_time_constant: if stable { -1.0 / abscissa } else { f64::INFINITY },
-    }
+    })
 }

@@ -34,6 +34,8 @@
 use std::f64::consts::PI;
 use std::fmt;
 
+pub mod range;
+
 /// Powers of the base units kg, m, s, rad.
 pub type Signature = [i32; 4];
 

@@ -322,10 +322,10 @@ fn the_summary_from_typed_rows_equals_the_one_read_from_the_csv() {
     let summary = basin_map::run(&map, &mut memory, &mut NoProgress, 2048).unwrap();
     let (n, c, l, f, med, p90) = summary_from_csv(&csv_of(&memory.rows, &map.components));
     assert_eq!((summary.starts, summary.converged, summary.time_limit, summary.failed), (n, c, l, f));
-    assert_eq!((summary.median_time_s.to_bits(), summary.p90_time_s.to_bits()), (med.to_bits(), p90.to_bits()));
-    // no converged start: NaN times, as before
+    assert_eq!((summary.median_time_s.map(f64::to_bits), summary.p90_time_s.map(f64::to_bits)), (Some(med.to_bits()), Some(p90.to_bits())));
+    // no converged start: no times (not NaN)
     let none = basin_map::summarize(&memory.rows.iter().filter(|r| r.ending != 0).cloned().collect::<Vec<_>>());
-    assert!(none.median_time_s.is_nan() && none.p90_time_s.is_nan() && none.converged == 0);
+    assert!(none.median_time_s.is_none() && none.p90_time_s.is_none() && none.converged == 0);
 }
 
 #[test]

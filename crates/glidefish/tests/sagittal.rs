@@ -419,8 +419,8 @@ fn pi_loop_eigenvalues_agree_with_finite_differences_of_the_closed_loop_field() 
             let j5 = fd_jacobian(|y| pi_loop::field_without_actuator(&m, &law, y), &y5);
             // 1e-6 relative: central differences with h = 1e-6 are accurate to ~1e-10 here
             // (truncation h², rounding ε/h), so 1e-6 leaves room but catches a wrong term.
-            same_spectrum(&assess(&j6).eigenvalues, &a.with_actuator.eigenvalues, 1e-6).unwrap_or_else(|e| panic!("K_Fδ {k_fd}, K_p {k_p}, K_i {k_i}, with actuator: {e}"));
-            same_spectrum(&assess(&j5).eigenvalues, &a.without_actuator.eigenvalues, 1e-6).unwrap_or_else(|e| panic!("K_Fδ {k_fd}, K_p {k_p}, K_i {k_i}, no actuator: {e}"));
+            same_spectrum(&assess(&j6).unwrap().eigenvalues, &a.with_actuator.eigenvalues, 1e-6).unwrap_or_else(|e| panic!("K_Fδ {k_fd}, K_p {k_p}, K_i {k_i}, with actuator: {e}"));
+            same_spectrum(&assess(&j5).unwrap().eigenvalues, &a.without_actuator.eigenvalues, 1e-6).unwrap_or_else(|e| panic!("K_Fδ {k_fd}, K_p {k_p}, K_i {k_i}, no actuator: {e}"));
             assert_eq!(a.with_actuator.eigenvalues.len(), 6);
             assert_eq!(a.without_actuator.eigenvalues.len(), 5);
         }

@@ -58,7 +58,7 @@ fn check_row(m0_g: f64, rp1_cm: f64, delta_deg: f64) {
     }
     // residual, diagnostics and stability
     assert!(s.newton.residual_norm <= 1e-11 && s.newton.jacobian_condition.is_finite());
-    let st = s.stability(&m);
+    let st = s.stability(&m).unwrap();
     assert!(st.stable, "row {row:?}: not locally stable: {:?}", st.eigenvalues);
     // the physically correct vertical speed is smaller and the radius larger (PARAMETERS.md)
     assert!(s.vertical_speed < s.vertical_speed_dissertation && s.radius > s.radius_dissertation);

@@ -12,7 +12,7 @@ use glidefish::ensemble::region_map::{self, Method as NewtonMethod, RegionMap, R
 use glidefish::ensemble::{Axis, Sampling};
 use glidefish::equilibrium::{spiral, NewtonOptions};
 use glidefish::sim::dopri::DopriOptions;
-use glidefish::units::Dimension;
+use glidefish::units::{range, Dimension};
 
 use super::args::{positive_number, quantity, values};
 use super::ensemble_run::{report, Bar, RunArgs};
@@ -75,6 +75,11 @@ fn parse_vary<C: Component>(vary: &[String]) -> CliResult<Vec<(Axis, C)>> {
         let vals = values(&format!("--vary {}", c.name()), range, c.dimension())?;
         axes.push((Axis { name: c.name().to_string(), values: vals }, c));
     }
+    let lens: Vec<usize> = axes.iter().map(|(a, _)| a.values.len()).collect();
+    if let Err(n) = range::product_within(&lens, range::MAX_GRID_POINTS) {
+        let shown = if n == u64::MAX { "more than 18,446,744,073,709,551,615".to_string() } else { range::thousands(n) };
+        return Err(CliError::bad(format!("--vary: the grid has {shown} points; at most {} allowed", range::thousands(range::MAX_GRID_POINTS))));
+    }
     Ok(axes)
 }
 
@@ -110,13 +115,14 @@ fn heat_sink<R, F: FnMut(&R, &mut Vec<f64>) -> u64>(plot: &Option<PathBuf>, axes
 pub struct NewtonRegionArgs {
     #[command(flatten)]
     pub controls: SpiralControls,
-    /// A component of the initial guess and its values, e.g. phi=-90deg..90deg:91 (repeat, up to 3).
+    /// A component of the initial guess and its values, e.g. phi=-90deg..90deg:91 (repeat, up to 3;
+    /// at most 10,000,000 values each and 1,000,000,000 grid points).
     #[arg(long, allow_hyphen_values = true)]
     pub vary: Vec<String>,
     /// Which solver(s).
     #[arg(long, value_enum, default_value = "both")]
     pub method: Method,
-    /// Newton iteration limit.
+    /// Newton iteration limit (1 to 10000).
     #[arg(long, default_value_t = 50)]
     pub max_iterations: usize,
     /// Heat map of the plain-Newton outcome (and damped, side by side) (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×.
@@ -149,6 +155,7 @@ pub enum Method {
 }
 
 pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
+    NewtonOptions { max_iterations: a.max_iterations, ..Default::default() }.validate().map_err(super::steady::newton_option_err)?;
     let r = resolve_controls(&a.controls)?;
     let axes = parse_vary::<GuessComponent>(&a.vary)?;
     if let Some(p) = &a.plot {
@@ -192,13 +199,18 @@ pub fn run_newton_region(a: NewtonRegionArgs) -> CliResult {
 /// One line on a finished basin map: how many starts converged (and the median and 90th
 /// percentile of their convergence times), reached the time limit, or failed.
 fn basin_summary(s: &BasinSummary, max_time: f64) -> String {
+    if s.starts == 0 {
+        return "basin: no trajectories".to_string();
+    }
+    let times = match (s.median_time_s, s.p90_time_s) {
+        (Some(m), Some(p)) => format!("median time {m:.1} s, 90th percentile {p:.1} s"),
+        _ => "no convergence times".to_string(),
+    };
     format!(
-        "basin: {} of {} starts converged ({:.1} %), median time {:.1} s, 90th percentile {:.1} s; {} reached the {max_time} s limit ({:.1} %); {} failed",
+        "basin: {} of {} starts converged ({:.1} %), {times}; {} reached the {max_time} s limit ({:.1} %); {} failed",
         s.converged,
         s.starts,
         s.percent(s.converged),
-        s.median_time_s,
-        s.p90_time_s,
         s.time_limit,
         s.percent(s.time_limit),
         s.failed
@@ -220,11 +232,13 @@ fn basin_summary(s: &BasinSummary, max_time: f64) -> String {
 pub struct BasinArgs {
     #[command(flatten)]
     pub controls: SpiralControls,
-    /// A component of the initial state and its values, e.g. phi=-80deg..80deg:100 (repeat, up to 3).
+    /// A component of the initial state and its values, e.g. phi=-80deg..80deg:100 (repeat, up to 3;
+    /// at most 10,000,000 values each and 1,000,000,000 grid points).
     /// Components: phi, theta, psi, v1, v2, v3, w1, w2, w3. With --random, FROM..TO:2 gives the box.
     #[arg(long, allow_hyphen_values = true)]
     pub vary: Vec<String>,
-    /// Instead of the grid, this many points drawn uniformly in the box of the --vary ranges.
+    /// Instead of the grid, this many points drawn uniformly in the box of the --vary ranges
+    /// (1 to 1,000,000,000).
     #[arg(long)]
     pub random: Option<u64>,
     /// Seed of the random sample.
@@ -239,7 +253,8 @@ pub struct BasinArgs {
     /// Band half-widths: angle, speed, rate, e.g. 0.5deg,0.005m/s,0.01rad/s.
     #[arg(long, allow_hyphen_values = true, default_value = "0.5deg,0.005m/s,0.01rad/s")]
     pub band: String,
-    /// Interval of the band checks (the convergence time's resolution), e.g. 0.1s.
+    /// Interval of the band checks (the convergence time's resolution), e.g. 0.1s; at most
+    /// 10,000,000 checks up to --max-time.
     #[arg(long, allow_hyphen_values = true, default_value = "0.1s")]
     pub check_interval: String,
     /// Relative tolerance of the integrator.
@@ -281,6 +296,7 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
     let sampling = match a.random {
         None => Sampling::Grid(grid),
         Some(0) => return Err(CliError::bad("--random: must be at least 1")),
+        Some(n) if n > range::MAX_GRID_POINTS => return Err(CliError::bad(format!("--random: {n} is more than the limit of {}", range::thousands(range::MAX_GRID_POINTS)))),
         Some(n) => Sampling::random_in_box(&grid, n, a.seed),
     };
     if let Some(p) = &a.plot {
@@ -305,6 +321,14 @@ pub fn run_basin(a: BasinArgs) -> CliResult {
         check_interval: check,
         integrator: DopriOptions { rtol: positive_number("--rtol", &a.rtol)?, atol: positive_number("--atol", &a.atol)?, ..Default::default() },
     };
+    spec.validate().map_err(|e| {
+        let flag = match &e {
+            glidefish::ensemble::basin::BasinSpecError::OutOfRange { field: "check_interval", .. } => "--check-interval",
+            glidefish::ensemble::basin::BasinSpecError::OutOfRange { field: "dwell", .. } => "--dwell",
+            _ => "--max-time",
+        };
+        CliError::bad(format!("{flag}: {e}"))
+    })?;
     let map = BasinMap { spec, components: axes.iter().map(|x| x.1).collect(), sampling };
     let fingerprint = map.fingerprint(&r.vehicle);
     let title = format!("{}: basin of the steady spiral, m0 = {}, r_p1 = {}, tail = {}", r.vehicle.name, a.controls.m0, a.controls.rp1, a.controls.tail);

@@ -74,6 +74,6 @@ fn compute(a: GlideArgs) -> CliResult<String> {
             g
         }
     };
-    let st = g.stability(&model);
+    let st = g.stability(&model).map_err(map_err)?;
     Ok(render(&Record::of(&GlideRecord::new(&vehicle.name, &g, &st)), a.format))
 }

@@ -20,9 +20,14 @@ use crate::cli::{Cli, Command};
 use crate::error::{CliError, CliResult};
 
 pub fn dispatch(cli: Cli) -> CliResult {
-    if let Some(n) = cli.threads {
+    // --threads, else RAYON_NUM_THREADS (which rayon would read itself), at most four per core
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let env = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.trim().parse::<u64>().ok()).filter(|&n| n > 0);
+    let requested = cli.threads.map(u64::from).or(env);
+    if let Some(n) = requested {
+        let threads = crate::cli::worker_threads(n.min(u16::MAX as u64) as u16, cores);
         rayon::ThreadPoolBuilder::new()
-            .num_threads(n as usize)
+            .num_threads(threads)
             .build_global()
             .map_err(|e| CliError::failed(format!("--threads {n}: cannot start the worker threads: {e}")))?;
     }

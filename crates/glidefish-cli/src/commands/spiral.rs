@@ -135,7 +135,7 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
             inv.spiral
         }
     };
-    let st = s.stability(&model);
+    let st = s.stability(&model).map_err(map_err)?;
     let printed = if a.as_printed { Some(s.stability_as_printed(&model).map_err(map_err)?) } else { None };
     let rec = SpiralRecord { inverse_iterations, ..SpiralRecord::new(&vehicle.name, &s, &st, printed.as_ref()) };
     Ok(render(&Record::of(&rec), a.format))

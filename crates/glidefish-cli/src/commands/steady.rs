@@ -21,11 +21,11 @@ pub struct SolverArgs {
     /// Plain Newton steps (as in the dissertation, eq 5.16): the same as --damping none.
     #[arg(long)]
     pub plain_newton: bool,
-    /// Most Newton iterations per solve.
+    /// Most Newton iterations per solve (1 to 10000).
     #[arg(long, default_value_t = NewtonOptions::default().max_iterations)]
     pub max_iterations: usize,
-    /// Converged when the largest residual (m/s², rad/s²) is below this.
-    #[arg(long, default_value_t = NewtonOptions::default().residual_tolerance)]
+    /// Converged when the largest residual (m/s², rad/s²) is below this (1e-15 to 1e-3).
+    #[arg(long, allow_hyphen_values = true, default_value_t = NewtonOptions::default().residual_tolerance)]
     pub tolerance: f64,
 }
 
@@ -38,16 +38,33 @@ pub enum DampingArg {
 }
 
 impl SolverArgs {
+    /// The Newton options, checked against the library's bounds
+    /// ([`NewtonOptions::validate`]): a value outside them is bad input naming the flag.
     pub fn options(&self) -> CliResult<NewtonOptions> {
-        if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
-            return Err(CliError::bad(format!("--tolerance: must be positive (got {})", self.tolerance)));
-        }
         let damping = match (self.plain_newton, self.damping) {
             (true, _) | (false, DampingArg::None) => Damping::None,
             (false, DampingArg::LineSearch) => Damping::LineSearch,
             (false, DampingArg::TrustRegion) => Damping::TrustRegion,
         };
-        Ok(NewtonOptions { max_iterations: self.max_iterations, residual_tolerance: self.tolerance, damping, ..Default::default() })
+        let o = NewtonOptions { max_iterations: self.max_iterations, residual_tolerance: self.tolerance, damping, ..Default::default() };
+        o.validate().map_err(newton_option_err)?;
+        Ok(o)
+    }
+}
+
+/// A Newton option outside its bound as bad input naming the flag, its value and the range.
+pub fn newton_option_err(e: glidefish::equilibrium::NewtonError) -> CliError {
+    match e {
+        glidefish::equilibrium::NewtonError::InvalidOptions { field, value, allowed } => {
+            let flag = match field {
+                "max_iterations" => "--max-iterations",
+                "residual_tolerance" => "--tolerance",
+                f => f,
+            };
+            let shown = if value.fract() == 0.0 && value.abs() < 1e15 { format!("{value}") } else { format!("{value:e}") };
+            CliError::bad(format!("{flag}: {shown} is outside the allowed range (from {allowed})"))
+        }
+        e => CliError::bad(e.to_string()),
     }
 }
 

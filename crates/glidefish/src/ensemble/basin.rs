@@ -45,9 +45,41 @@ pub struct BasinSpec<'a> {
     pub dwell: f64,
     /// Time limit (s).
     pub max_time: f64,
-    /// Interval of the band checks (s); the convergence time's resolution.
+    /// Interval of the band checks (s); the convergence time's resolution. At most
+    /// [`MAX_CHECKS`] checks per trajectory (max_time / check_interval).
     pub check_interval: f64,
     pub integrator: DopriOptions,
+}
+
+/// The most band checks of one trajectory (max_time / check_interval).
+pub const MAX_CHECKS: f64 = 10_000_000.0;
+
+/// A basin setting outside its bound.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BasinSpecError {
+    /// `field` = `value` is outside `allowed`.
+    #[error("{field} = {value:e} s: {allowed}")]
+    OutOfRange { field: &'static str, value: f64, allowed: String },
+}
+
+impl BasinSpec<'_> {
+    /// The times inside their bounds: max_time positive and finite, dwell from 0 to
+    /// max_time, check_interval positive with at most [`MAX_CHECKS`] checks up to max_time.
+    /// [`run`] refuses (as a failed trajectory) a spec that is not.
+    pub fn validate(&self) -> Result<(), BasinSpecError> {
+        let bad = |field, value, allowed: String| Err(BasinSpecError::OutOfRange { field, value, allowed });
+        if !(self.max_time > 0.0 && self.max_time.is_finite()) {
+            return bad("max_time", self.max_time, "must be positive and finite".into());
+        }
+        if !(self.dwell >= 0.0 && self.dwell <= self.max_time) {
+            return bad("dwell", self.dwell, format!("must be from 0 to max_time ({} s)", self.max_time));
+        }
+        if !(self.check_interval > 0.0 && self.max_time / self.check_interval <= MAX_CHECKS) {
+            return bad("check_interval", self.check_interval, format!("must be at least max_time / {MAX_CHECKS:.0} = {:e} s (at most {MAX_CHECKS:.0} checks per trajectory)", self.max_time / MAX_CHECKS));
+        }
+        Ok(())
+    }
 }
 
 /// How a basin trajectory ended.
@@ -132,6 +164,9 @@ where
     F: Fn(f64, &SVector<f64, 13>) -> SVector<f64, 13>,
 {
     let fail = |t: f64, y: &State| BasinOutcome { ending: Ending::Failed, time: f64::NAN, final_time: t, final_state: reduced(y), steps: 0, evaluations: 0 };
+    if spec.validate().is_err() {
+        return fail(0.0, &x0);
+    }
     let mut s = match Dopri5::new(f, 0.0, x0, spec.integrator) {
         Ok(s) => s,
         Err(_) => return fail(0.0, &x0),
@@ -161,7 +196,9 @@ where
             return BasinOutcome { ending: Ending::TimeLimit, time: f64::NAN, final_time: s.t(), final_state: r, steps: s.stats.accepted, evaluations: s.stats.evaluations };
         }
         let t_next = spec.max_time.min((k as f64 + 64.0) * spec.check_interval);
-        if s.step_projected(f, t_next, &dynamics::project_quaternion).is_err() {
+        let t_before = s.t();
+        if s.step_projected(f, t_next, &dynamics::project_quaternion).is_err() || !(s.t() > t_before) {
+            // a failed step, or one that did not advance time
             let y = *s.y();
             let mut o = fail(s.t(), &y);
             o.steps = s.stats.accepted;

@@ -181,9 +181,9 @@ pub struct BasinSummary {
     pub converged: usize,
     pub time_limit: usize,
     pub failed: usize,
-    /// Of the converged starts; NaN if none.
-    pub median_time_s: f64,
-    pub p90_time_s: f64,
+    /// Of the converged starts; `None` if none converged (JSON null).
+    pub median_time_s: Option<f64>,
+    pub p90_time_s: Option<f64>,
 }
 
 impl BasinSummary {
@@ -218,7 +218,7 @@ impl BasinTally {
     pub fn summary(&self) -> BasinSummary {
         let mut times = self.times.clone();
         times.sort_by(f64::total_cmp);
-        let q = |p: f64| times.get(((times.len() as f64 - 1.0) * p).round() as usize).copied().unwrap_or(f64::NAN);
+        let q = |p: f64| if times.is_empty() { None } else { times.get(((times.len() as f64 - 1.0) * p).round() as usize).copied() };
         BasinSummary {
             starts: times.len() + self.time_limit + self.failed,
             converged: times.len(),

@@ -91,6 +91,8 @@ pub fn classify(model: &Model, controls: Controls, target: &[f64; 6], guess: [f6
                 NewtonError::LineSearchFailed { iteration, residual_norm, .. } => (FailReason::LineSearch, iteration, residual_norm),
                 NewtonError::TrustRegionCollapsed { iteration, residual_norm, .. } => (FailReason::TrustRegion, iteration, residual_norm),
                 NewtonError::NonFinite { iteration, .. } => (FailReason::NonFinite, iteration, f64::NAN),
+                // refused before the first iteration (the map's options are checked when it is built)
+                NewtonError::InvalidOptions { .. } => (FailReason::MaxIterations, 0, f64::NAN),
             };
             RegionPoint { outcome: Outcome::Failed(reason), iterations, residual }
         }

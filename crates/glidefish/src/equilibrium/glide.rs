@@ -92,9 +92,9 @@ impl Glide {
 
     /// Local stability from the true linearisation of the full dynamics (8 states: lateral
     /// modes included).
-    pub fn stability(&self, model: &Model) -> Stability {
+    pub fn stability(&self, model: &Model) -> Result<Stability, EquilibriumError> {
         let u = Controls { m0: self.m0, r_p1: self.r_p1, tail: 0.0 };
-        stability::assess(&stability::linearise(model, &self.reduced_state(), &u))
+        stability::assess(&stability::linearise(model, &self.reduced_state(), &u)).map_err(|source| EquilibriumError::Stability { what: Motion::SteadyGlide, source })
     }
 }
 

@@ -115,4 +115,8 @@ pub enum EquilibriumError {
     AllStartsFailed { what: Motion, attempts: Vec<Attempt> },
     #[error("requested glide angle {requested_deg:.3}° is outside the admissible range: |glide angle| must lie in [{min_deg:.3}°, 90°) for this vehicle (best lift-to-drag ratio {best_lift_to_drag:.3} at α = {alpha_best_deg:.3}°)")]
     GlideAngleUnreachable { requested_deg: f64, min_deg: f64, best_lift_to_drag: f64, alpha_best_deg: f64 },
+    /// The steady motion was found, but its linearisation's eigenvalues could not be
+    /// computed (a non-finite Jacobian, or an eigenvalue iteration that hit its cap).
+    #[error("{what} stability: {source}")]
+    Stability { what: Motion, source: crate::stability::StabilityError },
 }

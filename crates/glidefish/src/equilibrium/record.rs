@@ -256,7 +256,7 @@ mod tests {
         let model = Model::new(&v);
         let opts = NewtonOptions::default();
         let s = spiral::solve(&model, Controls::new(0.03, 0.005, 45f64.to_radians()), None, &opts).unwrap();
-        let st = s.stability(&model);
+        let st = s.stability(&model).unwrap();
         let printed = s.stability_as_printed(&model).unwrap();
         let full = SpiralRecord { inverse_iterations: Some(3), ..SpiralRecord::new("m", &s, &st, Some(&printed)) };
         assert_eq!(keys_in_order(&full), labels::<SpiralRecord>());
@@ -265,7 +265,7 @@ mod tests {
         let expect: Vec<String> = labels::<SpiralRecord>().into_iter().filter(|k| k != "eigenvalues_as_printed" && k != "inverse_iterations").collect();
         assert_eq!(plain, expect);
         let g = glide::solve(&model, Controls::new(0.03, 0.005, 0.0), None, &opts).unwrap();
-        assert_eq!(keys_in_order(&GlideRecord::new("m", &g, &g.stability(&model))), labels::<GlideRecord>());
+        assert_eq!(keys_in_order(&GlideRecord::new("m", &g, &g.stability(&model).unwrap())), labels::<GlideRecord>());
     }
 
     #[test]

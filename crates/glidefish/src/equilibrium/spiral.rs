@@ -166,8 +166,8 @@ impl Spiral {
     }
 
     /// Local stability from the true linearisation of the full dynamics (8 states).
-    pub fn stability(&self, model: &Model) -> Stability {
-        stability::assess(&stability::linearise(model, &self.reduced_state(), &self.controls))
+    pub fn stability(&self, model: &Model) -> Result<Stability, EquilibriumError> {
+        stability::assess(&stability::linearise(model, &self.reduced_state(), &self.controls)).map_err(|source| EquilibriumError::Stability { what: Motion::SteadySpiral, source })
     }
 
     /// The dissertation's recipe (5.24), **not a true Jacobian of the dynamics**: the 6×6
@@ -188,7 +188,7 @@ impl Spiral {
         let hinv: SMatrix<f64, 6, 6> = h.try_inverse().ok_or_else(|| {
             EquilibriumError::InvalidRequest("d(v, ω)/dx of (5.24) is singular at this spiral".into())
         })?;
-        Ok(stability::assess(&(j * hinv)))
+        stability::assess(&(j * hinv)).map_err(|source| EquilibriumError::Stability { what: Motion::SteadySpiral, source })
     }
 }
 

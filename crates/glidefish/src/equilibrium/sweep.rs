@@ -138,6 +138,9 @@ pub enum SweepError {
     /// The grid is larger than [`MAX_POINTS`].
     #[error("the sweep has {points} points, more than the limit of {}", fmt_thousands(MAX_POINTS))]
     TooLarge { points: usize },
+    /// A control has no values: the grid would have no point.
+    #[error("no values of {}: a sweep needs at least one point", .control.name())]
+    Empty { control: Control },
 }
 
 fn fmt_thousands(n: usize) -> String {
@@ -160,6 +163,9 @@ pub struct SweepPoint<R> {
 }
 
 fn check_grid(vehicle: &Vehicle, axes: &[(Control, &[f64])]) -> Result<(), SweepError> {
+    if let Some((c, _)) = axes.iter().find(|(_, v)| v.is_empty()) {
+        return Err(SweepError::Empty { control: *c });
+    }
     for (c, values) in axes {
         for &v in *values {
             vehicle.check_control(*c, v)?;
@@ -185,7 +191,7 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
     Ok(points
         .into_par_iter()
         .zip(results.into_par_iter())
-        .map(|(controls, r)| SweepPoint { controls, outcome: r.map(|s| SpiralRecord::new(&vehicle.name, &s, &s.stability(&model), None)) })
+        .map(|(controls, r)| SweepPoint { controls, outcome: r.and_then(|s| Ok(SpiralRecord::new(&vehicle.name, &s, &s.stability(&model)?, None))) })
         .collect())
 }
 
@@ -200,7 +206,7 @@ pub fn glide_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], opts: &NewtonOpti
     Ok(points
         .into_par_iter()
         .zip(results.into_par_iter())
-        .map(|((m0, r_p1), r)| SweepPoint { controls: Controls::new(m0, r_p1, 0.0), outcome: r.map(|g| GlideRecord::new(&vehicle.name, &g, &g.stability(&model))) })
+        .map(|((m0, r_p1), r)| SweepPoint { controls: Controls::new(m0, r_p1, 0.0), outcome: r.and_then(|g| Ok(GlideRecord::new(&vehicle.name, &g, &g.stability(&model)?))) })
         .collect())
 }
 
@@ -243,6 +249,7 @@ mod tests {
         }
         let many: Vec<f64> = (0..4000).map(|i| 0.01 + 1e-6 * i as f64).collect();
         assert_eq!(glide_grid(&v, &many, &many.iter().map(|x| x * 0.1).collect::<Vec<_>>(), &opts), Err(SweepError::TooLarge { points: 16_000_000 }));
+        assert!(matches!(spiral_grid(&v, &[], &[0.005], &tail, &opts), Err(SweepError::Empty { control: Control::M0 })));
         let msg = SweepError::TooLarge { points: 16_000_000 }.to_string();
         assert_eq!(msg, "the sweep has 16000000 points, more than the limit of 10,000,000");
     }

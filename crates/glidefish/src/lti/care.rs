@@ -4,6 +4,10 @@
 //!
 //! 1. The cross term is removed, Ã = A − BR⁻¹Sᵀ, G = BR⁻¹Bᵀ, Q̃ = Q − SR⁻¹Sᵀ (R⁻¹ through
 //!    a Cholesky factor), and the Hamiltonian H = [Ã −G; −Q̃ −Ãᵀ] is formed.
+//!    If the solution's expected size is beyond 2^±20 (e.g. B = 1e-200 against R = 1e-300),
+//!    the Hamiltonian is balanced first: with σ a power of two near that size, the
+//!    equivalent equation in P̃ = P/σ (G → σG, Q̃ → Q̃/σ, the similarity diag(I, σI) of H) is
+//!    solved, and P = σP̃.
 //! 2. Its matrix sign function W = sign(H) is computed by the Newton iteration
 //!    Z ← (cZ + (cZ)⁻¹)/2 with Byers' determinant scaling c = |det Z|^(−1/2n) (scaling is
 //!    switched off once the iteration is close, so that the final steps converge quadratically).
@@ -246,16 +250,20 @@ fn solve(
         }
         None => (a.clone(), q.clone()),
     };
+    let sigma = balancing(&at, &g, &qt);
     let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
     h.view_mut((0, 0), (n, n)).copy_from(&at);
-    h.view_mut((0, n), (n, n)).copy_from(&(-&g));
-    h.view_mut((n, 0), (n, n)).copy_from(&(-symmetrise(&qt)));
+    h.view_mut((0, n), (n, n)).copy_from(&(-&g * sigma));
+    h.view_mut((n, 0), (n, n)).copy_from(&(-symmetrise(&qt) / sigma));
     h.view_mut((n, n), (n, n)).copy_from(&(-at.transpose()));
+    if let Some((i, v)) = h.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(LtiError::NonFinite { name: "the Hamiltonian matrix", row: i % (2 * n) + 1, col: i / (2 * n) + 1, value: *v });
+    }
 
     let attempt = || -> Result<CareSolution, LtiError> {
         let (wsign, sign_iterations) = sign_function(&h, params)?;
         let p0 = graph_solution(&wsign, n)?;
-        let mut p = symmetrise(&p0);
+        let mut p = symmetrise(&p0) * sigma;
         let mut ev = evaluate(a, b, q, chol, s, &p);
         let mut newton_steps = 0;
         for _ in 0..params.max_newton_steps {
@@ -303,6 +311,25 @@ fn solve(
     })
 }
 
+/// The balancing factor σ of the Hamiltonian (module text, step 1): the power of two nearest
+/// the size p = (a + √(a² + gq))/g of the solution of the scalar equation 2ap − gp² + q = 0
+/// with a = ‖Ã‖_F, g = ‖G‖_F, q = ‖Q̃‖_F (≈ √(q/g) when gq dominates, ≈ 2a/g when a does),
+/// if it lies beyond 2^±20; else 1 (a well-scaled equation is solved as it is given).
+fn balancing(a: &DMatrix<f64>, g: &DMatrix<f64>, qt: &DMatrix<f64>) -> f64 {
+    let (an, gn, qn) = (a.norm(), g.norm(), qt.norm());
+    if !(gn > 0.0 && qn > 0.0 && an.is_finite() && gn.is_finite() && qn.is_finite()) {
+        return 1.0;
+    }
+    // log2 of (a + hypot(a, √g·√q)) / g, without overflow
+    let root = an.hypot(gn.sqrt() * qn.sqrt());
+    let e = ((an + root).log2() - gn.log2()).round();
+    if e.is_finite() && e.abs() > 20.0 {
+        2f64.powi((e as i32).clamp(-1000, 1000))
+    } else {
+        1.0
+    }
+}
+
 /// Newton iteration for sign(H) with determinant scaling.
 fn sign_function(h: &DMatrix<f64>, params: &CareParams) -> Result<(DMatrix<f64>, usize), LtiError> {
     let dim = h.nrows();
@@ -329,6 +356,15 @@ fn sign_function(h: &DMatrix<f64>, params: &CareParams) -> Result<(DMatrix<f64>,
         };
         let c = if scaling { (-logdet / dim as f64).exp() } else { 1.0 };
         let znew = (&z * c + zinv * (1.0 / c)) * 0.5;
+        if !znew.iter().all(|v| v.is_finite()) {
+            return Err(LtiError::NotConverged {
+                what: "matrix sign function of the Hamiltonian",
+                iterations: k,
+                measure: "non-finite iterate",
+                residual: f64::INFINITY,
+                tolerance: params.sign_tolerance,
+            });
+        }
         change = norm1(&(&znew - &z)) / norm1(&znew);
         z = znew;
         if change <= params.sign_tolerance {
@@ -360,6 +396,9 @@ pub(crate) fn norm1(m: &DMatrix<f64>) -> f64 {
     m.column_iter().map(|c| c.iter().map(|v| v.abs()).sum::<f64>()).fold(0.0, f64::max)
 }
 
+/// Iteration cap of the SVD of [`graph_solution`].
+const GRAPH_SVD_MAX_ITERATIONS: usize = 10_000;
+
 /// Solve [W₁₂; W₂₂ + I] P = −[W₁₁ + I; W₂₁] in least squares (SVD), refusing a rank-deficient
 /// left-hand side (the stable invariant subspace is then not the graph of any P).
 fn graph_solution(w: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>, LtiError> {
@@ -373,7 +412,17 @@ fn graph_solution(w: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>, LtiError> 
         lhs[(n + i, i)] += 1.0;
         rhs[(i, i)] += 1.0;
     }
-    let svd = lhs.svd(true, true);
+    let not_converged = || LtiError::NotConverged {
+        what: "singular value decomposition of the stable subspace",
+        iterations: GRAPH_SVD_MAX_ITERATIONS,
+        measure: "iterations",
+        residual: f64::NAN,
+        tolerance: f64::EPSILON,
+    };
+    if !lhs.iter().chain(rhs.iter()).all(|v| v.is_finite()) {
+        return Err(not_converged());
+    }
+    let svd = nalgebra::linalg::SVD::try_new(lhs, true, true, f64::EPSILON, GRAPH_SVD_MAX_ITERATIONS).ok_or_else(not_converged)?;
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
     if !(smin > 1e-12 * smax) {

@@ -56,6 +56,10 @@ pub(crate) fn real_schur(m: &DMatrix<f64>) -> Result<RealSchur, LtiError> {
     let n = m.nrows();
     debug_assert_eq!(n, m.ncols());
     let max_iter = 100 * n.max(4);
+    // the QR iteration never ends on a non-finite matrix: refuse it first
+    if let Some((i, v)) = m.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(LtiError::NonFinite { name: "the matrix of the Schur decomposition", row: i % n.max(1) + 1, col: i / n.max(1) + 1, value: *v });
+    }
     let schur = Schur::try_new(m.clone(), f64::EPSILON, max_iter).ok_or(LtiError::NotConverged {
         what: "real Schur decomposition (Francis QR)",
         iterations: max_iter,

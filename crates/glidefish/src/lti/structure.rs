@@ -6,12 +6,46 @@
 //! many states (its columns grow like ‖A‖ᵏ), so for more than ~10 states, or a badly scaled A,
 //! prefer the PBH tests [`is_stabilisable`] / [`is_detectable`], which only use one
 //! `[A − λI, B]` per eigenvalue.
+//!
+//! The PBH tests are scale-aware: A is divided by its largest entry and each column of B by
+//! its own largest entry (rounded up to powers of two) before the test (neither changes the rank of `[A − λI, B]`), so a
+//! pair whose B is 1e-200 of A is judged by its structure, not by its units. Every singular
+//! value decomposition runs with an iteration cap ([`SVD_MAX_ITERATIONS`]) on finite input.
 
 use nalgebra::{Complex, DMatrix};
 
 use super::check;
 use super::lyapunov::eigenvalues;
 use super::LtiError;
+
+/// Iteration cap of the singular value decompositions of the rank tests.
+pub const SVD_MAX_ITERATIONS: usize = 10_000;
+
+/// Singular values of a finite matrix (unordered), with the iteration capped; `what` names
+/// the matrix in the error.
+fn singular_values<T: nalgebra::ComplexField<RealField = f64>>(m: DMatrix<T>, what: &'static str) -> Result<Vec<f64>, LtiError> {
+    let fail = || LtiError::NotConverged { what, iterations: SVD_MAX_ITERATIONS, measure: "iterations", residual: f64::NAN, tolerance: f64::EPSILON };
+    if !m.iter().all(|v| v.clone().is_finite()) {
+        return Err(fail());
+    }
+    let svd = nalgebra::linalg::SVD::try_new_unordered(m, false, false, f64::EPSILON, SVD_MAX_ITERATIONS).ok_or_else(fail)?;
+    let sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+    if sv.iter().all(|s| s.is_finite()) {
+        Ok(sv)
+    } else {
+        Err(fail())
+    }
+}
+
+/// The power of two at or above the largest magnitude `s` of a finite matrix's entries (1 if
+/// they are all zero): dividing by it is exact, so a well-scaled test keeps its bits.
+fn power_of_two_above(s: f64) -> f64 {
+    if s > 0.0 {
+        2f64.powi((s.log2().ceil() as i32).clamp(-1022, 1023))
+    } else {
+        1.0
+    }
+}
 
 /// The outcome of a Kalman rank test.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,14 +127,18 @@ pub fn observability_matrix(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatri
     Ok(o)
 }
 
-fn numerical_rank(m: DMatrix<f64>, states: usize) -> KalmanRank {
+fn numerical_rank(m: DMatrix<f64>, states: usize, what: &'static str) -> Result<KalmanRank, LtiError> {
     let (r, c) = m.shape();
-    let mut sv: Vec<f64> = m.singular_values().iter().copied().collect();
+    if let Some((i, v)) = m.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        // the powers of A overflowed: ‖A‖ⁿ⁻¹ is beyond f64 (prefer the PBH tests)
+        return Err(LtiError::NonFinite { name: what, row: i % r + 1, col: i / r + 1, value: *v });
+    }
+    let mut sv = singular_values(m, what)?;
     sv.sort_by(|x, y| y.total_cmp(x));
     let smax = sv.first().copied().unwrap_or(0.0);
     let tolerance = r.max(c) as f64 * f64::EPSILON * smax;
     let rank = sv.iter().filter(|&&s| s > tolerance).count();
-    KalmanRank { rank, states, singular_values: sv, tolerance }
+    Ok(KalmanRank { rank, states, singular_values: sv, tolerance })
 }
 
 /// Rank of the controllability matrix of (A, B) (see the module docs for the tolerance).
@@ -116,7 +154,7 @@ fn numerical_rank(m: DMatrix<f64>, states: usize) -> KalmanRank {
 /// assert_eq!(r.rank, 1);
 /// ```
 pub fn controllability_rank(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<KalmanRank, LtiError> {
-    Ok(numerical_rank(controllability_matrix(a, b)?, a.nrows()))
+    numerical_rank(controllability_matrix(a, b)?, a.nrows(), "the controllability matrix")
 }
 
 /// Rank of the observability matrix of (A, C).
@@ -128,7 +166,7 @@ pub fn controllability_rank(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Kalman
 /// assert_eq!(r.rank, 2);
 /// ```
 pub fn observability_rank(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<KalmanRank, LtiError> {
-    Ok(numerical_rank(observability_matrix(a, c)?, a.nrows()))
+    numerical_rank(observability_matrix(a, c)?, a.nrows(), "the observability matrix")
 }
 
 /// (A, B) controllable by the Kalman rank test.
@@ -141,9 +179,10 @@ pub fn is_observable(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<bool, LtiErro
     Ok(observability_rank(a, c)?.is_full())
 }
 
-/// Relative tolerance of the PBH tests: a mode λ is uncontrollable if
-/// σ_min([A − λI, B]) ≤ `PBH_TOLERANCE` · ‖[A, B]‖_F, and counts as not stable if
-/// Re λ ≥ −`PBH_TOLERANCE` · ‖A‖_F.
+/// Relative tolerance of the PBH tests: with Â = A / max|A|, B̂ = B with each column divided
+/// by its largest entry and μ = λ / max|A|, a mode λ is uncontrollable if
+/// σ_min([Â − μI, B̂]) ≤ `PBH_TOLERANCE` · ‖[Â, B̂]‖_F, and counts as not stable if
+/// Re μ ≥ −`PBH_TOLERANCE` · ‖Â‖_F.
 pub const PBH_TOLERANCE: f64 = 1e-8;
 
 /// Eigenvalues λ of A with Re λ ≥ −tol·‖A‖ (or all, if `all`) for which `[A − λI, B]` loses
@@ -156,10 +195,18 @@ pub fn uncontrollable_modes(a: &DMatrix<f64>, b: &DMatrix<f64>, all: bool) -> Re
 pub(crate) fn pbh_modes(a: &DMatrix<f64>, b: &DMatrix<f64>, all: bool) -> Result<Vec<Complex<f64>>, LtiError> {
     let n = a.nrows();
     let m = b.ncols();
+    // scale-aware: Â = A / max|A|, each column of B over its largest entry
+    let alpha = power_of_two_above(a.amax());
+    let a = a / alpha;
+    let mut b = b.clone();
+    for mut col in b.column_iter_mut() {
+        let s = power_of_two_above(col.amax());
+        col /= s;
+    }
     let anorm = a.norm();
     let scale = (anorm * anorm + b.norm_squared()).sqrt().max(f64::MIN_POSITIVE);
     let mut out: Vec<Complex<f64>> = Vec::new();
-    for lam in eigenvalues(a)? {
+    for lam in eigenvalues(&a)? {
         if !all && lam.re < -PBH_TOLERANCE * anorm {
             continue;
         }
@@ -173,9 +220,9 @@ pub(crate) fn pbh_modes(a: &DMatrix<f64>, b: &DMatrix<f64>, all: bool) -> Result
                 mat[(i, n + j)] = Complex::new(b[(i, j)], 0.0);
             }
         }
-        let smin = mat.singular_values().iter().copied().fold(f64::INFINITY, f64::min);
+        let smin = singular_values(mat, "the PBH matrix [A − λI, B]")?.into_iter().fold(f64::INFINITY, f64::min);
         if smin <= PBH_TOLERANCE * scale {
-            out.push(lam);
+            out.push(lam * alpha);
         }
     }
     Ok(out)

@@ -33,9 +33,18 @@ pub struct DopriOptions {
     pub h_init: Option<f64>,
     /// Largest step (s).
     pub h_max: f64,
-    /// Most accepted + rejected steps before giving up.
+    /// Most accepted + rejected steps before giving up: 1 to [`MAX_STEPS`]. The steps are
+    /// also watched in windows of max_steps / 100 (at least [`MIN_WINDOW`]): when a window
+    /// advanced time so little that at its rate the remaining steps cannot reach the end
+    /// of the step call's interval, the integration stops there ([`DopriError::StepSizeCollapse`])
+    /// instead of spending the whole budget.
     pub max_steps: u64,
 }
+
+/// The largest `max_steps`.
+pub const MAX_STEPS: u64 = 1_000_000_000;
+/// The smallest window of the step-size collapse test.
+pub const MIN_WINDOW: u64 = 1_000;
 
 impl Default for DopriOptions {
     fn default() -> Self {
@@ -62,6 +71,10 @@ pub enum DopriError {
     StepSizeUnderflow { t: f64, h: f64, rtol: f64, atol: f64, state: Vec<f64> },
     #[error("more than {max_steps} steps before t = {t} s; state: {state:?}")]
     TooManySteps { t: f64, max_steps: u64, state: Vec<f64> },
+    /// The step size collapsed: the last `window` steps advanced time by only `advanced`
+    /// seconds, so that at that rate the remaining steps of the budget cannot reach `t_end`.
+    #[error("step size collapse at t = {t} s (h = {h:e} s): the last {window} steps advanced time by {advanced:e} s, so the {remaining} steps left of {max_steps} cannot reach t = {t_end} s; state: {state:?}")]
+    StepSizeCollapse { t: f64, h: f64, window: u64, advanced: f64, remaining: u64, max_steps: u64, t_end: f64, state: Vec<f64> },
     #[error("invalid integrator options: {0}")]
     InvalidOptions(String),
 }
@@ -146,6 +159,8 @@ pub struct Dopri5<const N: usize> {
     t_old: f64,
     h_old: f64,
     rcont: [SVector<f64, N>; 5],
+    /// Steps (accepted + rejected) and time at the start of the current collapse-test window.
+    window_start: (u64, f64),
     pub stats: DopriStats,
 }
 
@@ -207,6 +222,9 @@ impl<const N: usize> Dopri5<N> {
         if !(opts.h_max > 0.0) {
             return Err(DopriError::InvalidOptions(format!("h_max must be positive (got {})", opts.h_max)));
         }
+        if !(1..=MAX_STEPS).contains(&opts.max_steps) {
+            return Err(DopriError::InvalidOptions(format!("max_steps must be from 1 to {MAX_STEPS} (got {})", opts.max_steps)));
+        }
         if !all_finite(&y0) || !t0.is_finite() {
             return Err(DopriError::NonFinite { t: t0, state: y0.iter().copied().collect() });
         }
@@ -222,6 +240,7 @@ impl<const N: usize> Dopri5<N> {
             t_old: t0,
             h_old: 0.0,
             rcont: [y0; 5],
+            window_start: (0, t0),
             stats: DopriStats { evaluations: 1, ..Default::default() },
         };
         if !all_finite(&k1) {
@@ -369,9 +388,29 @@ impl<const N: usize> Dopri5<N> {
         P: Fn(&mut SVector<f64, N>, &mut SVector<f64, N>),
     {
         let o = self.opts;
+        let window = (o.max_steps / 100).max(MIN_WINDOW);
         loop {
-            if self.stats.accepted + self.stats.rejected >= o.max_steps {
+            let used = self.stats.accepted + self.stats.rejected;
+            if used >= o.max_steps {
                 return Err(DopriError::TooManySteps { t: self.t, max_steps: o.max_steps, state: self.y.iter().copied().collect() });
+            }
+            if used >= self.window_start.0 + window {
+                // the collapse test: at this window's rate, can the budget reach t_limit?
+                let advanced = self.t - self.window_start.1;
+                let remaining = o.max_steps - used;
+                if advanced / window as f64 * (remaining as f64) < t_limit - self.t {
+                    return Err(DopriError::StepSizeCollapse {
+                        t: self.t,
+                        h: self.h,
+                        window,
+                        advanced,
+                        remaining,
+                        max_steps: o.max_steps,
+                        t_end: t_limit,
+                        state: self.y.iter().copied().collect(),
+                    });
+                }
+                self.window_start = (used, self.t);
             }
             let mut h = self.h.min(o.h_max);
             let mut last = false;
@@ -381,6 +420,10 @@ impl<const N: usize> Dopri5<N> {
             }
             if h <= 0.0 {
                 return Ok(self.t);
+            }
+            if !last && self.t + h == self.t {
+                // time would not advance
+                return Err(DopriError::StepSizeUnderflow { t: self.t, h, rtol: o.rtol, atol: o.atol, state: self.y.iter().copied().collect() });
             }
             if h < 1e-14 * self.t.abs().max(1.0) && !last {
                 return Err(DopriError::StepSizeUnderflow {

@@ -31,15 +31,48 @@ pub enum Damping {
     TrustRegion,
 }
 
-/// Settings of a Newton solve.
+/// Settings of a Newton solve. [`solve`] refuses options outside the documented bounds
+/// ([`NewtonOptions::validate`]) with [`NewtonError::InvalidOptions`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonOptions {
+    /// Most iterations: 1 to [`MAX_ITERATIONS`].
     pub max_iterations: usize,
-    /// Converged when ‖f‖∞ ≤ this (in the residual's units).
+    /// Converged when ‖f‖∞ ≤ this (in the residual's units): [`MIN_TOLERANCE`] to
+    /// [`MAX_TOLERANCE`]. A looser tolerance would call the initial guess a solution.
     pub residual_tolerance: f64,
     pub damping: Damping,
-    /// A Jacobian whose estimated condition number exceeds this is treated as singular.
+    /// A Jacobian whose estimated condition number exceeds this is treated as singular:
+    /// 1 to [`MAX_CONDITION`].
     pub max_condition: f64,
+}
+
+/// The most Newton iterations a solve may be given.
+pub const MAX_ITERATIONS: usize = 10_000;
+/// The tightest residual tolerance (below it the residual's rounding floor is never reached).
+pub const MIN_TOLERANCE: f64 = 1e-15;
+/// The loosest residual tolerance (residuals are accelerations, m/s² and rad/s²).
+pub const MAX_TOLERANCE: f64 = 1e-3;
+/// The largest `max_condition` (beyond 1/ε the Jacobian's solve carries no digits).
+pub const MAX_CONDITION: f64 = 1e16;
+/// Iteration cap of the singular value decomposition in [`condition_number`]: nalgebra's
+/// implicit QR loops for ever on matrices it cannot reduce, so every decomposition is capped.
+pub const SVD_MAX_ITERATIONS: usize = 1_000;
+
+impl NewtonOptions {
+    /// The options inside their documented bounds, or which one is not.
+    pub fn validate(&self) -> Result<(), NewtonError> {
+        let bad = |field: &'static str, value: f64, allowed: String| Err(NewtonError::InvalidOptions { field, value, allowed });
+        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
+            return bad("max_iterations", self.max_iterations as f64, format!("1 to {MAX_ITERATIONS}"));
+        }
+        if !(self.residual_tolerance >= MIN_TOLERANCE && self.residual_tolerance <= MAX_TOLERANCE) {
+            return bad("residual_tolerance", self.residual_tolerance, format!("{MIN_TOLERANCE:e} to {MAX_TOLERANCE:e}"));
+        }
+        if !(self.max_condition >= 1.0 && self.max_condition <= MAX_CONDITION) {
+            return bad("max_condition", self.max_condition, format!("1 to {MAX_CONDITION:e}"));
+        }
+        Ok(())
+    }
 }
 
 impl Default for NewtonOptions {
@@ -71,16 +104,23 @@ pub enum NewtonError {
     SingularJacobian { iteration: usize, condition: f64, x: Vec<f64> },
     #[error("line search failed at iteration {iteration}: no step along the Newton direction reduces ‖f‖ (= {residual_norm:.3e}) at x = {x:?}")]
     LineSearchFailed { iteration: usize, residual_norm: f64, x: Vec<f64> },
-    #[error("non-finite residual at iteration {iteration} at x = {x:?}")]
+    /// The residual or its Jacobian left the finite numbers (checked before any
+    /// decomposition of the Jacobian).
+    #[error("non-finite residual or Jacobian at iteration {iteration} at x = {x:?}")]
     NonFinite { iteration: usize, x: Vec<f64> },
     #[error("trust region collapsed at iteration {iteration} (radius {radius:.3e}): stuck at a local minimum of ‖f‖ = {residual_norm:.3e} at x = {x:?}")]
     TrustRegionCollapsed { iteration: usize, radius: f64, residual_norm: f64, x: Vec<f64> },
+    /// An option lies outside its documented bound ([`NewtonOptions::validate`]).
+    #[error("invalid Newton option {field} = {value:e}: allowed from {allowed}")]
+    InvalidOptions { field: &'static str, value: f64, allowed: String },
 }
 
 impl NewtonError {
-    /// The iterate where the solve stopped.
+    /// The iterate where the solve stopped (empty for [`NewtonError::InvalidOptions`]: no
+    /// iteration ran).
     pub fn last_iterate(&self) -> &[f64] {
         match self {
+            NewtonError::InvalidOptions { .. } => &[],
             NewtonError::MaxIterations { x, .. }
             | NewtonError::SingularJacobian { x, .. }
             | NewtonError::LineSearchFailed { x, .. }
@@ -153,10 +193,21 @@ pub fn lu_solve<const N: usize>(a: &SMatrix<f64, N, N>, b: &SVector<f64, N>) -> 
     Some(x)
 }
 
-/// Condition number of a square matrix from its singular values.
+/// Condition number of a square matrix from its singular values; infinite (singular) for a
+/// zero matrix, for a matrix with a non-finite entry, and when the SVD does not converge in
+/// [`SVD_MAX_ITERATIONS`]. The matrix is scaled by its largest entry first (the condition
+/// number does not change), so that entries near the overflow limit do not overflow
+/// inside the decomposition.
 pub fn condition_number<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
-    let d = nalgebra::DMatrix::from_fn(N, N, |r, c| j[(r, c)]);
-    let sv = d.svd_unordered(false, false).singular_values;
+    let scale = j.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { f64::NAN });
+    if !(scale > 0.0 && scale.is_finite()) {
+        return f64::INFINITY;
+    }
+    let d = nalgebra::DMatrix::from_fn(N, N, |r, c| j[(r, c)] / scale);
+    let Some(svd) = nalgebra::linalg::SVD::try_new_unordered(d, false, false, f64::EPSILON, SVD_MAX_ITERATIONS) else {
+        return f64::INFINITY;
+    };
+    let sv = svd.singular_values;
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for s in sv.iter() {
         lo = lo.min(*s);
@@ -178,7 +229,7 @@ fn norm2<const N: usize>(v: &SVector<f64, N>) -> f64 {
 /// ill-conditioned; the iteration limit. `Some` when the iteration ends here.
 fn stopping_tests<const N: usize>(o: &NewtonOptions, it: usize, x: &[f64; N], f: &[f64; N], j: &SMatrix<f64, N, N>, damped: usize) -> Option<Result<NewtonReport<N>, NewtonError>> {
     let fnorm = inf_norm(f);
-    if !fnorm.is_finite() {
+    if !fnorm.is_finite() || !j.iter().all(|v| v.is_finite()) {
         return Some(Err(NewtonError::NonFinite { iteration: it, x: x.to_vec() }));
     }
     if fnorm <= o.residual_tolerance {
@@ -194,8 +245,13 @@ fn stopping_tests<const N: usize>(o: &NewtonOptions, it: usize, x: &[f64; N], f:
     None
 }
 
-/// Solve f(x) = 0 from x0.
+/// Solve f(x) = 0 from x0. The options are checked first ([`NewtonOptions::validate`]), and
+/// a non-finite start is [`NewtonError::NonFinite`] at iteration 0.
 pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOptions) -> Result<NewtonReport<N>, NewtonError> {
+    o.validate()?;
+    if !x0.iter().all(|v| v.is_finite()) {
+        return Err(NewtonError::NonFinite { iteration: 0, x: x0.to_vec() });
+    }
     if o.damping == Damping::TrustRegion {
         return solve_dogleg(s, x0, o);
     }

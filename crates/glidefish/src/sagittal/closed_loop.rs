@@ -121,7 +121,7 @@ impl BlockTest {
         let a22: SMatrix<f64, 2, 2> = a.fixed_view::<2, 2>(2, 2).into_owned();
         let inv = a22.try_inverse()?;
         let schur = a11 - a12 * inv * a21;
-        Some(BlockTest { a22, schur, fast: scaled(&assess(&a22), 1.0 / t_s), slow: scaled(&assess(&schur), 1.0 / t_s) })
+        Some(BlockTest { a22, schur, fast: scaled(&assess_or_unknown(&a22), 1.0 / t_s), slow: scaled(&assess_or_unknown(&schur), 1.0 / t_s) })
     }
     /// Both blocks Hurwitz.
     pub fn hurwitz(&self) -> bool {
@@ -162,13 +162,20 @@ impl ClosedLoopAnalysis {
     }
 }
 
+/// [`assess`], or, when the eigenvalues cannot be computed (a non-finite Jacobian, or an
+/// eigenvalue iteration at its cap), the verdict "not shown stable": no eigenvalues, spectral
+/// abscissa and slowest time constant infinite (the representation of an unstable verdict).
+fn assess_or_unknown<const N: usize>(a: &nalgebra::SMatrix<f64, N, N>) -> Stability {
+    assess(a).unwrap_or(Stability { eigenvalues: Vec::new(), stable: false, spectral_abscissa: f64::INFINITY, slowest_time_constant: f64::INFINITY })
+}
+
 /// Analyse a memoryless law on `model` about its open-loop equilibrium `eq`.
 pub fn analyse<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, name: impl Into<String>) -> ClosedLoopAnalysis {
     let scaling = Scaling::new(model, eq);
     let tau = model.p.actuator_tau;
     let a4 = jacobian_without_actuator(model, law, eq);
-    let without = assess(&a4);
-    let with = if tau > 0.0 { assess(&jacobian_with_actuator(model, law, tau, eq)) } else { without.clone() };
+    let without = assess_or_unknown(&a4);
+    let with = if tau > 0.0 { assess_or_unknown(&jacobian_with_actuator(model, law, tau, eq)) } else { without.clone() };
     let an = nondim_jacobian(&scaling, law);
     ClosedLoopAnalysis {
         law: name.into(),

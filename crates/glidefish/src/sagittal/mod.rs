@@ -88,6 +88,8 @@ pub enum SagittalError {
     Stalled { t: f64, speed: f64 },
     #[error("open-loop eigenvalues: {0}")]
     Eigenvalues(#[source] crate::lti::LtiError),
+    #[error("closed-loop eigenvalues: {0}")]
+    Stability(#[from] crate::stability::StabilityError),
     #[error("zero-order-hold discretisation failed: {0}")]
     Discretisation(#[source] crate::lti::LtiError),
     #[error("{controller}: {source}")]

@@ -143,8 +143,8 @@ pub fn analyse(model: &SagittalModel, eq: &Equilibrium, k_p: f64, k_i: f64) -> R
     check_gains(k_p, k_i)?;
     let law = law_at(eq, k_p, k_i);
     let tau = model.p.actuator_tau;
-    let without = assess(&jacobian_without_actuator(model, &law, eq));
-    let with = if tau > 0.0 { assess(&jacobian_with_actuator(model, &law, tau, eq)) } else { without.clone() };
+    let without = assess(&jacobian_without_actuator(model, &law, eq))?;
+    let with = if tau > 0.0 { assess(&jacobian_with_actuator(model, &law, tau, eq))? } else { without.clone() };
     Ok(PiLoopAnalysis {
         law: format!("PI (K_p = {k_p}, K_i = {k_i} 1/s)"),
         k_p,

@@ -91,12 +91,15 @@ pub struct StopRules {
     pub surfacing: bool,
 }
 
+/// The most samples one simulation may record (duration / sample interval).
+pub const MAX_SAMPLES: u64 = 10_000_000;
+
 /// Settings of one simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
     /// Simulated time span (s).
     pub duration: f64,
-    /// Output sample interval (s).
+    /// Output sample interval (s); duration / sample_interval at most [`MAX_SAMPLES`].
     pub sample_interval: f64,
     /// Integrator tolerances and limits.
     pub integrator: DopriOptions,
@@ -154,6 +157,9 @@ pub enum SimError {
     StepSizeUnderflow { t: f64, h: f64, rtol: f64, state: Vec<f64> },
     #[error("simulation gave up at t = {t:.6} s after {max_steps} steps (raise the step limit or loosen the tolerances); state {}", describe(state))]
     TooManySteps { t: f64, max_steps: u64, state: Vec<f64> },
+    /// The step size collapsed (the integrator's window test, [`DopriError::StepSizeCollapse`]).
+    #[error("simulation stalled at t = {t:.6} s: the step size collapsed to h = {h:e} s (the last {window} steps advanced time by {advanced:e} s; the {remaining} steps left cannot reach t = {t_end} s); state {}", describe(state))]
+    StepSizeCollapse { t: f64, h: f64, window: u64, advanced: f64, remaining: u64, t_end: f64, state: Vec<f64> },
 }
 
 fn describe(s: &[f64]) -> String {
@@ -168,6 +174,7 @@ impl From<DopriError> for SimError {
             DopriError::NonFinite { t, state } => SimError::NonFinite { t, state },
             DopriError::StepSizeUnderflow { t, h, rtol, state, .. } => SimError::StepSizeUnderflow { t, h, rtol, state },
             DopriError::TooManySteps { t, max_steps, state } => SimError::TooManySteps { t, max_steps, state },
+            DopriError::StepSizeCollapse { t, h, window, advanced, remaining, t_end, state, .. } => SimError::StepSizeCollapse { t, h, window, advanced, remaining, t_end, state },
             e @ DopriError::InvalidOptions(_) => SimError::IntegratorOptions(e),
         }
     }
@@ -271,7 +278,14 @@ impl Simulator {
         breaks.sort_by(|a, b| a.partial_cmp(b).unwrap());
         breaks.dedup();
 
-        let n_samples = (cfg.duration / cfg.sample_interval).floor() as usize;
+        let samples_f = (cfg.duration / cfg.sample_interval).floor();
+        if !(samples_f <= MAX_SAMPLES as f64) {
+            return Err(SimError::InvalidConfig(format!(
+                "duration {} s at sample interval {} s gives {samples_f:.0e} samples; at most {MAX_SAMPLES} allowed",
+                cfg.duration, cfg.sample_interval
+            )));
+        }
+        let n_samples = samples_f as usize;
         let mut samples = Vec::with_capacity(n_samples + 2);
         samples.push(self.sample(sched, 0.0, &y0));
         let mut next_sample = 1usize;

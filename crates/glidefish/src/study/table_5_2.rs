@@ -116,11 +116,11 @@ pub fn compare(vehicle: &Vehicle, rows: &[SpiralRow], opts: &NewtonOptions) -> R
         let delta = r.delta_deg * DEG;
         let tab = [r.theta_deg, r.phi_deg, r.w3_rad_s, r.v_m_s, r.alpha_deg, r.beta_deg];
         let flagged = is_typo_row(m0, rp, delta);
-        let computed = match spiral::solve(&model, Controls { m0, r_p1: rp, tail: delta }, None, opts) {
-            Ok(sp) => {
+        let solved = spiral::solve(&model, Controls { m0, r_p1: rp, tail: delta }, None, opts).and_then(|sp| sp.stability(&model).map(|st| (sp, st)));
+        let computed = match solved {
+            Ok((sp, st)) => {
                 let states = [sp.theta / DEG, sp.phi / DEG, sp.w3, sp.speed, sp.alpha / DEG, sp.beta / DEG];
                 let difference = std::array::from_fn(|i| states[i] - tab[i]);
-                let st = sp.stability(&model);
                 let as_printed = sp.stability_as_printed(&model);
                 if let Err(e) = &as_printed {
                     out.failures.push(format!("{}g {}cm {}deg, recipe (5.24): {e}", m0 * 1e3, rp * 1e2, delta / DEG));
