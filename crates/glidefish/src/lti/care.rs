@@ -422,7 +422,7 @@ fn graph_solution(w: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>, LtiError> 
     if !lhs.iter().chain(rhs.iter()).all(|v| v.is_finite()) {
         return Err(not_converged());
     }
-    let svd = nalgebra::linalg::SVD::try_new(lhs, true, true, f64::EPSILON, GRAPH_SVD_MAX_ITERATIONS).ok_or_else(not_converged)?;
+    let svd = nalgebra::linalg::SVD::try_new(lhs, true, true, 5.0 * f64::EPSILON, GRAPH_SVD_MAX_ITERATIONS).ok_or_else(not_converged)?;
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
     if !(smin > 1e-12 * smax) {

@@ -28,7 +28,7 @@ fn singular_values<T: nalgebra::ComplexField<RealField = f64>>(m: DMatrix<T>, wh
     if !m.iter().all(|v| v.clone().is_finite()) {
         return Err(fail());
     }
-    let svd = nalgebra::linalg::SVD::try_new_unordered(m, false, false, f64::EPSILON, SVD_MAX_ITERATIONS).ok_or_else(fail)?;
+    let svd = nalgebra::linalg::SVD::try_new_unordered(m, false, false, 5.0 * f64::EPSILON, SVD_MAX_ITERATIONS).ok_or_else(fail)?;
     let sv: Vec<f64> = svd.singular_values.iter().copied().collect();
     if sv.iter().all(|s| s.is_finite()) {
         Ok(sv)

@@ -34,10 +34,11 @@ pub struct DopriOptions {
     /// Largest step (s).
     pub h_max: f64,
     /// Most accepted + rejected steps before giving up: 1 to [`MAX_STEPS`]. The steps are
-    /// also watched in windows of max_steps / 100 (at least [`MIN_WINDOW`]): when a window
-    /// advanced time so little that at its rate the remaining steps cannot reach the end
-    /// of the step call's interval, the integration stops there ([`DopriError::StepSizeCollapse`])
-    /// instead of spending the whole budget.
+    /// also watched in windows of max_steps / 100 (at least [`MIN_WINDOW`]): when
+    /// [`COLLAPSE_WINDOWS`] windows in a row each advanced time more slowly than the one
+    /// before, and so little that at that rate the remaining steps cannot reach the end of
+    /// the step call's interval, the integration stops there
+    /// ([`DopriError::StepSizeCollapse`]) instead of spending the whole budget.
     pub max_steps: u64,
 }
 
@@ -45,6 +46,8 @@ pub struct DopriOptions {
 pub const MAX_STEPS: u64 = 1_000_000_000;
 /// The smallest window of the step-size collapse test.
 pub const MIN_WINDOW: u64 = 1_000;
+/// Consecutive slowing windows that make a step-size collapse.
+pub const COLLAPSE_WINDOWS: u32 = 3;
 
 impl Default for DopriOptions {
     fn default() -> Self {
@@ -161,6 +164,8 @@ pub struct Dopri5<const N: usize> {
     rcont: [SVector<f64, N>; 5],
     /// Steps (accepted + rejected) and time at the start of the current collapse-test window.
     window_start: (u64, f64),
+    /// Consecutive windows that failed the collapse test, and the time the last one advanced.
+    slow_windows: (u32, f64),
     pub stats: DopriStats,
 }
 
@@ -241,6 +246,7 @@ impl<const N: usize> Dopri5<N> {
             h_old: 0.0,
             rcont: [y0; 5],
             window_start: (0, t0),
+            slow_windows: (0, f64::INFINITY),
             stats: DopriStats { evaluations: 1, ..Default::default() },
         };
         if !all_finite(&k1) {
@@ -398,7 +404,9 @@ impl<const N: usize> Dopri5<N> {
                 // the collapse test: at this window's rate, can the budget reach t_limit?
                 let advanced = self.t - self.window_start.1;
                 let remaining = o.max_steps - used;
-                if advanced / window as f64 * (remaining as f64) < t_limit - self.t {
+                let short = advanced / window as f64 * (remaining as f64) < t_limit - self.t;
+                self.slow_windows = if short && advanced <= self.slow_windows.1 { (self.slow_windows.0 + 1, advanced) } else { (0, f64::INFINITY) };
+                if self.slow_windows.0 >= COLLAPSE_WINDOWS {
                     return Err(DopriError::StepSizeCollapse {
                         t: self.t,
                         h: self.h,

@@ -195,16 +195,15 @@ pub fn lu_solve<const N: usize>(a: &SMatrix<f64, N, N>, b: &SVector<f64, N>) -> 
 
 /// Condition number of a square matrix from its singular values; infinite (singular) for a
 /// zero matrix, for a matrix with a non-finite entry, and when the SVD does not converge in
-/// [`SVD_MAX_ITERATIONS`]. The matrix is scaled by its largest entry first (the condition
-/// number does not change), so that entries near the overflow limit do not overflow
-/// inside the decomposition.
+/// [`SVD_MAX_ITERATIONS`].
 pub fn condition_number<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
     let scale = j.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { f64::NAN });
     if !(scale > 0.0 && scale.is_finite()) {
         return f64::INFINITY;
     }
-    let d = nalgebra::DMatrix::from_fn(N, N, |r, c| j[(r, c)] / scale);
-    let Some(svd) = nalgebra::linalg::SVD::try_new_unordered(d, false, false, f64::EPSILON, SVD_MAX_ITERATIONS) else {
+    // (nalgebra's SVD divides by the largest entry itself; ε·5 is its default threshold)
+    let d = nalgebra::DMatrix::from_fn(N, N, |r, c| j[(r, c)]);
+    let Some(svd) = nalgebra::linalg::SVD::try_new_unordered(d, false, false, 5.0 * f64::EPSILON, SVD_MAX_ITERATIONS) else {
         return f64::INFINITY;
     };
     let sv = svd.singular_values;
