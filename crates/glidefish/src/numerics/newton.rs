@@ -194,15 +194,20 @@ pub fn lu_solve<const N: usize>(a: &SMatrix<f64, N, N>, b: &SVector<f64, N>) -> 
 }
 
 /// Condition number of a square matrix from its singular values; infinite (singular) for a
-/// zero matrix, for a matrix with a non-finite entry, and when the SVD does not converge in
-/// [`SVD_MAX_ITERATIONS`].
+/// zero matrix, for a matrix with a non-finite entry, when the SVD does not converge in
+/// [`SVD_MAX_ITERATIONS`], and whenever the ratio is not a finite number. A matrix whose
+/// largest entry lies beyond 1e±150 is scaled by a power of two first (exact; the
+/// condition number does not change).
 pub fn condition_number<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
     let scale = j.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { f64::NAN });
     if !(scale > 0.0 && scale.is_finite()) {
         return f64::INFINITY;
     }
-    // (nalgebra's SVD divides by the largest entry itself; ε·5 is its default threshold)
-    let d = nalgebra::DMatrix::from_fn(N, N, |r, c| j[(r, c)]);
+    // far from 1, scale by a power of two (exact): nalgebra's 2×2 and 3×3 SVDs do not
+    // scale, and squares of entries near the overflow limit overflow (ε·5 is nalgebra's
+    // default threshold)
+    let s = if (1e-150..=1e150).contains(&scale) { 1.0 } else { 2f64.powi((scale.log2().round() as i32).clamp(-1022, 1023)) };
+    let d = nalgebra::DMatrix::from_fn(N, N, |r, c| j[(r, c)] / s);
     let Some(svd) = nalgebra::linalg::SVD::try_new_unordered(d, false, false, 5.0 * f64::EPSILON, SVD_MAX_ITERATIONS) else {
         return f64::INFINITY;
     };
@@ -212,10 +217,11 @@ pub fn condition_number<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
         lo = lo.min(*s);
         hi = hi.max(*s);
     }
-    if lo == 0.0 {
+    let c = hi / lo;
+    if lo == 0.0 || !c.is_finite() {
         f64::INFINITY
     } else {
-        hi / lo
+        c
     }
 }
 

@@ -189,7 +189,7 @@ mod tests {
         assert_eq!(values("0g..9999999g:1g", Dimension::MASS).unwrap().len(), 10_000_000);
         assert!(matches!(values("0g..1g:20000000", Dimension::MASS), Err(RangeError::TooManyValues { count: 20_000_000 })));
         // a step below the end points' resolution
-        assert!(matches!(values("1e12g..1.0000000000001e12g:1e-9g", Dimension::MASS), Err(RangeError::StepBelowResolution { .. })));
+        assert!(matches!(values("1e12g..1.000000000000001e12g:1e-6g", Dimension::MASS), Err(RangeError::StepBelowResolution { .. })));
         // a span that overflows
         assert!(matches!(values("-1.7e308kg..1.7e308kg:1kg", Dimension::MASS), Err(RangeError::SpanOverflow { .. })));
     }
