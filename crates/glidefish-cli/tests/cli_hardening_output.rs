@@ -266,3 +266,21 @@ fn a_sigkill_at_every_system_call_of_the_write_path_is_recovered_exactly() {
     }
     assert!(kills > 30, "only {kills} kills");
 }
+
+/// Results printed to a standard output that cannot take them (a full device) are exit 1
+/// with the reason, not a panic (exit 101) or a silent success.
+#[test]
+fn a_full_standard_output_is_exit_1_not_a_panic() {
+    let cases: [&[&str]; 4] = [
+        &["spiral", "--m0", "25g", "--rp1", "0.3cm", "--tail", "45deg"],
+        &["spiral", "--m0", "25g", "--rp1", "0.3cm", "--tail", "45deg", "--format", "json"],
+        &["sweep", "spiral", "--m0", "10g..20g:5g", "--rp1", "0.5cm", "--tail", "30deg", "--format", "csv"],
+        &["glide", "--m0", "30g", "--rp1", "0.5cm"],
+    ];
+    for args in cases {
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let o = bin().args(args).stdout(Stdio::from(full)).output().unwrap();
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", err(&o));
+        assert!(err(&o).contains("cannot write standard output"), "{args:?}: {}", err(&o));
+    }
+}

@@ -80,7 +80,8 @@ pub fn map_err(e: EquilibriumError) -> CliError {
 pub fn report_json_error(format: Format, e: CliError) -> CliError {
     if format == Format::Json {
         let kind = if e.exit_code() == 2 { "bad_input" } else { "solve_failed" };
-        print!("{}", error_json(kind, &e.to_string()));
+        // the error itself is what the exit code reports; a failure to print it too is moot
+        let _ = crate::render::output::write_stdout(error_json(kind, &e.to_string()).as_bytes());
     }
     e
 }
@@ -88,8 +89,8 @@ pub fn report_json_error(format: Format, e: CliError) -> CliError {
 /// Print a command's output, or, when it failed under `--format json`, its JSON error object
 /// (then return the error for the exit code).
 pub fn print_output(format: Format, out: CliResult<String>) -> CliResult {
-    print!("{}", out.map_err(|e| report_json_error(format, e))?);
-    Ok(())
+    let text = out.map_err(|e| report_json_error(format, e))?;
+    crate::render::output::write_stdout(text.as_bytes())
 }
 
 /// A control value must lie inside the vehicle's actuator range (`which`: m0, r_p1 or tail;

@@ -232,7 +232,7 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
     };
     match &o.out {
         Some(p) => crate::render::write_atomic(p, text.as_bytes())?,
-        None => print!("{text}"),
+        None => crate::render::output::write_stdout(text.as_bytes())?,
     }
     if let Some(p) = &o.plot {
         let x = o.x.clone().unwrap_or_else(|| axes.iter().max_by_key(|a| a.1.len()).unwrap().0.to_string());
