@@ -1,15 +1,13 @@
 //! `glidefish lti care FILE.json`: the continuous algebraic Riccati equation from a JSON file
 //! (or stdin), solved by `glidefish::lti::care` / `care_filter`, printed as JSON or a table.
 
-mod matrix_json;
-
 use std::fmt::Write;
 use std::io::Read;
 
 use clap::{Args, Subcommand, ValueEnum};
-use glidefish::lti::{self, CareSolution, LtiError};
+use glidefish::lti::problem::{CareMode, CareProblem};
+use glidefish::lti::{CareSolution, LtiError};
 use nalgebra::DMatrix;
-use serde_json::{Map, Value};
 
 use crate::error::{CliError, CliResult};
 use crate::render::json::{self, Layout};
@@ -66,30 +64,10 @@ pub fn run(c: LtiCmd) -> CliResult {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Mode {
-    Control,
-    Filter,
-}
-
-/// A parsed problem: for the filter form `b` holds C and `s` is None.
-struct Problem {
-    mode: Mode,
-    a: DMatrix<f64>,
-    b: DMatrix<f64>,
-    q: DMatrix<f64>,
-    r: DMatrix<f64>,
-    s: Option<DMatrix<f64>>,
-}
-
 fn care(a: &CareArgs) -> CliResult<String> {
     let (source, text) = read_input(&a.file)?;
-    let pb = parse_problem(&text).map_err(|m| CliError::bad(format!("{source}: {m}")))?;
-    let sol = match pb.mode {
-        Mode::Control => lti::care(&pb.a, &pb.b, &pb.q, &pb.r, pb.s.as_ref()),
-        Mode::Filter => lti::care_filter(&pb.a, &pb.b, &pb.q, &pb.r),
-    }
-    .map_err(|e| lti_error(&source, e))?;
+    let pb = CareProblem::from_json(&text).map_err(|e| CliError::bad(format!("{source}: {e}")))?;
+    let sol = pb.solve().map_err(|e| lti_error(&source, e))?;
     Ok(match a.format {
         CareFormat::Json => to_json(&pb, &sol),
         CareFormat::Table => to_table(&pb, &sol),
@@ -110,60 +88,11 @@ fn read_input(file: &str) -> CliResult<(String, String)> {
 /// Bad matrices (shape, symmetry, definiteness, non-finite) are the user's input: exit 2.
 /// No stabilising solution or a failed iteration: exit 1.
 fn lti_error(source: &str, e: LtiError) -> CliError {
-    match e {
-        LtiError::Dimension { .. }
-        | LtiError::Empty { .. }
-        | LtiError::NonFinite { .. }
-        | LtiError::NotSymmetric { .. }
-        | LtiError::NotPositiveDefinite { .. } => CliError::bad(format!("{source}: {e}")),
-        _ => CliError::failed(format!("{source}: {e}")),
+    if e.is_input_error() {
+        CliError::bad(format!("{source}: {e}"))
+    } else {
+        CliError::failed(format!("{source}: {e}"))
     }
-}
-
-fn parse_problem(text: &str) -> Result<Problem, String> {
-    let v: Value = serde_json::from_str(text).map_err(|e| format!("not valid JSON: {e}"))?;
-    let obj: Map<String, Value> = match v {
-        Value::Object(o) => o,
-        other => return Err(format!("expected a JSON object with the matrices, got {}", matrix_json::kind(&other))),
-    };
-    let mode = match obj.get("mode") {
-        None => Mode::Control,
-        Some(Value::String(s)) if s == "control" => Mode::Control,
-        Some(Value::String(s)) if s == "filter" => Mode::Filter,
-        Some(other) => return Err(format!("\"mode\" is {other}; allowed: \"control\" (default) or \"filter\"")),
-    };
-    let (needed, optional): (&[&str], &[&str]) = match mode {
-        Mode::Control => (&["A", "B", "Q", "R"], &["S"]),
-        Mode::Filter => (&["A", "C", "Q", "R"], &[]),
-    };
-    let form = match mode {
-        Mode::Control => "the control form needs \"A\", \"B\", \"Q\", \"R\" (and optionally \"S\")",
-        Mode::Filter => "the filter form (\"mode\": \"filter\") needs \"A\", \"C\", \"Q\", \"R\"",
-    };
-    for k in obj.keys() {
-        if k != "mode" && !needed.contains(&k.as_str()) && !optional.contains(&k.as_str()) {
-            let hint = match (mode, k.as_str()) {
-                (Mode::Control, "C") => "; for the filter form set \"mode\": \"filter\"",
-                (Mode::Filter, "B" | "S") => "; the filter form has no input matrix or cross term",
-                _ => "",
-            };
-            return Err(format!("unknown key \"{k}\": {form}{hint}"));
-        }
-    }
-    for k in needed {
-        if !obj.contains_key(*k) {
-            return Err(format!("\"{k}\" is missing: {form}"));
-        }
-    }
-    let get = |k: &str| matrix_json::matrix(&obj, k);
-    Ok(Problem {
-        mode,
-        a: get("A")?,
-        b: get(needed[1])?,
-        q: get("Q")?,
-        r: get("R")?,
-        s: if obj.contains_key("S") { Some(get("S")?) } else { None },
-    })
 }
 
 /// Rows of a matrix, for JSON.
@@ -189,10 +118,10 @@ struct CareJson {
     newton_steps: usize,
 }
 
-fn to_json(pb: &Problem, sol: &CareSolution) -> String {
+fn to_json(pb: &CareProblem, sol: &CareSolution) -> String {
     let (mode, k, h) = match pb.mode {
-        Mode::Control => ("control", Some(rows(&sol.gain)), None),
-        Mode::Filter => ("filter", None, Some(rows(&sol.gain))),
+        CareMode::Control => ("control", Some(rows(&sol.gain)), None),
+        CareMode::Filter => ("filter", None, Some(rows(&sol.gain))),
     };
     let out = CareJson {
         mode,
@@ -235,28 +164,28 @@ fn table_matrix(out: &mut String, m: &DMatrix<f64>) {
     }
 }
 
-fn to_table(pb: &Problem, sol: &CareSolution) -> String {
+fn to_table(pb: &CareProblem, sol: &CareSolution) -> String {
     let mut s = String::new();
     let n = pb.a.nrows();
     match pb.mode {
-        Mode::Control => {
+        CareMode::Control => {
             let cross = if pb.s.is_some() { " with cross term S" } else { "" };
             let _ = writeln!(s, "control form{cross}: A'P + PA − (PB+S)R⁻¹(B'P+S') + Q = 0   (n = {n}, m = {})", pb.b.ncols());
         }
-        Mode::Filter => {
+        CareMode::Filter => {
             let _ = writeln!(s, "filter form (6.36): AP + PA' − PC'R⁻¹CP + Q = 0   (n = {n}, p = {})", pb.b.nrows());
         }
     }
     s.push_str("\nP =\n");
     table_matrix(&mut s, &sol.p);
     match pb.mode {
-        Mode::Control => s.push_str("\nK = R⁻¹(B'P+S') =\n"),
-        Mode::Filter => s.push_str("\nH = PC'R⁻¹ =\n"),
+        CareMode::Control => s.push_str("\nK = R⁻¹(B'P+S') =\n"),
+        CareMode::Filter => s.push_str("\nH = PC'R⁻¹ =\n"),
     }
     table_matrix(&mut s, &sol.gain);
     let closed = match pb.mode {
-        Mode::Control => "A − BK",
-        Mode::Filter => "A − HC",
+        CareMode::Control => "A − BK",
+        CareMode::Filter => "A − HC",
     };
     let _ = writeln!(s, "\neigenvalues of {closed}:");
     let fixed = moderate(sol.eig_closed.iter().flat_map(|z| [&z.re, &z.im]));

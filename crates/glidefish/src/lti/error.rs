@@ -51,3 +51,19 @@ pub enum LtiError {
     #[error("the Sylvester equation AX + XB = C is (nearly) singular: A and −B have a common eigenvalue (pivot {pivot:.3e} relative to {scale:.3e})")]
     SingularSylvester { pivot: f64, scale: f64 },
 }
+
+impl LtiError {
+    /// Whether the error is about the input matrices (shape, emptiness, a non-finite entry,
+    /// symmetry, definiteness: exit code 2 in the CLI) rather than a failed computation (no
+    /// stabilising solution, no convergence, a singular Sylvester equation: exit code 1).
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            LtiError::Dimension { .. }
+                | LtiError::Empty { .. }
+                | LtiError::NonFinite { .. }
+                | LtiError::NotSymmetric { .. }
+                | LtiError::NotPositiveDefinite { .. }
+        )
+    }
+}

@@ -21,6 +21,7 @@ mod check;
 mod error;
 mod expm;
 mod lyapunov;
+pub mod problem;
 mod structure;
 #[cfg(test)]
 pub(crate) mod test_systems;
