@@ -290,6 +290,14 @@ mod tests {
         assert!(p.solve().is_ok());
     }
 
+    /// Numbers are read correctly rounded (serde_json's `float_roundtrip`): without it this
+    /// entry read as 9.525436070774528 (found by tests/properties.rs).
+    #[test]
+    fn entries_read_exactly() {
+        let p = CareProblem::from_json(r#"{"A": [[9.525436070774527, 0]], "B": 1, "Q": 1, "R": 1}"#).unwrap();
+        assert_eq!(p.a[(0, 0)], 9.525436070774527);
+    }
+
     /// Issue 16: large but finite entries reach the solver; it must return (an error or a
     /// solution), not panic in the PBH test. The fix lies in `lti/structure.rs` (the numerics
     /// branch: SVD with an iteration cap on finite input); found again by `fuzz/lti_json`.
