@@ -84,7 +84,7 @@ proptest! {
     fn rejected_quantities_are_bad_input(text in "[0-9a-z.^*/()+ -]{1,10}", as_range: bool) {
         prop_assume!(!text.contains("..") && parse_quantity(&text, Dimension::MASS).is_err());
         let arg = if as_range { format!("10g..{text}:3") } else { text.clone() };
-        let o = sweep_m0(&arg).err().expect("a rejected quantity ran");
+        let o = sweep_m0(&arg).expect_err("a rejected quantity ran");
         prop_assert_eq!(code(&o), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
         prop_assert!(String::from_utf8_lossy(&o.stderr).contains("--m0"));
     }
