@@ -21,9 +21,19 @@ pub fn run(cmd: VehicleCmd) -> CliResult {
 }
 
 /// A built-in vehicle name, else a path to a vehicle file. A missing file is bad input
-/// (exit 2) naming the path and listing the built-in names.
+/// (exit 2) naming the path and listing the built-in names. Values outside their usual band
+/// are reported on standard error as warnings; the vehicle is used.
 pub fn resolve(name_or_path: &str) -> CliResult<Vehicle> {
-    resolve_document(name_or_path).map(|(doc, _)| doc.vehicle)
+    let (doc, _) = resolve_document(name_or_path)?;
+    warn(&doc);
+    Ok(doc.vehicle)
+}
+
+/// Print the file's warnings on standard error.
+fn warn(doc: &VehicleDocument) {
+    for w in &doc.warnings {
+        eprintln!("warning: {w}");
+    }
 }
 
 /// Like [`resolve`], keeping the file header and the origin used in messages.
@@ -76,13 +86,19 @@ fn list() -> CliResult<String> {
     Ok(out)
 }
 
+/// `ok: FILE (NAME)`, then one line per value outside its usual band (still exit 0).
 fn check(file: &str) -> CliResult<String> {
-    let vehicle = resolve(file)?;
-    Ok(format!("ok: {file} ({})\n", vehicle.name))
+    let (doc, _) = resolve_document(file)?;
+    let mut out = format!("ok: {file} ({})\n", doc.vehicle.name);
+    for w in &doc.warnings {
+        out.push_str(&format!("warning: {w}\n"));
+    }
+    Ok(out)
 }
 
 fn show(name_or_path: &str) -> CliResult<String> {
     let (doc, origin) = resolve_document(name_or_path)?;
+    warn(&doc);
     let v = &doc.vehicle;
     let mut out = String::new();
     out.push_str(&format!("vehicle:     {}\n", v.name));

@@ -8,9 +8,11 @@
 
 pub mod builtin;
 pub mod file;
+pub mod validate;
 pub mod writer;
 
-pub use file::{parse_vehicle, FieldInfo, Provenance, VehicleError};
+pub use file::{parse_vehicle, FieldInfo, Provenance, VehicleError, VehicleWarning};
+pub use validate::{Unusual, ValidationError};
 
 /// Mass and inertia properties (Chapter 3, Fig. 3.1), all SI.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,6 +4,7 @@ use std::fmt;
 
 use super::schema::{table_list, Provenance};
 use crate::units::{Dimension, UnitError};
+use crate::vehicle::validate::Problem;
 
 /// Where in which file something went wrong: displayed as `origin:line` (or `origin`).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -107,6 +108,16 @@ pub enum VehicleError {
         other: &'static str,
         allowed: String,
     },
+    /// A readable value outside its physical bound (a negative drag coefficient, an inertia
+    /// of 1e-320 kg·m²), or a vehicle that fails [`Vehicle::validate`](crate::Vehicle::validate)
+    /// at this field (an ill-conditioned mass matrix, a derived K = ½ρS·C that overflows).
+    #[error("{at}: {path} = \"{written}\": {problem}")]
+    Implausible {
+        at: Location,
+        path: String,
+        written: String,
+        problem: Problem,
+    },
     /// Values that are fine one by one but not together (min > max, a rate limit on an
     /// ideal actuator).
     #[error("{at}: {path}: {message}")]
@@ -132,6 +143,7 @@ impl VehicleError {
             | VehicleError::OutOfRange { at, .. }
             | VehicleError::UnknownProvenance { at, .. }
             | VehicleError::OtherForm { at, .. }
+            | VehicleError::Implausible { at, .. }
             | VehicleError::Inconsistent { at, .. } => at,
         }
     }
@@ -153,8 +165,28 @@ impl VehicleError {
             | VehicleError::OutOfRange { path, .. }
             | VehicleError::UnknownProvenance { path, .. }
             | VehicleError::OtherForm { path, .. }
+            | VehicleError::Implausible { path, .. }
             | VehicleError::Inconsistent { path, .. } => Some(path),
         }
+    }
+}
+
+/// A value inside its hard bound but outside the usual band: the file is accepted, and the
+/// value is worth a second look (often a unit off by a factor of 1000).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleWarning {
+    pub at: Location,
+    /// Dotted field path.
+    pub path: String,
+    /// The value as written ("" if the field is not in the file).
+    pub written: String,
+    /// What is usual, in words with numbers.
+    pub usual: String,
+}
+
+impl fmt::Display for VehicleWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {} = \"{}\" is unusual (allowed, but check it): {}", self.at, self.path, self.written, self.usual)
     }
 }
 

@@ -45,6 +45,6 @@ mod error;
 mod parse;
 mod schema;
 
-pub use error::{Location, VehicleError};
+pub use error::{Location, VehicleError, VehicleWarning};
 pub use parse::{field_value_span, parse_vehicle, parse_vehicle_document};
 pub use schema::{FieldInfo, HydroForm, Provenance, VehicleDocument};

@@ -6,10 +6,13 @@ use std::ops::Range;
 use toml::de::{DeString, DeTable, DeValue};
 use toml::Spanned;
 
-use super::error::{article, Location, VehicleError};
+use std::cell::RefCell;
+
+use super::error::{article, Location, VehicleError, VehicleWarning};
 use super::schema::*;
 use crate::vehicle::{Actuator, Actuators, Environment, Hydrodynamics, MassProperties, Vehicle};
 use crate::units::{self, Dimension, UnitError};
+use crate::vehicle::validate::{self, Bound, Problem, ValidationError};
 
 /// Parse a vehicle file. `origin` (a path, or `builtin:NAME`) is used in messages.
 pub fn parse_vehicle(source: &str, origin: &str) -> Result<Vehicle, VehicleError> {
@@ -18,7 +21,7 @@ pub fn parse_vehicle(source: &str, origin: &str) -> Result<Vehicle, VehicleError
 
 /// Parse a vehicle file, keeping the header fields that [`Vehicle`] does not hold.
 pub fn parse_vehicle_document(source: &str, origin: &str) -> Result<VehicleDocument, VehicleError> {
-    Parser { source, origin }.document()
+    Parser { source, origin, warnings: RefCell::default() }.document()
 }
 
 /// The byte range, in `source`, of the value of the field at the dotted `path`
@@ -94,6 +97,8 @@ type Entry<'a, 'i> = (&'a Spanned<DeString<'i>>, &'a Spanned<DeValue<'i>>);
 struct Parser<'s> {
     source: &'s str,
     origin: &'s str,
+    /// Values outside their usual band, in the order read.
+    warnings: RefCell<Vec<VehicleWarning>>,
 }
 
 /// A quantity read from the file, with where its key starts (for file order).
@@ -159,6 +164,7 @@ impl<'s> Parser<'s> {
         let parser = Parser {
             source: text,
             origin: self.origin,
+            warnings: RefCell::default(),
         };
         if text.trim().is_empty() {
             return Err(VehicleError::Empty { at: self.nowhere() });
@@ -384,13 +390,63 @@ impl<'s> Parser<'s> {
             environment,
             hydro,
             actuators: Actuators { m0, r_p1, tail },
-            fields: fields.into_iter().map(|(_, f)| f).collect(),
+            fields: fields.iter().map(|(_, f)| f.clone()).collect(),
         };
+        let mut warnings = self.warnings.take();
+        match vehicle.validate() {
+            Err(e) => return Err(self.invalid(e, hydro_form, &fields)),
+            // the hydrodynamic coefficients were checked in the file's own form, above
+            Ok(unusual) => warnings.extend(
+                unusual
+                    .into_iter()
+                    .filter(|u| !u.path.starts_with("hydrodynamics."))
+                    .map(|u| {
+                        let (at, written) = self.where_is(u.path, &fields);
+                        VehicleWarning { at, path: u.path.to_string(), written, usual: u.usual }
+                    }),
+            ),
+        }
+        warnings.sort_by_key(|w| w.at.line);
         Ok(VehicleDocument {
             vehicle,
             reference,
             hydro_form,
+            warnings,
         })
+    }
+
+    /// The location and written text of the field at `path` (the table's location if the
+    /// field is absent from the file, e.g. an actuator's optional `time_constant`).
+    fn where_is(&self, path: &str, fields: &[(usize, FieldInfo)]) -> (Location, String) {
+        match fields.iter().find(|(_, f)| f.path == path) {
+            Some((start, f)) => (self.at(*start..*start), f.written.clone()),
+            None => {
+                let table = path.rsplit_once('.').map_or(path, |(t, _)| t);
+                match fields.iter().find(|(_, f)| f.path.starts_with(&format!("{table}."))) {
+                    Some((start, _)) => (self.at(*start..*start), String::new()),
+                    None => (self.nowhere(), String::new()),
+                }
+            }
+        }
+    }
+
+    /// A [`Vehicle::validate`] failure, located at the file field it is about. In the
+    /// dimensionless form, a coefficient K = ½ρS·C is reported at its C.
+    fn invalid(&self, e: ValidationError, form: HydroForm, fields: &[(usize, FieldInfo)]) -> VehicleError {
+        let (path, problem) = match (form, e.path.strip_prefix("hydrodynamics.")) {
+            (HydroForm::Dimensionless, Some(key)) => {
+                let i = HYDRO_DIMENSIONAL.iter().position(|s| s.key == key).unwrap_or(0);
+                let c = HYDRO_DIMENSIONLESS[i + 1].key;
+                let derived = HYDRO_DERIVED[i];
+                (
+                    format!("hydrodynamics.{c}"),
+                    Problem::Derived { derived, value: e.value, unit: e.unit, problem: Box::new(e.problem) },
+                )
+            }
+            _ => (e.path.to_string(), e.problem),
+        };
+        let (at, written) = self.where_is(&path, fields);
+        VehicleError::Implausible { at, path, written, problem }
     }
 
     /// An optional string field of `[vehicle]`.
@@ -497,6 +553,25 @@ impl<'s> Parser<'s> {
                 written,
                 allowed,
             });
+        }
+        if let Some(b) = spec.bound {
+            let b = Bound { unit: spec.dim.si_unit(), ..b };
+            if !b.contains(si) {
+                return Err(VehicleError::Implausible {
+                    at: self.at(value_span),
+                    path,
+                    written,
+                    problem: Problem::OutOfBounds { bound: b, subnormal: si.is_subnormal() },
+                });
+            }
+            if !b.usual(si) {
+                self.warnings.borrow_mut().push(VehicleWarning {
+                    at: self.at(value_span.clone()),
+                    path: path.clone(),
+                    written: written.clone(),
+                    usual: validate::usual_text(&b),
+                });
+            }
         }
         Ok(Some(Read {
             si,

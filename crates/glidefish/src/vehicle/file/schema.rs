@@ -4,8 +4,10 @@
 
 use std::fmt;
 
-use crate::vehicle::Vehicle;
+use super::error::VehicleWarning;
 use crate::units::Dimension;
+use crate::vehicle::validate::{self, Bound};
+use crate::vehicle::Vehicle;
 
 /// Where a parameter value comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -94,7 +96,8 @@ impl HydroForm {
     }
 }
 
-/// Everything a vehicle file says: the [`Vehicle`] plus the bibliographic header.
+/// Everything a vehicle file says: the [`Vehicle`] plus the bibliographic header and the
+/// values outside their usual band.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleDocument {
     pub vehicle: Vehicle,
@@ -102,6 +105,9 @@ pub struct VehicleDocument {
     pub reference: String,
     /// The form `[hydrodynamics]` was written in.
     pub hydro_form: HydroForm,
+    /// Values inside their hard bound but outside the usual band (allowed; worth a warning),
+    /// in file order.
+    pub warnings: Vec<VehicleWarning>,
 }
 
 // ---------------------------------------------------------------------------------------
@@ -141,6 +147,10 @@ pub(super) struct Spec {
     pub(super) dim: Dimension,
     pub(super) rule: Rule,
     pub(super) description: &'static str,
+    /// The hard bound and usual band checked at this field (SI), if any. The hydrodynamic
+    /// coefficients are bounded here, in the form the file uses; everything else is bounded
+    /// by [`Vehicle::validate`] on the parsed vehicle (`vehicle::validate`).
+    pub(super) bound: Option<Bound>,
 }
 
 pub(super) const fn spec(key: &'static str, dim: Dimension, rule: Rule, description: &'static str) -> Spec {
@@ -149,7 +159,44 @@ pub(super) const fn spec(key: &'static str, dim: Dimension, rule: Rule, descript
         dim,
         rule,
         description,
+        bound: None,
     }
+}
+
+/// `s` with a bound (the parser gives it the SI unit of `s` for messages).
+const fn bounded(s: Spec, b: Bound) -> Spec {
+    Spec { bound: Some(b), ..s }
+}
+
+// The bounds of the dimensionless form (force = ½ρV²S·C, eqs 3.9–3.14). The hard bounds
+// are chosen so that K = ½ρS·C stays within the dimensional bound |K| ≤ 1e9 of
+// `vehicle::validate::K` for every ρ and S inside their bounds: ½ · 2e4 kg/m³ · 100 m² ·
+// 1e3 = 1e9. The usual bands hold every coefficient printed in the dissertation with a
+// margin of ten or more.
+
+/// S: 1 mm² to 100 m² (a wing area; usual 1 cm² to 10 m²).
+const AREA: Bound = bound(1e-6, 100.0, [1e-4, 10.0], "characteristic area from 1 mm² to 100 m²");
+/// C_D0: drag is never negative (a negative drag accelerates the vehicle without bound, and
+/// makes the integrator crawl); at most 1e3 (a bluff body referred to a small wing area is
+/// 10 at most). Usual 1e-3 to 10.
+const CD0: Bound = bound(0.0, 1e3, [1e-3, 10.0], "drag is never negative (a negative drag accelerates the vehicle without bound)");
+/// C_D^α, C_D^δ: drag grows with α² and δ², never falls: 0 to 1e3 per rad²; usual at most
+/// 200 (the dissertation: 17.6).
+const CD_GROWTH: Bound = bound(0.0, 1e3, [0.0, 200.0], "drag grows with the angle squared, it never falls");
+/// Force slopes C_S^β, C_S^δ, C_L^α: |C| ≤ 1e3 per rad (thin-airfoil theory gives 2π per rad
+/// of wing area; a small S raises it); usual |C| ≤ 100 (the dissertation: 19.6).
+const FORCE_SLOPE: Bound = bound(-1e3, 1e3, [-100.0, 100.0], "thin-airfoil lift is 2π per rad of wing area; a small reference area S raises the coefficient, but not a thousandfold");
+/// C_L0: |C| ≤ 1e3; usual |C| ≤ 10 (the dissertation: 0.075).
+const LIFT0: Bound = bound(-1e3, 1e3, [-10.0, 10.0], "a lift coefficient beyond 1e3 at zero angle is no wing");
+/// Moment coefficients C_M0, C_MP^α, C_MR^β, C_MY^β, C_MY^δ carry the moment arm (m):
+/// |C| ≤ 1e3 m; usual |C| ≤ 50 m (the dissertation: 5 m/rad).
+const MOMENT: Bound = bound(-1e3, 1e3, [-50.0, 50.0], "a force coefficient times a moment arm inside the hull");
+/// Rotational damping K_q (m·s/rad): |C| ≤ 1e3; usual −50 to 0 (damping opposes rotation;
+/// a positive value feeds it; the dissertation: −0.8 to −0.1).
+const DAMPING: Bound = bound(-1e3, 1e3, [-50.0, 0.0], "a force coefficient times a moment arm and a time");
+
+const fn bound(min: f64, max: f64, usual: [f64; 2], why: &'static str) -> Bound {
+    Bound { min, max, usual_min: usual[0], usual_max: usual[1], unit: "", why }
 }
 
 use Dimension as D;
@@ -178,41 +225,60 @@ pub(super) const MASS: [Spec; 12] = [
 
 #[rustfmt::skip]
 pub(super) const HYDRO_DIMENSIONLESS: [Spec; 16] = [
-    spec("S", D::AREA, Rule::Positive, "characteristic area S"),
-    spec("CD0", D::DIMENSIONLESS, Rule::Any, "drag at zero angle C_D0 (3.9)"),
-    spec("CD_alpha", D::PER_RAD2, Rule::Any, "drag growth with α², C_D^α (3.9)"),
-    spec("CD_delta", D::PER_RAD2, Rule::Any, "drag growth with δ², C_D^δ (3.9)"),
-    spec("CS_beta", D::PER_RAD, Rule::Any, "side force per sideslip, C_S^β (3.10)"),
-    spec("CS_delta", D::PER_RAD, Rule::Any, "side force per tail angle, C_S^δ (3.10)"),
-    spec("CL0", D::DIMENSIONLESS, Rule::Any, "lift at zero angle C_L0 (3.11)"),
-    spec("CL_alpha", D::PER_RAD, Rule::Any, "lift slope C_L^α (3.11)"),
-    spec("CM0", D::LENGTH, Rule::Any, "pitch moment at zero angle C_M0 (3.13)"),
-    spec("CMP_alpha", D::LENGTH_PER_RAD, Rule::Any, "pitch moment slope C_MP^α (3.13)"),
-    spec("CMR_beta", D::LENGTH_PER_RAD, Rule::Any, "roll moment per sideslip C_MR^β (3.12)"),
-    spec("CMY_beta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per sideslip C_MY^β (3.14)"),
-    spec("CMY_delta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per tail angle C_MY^δ (3.14)"),
-    spec("Kq1", D::LENGTH_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"),
-    spec("Kq2", D::LENGTH_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"),
-    spec("Kq3", D::LENGTH_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"),
+    bounded(spec("S", D::AREA, Rule::Positive, "characteristic area S"), AREA),
+    bounded(spec("CD0", D::DIMENSIONLESS, Rule::Any, "drag at zero angle C_D0 (3.9)"), CD0),
+    bounded(spec("CD_alpha", D::PER_RAD2, Rule::Any, "drag growth with α², C_D^α (3.9)"), CD_GROWTH),
+    bounded(spec("CD_delta", D::PER_RAD2, Rule::Any, "drag growth with δ², C_D^δ (3.9)"), CD_GROWTH),
+    bounded(spec("CS_beta", D::PER_RAD, Rule::Any, "side force per sideslip, C_S^β (3.10)"), FORCE_SLOPE),
+    bounded(spec("CS_delta", D::PER_RAD, Rule::Any, "side force per tail angle, C_S^δ (3.10)"), FORCE_SLOPE),
+    bounded(spec("CL0", D::DIMENSIONLESS, Rule::Any, "lift at zero angle C_L0 (3.11)"), LIFT0),
+    bounded(spec("CL_alpha", D::PER_RAD, Rule::Any, "lift slope C_L^α (3.11)"), FORCE_SLOPE),
+    bounded(spec("CM0", D::LENGTH, Rule::Any, "pitch moment at zero angle C_M0 (3.13)"), MOMENT),
+    bounded(spec("CMP_alpha", D::LENGTH_PER_RAD, Rule::Any, "pitch moment slope C_MP^α (3.13)"), MOMENT),
+    bounded(spec("CMR_beta", D::LENGTH_PER_RAD, Rule::Any, "roll moment per sideslip C_MR^β (3.12)"), MOMENT),
+    bounded(spec("CMY_beta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per sideslip C_MY^β (3.14)"), MOMENT),
+    bounded(spec("CMY_delta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per tail angle C_MY^δ (3.14)"), MOMENT),
+    bounded(spec("Kq1", D::LENGTH_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"), DAMPING),
+    bounded(spec("Kq2", D::LENGTH_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"), DAMPING),
+    bounded(spec("Kq3", D::LENGTH_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"), DAMPING),
 ];
 
 #[rustfmt::skip]
 pub(super) const HYDRO_DIMENSIONAL: [Spec; 15] = [
-    spec("KD0", D::MASS_PER_LENGTH, Rule::Any, "drag at zero angle K_D0 (3.9)"),
-    spec("KD_alpha", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with α², K_Dα (3.9)"),
-    spec("KD_delta", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with δ², K_Dδ (3.9)"),
-    spec("KS_beta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per sideslip K_Sβ (3.10)"),
-    spec("KS_delta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per tail angle K_Sδ (3.10)"),
-    spec("KL0", D::MASS_PER_LENGTH, Rule::Any, "lift at zero angle K_L0 (3.11)"),
-    spec("KL_alpha", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "lift slope K_Lα (3.11)"),
-    spec("KM0", D::MASS_MOMENT, Rule::Any, "pitch moment at zero angle K_M0 (3.13)"),
-    spec("KMP_alpha", D::MASS_PER_RAD, Rule::Any, "pitch moment slope K_MPα (3.13)"),
-    spec("KMR_beta", D::MASS_PER_RAD, Rule::Any, "roll moment per sideslip K_MRβ (3.12)"),
-    spec("KMY_beta", D::MASS_PER_RAD, Rule::Any, "yaw moment per sideslip K_MYβ (3.14)"),
-    spec("KMY_delta", D::MASS_PER_RAD, Rule::Any, "yaw moment per tail angle K_MYδ (3.14)"),
-    spec("Kq1", D::MASS_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"),
-    spec("Kq2", D::MASS_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"),
-    spec("Kq3", D::MASS_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"),
+    bounded(spec("KD0", D::MASS_PER_LENGTH, Rule::Any, "drag at zero angle K_D0 (3.9)"), validate::K_D0),
+    bounded(spec("KD_alpha", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with α², K_Dα (3.9)"), validate::K_DRAG),
+    bounded(spec("KD_delta", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with δ², K_Dδ (3.9)"), validate::K_DRAG),
+    bounded(spec("KS_beta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per sideslip K_Sβ (3.10)"), validate::K),
+    bounded(spec("KS_delta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per tail angle K_Sδ (3.10)"), validate::K),
+    bounded(spec("KL0", D::MASS_PER_LENGTH, Rule::Any, "lift at zero angle K_L0 (3.11)"), validate::K),
+    bounded(spec("KL_alpha", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "lift slope K_Lα (3.11)"), validate::K),
+    bounded(spec("KM0", D::MASS_MOMENT, Rule::Any, "pitch moment at zero angle K_M0 (3.13)"), validate::K),
+    bounded(spec("KMP_alpha", D::MASS_PER_RAD, Rule::Any, "pitch moment slope K_MPα (3.13)"), validate::K),
+    bounded(spec("KMR_beta", D::MASS_PER_RAD, Rule::Any, "roll moment per sideslip K_MRβ (3.12)"), validate::K),
+    bounded(spec("KMY_beta", D::MASS_PER_RAD, Rule::Any, "yaw moment per sideslip K_MYβ (3.14)"), validate::K),
+    bounded(spec("KMY_delta", D::MASS_PER_RAD, Rule::Any, "yaw moment per tail angle K_MYδ (3.14)"), validate::K),
+    bounded(spec("Kq1", D::MASS_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"), validate::K_Q),
+    bounded(spec("Kq2", D::MASS_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"), validate::K_Q),
+    bounded(spec("Kq3", D::MASS_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"), validate::K_Q),
+];
+
+/// How each K of [`HYDRO_DIMENSIONAL`] is derived from the dimensionless form (same order).
+pub(super) const HYDRO_DERIVED: [&str; 15] = [
+    "K_D0 = ½ρS·CD0",
+    "K_Dα = ½ρS·CD_alpha",
+    "K_Dδ = ½ρS·CD_delta",
+    "K_Sβ = ½ρS·CS_beta",
+    "K_Sδ = ½ρS·CS_delta",
+    "K_L0 = ½ρS·CL0",
+    "K_Lα = ½ρS·CL_alpha",
+    "K_M0 = ½ρS·CM0",
+    "K_MPα = ½ρS·CMP_alpha",
+    "K_MRβ = ½ρS·CMR_beta",
+    "K_MYβ = ½ρS·CMY_beta",
+    "K_MYδ = ½ρS·CMY_delta",
+    "K_q1 = ½ρS·Kq1",
+    "K_q2 = ½ρS·Kq2",
+    "K_q3 = ½ρS·Kq3",
 ];
 
 pub(super) struct ActuatorSpec {
