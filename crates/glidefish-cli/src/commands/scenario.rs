@@ -11,7 +11,7 @@ use crate::error::{CliError, CliResult};
 /// Read and check a scenario file.
 pub fn load(path: &Path) -> CliResult<Scenario> {
     let text = std::fs::read_to_string(path).map_err(|e| CliError::bad(format!("scenario {}: cannot read: {e}", path.display())))?;
-    let mut sc = scenario::parse(&text).map_err(|e| CliError::bad(format!("scenario {}: {e}", path.display())))?;
+    let mut sc = scenario::parse_str(&text, &path.display().to_string()).map_err(|e| CliError::bad(e.to_string()))?;
     // a vehicle file named relative to the scenario file
     sc.vehicle = sc.vehicle.map(|v| {
         let candidate = path.parent().unwrap_or(Path::new(".")).join(&v);

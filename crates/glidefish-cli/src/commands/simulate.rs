@@ -4,9 +4,10 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use glidefish::dynamics::derived;
-use glidefish::sim::scenario::{default_controls, Scenario};
+use glidefish::sim::scenario::{default_controls, At, Scenario, MAX_ATOL, MAX_DURATION, MAX_RTOL, MAX_SAMPLES, MIN_ATOL, MIN_RTOL};
 use glidefish::sim::{rate_about_vertical, ControlSchedule, InitialState, SimConfig, Simulator, StopReason, Trajectory};
 use glidefish::units::Dimension;
+use glidefish::vehicle::Control;
 
 use super::args::{positive_number, quantity};
 use super::scenario;
@@ -85,6 +86,8 @@ struct Run {
     config: SimConfig,
     out: Option<PathBuf>,
     plot: Option<PathBuf>,
+    /// Where the scenario file names `out` (`None`: from a flag, or no file).
+    out_at: Option<At>,
 }
 
 fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
@@ -92,9 +95,15 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
         Some(p) => scenario::load(p)?,
         None => Scenario::default(),
     };
-    let vehicle = resolve(a.vehicle.as_deref().or(sc.vehicle.as_deref()).unwrap_or("miniature-glider"))?;
+    let vehicle = match (&a.vehicle, &sc.vehicle) {
+        (Some(v), _) => resolve(v)?,
+        // a vehicle the scenario names: its errors say where the scenario names it
+        (None, Some(v)) => resolve(v).map_err(|e| CliError::bad(format!("{}: vehicle = \"{v}\": {e}", sc.at("vehicle"))))?,
+        (None, None) => resolve("miniature-glider")?,
+    };
 
     let mut schedule = sc.controls.clone().unwrap_or_else(default_controls);
+    let flags = [(Control::M0, &a.m0), (Control::RP1, &a.rp1), (Control::Tail, &a.tail)];
     if let Some(s) = &a.m0 {
         schedule.m0 = glidefish::sim::Schedule::constant(quantity("--m0", s, Dimension::MASS)?);
     }
@@ -103,6 +112,12 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
     }
     if let Some(s) = &a.tail {
         schedule.tail = glidefish::sim::Schedule::constant(quantity("--tail", s, Dimension::ANGLE)?);
+    }
+    for (c, flag) in flags {
+        if flag.is_none() {
+            // a schedule of the file: the error names its line and point
+            sc.check_control(&vehicle, c).map_err(|e| CliError::bad(e.to_string()))?;
+        }
     }
     check_ranges(&vehicle, &schedule)?;
 
@@ -133,23 +148,40 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
         config.sample_interval = quantity("--sample", s, Dimension::TIME)?;
     }
     if let Some(s) = &a.rtol {
-        config.integrator.rtol = positive_number("--rtol", s)?;
+        config.integrator.rtol = bounded_number("--rtol", s, MIN_RTOL, MAX_RTOL)?;
     }
     if let Some(s) = &a.atol {
-        config.integrator.atol = positive_number("--atol", s)?;
+        config.integrator.atol = bounded_number("--atol", s, MIN_ATOL, MAX_ATOL)?;
     }
     if let Some(s) = &a.depth_limit {
-        config.stop.depth_limit = Some(quantity("--depth-limit", s, Dimension::LENGTH)?);
+        let zl = quantity("--depth-limit", s, Dimension::LENGTH)?;
+        let z0 = init.position[2];
+        if !(zl > z0) {
+            return Err(CliError::bad(format!(
+                "--depth-limit {s}: must be deeper than the starting depth {} m (depth is positive down; the rule stops the run when the vehicle descends through it)",
+                glidefish::units::format_number(z0)
+            )));
+        }
+        config.stop.depth_limit = Some(zl);
     }
     config.stop.surfacing |= a.stop_at_surface;
-    if !(config.duration > 0.0 && config.duration.is_finite()) {
-        return Err(CliError::bad(format!("duration: must be positive (got {} s)", config.duration)));
+    if !(config.duration > 0.0 && config.duration <= MAX_DURATION) {
+        return Err(CliError::bad(format!("duration: must be greater than 0 s and at most {MAX_DURATION:e} s (got {} s)", config.duration)));
     }
-    if !(config.sample_interval > 0.0) || config.duration / config.sample_interval > 1e8 {
+    if !(config.sample_interval > 0.0) || config.duration / config.sample_interval > MAX_SAMPLES {
         return Err(CliError::bad(format!(
-            "sample interval: {} s gives too many samples for {} s (at most 1e8)",
+            "sample interval: {} s gives too many samples for {} s (at most {MAX_SAMPLES:e})",
             config.sample_interval, config.duration
         )));
+    }
+    let out_at = a.out.is_none().then(|| sc.at("output.csv"));
+    // the scenario's plot name was checked with its line by the parser; a flag's here,
+    // before any work is done
+    if let Some(p) = &a.plot {
+        let ok = p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("svg") || e.eq_ignore_ascii_case("png"));
+        if !ok {
+            return Err(CliError::bad(format!("--plot {}: unknown figure extension; accepted: .svg, .png", p.display())));
+        }
     }
     Ok(Run {
         vehicle,
@@ -158,12 +190,21 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
         config,
         out: a.out.clone().or(sc.out),
         plot: a.plot.clone().or(sc.plot),
+        out_at,
     })
+}
+
+/// A number from the command line within `[min, max]`.
+fn bounded_number(flag: &str, s: &str, min: f64, max: f64) -> CliResult<f64> {
+    let x = positive_number(flag, s)?;
+    if !(x >= min && x <= max) {
+        return Err(CliError::bad(format!("{flag} {s}: must lie in [{min:e}, {max}]")));
+    }
+    Ok(x)
 }
 
 /// Commands outside an actuator's range are bad input, not silently clamped.
 fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
-    use glidefish::vehicle::Control;
     for (c, sched) in [(Control::M0, &s.m0), (Control::RP1, &s.r_p1), (Control::Tail, &s.tail)] {
         for &(t, u) in sched.knots() {
             v.check_control(c, u).map_err(|e| CliError::bad(format!("{e}, commanded at t = {t} s")))?;
@@ -175,7 +216,10 @@ fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
 pub fn run(a: SimulateArgs) -> CliResult {
     let run = resolve_run(&a)?;
     if let Some(p) = run.out.as_deref().filter(|p| p.as_os_str() != "-") {
-        render::check_output_path(p)?;
+        render::check_output_path(p).map_err(|e| match &run.out_at {
+            Some(at) => CliError::bad(format!("{at}: output.csv: {e}")),
+            None => e,
+        })?;
     }
     let sim = Simulator::new(&run.vehicle);
     let traj = sim

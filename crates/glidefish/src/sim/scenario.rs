@@ -34,17 +34,43 @@
 //! plot = "run.svg"
 //! ```
 //!
-//! [`parse`] reads the text; it touches no file. Errors name the line and the field.
+//! [`parse_str`] reads the text (with the origin used in messages, a path); it touches no
+//! file. Every error names the origin, the line and the field, the value and what is allowed.
 
-use std::path::PathBuf;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use super::schedule::{Schedule, ScheduleError};
 use super::{rate_about_vertical, ControlSchedule, InitialState, SimConfig};
 use crate::dynamics::Controls;
-use crate::units::{parse_quantity, Dimension, UnitError};
+use crate::units::{format_number, parse_quantity, Dimension, UnitError};
+use crate::vehicle::{Control, OutOfRange, Vehicle};
+
+// ---------------------------------------------------------------------------------------
+// Limits of the values a scenario may give (each documented in docs/scenario-file.md).
+
+/// Longest `duration`: 10⁷ s (about 116 days, longer than any glider mission).
+pub const MAX_DURATION: f64 = 1e7;
+/// Most output samples, `duration / sample_interval` (a CSV of 10⁸ rows is about 20 GB).
+pub const MAX_SAMPLES: f64 = 1e8;
+/// Smallest `rtol`: 1e-14, what f64 arithmetic can deliver (the integrator refuses less).
+pub const MIN_RTOL: f64 = 1e-14;
+/// Largest `rtol`: 1 (a relative error of 100% checks nothing).
+pub const MAX_RTOL: f64 = 1.0;
+/// Smallest `atol`: 1e-20 (below it, a state near zero is asked for less than its rounding).
+pub const MIN_ATOL: f64 = 1e-20;
+/// Largest `atol`: 1 (SI units of each state: beyond, a quaternion component goes unchecked).
+pub const MAX_ATOL: f64 = 1.0;
+/// Smallest `max_step`: 1 µs (the model's fastest motions take tenths of a second).
+pub const MIN_MAX_STEP: f64 = 1e-6;
+/// Largest `max_steps`: 10⁸ (minutes of computation; the default is 10⁷).
+pub const MAX_MAX_STEPS: i64 = 100_000_000;
 
 /// A scenario as read from a file; `None` where the file says nothing.
 #[derive(Debug, Default, Clone, PartialEq)]
@@ -58,58 +84,105 @@ pub struct Scenario {
     pub out: Option<PathBuf>,
     /// `[output] plot`.
     pub plot: Option<PathBuf>,
+    /// Where the scenario came from (a path; "" if not given), for messages.
+    pub origin: String,
+    /// The line (from 1) of every field the file gives, by dotted path: `vehicle`,
+    /// `controls.m0`, `controls.r_p1[2]` (a schedule point), `output.csv`, ...
+    pub lines: BTreeMap<String, usize>,
 }
 
-/// Why a scenario text was rejected. Lines count from 1.
+/// `origin:line` (or `line N` without an origin).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct At {
+    pub origin: String,
+    pub line: Option<usize>,
+}
+
+impl fmt::Display for At {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.origin.is_empty(), self.line) {
+            (false, Some(l)) => write!(f, "{}:{l}", self.origin),
+            (false, None) => f.write_str(&self.origin),
+            (true, Some(l)) => write!(f, "line {l}"),
+            (true, None) => f.write_str("scenario"),
+        }
+    }
+}
+
+/// Why a scenario was rejected. Every variant names the origin, the line (from 1) and the
+/// field; the message gives the value and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ScenarioError {
-    /// Not TOML, an unknown key, or a value of the wrong type.
-    #[error("{source}")]
+    /// Not TOML, an unknown key, or a value of the wrong type. `field` is the innermost key
+    /// at the error, where the text has one.
+    #[error("{at}: {}{}", field.as_deref().map(|f| format!("{f}: ")).unwrap_or_default(), source.message().trim())]
     Syntax {
-        line: Option<usize>,
+        at: At,
+        field: Option<String>,
         #[source]
         source: toml::de::Error,
     },
     /// A quantity that does not parse or has the wrong unit.
-    #[error("line {line}: {field}: {source}")]
+    #[error("{at}: {field}: {source}")]
     Quantity {
-        line: usize,
+        at: At,
         field: String,
         #[source]
         source: UnitError,
     },
     /// A schedule whose points are not in order.
-    #[error("line {line}: {field}: {source}")]
+    #[error("{at}: {field}: {source}")]
     Schedule {
-        line: usize,
+        at: At,
         field: String,
         #[source]
         source: ScheduleError,
     },
     /// Two keys that exclude each other.
-    #[error("line {line}: {field} and {other} both given; give one")]
-    Conflict { line: usize, field: &'static str, other: &'static str },
-    /// A number outside its range.
-    #[error("line {line}: {field} = {value}: {allowed}")]
-    OutOfRange { line: usize, field: &'static str, value: f64, allowed: &'static str },
+    #[error("{at}: {field} and {other} both given; give one")]
+    Conflict { at: At, field: &'static str, other: &'static str },
+    /// A value outside its range (`written` as the file gives it).
+    #[error("{at}: {field} = {written}: {allowed}")]
+    OutOfRange { at: At, field: &'static str, written: String, allowed: String },
+    /// A schedule value outside the vehicle's actuator range.
+    #[error("{at}: {field}: {source}")]
+    Actuator {
+        at: At,
+        field: String,
+        #[source]
+        source: OutOfRange,
+    },
+    /// An output file name whose extension names no format.
+    #[error("{at}: {field} = \"{written}\": unknown extension; accepted: {allowed}")]
+    Extension { at: At, field: &'static str, written: String, allowed: &'static str },
 }
 
 impl ScenarioError {
+    /// Where the error is.
+    pub fn at(&self) -> &At {
+        match self {
+            ScenarioError::Syntax { at, .. }
+            | ScenarioError::Quantity { at, .. }
+            | ScenarioError::Schedule { at, .. }
+            | ScenarioError::Conflict { at, .. }
+            | ScenarioError::OutOfRange { at, .. }
+            | ScenarioError::Actuator { at, .. }
+            | ScenarioError::Extension { at, .. } => at,
+        }
+    }
+
     /// The line of the offending value (1-based), if known.
     pub fn line(&self) -> Option<usize> {
-        match self {
-            ScenarioError::Syntax { line, .. } => *line,
-            ScenarioError::Quantity { line, .. } | ScenarioError::Schedule { line, .. } | ScenarioError::Conflict { line, .. } | ScenarioError::OutOfRange { line, .. } => Some(*line),
-        }
+        self.at().line
     }
 
     /// The offending field (`initial.phi`, `controls.m0[1]`), if known.
     pub fn field(&self) -> Option<&str> {
         match self {
-            ScenarioError::Syntax { .. } => None,
-            ScenarioError::Quantity { field, .. } | ScenarioError::Schedule { field, .. } => Some(field),
-            ScenarioError::Conflict { field, .. } | ScenarioError::OutOfRange { field, .. } => Some(field),
+            ScenarioError::Syntax { field, .. } => field.as_deref(),
+            ScenarioError::Quantity { field, .. } | ScenarioError::Schedule { field, .. } | ScenarioError::Actuator { field, .. } => Some(field),
+            ScenarioError::Conflict { field, .. } | ScenarioError::OutOfRange { field, .. } | ScenarioError::Extension { field, .. } => Some(field),
         }
     }
 }
@@ -119,7 +192,7 @@ type Text = Spanned<String>;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScenario {
-    vehicle: Option<String>,
+    vehicle: Option<Text>,
     duration: Option<Text>,
     sample_interval: Option<Text>,
     integrator: Option<RawIntegrator>,
@@ -135,7 +208,7 @@ struct RawIntegrator {
     rtol: Option<Spanned<f64>>,
     atol: Option<Spanned<f64>>,
     max_step: Option<Text>,
-    max_steps: Option<u64>,
+    max_steps: Option<Spanned<i64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -175,8 +248,8 @@ struct RawStop {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawOutput {
-    csv: Option<PathBuf>,
-    plot: Option<PathBuf>,
+    csv: Option<Text>,
+    plot: Option<Text>,
 }
 
 /// The controls when a file names none: m0 = 30 g, r_p1 = 0.5 cm, δ = 45°.
@@ -189,23 +262,86 @@ fn line_of(text: &str, offset: usize) -> usize {
     text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
+/// Every field of a TOML document by dotted path (`controls.r_p1[2]` for array elements),
+/// with the byte range from its key (or element) to the end of its value.
+fn field_spans(text: &str) -> Vec<(String, Range<usize>)> {
+    fn walk(prefix: &str, v: &Spanned<DeValue<'_>>, start: usize, out: &mut Vec<(String, Range<usize>)>) {
+        out.push((prefix.to_string(), start..v.span().end.max(start)));
+        match v.get_ref() {
+            DeValue::Table(t) => {
+                for (k, v) in t.iter() {
+                    walk(&format!("{prefix}.{}", k.get_ref()), v, k.span().start, out);
+                }
+            }
+            DeValue::Array(a) => {
+                for (i, e) in a.iter().enumerate() {
+                    walk(&format!("{prefix}[{i}]"), e, e.span().start, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(root) = DeTable::parse(text) {
+        for (k, v) in root.get_ref().iter() {
+            walk(k.get_ref(), v, k.span().start, &mut out);
+        }
+    }
+    out
+}
+
+/// The innermost field whose text holds byte `offset` (or, failing that, whose key is on
+/// the same line).
+fn field_at(text: &str, spans: &[(String, Range<usize>)], offset: usize) -> Option<String> {
+    let depth = |p: &str| p.matches(['.', '[']).count();
+    spans
+        .iter()
+        .filter(|(_, r)| r.start <= offset && offset < r.end.max(r.start + 1))
+        .max_by_key(|(p, _)| depth(p))
+        .or_else(|| spans.iter().filter(|(_, r)| line_of(text, r.start) == line_of(text, offset)).max_by_key(|(p, _)| depth(p)))
+        .map(|(p, _)| p.clone())
+}
+
+/// A string value as the file writes it, in quotes.
+fn quoted(s: &Text) -> String {
+    format!("\"{}\"", s.get_ref())
+}
+
+/// `true` if `path`'s extension is one of `allowed` (any case).
+fn has_extension(path: &str, allowed: &[&str]) -> bool {
+    Path::new(path).extension().and_then(|e| e.to_str()).is_some_and(|e| allowed.iter().any(|a| e.eq_ignore_ascii_case(a)))
+}
+
 struct Reader<'a> {
     text: &'a str,
+    origin: &'a str,
+    lines: BTreeMap<String, usize>,
 }
 
 impl Reader<'_> {
-    fn line<T>(&self, s: &Spanned<T>) -> usize {
-        line_of(self.text, s.span().start)
+    fn at<T>(&self, s: &Spanned<T>) -> At {
+        self.at_line(line_of(self.text, s.span().start))
+    }
+
+    fn at_line(&self, line: usize) -> At {
+        At { origin: self.origin.to_string(), line: Some(line) }
     }
 
     fn quantity(&self, field: &str, s: &Text, dim: Dimension) -> Result<f64, ScenarioError> {
-        parse_quantity(s.get_ref(), dim).map_err(|source| ScenarioError::Quantity { line: self.line(s), field: field.to_string(), source })
+        parse_quantity(s.get_ref(), dim).map_err(|source| ScenarioError::Quantity { at: self.at(s), field: field.to_string(), source })
+    }
+
+    fn out_of_range<T>(&self, field: &'static str, s: &Spanned<T>, written: impl fmt::Display, allowed: String) -> ScenarioError {
+        ScenarioError::OutOfRange { at: self.at(s), field, written: written.to_string(), allowed }
     }
 
     fn schedule(&self, name: &str, raw: &Spanned<RawSchedule>, dim: Dimension) -> Result<Schedule, ScenarioError> {
         let field = format!("controls.{name}");
-        let line = self.line(raw);
-        let q = |f: String, s: &str, d| parse_quantity(s, d).map_err(|source| ScenarioError::Quantity { line, field: f, source });
+        let line = line_of(self.text, raw.span().start);
+        let q = |f: String, s: &str, d| {
+            let at = self.at_line(self.lines.get(&f).copied().unwrap_or(line));
+            parse_quantity(s, d).map_err(|source| ScenarioError::Quantity { at, field: f, source })
+        };
         match raw.get_ref() {
             RawSchedule::Constant(s) => Ok(Schedule::constant(q(field.clone(), s, dim)?)),
             RawSchedule::Points(pts) => {
@@ -214,16 +350,28 @@ impl Reader<'_> {
                     let f = format!("{field}[{i}]");
                     knots.push((q(f.clone(), t, Dimension::TIME)?, q(f, v, dim)?));
                 }
-                Schedule::piecewise_linear(knots).map_err(|source| ScenarioError::Schedule { line, field, source })
+                Schedule::piecewise_linear(knots).map_err(|source| ScenarioError::Schedule { at: self.at_line(line), field, source })
             }
         }
     }
 }
 
-/// Parse scenario text.
-pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
-    let raw: RawScenario = toml::from_str(text).map_err(|source| ScenarioError::Syntax { line: source.span().map(|s| line_of(text, s.start)), source })?;
-    let rd = Reader { text };
+/// Parse scenario text; `origin` (a path, or "" for none) names it in messages. Touches no
+/// file: a vehicle path stays as written. Every value is checked against its limit (see the
+/// constants of this module); schedules against a vehicle's actuators with
+/// [`Scenario::check_control`] once the vehicle is known.
+pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+    let spans = field_spans(text);
+    let raw: RawScenario = toml::from_str(text).map_err(|source| {
+        let offset = source.span().map(|s| s.start);
+        ScenarioError::Syntax {
+            at: At { origin: origin.to_string(), line: offset.map(|o| line_of(text, o)) },
+            field: offset.and_then(|o| field_at(text, &spans, o)),
+            source,
+        }
+    })?;
+    let lines: BTreeMap<String, usize> = spans.iter().map(|(p, r)| (p.clone(), line_of(text, r.start))).collect();
+    let rd = Reader { text, origin, lines };
 
     let controls = match &raw.controls {
         None => None,
@@ -262,7 +410,7 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
                 }
             }
             match (&r.rate, &r.vertical_rate) {
-                (Some(_), Some(s)) => return Err(ScenarioError::Conflict { line: rd.line(s), field: "initial.vertical_rate", other: "initial.rate" }),
+                (Some(_), Some(s)) => return Err(ScenarioError::Conflict { at: rd.at(s), field: "initial.vertical_rate", other: "initial.rate" }),
                 (Some(w), None) => {
                     for i in 0..3 {
                         init.rate[i] = rd.quantity(&format!("initial.rate[{i}]"), &w.get_ref()[i], Dimension::ANGULAR_RATE)?;
@@ -279,18 +427,46 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
     let mut any_cfg = false;
     if let Some(s) = &raw.duration {
         cfg.duration = rd.quantity("duration", s, Dimension::TIME)?;
+        if !(cfg.duration > 0.0 && cfg.duration <= MAX_DURATION) {
+            return Err(rd.out_of_range("duration", s, quoted(s), format!("must be greater than 0 s and at most {} s", format_number(MAX_DURATION))));
+        }
         any_cfg = true;
     }
     if let Some(s) = &raw.sample_interval {
         cfg.sample_interval = rd.quantity("sample_interval", s, Dimension::TIME)?;
+        if !(cfg.sample_interval > 0.0) {
+            return Err(rd.out_of_range("sample_interval", s, quoted(s), "must be greater than 0 s".into()));
+        }
         any_cfg = true;
+    }
+    if cfg.duration / cfg.sample_interval > MAX_SAMPLES {
+        let (field, s) = match (&raw.sample_interval, &raw.duration) {
+            (Some(s), _) => ("sample_interval", s),
+            (None, Some(s)) => ("duration", s),
+            (None, None) => unreachable!("the defaults give 1200 samples"),
+        };
+        return Err(rd.out_of_range(
+            field,
+            s,
+            s.get_ref(),
+            format!(
+                "{} s every {} s is {} samples; at most {} (raise sample_interval or shorten duration)",
+                format_number(cfg.duration),
+                format_number(cfg.sample_interval),
+                format_number((cfg.duration / cfg.sample_interval).floor()),
+                format_number(MAX_SAMPLES)
+            ),
+        ));
     }
     if let Some(i) = &raw.integrator {
         any_cfg = true;
-        for (field, v) in [("integrator.rtol", &i.rtol), ("integrator.atol", &i.atol)] {
+        let limits = [("integrator.rtol", &i.rtol, MIN_RTOL, MAX_RTOL), ("integrator.atol", &i.atol, MIN_ATOL, MAX_ATOL)];
+        for (field, v, min, max) in limits {
             if let Some(v) = v {
-                if !(*v.get_ref() > 0.0 && v.get_ref().is_finite()) {
-                    return Err(ScenarioError::OutOfRange { line: rd.line(v), field, value: *v.get_ref(), allowed: "must be positive and finite" });
+                let x = *v.get_ref();
+                if !(x >= min && x <= max) {
+                    let written = text.get(v.span()).unwrap_or("").trim().to_string();
+                    return Err(rd.out_of_range(field, v, written, format!("must lie in [{min:e}, {max}]")));
                 }
             }
         }
@@ -300,28 +476,125 @@ pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
         if let Some(v) = &i.atol {
             cfg.integrator.atol = *v.get_ref();
         }
-        if let Some(s) = &i.max_step {
-            cfg.integrator.h_max = rd.quantity("integrator.max_step", s, Dimension::TIME)?;
+        if let Some(n) = &i.max_steps {
+            if !(1..=MAX_MAX_STEPS).contains(n.get_ref()) {
+                return Err(rd.out_of_range("integrator.max_steps", n, n.get_ref(), format!("must lie in [1, {MAX_MAX_STEPS}]")));
+            }
+            cfg.integrator.max_steps = *n.get_ref() as u64;
         }
-        if let Some(n) = i.max_steps {
-            cfg.integrator.max_steps = n;
+        if let Some(s) = &i.max_step {
+            let h = rd.quantity("integrator.max_step", s, Dimension::TIME)?;
+            if !(h >= MIN_MAX_STEP) {
+                return Err(rd.out_of_range("integrator.max_step", s, quoted(s), format!("must be at least {} s (leave max_step out for no limit)", format_number(MIN_MAX_STEP))));
+            }
+            let needed = (cfg.duration / h).ceil();
+            if needed > cfg.integrator.max_steps as f64 {
+                return Err(rd.out_of_range(
+                    "integrator.max_step",
+                    s,
+                    s.get_ref(),
+                    format!(
+                        "{} s in steps of at most {} s needs {} steps, more than max_steps = {}; raise max_step or max_steps",
+                        format_number(cfg.duration),
+                        format_number(h),
+                        format_number(needed),
+                        cfg.integrator.max_steps
+                    ),
+                ));
+            }
+            cfg.integrator.h_max = h;
         }
     }
     if let Some(st) = &raw.stop {
         any_cfg = true;
         if let Some(s) = &st.depth_limit {
-            cfg.stop.depth_limit = Some(rd.quantity("stop.depth_limit", s, Dimension::LENGTH)?);
+            let zl = rd.quantity("stop.depth_limit", s, Dimension::LENGTH)?;
+            // the rule fires when the depth crosses the limit going down: a limit at or
+            // above the starting depth would never fire, and is refused rather than ignored
+            let z0 = initial.as_ref().map_or(0.0, |i| i.position[2]);
+            if !(zl > z0) {
+                return Err(rd.out_of_range(
+                    "stop.depth_limit",
+                    s,
+                    s.get_ref(),
+                    format!("must be deeper than the starting depth {} m (depth is positive down; the rule stops the run when the vehicle descends through it)", format_number(z0)),
+                ));
+            }
+            cfg.stop.depth_limit = Some(zl);
         }
         cfg.stop.surfacing = st.surfacing.unwrap_or(false);
     }
+    let output = |field: &'static str, s: &Option<Text>, allowed: &[&str], list: &'static str| -> Result<Option<PathBuf>, ScenarioError> {
+        match s {
+            None => Ok(None),
+            Some(s) if s.get_ref() == "-" && field == "output.csv" => Ok(Some(PathBuf::from("-"))),
+            Some(s) if has_extension(s.get_ref(), allowed) => Ok(Some(PathBuf::from(s.get_ref()))),
+            Some(s) => Err(ScenarioError::Extension { at: rd.at(s), field, written: s.get_ref().clone(), allowed: list }),
+        }
+    };
+    let (out, plot) = match &raw.output {
+        None => (None, None),
+        Some(o) => (
+            output("output.csv", &o.csv, &["csv", "parquet"], ".csv, .parquet (or \"-\" for standard output)")?,
+            output("output.plot", &o.plot, &["svg", "png"], ".svg, .png")?,
+        ),
+    };
+    if let Some(v) = &raw.vehicle {
+        if v.get_ref().trim().is_empty() {
+            return Err(rd.out_of_range("vehicle", v, "\"\"", "give a built-in vehicle name or a vehicle file path".into()));
+        }
+    }
     Ok(Scenario {
-        vehicle: raw.vehicle,
+        vehicle: raw.vehicle.map(|v| v.into_inner()),
         controls,
         initial,
         config: any_cfg.then_some(cfg),
-        out: raw.output.as_ref().and_then(|o| o.csv.clone()),
-        plot: raw.output.as_ref().and_then(|o| o.plot.clone()),
+        out,
+        plot,
+        origin: origin.to_string(),
+        lines: rd.lines,
     })
+}
+
+/// [`parse_str`] with no origin: messages say `line N` instead of `path:N`.
+pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+    parse_str(text, "")
+}
+
+impl Scenario {
+    /// Where the field at `path` is (the line is `None` if the file does not give it).
+    pub fn at(&self, path: &str) -> At {
+        At { origin: self.origin.clone(), line: self.lines.get(path).copied() }
+    }
+
+    /// Check the file's schedule of control `c` (if the file gives one) against the actuator
+    /// range of `vehicle`: commands outside it are bad input, never silently clamped. The
+    /// error names the schedule point (`controls.m0[2]`) and its line.
+    pub fn check_control(&self, vehicle: &Vehicle, c: Control) -> Result<(), ScenarioError> {
+        let key = match c {
+            Control::M0 => "m0",
+            Control::RP1 => "r_p1",
+            Control::Tail => "tail",
+        };
+        let field = format!("controls.{key}");
+        let Some(sched) = self.controls.as_ref().filter(|_| self.lines.contains_key(&field)) else {
+            return Ok(());
+        };
+        let s = match c {
+            Control::M0 => &sched.m0,
+            Control::RP1 => &sched.r_p1,
+            Control::Tail => &sched.tail,
+        };
+        let points = self.lines.contains_key(&format!("{field}[0]"));
+        for (i, &(_, u)) in s.knots().iter().enumerate() {
+            if let Err(source) = vehicle.check_control(c, u) {
+                let f = if points { format!("{field}[{i}]") } else { field.clone() };
+                let at = At { origin: self.origin.clone(), line: self.lines.get(&f).or(self.lines.get(&field)).copied() };
+                return Err(ScenarioError::Actuator { at, field: f, source });
+            }
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -357,7 +630,7 @@ mod tests {
     #[test]
     fn rate_and_vertical_rate_exclude_each_other() {
         let e = parse("[initial]\nrate = [\"0rad/s\",\"0rad/s\",\"0rad/s\"]\nvertical_rate = \"0.1rad/s\"").unwrap_err();
-        assert!(matches!(e, ScenarioError::Conflict { line: 3, .. }), "{e:?}");
+        assert!(matches!(e, ScenarioError::Conflict { .. }) && e.line() == Some(3), "{e:?}");
         let s = parse("[initial]\ntheta = \"-20deg\"\nvertical_rate = \"0.2rad/s\"").unwrap().initial.unwrap();
         assert!((s.vertical_rate() - 0.2).abs() < 1e-15);
     }
