@@ -448,7 +448,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         return Err(rd.out_of_range(
             field,
             s,
-            s.get_ref(),
+            quoted(s),
             format!(
                 "{} s every {} s is {} samples; at most {} (raise sample_interval or shorten duration)",
                 format_number(cfg.duration),
@@ -492,7 +492,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
                 return Err(rd.out_of_range(
                     "integrator.max_step",
                     s,
-                    s.get_ref(),
+                    quoted(s),
                     format!(
                         "{} s in steps of at most {} s needs {} steps, more than max_steps = {}; raise max_step or max_steps",
                         format_number(cfg.duration),
@@ -516,7 +516,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
                 return Err(rd.out_of_range(
                     "stop.depth_limit",
                     s,
-                    s.get_ref(),
+                    quoted(s),
                     format!("must be deeper than the starting depth {} m (depth is positive down; the rule stops the run when the vehicle descends through it)", format_number(z0)),
                 ));
             }
