@@ -121,7 +121,7 @@ pub enum ScenarioError {
         at: At,
         field: Option<String>,
         #[source]
-        source: toml::de::Error,
+        source: Box<toml::de::Error>,
     },
     /// A quantity that does not parse or has the wrong unit.
     #[error("{at}: {field}: {source}")]
@@ -151,7 +151,7 @@ pub enum ScenarioError {
         at: At,
         field: String,
         #[source]
-        source: OutOfRange,
+        source: Box<OutOfRange>,
     },
     /// An output file name whose extension names no format.
     #[error("{at}: {field} = \"{written}\": unknown extension; accepted: {allowed}")]
@@ -367,7 +367,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         ScenarioError::Syntax {
             at: At { origin: origin.to_string(), line: offset.map(|o| line_of(text, o)) },
             field: offset.and_then(|o| field_at(text, &spans, o)),
-            source,
+            source: Box::new(source),
         }
     })?;
     let lines: BTreeMap<String, usize> = spans.iter().map(|(p, r)| (p.clone(), line_of(text, r.start))).collect();
@@ -590,7 +590,7 @@ impl Scenario {
             if let Err(source) = vehicle.check_control(c, u) {
                 let f = if points { format!("{field}[{i}]") } else { field.clone() };
                 let at = At { origin: self.origin.clone(), line: self.lines.get(&f).or(self.lines.get(&field)).copied() };
-                return Err(ScenarioError::Actuator { at, field: f, source });
+                return Err(ScenarioError::Actuator { at, field: f, source: Box::new(source) });
             }
         }
         Ok(())

@@ -116,7 +116,8 @@ pub enum VehicleError {
         at: Location,
         path: String,
         written: String,
-        problem: Problem,
+        /// Boxed to keep the error small.
+        problem: Box<Problem>,
     },
     /// Values that are fine one by one but not together (min > max, a rate limit on an
     /// ideal actuator).

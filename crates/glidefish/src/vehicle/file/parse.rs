@@ -446,7 +446,7 @@ impl<'s> Parser<'s> {
             _ => (e.path.to_string(), e.problem),
         };
         let (at, written) = self.where_is(&path, fields);
-        VehicleError::Implausible { at, path, written, problem }
+        VehicleError::Implausible { at, path, written, problem: Box::new(problem) }
     }
 
     /// An optional string field of `[vehicle]`.
@@ -561,7 +561,7 @@ impl<'s> Parser<'s> {
                     at: self.at(value_span),
                     path,
                     written,
-                    problem: Problem::OutOfBounds { bound: b, subnormal: si.is_subnormal() },
+                    problem: Box::new(Problem::OutOfBounds { bound: b, subnormal: si.is_subnormal() }),
                 });
             }
             if !b.usual(si) {
