@@ -149,9 +149,6 @@ proptest! {
     /// `--format json` prints the matching error kind.
     #[test]
     fn lti_care_exit_class_is_the_library_class(text in lti_text()) {
-        // the known panic of lti::care on entries near 1e300 (issue 16) belongs to the
-        // numerics branch; until it lands, these problems are checked by fuzz/lti_json only
-        prop_assume!(!text.contains("1e300") || CareProblem::from_json(&text).is_err());
         let expected = expected_lti_code(&text);
         let path = dir().join("lti.json");
         std::fs::write(&path, &text).unwrap();

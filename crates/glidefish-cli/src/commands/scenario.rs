@@ -14,7 +14,7 @@ pub fn load(path: &Path) -> CliResult<Scenario> {
         glidefish::files::input::InputError::Io { source, .. } => CliError::bad(format!("scenario {}: cannot read: {source}", path.display())),
         e => CliError::bad(format!("scenario {e}")),
     })?;
-    let mut sc = scenario::parse(&text).map_err(|e| CliError::bad(format!("scenario {}: {e}", path.display())))?;
+    let mut sc = scenario::parse_str(&text, &path.display().to_string()).map_err(|e| CliError::bad(e.to_string()))?;
     // a vehicle file named relative to the scenario file
     sc.vehicle = sc.vehicle.map(|v| {
         let candidate = path.parent().unwrap_or(Path::new(".")).join(&v);

@@ -299,10 +299,9 @@ mod tests {
     }
 
     /// Issue 16: large but finite entries reach the solver; it must return (an error or a
-    /// solution), not panic in the PBH test. The fix lies in `lti/structure.rs` (the numerics
-    /// branch: SVD with an iteration cap on finite input); found again by `fuzz/lti_json`.
+    /// solution), not panic in the PBH test (fixed in `lti/structure.rs`: a scale-aware test with
+    /// capped SVDs on finite input); found again by `fuzz/lti_json`.
     #[test]
-    #[ignore = "panics in nalgebra's SVD (\"Singular value was NaN\") until lti/structure.rs checks its input; numerics branch"]
     fn huge_entries_reach_the_solver_without_panic() {
         let p = CareProblem::from_json(r#"{"A":[[1e300,1e300],[1e300,1e300]],"B":[[1],[1]],"Q":[[1,0],[0,1]],"R":[[1]]}"#).unwrap();
         let r = std::panic::catch_unwind(|| p.solve());

@@ -62,6 +62,9 @@ pub enum RangeError {
     /// The step is below the resolution of the end points: consecutive values would be equal.
     #[error("range {from}..{to} step {step}: the step is below the resolution of the end points (consecutive values would be equal)")]
     StepBelowResolution { from: String, to: String, step: String },
+    /// `FROM..TO:COUNT` with equal ends: every point would be the same value.
+    #[error("range {from}..{to}: the ends are equal, so its {count} points would all be the same value; give the single value instead")]
+    EqualEnds { from: String, to: String, count: u64 },
     /// TO − FROM overflows.
     #[error("range {from}..{to}: the span is too large to represent")]
     SpanOverflow { from: String, to: String },
@@ -109,6 +112,12 @@ pub fn values(text: &str, dim: Dimension) -> Result<Vec<f64>, RangeError> {
             }
             if n > MAX_POINTS {
                 return Err(RangeError::TooManyValues { count: n });
+            }
+            if span == 0.0 {
+                return Err(RangeError::EqualEnds { from: a_text.into(), to: b_text.into(), count: n });
+            }
+            if span.abs() / (n - 1) as f64 <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
+                return Err(RangeError::StepBelowResolution { from: a_text.into(), to: b_text.into(), step: format!("{:e} (SI) for {n} points", span.abs() / (n - 1) as f64) });
             }
             return Ok((0..n).map(|i| a + span * i as f64 / (n - 1) as f64).collect());
         }
@@ -192,6 +201,10 @@ mod tests {
         assert!(matches!(values("1e12g..1.000000000000001e12g:1e-6g", Dimension::MASS), Err(RangeError::StepBelowResolution { .. })));
         // a span that overflows
         assert!(matches!(values("-1.7e308kg..1.7e308kg:1kg", Dimension::MASS), Err(RangeError::SpanOverflow { .. })));
+        // found by fuzz/range: a count between equal ends gave 3 million copies of one value
+        let e = values("0g..0g:3055082", Dimension::MASS).unwrap_err();
+        assert!(matches!(e, RangeError::EqualEnds { count: 3_055_082, .. }), "{e}");
+        assert!(matches!(values("1g..1.0000000000000002g:1000", Dimension::MASS), Err(RangeError::StepBelowResolution { .. })));
     }
 
     #[test]

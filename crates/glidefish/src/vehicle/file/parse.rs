@@ -1,328 +1,18 @@
-//! The vehicle file: TOML with units and provenance, and its validating parser.
-//!
-//! The format is documented field by field in `docs/vehicle-file.md`; in short:
-//!
-//! ```toml
-//! [vehicle]
-//! name = "miniature-glider"
-//! description = "Lab miniature underwater glider (Table 5.1)"
-//! reference = "F. Zhang, dissertation, Table 5.1"
-//!
-//! [environment]
-//! g = "9.8 m/s^2"
-//! rho = "1000 kg/m^3"
-//!
-//! [mass]
-//! m1 = { value = "3.88 kg", provenance = "printed", note = "Table 5.1" }
-//! # ... m2, m3, movable, rp2, rp3, mw_rw1, mw_rw2, mw_rw3, J1, J2, J3
-//!
-//! [hydrodynamics]
-//! form = "dimensionless"          # or "dimensional"
-//! S = "0.012 m^2"
-//! CD0 = 0.45275
-//! # ... CD_alpha, CD_delta, CS_beta, CS_delta, CL0, CL_alpha, CM0, CMP_alpha,
-//! #     CMR_beta, CMY_beta, CMY_delta, Kq1, Kq2, Kq3
-//!
-//! [actuators.m0]
-//! min = "-50 g"
-//! max = "50 g"
-//! rate_limit = "2 g/s"            # optional; needs time_constant > 0
-//! time_constant = "0.5 s"         # optional; absent = ideal actuator
-//! # [actuators.rp1], [actuators.tail] alike
-//! ```
-//!
-//! Every dimensional value carries its unit. A value is a string (`"3.88 kg"`) or an inline
-//! table `{ value = "3.88 kg", provenance = "printed", note = "Table 5.1" }`; dimensionless
-//! coefficients may also be plain TOML numbers. The parser walks the TOML document with its
-//! byte spans (`toml::de::DeTable`), so every error names the origin, the line, the field path,
-//! the offending value and what is allowed. It never panics.
+//! The parser: walks the TOML document with its byte spans (`toml::de::DeTable`), so that
+//! every error names the origin, the line, the field path, the value and what is allowed.
 
-use std::fmt;
 use std::ops::Range;
 
 use toml::de::{DeString, DeTable, DeValue};
 use toml::Spanned;
 
-use super::{Actuator, Actuators, Environment, Hydrodynamics, MassProperties, Vehicle};
+use std::cell::RefCell;
+
+use super::error::{article, Location, VehicleError, VehicleWarning};
+use super::schema::*;
+use crate::vehicle::{Actuator, Actuators, Environment, Hydrodynamics, MassProperties, Vehicle};
 use crate::units::{self, Dimension, UnitError};
-
-/// Where a parameter value comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Provenance {
-    /// Printed in the dissertation (`"printed"`).
-    Printed,
-    /// The unrounded CFD value of §3.2.2 (`"cfd-unrounded"`).
-    CfdUnrounded,
-    /// Identified from data, e.g. by a least-squares fit of a table (`"identified"`).
-    Identified,
-    /// Not printed anywhere: chosen, with the reason in the note (`"assumed"`).
-    Assumed,
-    /// The file gave no provenance (a plain string value).
-    Unspecified,
-}
-
-impl Provenance {
-    /// The spellings a file may use, in order.
-    pub const FILE_SPELLINGS: [&'static str; 4] =
-        ["printed", "cfd-unrounded", "identified", "assumed"];
-
-    /// The file spelling (`"unspecified"` for [`Provenance::Unspecified`]).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Provenance::Printed => "printed",
-            Provenance::CfdUnrounded => "cfd-unrounded",
-            Provenance::Identified => "identified",
-            Provenance::Assumed => "assumed",
-            Provenance::Unspecified => "unspecified",
-        }
-    }
-
-    /// Read a file spelling.
-    pub fn from_file(text: &str) -> Option<Provenance> {
-        match text {
-            "printed" => Some(Provenance::Printed),
-            "cfd-unrounded" => Some(Provenance::CfdUnrounded),
-            "identified" => Some(Provenance::Identified),
-            "assumed" => Some(Provenance::Assumed),
-            _ => None,
-        }
-    }
-}
-
-impl fmt::Display for Provenance {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-/// One parameter as the file wrote it, for display (`glidefish vehicle show`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FieldInfo {
-    /// Dotted path in the file: `"mass.m1"`, `"actuators.tail.max"`.
-    pub path: String,
-    /// The key: `"m1"`, `"max"`.
-    pub symbol: String,
-    /// The value as written: `"3.88 kg"` (for a plain TOML number, its literal).
-    pub written: String,
-    /// The value in SI units.
-    pub si_value: f64,
-    /// The SI unit of `si_value` ("" for a dimensionless number).
-    pub si_unit: &'static str,
-    pub provenance: Provenance,
-    pub note: String,
-    /// What the parameter is.
-    pub description: &'static str,
-}
-
-/// Which hydrodynamic form a file used.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum HydroForm {
-    /// `force = ½ρV²S·C` (eqs 3.9–3.14): S and the C coefficients.
-    Dimensionless,
-    /// `force = K·V²`: the K coefficients directly.
-    Dimensional,
-}
-
-impl HydroForm {
-    /// The file spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            HydroForm::Dimensionless => "dimensionless",
-            HydroForm::Dimensional => "dimensional",
-        }
-    }
-}
-
-/// Everything a vehicle file says: the [`Vehicle`] plus the bibliographic header.
-#[derive(Debug, Clone, PartialEq)]
-pub struct VehicleDocument {
-    pub vehicle: Vehicle,
-    /// `[vehicle] reference` ("" if absent).
-    pub reference: String,
-    /// The form `[hydrodynamics]` was written in.
-    pub hydro_form: HydroForm,
-}
-
-/// Where in which file something went wrong: displayed as `origin:line` (or `origin`).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Location {
-    /// File path, or `builtin:NAME`.
-    pub origin: String,
-    /// 1-based line, where known.
-    pub line: Option<usize>,
-}
-
-impl fmt::Display for Location {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(line) => write!(f, "{}:{}", self.origin, line),
-            None => f.write_str(&self.origin),
-        }
-    }
-}
-
-/// A vehicle file that cannot be used. The message names the origin and line
-/// (`path/to/file.toml:12:`), the field path, the offending value and what is allowed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum VehicleError {
-    /// No built-in vehicle has this name.
-    #[error("no built-in vehicle `{name}`; built-in vehicles: {}", known.join(", "))]
-    UnknownBuiltin { at: Location, name: String, known: Vec<&'static str> },
-    /// The text is not TOML.
-    #[error("{at}: TOML syntax error: {message}")]
-    Syntax { at: Location, message: String },
-    /// Nothing (or only comments) in the file.
-    #[error(
-        "{at}: the file is empty; a vehicle file needs the tables {} (see docs/vehicle-file.md)",
-        table_list()
-    )]
-    Empty { at: Location },
-    /// A key or table the format does not have.
-    #[error("{at}: unknown {kind} `{path}`; {allowed}")]
-    UnknownField {
-        at: Location,
-        path: String,
-        /// "field" or "table".
-        kind: &'static str,
-        /// The names allowed there (and a suggestion, if one is close).
-        allowed: String,
-    },
-    /// A required key or table is absent.
-    #[error("{at}: missing {kind} `{path}`: {expected}")]
-    MissingField {
-        at: Location,
-        path: String,
-        kind: &'static str,
-        expected: String,
-    },
-    /// A value of the wrong TOML type (a boolean where a quantity belongs, ...).
-    #[error("{at}: {path}: expected {expected}, found {found}")]
-    WrongType {
-        at: Location,
-        path: String,
-        expected: String,
-        found: String,
-    },
-    /// The value's number or unit cannot be read (see [`UnitError`]).
-    #[error("{at}: {path}: {error}")]
-    Unit {
-        at: Location,
-        path: String,
-        /// Boxed to keep the error small.
-        error: Box<UnitError>,
-    },
-    /// A plain TOML number where a dimensional quantity belongs.
-    #[error("{at}: {path} = {written} has no unit; {} needs one of: {}, written inside a string, e.g. {} = \"{written} {}\"",
-        article(*.expected), .expected.accepted().join(", "), last_key(.path), .expected.accepted()[0])]
-    BareNumber {
-        at: Location,
-        path: String,
-        written: String,
-        expected: Dimension,
-    },
-    /// A readable value outside the allowed range (a negative mass, g ≤ 0, ...).
-    #[error("{at}: {path} = \"{written}\": {allowed}")]
-    OutOfRange {
-        at: Location,
-        path: String,
-        written: String,
-        allowed: String,
-    },
-    /// `provenance = "..."` with a spelling the format does not know.
-    #[error("{at}: {path}: unknown provenance \"{written}\"; allowed: {}", Provenance::FILE_SPELLINGS.join(", "))]
-    UnknownProvenance {
-        at: Location,
-        path: String,
-        written: String,
-    },
-    /// A coefficient of the other hydrodynamic form.
-    #[error("{at}: {path} belongs to the {other} form of [hydrodynamics], but this file says form = \"{form}\"; the {form} form takes: {allowed}")]
-    OtherForm {
-        at: Location,
-        path: String,
-        form: &'static str,
-        other: &'static str,
-        allowed: String,
-    },
-    /// Values that are fine one by one but not together (min > max, a rate limit on an
-    /// ideal actuator).
-    #[error("{at}: {path}: {message}")]
-    Inconsistent {
-        at: Location,
-        path: String,
-        message: String,
-    },
-}
-
-impl VehicleError {
-    /// Where the error is.
-    pub fn location(&self) -> &Location {
-        match self {
-            VehicleError::Syntax { at, .. }
-            | VehicleError::UnknownBuiltin { at, .. }
-            | VehicleError::Empty { at }
-            | VehicleError::UnknownField { at, .. }
-            | VehicleError::MissingField { at, .. }
-            | VehicleError::WrongType { at, .. }
-            | VehicleError::Unit { at, .. }
-            | VehicleError::BareNumber { at, .. }
-            | VehicleError::OutOfRange { at, .. }
-            | VehicleError::UnknownProvenance { at, .. }
-            | VehicleError::OtherForm { at, .. }
-            | VehicleError::Inconsistent { at, .. } => at,
-        }
-    }
-
-    /// The 1-based line, where known.
-    pub fn line(&self) -> Option<usize> {
-        self.location().line
-    }
-
-    /// The dotted field path the error is about, if it is about one.
-    pub fn path(&self) -> Option<&str> {
-        match self {
-            VehicleError::Syntax { .. } | VehicleError::Empty { .. } | VehicleError::UnknownBuiltin { .. } => None,
-            VehicleError::UnknownField { path, .. }
-            | VehicleError::MissingField { path, .. }
-            | VehicleError::WrongType { path, .. }
-            | VehicleError::Unit { path, .. }
-            | VehicleError::BareNumber { path, .. }
-            | VehicleError::OutOfRange { path, .. }
-            | VehicleError::UnknownProvenance { path, .. }
-            | VehicleError::OtherForm { path, .. }
-            | VehicleError::Inconsistent { path, .. } => Some(path),
-        }
-    }
-}
-
-fn article(d: Dimension) -> String {
-    let name = d.name();
-    let a = if name.starts_with(['a', 'e', 'i', 'o', 'u']) {
-        "an"
-    } else {
-        "a"
-    };
-    format!("{a} {name}")
-}
-
-fn last_key(path: &str) -> &str {
-    let key = path.rsplit('.').next().unwrap_or(path);
-    if key == "value" {
-        // `mass.m1.value` inside an inline table: the example is `value = "..."`.
-        "value"
-    } else {
-        key
-    }
-}
-
-fn table_list() -> String {
-    TABLES
-        .iter()
-        .map(|t| format!("[{t}]"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
+use crate::vehicle::validate::{self, Bound, Problem, ValidationError};
 
 /// Parse a vehicle file. `origin` (a path, or `builtin:NAME`) is used in messages.
 pub fn parse_vehicle(source: &str, origin: &str) -> Result<Vehicle, VehicleError> {
@@ -331,7 +21,7 @@ pub fn parse_vehicle(source: &str, origin: &str) -> Result<Vehicle, VehicleError
 
 /// Parse a vehicle file, keeping the header fields that [`Vehicle`] does not hold.
 pub fn parse_vehicle_document(source: &str, origin: &str) -> Result<VehicleDocument, VehicleError> {
-    Parser { source, origin }.document()
+    Parser { source, origin, warnings: RefCell::default() }.document()
 }
 
 /// The byte range, in `source`, of the value of the field at the dotted `path`
@@ -365,203 +55,6 @@ pub fn field_value_span(source: &str, path: &str) -> Option<Range<usize>> {
     None
 }
 
-// ---------------------------------------------------------------------------------------
-// The format: tables and fields.
-
-/// Top-level tables, in the order a file should write them.
-const TABLES: [&str; 7] = [
-    "vehicle",
-    "environment",
-    "mass",
-    "hydrodynamics",
-    "actuators.m0",
-    "actuators.rp1",
-    "actuators.tail",
-];
-const ROOT_KEYS: [&str; 5] = [
-    "vehicle",
-    "environment",
-    "mass",
-    "hydrodynamics",
-    "actuators",
-];
-const VEHICLE_KEYS: [&str; 3] = ["name", "description", "reference"];
-const VALUE_KEYS: [&str; 3] = ["value", "provenance", "note"];
-const ACTUATOR_NAMES: [&str; 3] = ["m0", "rp1", "tail"];
-const ACTUATOR_KEYS: [&str; 4] = ["min", "max", "rate_limit", "time_constant"];
-
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Rule {
-    Any,
-    Positive,
-    NonNegative,
-}
-
-struct Spec {
-    key: &'static str,
-    dim: Dimension,
-    rule: Rule,
-    description: &'static str,
-}
-
-const fn spec(key: &'static str, dim: Dimension, rule: Rule, description: &'static str) -> Spec {
-    Spec {
-        key,
-        dim,
-        rule,
-        description,
-    }
-}
-
-use Dimension as D;
-
-#[rustfmt::skip]
-const ENVIRONMENT: [Spec; 2] = [
-    spec("g", D::ACCELERATION, Rule::Positive, "gravitational acceleration g"),
-    spec("rho", D::DENSITY, Rule::Positive, "water density ρ"),
-];
-
-#[rustfmt::skip]
-const MASS: [Spec; 12] = [
-    spec("m1", D::MASS, Rule::Positive, "body + added mass along body x, excluding the movable mass"),
-    spec("m2", D::MASS, Rule::Positive, "body + added mass along body y, excluding the movable mass"),
-    spec("m3", D::MASS, Rule::Positive, "body + added mass along body z, excluding the movable mass"),
-    spec("movable", D::MASS, Rule::Positive, "movable (sliding) mass m̄"),
-    spec("rp2", D::LENGTH, Rule::Any, "fixed y offset r_p2 of the movable mass from the geometric centre"),
-    spec("rp3", D::LENGTH, Rule::Any, "fixed z offset r_p3 of the movable mass (positive down)"),
-    spec("mw_rw1", D::MASS_LENGTH, Rule::Any, "stationary point mass times its x position, m_w·r_w1"),
-    spec("mw_rw2", D::MASS_LENGTH, Rule::Any, "stationary point mass times its y position, m_w·r_w2"),
-    spec("mw_rw3", D::MASS_LENGTH, Rule::Any, "stationary point mass times its z position, m_w·r_w3 (positive: bottom-heavy)"),
-    spec("J1", D::INERTIA, Rule::Positive, "roll inertia J1 (body + added)"),
-    spec("J2", D::INERTIA, Rule::Positive, "pitch inertia J2 (body + added)"),
-    spec("J3", D::INERTIA, Rule::Positive, "yaw inertia J3 (body + added)"),
-];
-
-#[rustfmt::skip]
-const HYDRO_DIMENSIONLESS: [Spec; 16] = [
-    spec("S", D::AREA, Rule::Positive, "characteristic area S"),
-    spec("CD0", D::DIMENSIONLESS, Rule::Any, "drag at zero angle C_D0 (3.9)"),
-    spec("CD_alpha", D::PER_RAD2, Rule::Any, "drag growth with α², C_D^α (3.9)"),
-    spec("CD_delta", D::PER_RAD2, Rule::Any, "drag growth with δ², C_D^δ (3.9)"),
-    spec("CS_beta", D::PER_RAD, Rule::Any, "side force per sideslip, C_S^β (3.10)"),
-    spec("CS_delta", D::PER_RAD, Rule::Any, "side force per tail angle, C_S^δ (3.10)"),
-    spec("CL0", D::DIMENSIONLESS, Rule::Any, "lift at zero angle C_L0 (3.11)"),
-    spec("CL_alpha", D::PER_RAD, Rule::Any, "lift slope C_L^α (3.11)"),
-    spec("CM0", D::LENGTH, Rule::Any, "pitch moment at zero angle C_M0 (3.13)"),
-    spec("CMP_alpha", D::LENGTH_PER_RAD, Rule::Any, "pitch moment slope C_MP^α (3.13)"),
-    spec("CMR_beta", D::LENGTH_PER_RAD, Rule::Any, "roll moment per sideslip C_MR^β (3.12)"),
-    spec("CMY_beta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per sideslip C_MY^β (3.14)"),
-    spec("CMY_delta", D::LENGTH_PER_RAD, Rule::Any, "yaw moment per tail angle C_MY^δ (3.14)"),
-    spec("Kq1", D::LENGTH_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"),
-    spec("Kq2", D::LENGTH_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"),
-    spec("Kq3", D::LENGTH_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"),
-];
-
-#[rustfmt::skip]
-const HYDRO_DIMENSIONAL: [Spec; 15] = [
-    spec("KD0", D::MASS_PER_LENGTH, Rule::Any, "drag at zero angle K_D0 (3.9)"),
-    spec("KD_alpha", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with α², K_Dα (3.9)"),
-    spec("KD_delta", D::MASS_PER_LENGTH_PER_RAD2, Rule::Any, "drag growth with δ², K_Dδ (3.9)"),
-    spec("KS_beta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per sideslip K_Sβ (3.10)"),
-    spec("KS_delta", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "side force per tail angle K_Sδ (3.10)"),
-    spec("KL0", D::MASS_PER_LENGTH, Rule::Any, "lift at zero angle K_L0 (3.11)"),
-    spec("KL_alpha", D::MASS_PER_LENGTH_PER_RAD, Rule::Any, "lift slope K_Lα (3.11)"),
-    spec("KM0", D::MASS_MOMENT, Rule::Any, "pitch moment at zero angle K_M0 (3.13)"),
-    spec("KMP_alpha", D::MASS_PER_RAD, Rule::Any, "pitch moment slope K_MPα (3.13)"),
-    spec("KMR_beta", D::MASS_PER_RAD, Rule::Any, "roll moment per sideslip K_MRβ (3.12)"),
-    spec("KMY_beta", D::MASS_PER_RAD, Rule::Any, "yaw moment per sideslip K_MYβ (3.14)"),
-    spec("KMY_delta", D::MASS_PER_RAD, Rule::Any, "yaw moment per tail angle K_MYδ (3.14)"),
-    spec("Kq1", D::MASS_TIME_PER_RAD, Rule::Any, "roll damping K_q1 (3.12)"),
-    spec("Kq2", D::MASS_TIME_PER_RAD, Rule::Any, "pitch damping K_q2 (3.13)"),
-    spec("Kq3", D::MASS_TIME_PER_RAD, Rule::Any, "yaw damping K_q3 (3.14)"),
-];
-
-struct ActuatorSpec {
-    name: &'static str,
-    min: Spec,
-    max: Spec,
-    rate_limit: Spec,
-    time_constant: Spec,
-}
-
-const fn actuator_spec(
-    name: &'static str,
-    dim: Dimension,
-    rate: Dimension,
-    texts: [&'static str; 3],
-) -> ActuatorSpec {
-    ActuatorSpec {
-        name,
-        min: spec("min", dim, Rule::Any, texts[0]),
-        max: spec("max", dim, Rule::Any, texts[1]),
-        rate_limit: spec("rate_limit", rate, Rule::Positive, texts[2]),
-        time_constant: spec(
-            "time_constant",
-            D::TIME,
-            Rule::NonNegative,
-            "first-order lag τ of the actuator (0 or absent: ideal)",
-        ),
-    }
-}
-
-const ACTUATORS: [ActuatorSpec; 3] = [
-    actuator_spec(
-        "m0",
-        D::MASS,
-        D::MASS_RATE,
-        [
-            "least excess mass m0 (negative: positively buoyant, ascends)",
-            "largest excess mass m0 (positive: sinks)",
-            "largest pumping rate |dm0/dt|",
-        ],
-    ),
-    actuator_spec(
-        "rp1",
-        D::LENGTH,
-        D::SPEED,
-        [
-            "rearmost movable-mass position r_p1 (negative: aft)",
-            "foremost movable-mass position r_p1",
-            "largest movable-mass speed |dr_p1/dt|",
-        ],
-    ),
-    actuator_spec(
-        "tail",
-        D::ANGLE,
-        D::ANGULAR_RATE,
-        [
-            "least tail angle δ (about body z)",
-            "largest tail angle δ",
-            "largest tail rate |dδ/dt|",
-        ],
-    ),
-];
-
-fn keys_of(specs: &[Spec]) -> Vec<&'static str> {
-    specs.iter().map(|s| s.key).collect()
-}
-
-/// Every (table, key) of the format, for "this belongs in [...]" suggestions.
-fn all_known_keys() -> Vec<(&'static str, &'static str)> {
-    let mut v = Vec::new();
-    v.extend(VEHICLE_KEYS.iter().map(|k| ("vehicle", *k)));
-    v.extend(ENVIRONMENT.iter().map(|s| ("environment", s.key)));
-    v.extend(MASS.iter().map(|s| ("mass", s.key)));
-    v.extend(HYDRO_DIMENSIONLESS.iter().map(|s| ("hydrodynamics", s.key)));
-    v.extend(HYDRO_DIMENSIONAL.iter().map(|s| ("hydrodynamics", s.key)));
-    v.push(("hydrodynamics", "form"));
-    for a in &ACTUATOR_NAMES {
-        let table: &'static str = match *a {
-            "m0" => "actuators.m0",
-            "rp1" => "actuators.rp1",
-            _ => "actuators.tail",
-        };
-        v.extend(ACTUATOR_KEYS.iter().map(|k| (table, *k)));
-    }
-    v
-}
-
-/// Levenshtein distance (small strings only).
 fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
@@ -604,6 +97,8 @@ type Entry<'a, 'i> = (&'a Spanned<DeString<'i>>, &'a Spanned<DeValue<'i>>);
 struct Parser<'s> {
     source: &'s str,
     origin: &'s str,
+    /// Values outside their usual band, in the order read.
+    warnings: RefCell<Vec<VehicleWarning>>,
 }
 
 /// A quantity read from the file, with where its key starts (for file order).
@@ -669,6 +164,7 @@ impl<'s> Parser<'s> {
         let parser = Parser {
             source: text,
             origin: self.origin,
+            warnings: RefCell::default(),
         };
         if text.trim().is_empty() {
             return Err(VehicleError::Empty { at: self.nowhere() });
@@ -894,13 +390,63 @@ impl<'s> Parser<'s> {
             environment,
             hydro,
             actuators: Actuators { m0, r_p1, tail },
-            fields: fields.into_iter().map(|(_, f)| f).collect(),
+            fields: fields.iter().map(|(_, f)| f.clone()).collect(),
         };
+        let mut warnings = self.warnings.take();
+        match vehicle.validate() {
+            Err(e) => return Err(self.invalid(e, hydro_form, &fields)),
+            // the hydrodynamic coefficients were checked in the file's own form, above
+            Ok(unusual) => warnings.extend(
+                unusual
+                    .into_iter()
+                    .filter(|u| !u.path.starts_with("hydrodynamics."))
+                    .map(|u| {
+                        let (at, written) = self.where_is(u.path, &fields);
+                        VehicleWarning { at, path: u.path.to_string(), written, usual: u.usual }
+                    }),
+            ),
+        }
+        warnings.sort_by_key(|w| w.at.line);
         Ok(VehicleDocument {
             vehicle,
             reference,
             hydro_form,
+            warnings,
         })
+    }
+
+    /// The location and written text of the field at `path` (the table's location if the
+    /// field is absent from the file, e.g. an actuator's optional `time_constant`).
+    fn where_is(&self, path: &str, fields: &[(usize, FieldInfo)]) -> (Location, String) {
+        match fields.iter().find(|(_, f)| f.path == path) {
+            Some((start, f)) => (self.at(*start..*start), f.written.clone()),
+            None => {
+                let table = path.rsplit_once('.').map_or(path, |(t, _)| t);
+                match fields.iter().find(|(_, f)| f.path.starts_with(&format!("{table}."))) {
+                    Some((start, _)) => (self.at(*start..*start), String::new()),
+                    None => (self.nowhere(), String::new()),
+                }
+            }
+        }
+    }
+
+    /// A [`Vehicle::validate`] failure, located at the file field it is about. In the
+    /// dimensionless form, a coefficient K = ½ρS·C is reported at its C.
+    fn invalid(&self, e: ValidationError, form: HydroForm, fields: &[(usize, FieldInfo)]) -> VehicleError {
+        let (path, problem) = match (form, e.path.strip_prefix("hydrodynamics.")) {
+            (HydroForm::Dimensionless, Some(key)) => {
+                let i = HYDRO_DIMENSIONAL.iter().position(|s| s.key == key).unwrap_or(0);
+                let c = HYDRO_DIMENSIONLESS[i + 1].key;
+                let derived = HYDRO_DERIVED[i];
+                (
+                    format!("hydrodynamics.{c}"),
+                    Problem::Derived { derived, value: e.value, unit: e.unit, problem: Box::new(e.problem) },
+                )
+            }
+            _ => (e.path.to_string(), e.problem),
+        };
+        let (at, written) = self.where_is(&path, fields);
+        VehicleError::Implausible { at, path, written, problem: Box::new(problem) }
     }
 
     /// An optional string field of `[vehicle]`.
@@ -1007,6 +553,25 @@ impl<'s> Parser<'s> {
                 written,
                 allowed,
             });
+        }
+        if let Some(b) = spec.bound {
+            let b = Bound { unit: spec.dim.si_unit(), ..b };
+            if !b.contains(si) {
+                return Err(VehicleError::Implausible {
+                    at: self.at(value_span),
+                    path,
+                    written,
+                    problem: Box::new(Problem::OutOfBounds { bound: b, subnormal: si.is_subnormal() }),
+                });
+            }
+            if !b.usual(si) {
+                self.warnings.borrow_mut().push(VehicleWarning {
+                    at: self.at(value_span.clone()),
+                    path: path.clone(),
+                    written: written.clone(),
+                    usual: validate::usual_text(&b),
+                });
+            }
         }
         Ok(Some(Read {
             si,
@@ -1335,18 +900,11 @@ impl<'s> Parser<'s> {
     }
 }
 
-fn example(dim: Dimension) -> String {
-    match dim {
-        Dimension::DIMENSIONLESS => "0.45".to_string(),
-        _ => format!("1 {}", dim.accepted()[0]),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const MINI: &str = include_str!("../../vehicles/miniature-glider.toml");
+    const MINI: &str = include_str!("../../../vehicles/miniature-glider.toml");
 
     #[test]
     fn miniature_glider_converts_to_dimensional() {
