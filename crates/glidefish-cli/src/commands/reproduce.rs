@@ -13,9 +13,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use glidefish::dynamics::Model;
 use glidefish::equilibrium::NewtonOptions;
-use glidefish::scaling::{self, Design, ScalingLaw};
+use glidefish::figures::scaling::ScalingFigure;
 use glidefish::units::Dimension;
 use glidefish::vehicle::builtin;
 use glidefish::Vehicle;
@@ -23,7 +22,7 @@ use glidefish::Vehicle;
 use super::args::quantity;
 use glidefish::datafile::DataFile as Csv;
 use glidefish::reference::{self, Table as RefTable};
-use glidefish::study::{table_4_1, table_5_2};
+use glidefish::study::{table_4_1, table_4_2, table_5_2};
 use super::identify::{self, Summary};
 use glidefish::identify::file::DataSpec;
 use glidefish::identify::request::{identify as run_identify, Request as IdentifyRequest};
@@ -100,17 +99,11 @@ pub enum Law {
     Geometric,
 }
 
-impl Law {
-    fn law(self) -> ScalingLaw {
-        match self {
-            Law::Table42 => ScalingLaw::table_4_2(),
-            Law::Geometric => ScalingLaw::geometric(),
-        }
-    }
-    fn describe(self) -> &'static str {
-        match self {
-            Law::Table42 => "masses and m0 ∝ scale, S = 0.012 m² fixed, C_M and r_p1 ∝ scale (as Table 4.2's columns show)",
-            Law::Geometric => "geometric similarity: masses ∝ scale³, S ∝ scale², lengths and C_M ∝ scale",
+impl From<Law> for table_4_2::Law {
+    fn from(l: Law) -> Self {
+        match l {
+            Law::Table42 => table_4_2::Law::Table42,
+            Law::Geometric => table_4_2::Law::Geometric,
         }
     }
 }
@@ -126,7 +119,7 @@ pub enum Reference {
 
 impl Reference {
     /// A table's text from its source, parsed.
-    fn load(&self, t: RefTable) -> CliResult<Csv> {
+    pub fn load(&self, t: RefTable) -> CliResult<Csv> {
         match self {
             Reference::Embedded => Ok(t.data()?),
             Reference::Dir(d) => super::datafile::read(&d.join(t.file)),
@@ -179,9 +172,13 @@ pub fn run(a: ReproduceArgs) -> CliResult {
         let t = match w {
             What::Table41 => table_4_1(&dir, zcg_mass)?,
             What::Table42 => {
-                let (t, curves) = table_4_2(&dir, a.scaling)?;
+                let (t, study) = table_4_2(&dir, a.scaling)?;
                 if let (Some(p), What::Table42) = (&a.plot, a.what) {
-                    let (files, _) = scaling_figures(p, &t, &curves, a.scaling)?;
+                    let base = builtin_vehicle("miniature-glider")?;
+                    let curve = table_4_2::curve(&base, study.law, &NewtonOptions::default());
+                    let figure = glidefish::figures::scaling::figure(&study, curve);
+                    let glidefish::figures::FigureData::Scaling(f) = &figure.data else { unreachable!("a scaling figure") };
+                    let files = scaling_figures(p, f)?;
                     if !a.quiet {
                         eprintln!("wrote {}", files.iter().map(|f| p.join(f).display().to_string()).collect::<Vec<_>>().join(", "));
                     }
@@ -772,21 +769,14 @@ fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
 // ---------------------------------------------------------------------------------------
 // Table 4.2
 
-/// The computed curves of Figs 4.1–4.2: (scale, V_h, index (4.14), index as printed).
-struct Curves {
-    points: Vec<(f64, f64, f64, f64)>,
-}
-
-fn table_4_2(dir: &Reference, law_choice: Law) -> CliResult<(Table, Curves)> {
+fn table_4_2(dir: &Reference, law: Law) -> CliResult<(Table, table_4_2::Reproduction)> {
     let csv = dir.load(reference::TABLE_4_2)?;
-    let opts = NewtonOptions::default();
     let base = builtin_vehicle("miniature-glider")?;
-    let law = law_choice.law();
-    let design = Design::table_4_2();
+    let law = table_4_2::Law::from(law);
 
     let mut b = TableBuilder::new("table-4.2", "steady glides of the scaled large-wing glider (Table 4.2, §4.3)");
     b.id("scale", "scale");
-    b.group(format!("A. computed: {}; 1:1 = built-in miniature-glider, m0 = 30 g, r_p1 = 5 mm", law_choice.describe()))
+    b.group(format!("A. computed: {}; 1:1 = built-in miniature-glider, m0 = 30 g, r_p1 = 5 mm", law.describe()))
         .col("mass_table_kg", "mass table")
         .col("mass_kg", "mass comp")
         .col("m0_table_kg", "m0 table")
@@ -819,93 +809,60 @@ fn table_4_2(dir: &Reference, law_choice: Law) -> CliResult<(Table, Curves)> {
         .col("mw_rw3_needed_kg_m", "m_w·r_w3 for (4.9)")
         .col("mw_rw3_law_kg_m", "m_w·r_w3 law");
     let mut t = b.finish();
-    t.notes.push("Index: eq (4.14) defines V_h/(V_v·m0); the printed column agrees only with V/(V_v·m0) (speed along the path) to the rounding of the table's own V_h, V_v.".into());
-    t.notes.push("Under any consistent scaling of the §4.3 laws the glide angle is scale-invariant (all terms of 4.9 scale alike), so the falling glide ratio of the table is not reproduced; see docs/discrepancies.md.".into());
-
-    // the 1:1 model with S fixed, for the force-balance reading of every row
-    let base_model = Model::new(&base);
-    for r in reference::scaling_rows(&csv)? {
-        let (s, mass_t, m0_t, vh_t, vv_t, idx_t, gr_t) = (r.scale, r.mass_kg, r.m0_kg, r.v_h_m_s, r.v_v_m_s, r.cost_index_per_kg, r.glide_ratio);
-        if !(s > 0.0) {
-            return Err(CliError::bad(format!("{}:{}: scale must be positive (got {s})", csv.origin, r.line)));
-        }
-        let mut cells = vec![num(s, 2)];
-        let sg = scaling::scaled_glide(&base, &law, &design, s, &opts);
-        match &sg {
-            Ok(g) => {
-                let p = g.performance;
-                cells.extend([
-                    num(mass_t, 2),
-                    num(g.total_mass, 3),
-                    num(m0_t, 4),
-                    num(g.m0, 5),
-                    num(vh_t, 3),
-                    num(p.horizontal_speed, 4),
-                    num(p.horizontal_speed - vh_t, 4),
-                    num(vv_t, 3),
-                    num(p.vertical_speed, 4),
-                    num(p.vertical_speed - vv_t, 4),
-                    num(idx_t, 2),
-                    num(p.cost_index, 2),
-                    num(p.cost_index - idx_t, 2),
-                    num(p.cost_index_as_printed, 2),
-                    num(p.cost_index_as_printed - idx_t, 2),
-                    num(gr_t, 2),
-                    num(p.glide_ratio, 3),
-                    num(p.glide_ratio - gr_t, 3),
-                    num(g.glide.alpha / DEG, 3),
-                ]);
-            }
-            Err(e) => {
-                t.failures.push(format!("scale {s}: {e}"));
-                cells.extend([num(mass_t, 2), num(f64::NAN, 3), num(m0_t, 4)]);
+    let study = table_4_2::compare(&base, &reference::scaling_rows(&csv)?, law, &NewtonOptions::default()).map_err(|e| match e {
+        table_4_2::Table42Error::NonPositiveScale { line, scale } => CliError::bad(format!("{}:{line}: scale must be positive (got {scale})", csv.origin)),
+        e => CliError::failed(e.to_string()),
+    })?;
+    t.notes = study.notes.clone();
+    t.failures = study.failures.clone();
+    for row in &study.rows {
+        let r = &row.table;
+        let mut cells = vec![num(r.scale, 2)];
+        match &row.computed {
+            Some(c) => cells.extend([
+                num(r.mass_kg, 2),
+                num(c.mass_kg, 3),
+                num(r.m0_kg, 4),
+                num(c.m0_kg, 5),
+                num(r.v_h_m_s, 3),
+                num(c.horizontal_speed_m_s, 4),
+                num(c.dhorizontal_speed_m_s, 4),
+                num(r.v_v_m_s, 3),
+                num(c.vertical_speed_m_s, 4),
+                num(c.dvertical_speed_m_s, 4),
+                num(r.cost_index_per_kg, 2),
+                num(c.cost_index_per_kg, 2),
+                num(c.dcost_index_per_kg, 2),
+                num(c.cost_index_as_printed_per_kg, 2),
+                num(c.dcost_index_as_printed_per_kg, 2),
+                num(r.glide_ratio, 2),
+                num(c.glide_ratio, 3),
+                num(c.dglide_ratio, 3),
+                num(c.alpha_deg, 3),
+            ]),
+            None => {
+                cells.extend([num(r.mass_kg, 2), num(f64::NAN, 3), num(r.m0_kg, 4)]);
                 cells.extend((0..16).map(|_| num(f64::NAN, 3)));
             }
         }
         // B: the table's own columns
-        let v_t = vh_t.hypot(vv_t);
-        let gamma = scaling::glide_angle_from_printed_index(idx_t, m0_t);
-        cells.extend([
-            num(scaling::cost_index(vh_t, vv_t, m0_t), 2),
-            num(scaling::cost_index_as_printed(v_t, vv_t, m0_t), 2),
-            num(scaling::glide_ratio(vh_t, vv_t), 3),
-            num(gamma / DEG, 3),
-        ]);
-        match scaling::glide_from_force_balance(&base_model, m0_t, gamma) {
-            Ok(fb) => {
-                let scaled = scaling::scale_vehicle(&base, s, &law).map_err(|e| CliError::failed(e.to_string()))?;
-                let sm = Model::new(&scaled);
-                let r_p1 = design.r_p1 * s; // r_p1 ∝ length under every law
-                let needed = scaling::implied_mw_rw3(&sm, m0_t, r_p1, fb.theta, fb.speed, fb.alpha);
-                cells.extend([
-                    num(fb.alpha / DEG, 3),
-                    num(fb.horizontal_speed, 4),
-                    num(fb.horizontal_speed - vh_t, 4),
-                    num(fb.vertical_speed, 4),
-                    num(fb.vertical_speed - vv_t, 4),
-                    num(needed, 5),
-                    num(sm.mw_rw[2], 5),
-                ]);
-            }
-            Err(e) => {
-                t.failures.push(format!("scale {s} (force balance): {e}"));
-                cells.extend((0..7).map(|_| num(f64::NAN, 4)));
-            }
+        let o = &row.own;
+        cells.extend([num(o.index_from_own_vh_vv, 2), num(o.index_as_printed_from_own, 2), num(o.glide_ratio_from_own, 3), num(o.gamma_from_index_deg, 3)]);
+        match &o.force_balance {
+            Some(fb) => cells.extend([
+                num(fb.alpha_deg, 3),
+                num(fb.horizontal_speed_m_s, 4),
+                num(fb.dhorizontal_speed_m_s, 4),
+                num(fb.vertical_speed_m_s, 4),
+                num(fb.dvertical_speed_m_s, 4),
+                num(fb.mw_rw3_needed_kg_m, 5),
+                num(fb.mw_rw3_law_kg_m, 5),
+            ]),
+            None => cells.extend((0..7).map(|_| num(f64::NAN, 4))),
         }
         t.push(cells, false);
     }
-
-    // dense computed curve for the figures
-    let mut points = Vec::new();
-    let n = 48;
-    let (lo, hi) = (0.25f64.ln(), 8f64.ln());
-    for i in 0..=n {
-        let s = (lo + (hi - lo) * i as f64 / n as f64).exp();
-        if let Ok(g) = scaling::scaled_glide(&base, &law, &design, s, &opts) {
-            points.push((s, g.performance.horizontal_speed, g.performance.cost_index, g.performance.cost_index_as_printed));
-        }
-    }
-    Ok((t, Curves { points }))
+    Ok((t, study))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1010,28 +967,19 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
 // Figures 4.1 and 4.2
 
 /// Write Figs 4.1 and 4.2 (SVG) and the data behind them (CSV) into `dir`; return the file
-/// names and a one-line caption with the key numbers.
-fn scaling_figures(dir: &Path, t: &Table, c: &Curves, law: Law) -> CliResult<(Vec<String>, String)> {
+/// names.
+pub(crate) fn scaling_figures(dir: &Path, f: &ScalingFigure) -> CliResult<Vec<String>> {
     std::fs::create_dir_all(dir).map_err(|e| CliError::bad(format!("cannot create the plot directory {}: {e}", dir.display())))?;
     crate::render::plot::ensure_font().map_err(CliError::failed)?;
-    let col = |k: &str| t.columns.iter().position(|c| c.key == k).ok_or_else(|| CliError::failed(format!("table-4.2 has no column {k}")));
-    let (cs, ci, cv) = (col("scale")?, col("cost_index_table_per_kg")?, col("V_h_table_m_s")?);
-    let (cci, ccv) = (col("cost_index_per_kg")?, col("V_h_m_s")?);
-    let val = |r: &Vec<Cell>, i: usize| match r[i] {
-        Cell::Num(x, _) => x,
-        _ => f64::NAN,
-    };
-    let table_idx: Vec<(f64, f64)> = t.rows.iter().map(|r| (val(r, cs), val(r, ci))).collect();
-    let table_vh: Vec<(f64, f64)> = t.rows.iter().map(|r| (val(r, cs), val(r, cv))).collect();
-    let law_label = match law {
-        Law::Table42 => "computed (masses ∝ scale, S fixed)",
-        Law::Geometric => "computed (geometric similarity)",
-    };
+    let table_idx: Vec<(f64, f64)> = f.table.iter().map(|p| (p.scale, p.cost_index_per_kg)).collect();
+    let table_vh: Vec<(f64, f64)> = f.table.iter().map(|p| (p.scale, p.horizontal_speed_m_s)).collect();
+    let law_label = f.law.curve_label();
+    let c = &f.curve;
     let idx_curves = vec![
-        (format!("{law_label}: V_h/(V_v·m0), eq 4.14"), c.points.iter().map(|p| (p.0, p.2)).collect::<Vec<_>>()),
-        (format!("{law_label}: V/(V_v·m0)"), c.points.iter().map(|p| (p.0, p.3)).collect()),
+        (format!("{law_label}: V_h/(V_v·m0), eq 4.14"), c.iter().map(|p| (p.scale, p.cost_index_per_kg)).collect::<Vec<_>>()),
+        (format!("{law_label}: V/(V_v·m0)"), c.iter().map(|p| (p.scale, p.cost_index_as_printed_per_kg)).collect()),
     ];
-    let vh_curves = vec![(law_label.to_string(), c.points.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>())];
+    let vh_curves = vec![(law_label.to_string(), c.iter().map(|p| (p.scale, p.horizontal_speed_m_s)).collect::<Vec<_>>())];
     let svg = chart_svg(
         "Fig. 4.1: cost performance index against scale",
         "cost performance index (1/kg)",
@@ -1047,29 +995,17 @@ fn scaling_figures(dir: &Path, t: &Table, c: &Curves, law: Law) -> CliResult<(Ve
     // the data: the table's points, then the computed curve
     let mut csv1 = String::from("source,scale,cost_index_per_kg,cost_index_V_over_Vv_m0_per_kg\n");
     let mut csv2 = String::from("source,scale,V_h_m_s\n");
-    for (&(s, i), &(_, v)) in table_idx.iter().zip(&table_vh) {
-        csv1 += &format!("table-4.2,{s:?},{i:?},\n");
-        csv2 += &format!("table-4.2,{s:?},{v:?}\n");
+    for p in &f.table {
+        csv1 += &format!("table-4.2,{:?},{:?},\n", p.scale, p.cost_index_per_kg);
+        csv2 += &format!("table-4.2,{:?},{:?}\n", p.scale, p.horizontal_speed_m_s);
     }
-    for p in &c.points {
-        csv1 += &format!("computed,{:?},{:?},{:?}\n", p.0, p.2, p.3);
-        csv2 += &format!("computed,{:?},{:?}\n", p.0, p.1);
+    for p in c {
+        csv1 += &format!("computed,{:?},{:?},{:?}\n", p.scale, p.cost_index_per_kg, p.cost_index_as_printed_per_kg);
+        csv2 += &format!("computed,{:?},{:?}\n", p.scale, p.horizontal_speed_m_s);
     }
     write_atomic(&dir.join(format!("{f1}.csv")), csv1.as_bytes())?;
     write_atomic(&dir.join(format!("{f2}.csv")), csv2.as_bytes())?;
-    let one = t.rows.iter().find(|r| (val(r, cs) - 1.0).abs() < 1e-9);
-    let caption = match one {
-        Some(r) => format!(
-            "at scale 1: cost index {:.3} 1/kg computed by eq (4.14) against {:.3} 1/kg printed; V_h {:.4} m/s computed against {:.4} m/s printed",
-            val(r, cci),
-            val(r, ci),
-            val(r, ccv),
-            val(r, cv)
-        ),
-        None => format!("{} scales of Table 4.2 beside the computed curve", t.rows.len()),
-    };
-    let files = [f1, f2].iter().flat_map(|f| [format!("{f}.svg"), format!("{f}.csv")]).collect();
-    Ok((files, caption))
+    Ok([f1, f2].iter().flat_map(|f| [format!("{f}.svg"), format!("{f}.csv")]).collect())
 }
 
 fn chart_svg(title: &str, y_label: &str, log_y: bool, points: &[(f64, f64)], curves: &[(String, Vec<(f64, f64)>)]) -> CliResult<String> {

@@ -9,13 +9,13 @@
 //!   into values with the library's unit parser, so that the command the index prints and
 //!   the computation cannot drift apart;
 //! - [`ensemble`] (Figs 5.1–5.3), [`sweep`] (Figs 5.5–5.6, 8.1–8.3), [`sagittal`]
-//!   (Figs 6.2–6.6). Figs 4.1–4.2 are the scaling study of Table 4.2, made by the front end
-//!   with that table ([`FigureData::Scaling`]; the caption around its statistics is
-//!   [`scaling_caption`]).
+//!   (Figs 6.2–6.6), [`scaling`] (Figs 4.1–4.2: the scaling study of Table 4.2, computed
+//!   from the table's rows and a scaling law, [`FigureSpec::compute_with`]).
 
 pub mod args;
 pub mod ensemble;
 pub mod sagittal;
+pub mod scaling;
 pub mod sweep;
 
 use std::path::Path;
@@ -54,7 +54,7 @@ impl Resolution {
 /// What kind of computation a figure is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
-    /// Figs 4.1–4.2: the scaling study of Table 4.2 (made with that table by the front end).
+    /// Figs 4.1–4.2: the scaling study of Table 4.2.
     Scaling,
     /// A Newton convergence map (`newton-region`).
     NewtonRegion,
@@ -133,8 +133,8 @@ pub fn select(only: &[String]) -> Result<Vec<&'static FigureSpec>, UnknownFigure
 /// The figure's typed data.
 #[derive(Debug, Clone)]
 pub enum FigureData {
-    /// Figs 4.1–4.2: made by the front end with Table 4.2 (see [`scaling_caption`]).
-    Scaling,
+    /// Figs 4.1–4.2.
+    Scaling(scaling::ScalingFigure),
     NewtonRegion(ensemble::RegionFigure),
     Basin(ensemble::BasinFigure),
     Sweep(sweep::SweepFigure),
@@ -172,6 +172,11 @@ pub enum FigureError {
     SweepPoints { failures: usize, points: usize },
     #[error(transparent)]
     Sagittal(#[from] crate::sagittal::SagittalError),
+    /// The reference table of a figure cannot be read.
+    #[error(transparent)]
+    Reference(#[from] crate::datafile::DataFileError),
+    #[error(transparent)]
+    Table42(#[from] crate::study::table_4_2::Table42Error),
 }
 
 /// Where the command text puts the figure's files, and how to name the reference tables.
@@ -204,13 +209,21 @@ impl FigureSpec {
     }
 
     /// Compute the figure at `resolution`; the ensembles (Figs 5.1–5.3) report to `progress`.
+    /// Figs 4.1–4.2 are computed from the dissertation's Table 4.2 (embedded) under Table
+    /// 4.2's scaling law.
     pub fn compute(&self, resolution: Resolution, progress: &mut dyn Progress) -> Result<Figure, FigureError> {
+        let rows = match self.kind {
+            Kind::Scaling => crate::reference::table_4_2()?,
+            _ => Vec::new(),
+        };
+        self.compute_with(resolution, &scaling::ScalingInputs { rows: &rows, law: crate::study::table_4_2::Law::Table42 }, progress)
+    }
+
+    /// [`Self::compute`], with Figs 4.1–4.2 computed from `scaling` (another copy of Table
+    /// 4.2, another law).
+    pub fn compute_with(&self, resolution: Resolution, scaling: &scaling::ScalingInputs, progress: &mut dyn Progress) -> Result<Figure, FigureError> {
         match self.kind {
-            Kind::Scaling => Ok(Figure {
-                data: FigureData::Scaling,
-                caption: String::new(),
-                notes: vec!["eq (4.14) defines the index with V_h; the printed column agrees with V/(V_v·m0), so both are drawn (docs/discrepancies.md)".into()],
-            }),
+            Kind::Scaling => scaling::compute(scaling),
             Kind::NewtonRegion => ensemble::newton_region(self.id, resolution, progress),
             Kind::Basin => ensemble::basin(self.id, resolution, progress),
             Kind::Sweep => sweep::compute(self.id, resolution),

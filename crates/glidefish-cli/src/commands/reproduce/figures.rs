@@ -18,7 +18,8 @@ use glidefish::ensemble::runner::{Sink, TableRow};
 use glidefish::ensemble::Axis;
 use glidefish::figures::ensemble::{BasinFigure, RegionFigure};
 use glidefish::figures::sweep::SweepFigure;
-use glidefish::figures::{self as lib, CommandContext, Figure, FigureData, FigureError, FigureSpec};
+use glidefish::figures::scaling::ScalingInputs;
+use glidefish::figures::{self as lib, CommandContext, Figure, FigureData, FigureError, FigureSpec, Kind};
 use glidefish::sagittal::study::run::RunStudy;
 
 use crate::commands::ensemble_run::Bar;
@@ -170,16 +171,17 @@ fn figure(r: &Request, spec: &'static FigureSpec) -> CliResult<Entry> {
     let flag = r.reference.flag();
     let command = spec.command(&CommandContext { dir: r.dir, resolution: r.resolution.lib(), reference_flag: &flag });
     let mut bar = Bar::new(spec.title, r.quiet);
-    let Figure { data, caption, notes } = spec.compute(r.resolution.lib(), &mut bar).map_err(failed)?;
+    let rows = match spec.kind {
+        Kind::Scaling => glidefish::reference::scaling_rows(&r.reference.load(glidefish::reference::TABLE_4_2)?)?,
+        _ => Vec::new(),
+    };
+    let scaling = ScalingInputs { rows: &rows, law: r.scaling.into() };
+    let Figure { data, caption, notes } = spec.compute_with(r.resolution.lib(), &scaling, &mut bar).map_err(failed)?;
     let stem = spec.stems[0];
     let (csv, svg) = (format!("{stem}.csv"), format!("{stem}.svg"));
     let (pc, ps) = (r.dir.join(&csv), r.dir.join(&svg));
     let (files, caption) = match data {
-        FigureData::Scaling => {
-            let (t, curves) = super::table_4_2(r.reference, r.scaling)?;
-            let (files, statistics) = super::scaling_figures(r.dir, &t, &curves, r.scaling)?;
-            (files, lib::scaling_caption(&statistics))
-        }
+        FigureData::Scaling(f) => (super::scaling_figures(r.dir, &f)?, caption),
         FigureData::NewtonRegion(f) => {
             region_files(&f, &pc, &ps)?;
             (vec![svg, csv], caption)
@@ -271,7 +273,6 @@ mod tests {
     use super::*;
     use crate::cli::{Cli, Command};
     use clap::Parser;
-    use glidefish::figures::Kind;
 
     #[test]
     fn selection() {
