@@ -86,6 +86,9 @@ pub enum ObservationFileError {
     SigmaOfControlName { name: String },
     #[error("--sigma {name}: must be positive (got {value})")]
     SigmaNotPositive { name: String, value: String },
+    /// A σ outside [`SIGMA_RANGE`] (SI): 1/σ² of a tiny one overflows and χ² becomes inf.
+    #[error("--sigma {name}: {value} is {si:e} {unit}, outside the range of a standard deviation, {:e} to {:e} {unit} (a smaller σ makes 1/σ² overflow)", SIGMA_RANGE.0, SIGMA_RANGE.1)]
+    SigmaOutOfRange { name: String, value: String, si: f64, unit: &'static str },
     #[error("--select: {0}")]
     SelectColumn(DataFileError),
     #[error("--select {}: no row of {origin} matches", select.iter().map(|(c, v)| format!("{c}={v}")).collect::<Vec<_>>().join(" "))]
@@ -98,6 +101,9 @@ pub enum ObservationFileError {
     ZeroM0 { at: String },
     #[error("{at}: column {column}: \"{text}\" is not a positive number")]
     SigmaCell { at: String, column: String, text: String },
+    /// A cell's σ (from a sigma column or the cell's rounding) outside [`SIGMA_RANGE`] (SI).
+    #[error("{at}: column {column}: the standard deviation {si:e} {unit} is outside {:e} to {:e} {unit} (a smaller σ makes 1/σ² overflow)", SIGMA_RANGE.0, SIGMA_RANGE.1)]
+    SigmaCellOutOfRange { at: String, column: String, si: f64, unit: &'static str },
     #[error("{at}: column {column}: cannot tell the rounding of \"{text}\"; give its standard deviation in a column sigma_{column} or with --sigma {quantity}=VALUE")]
     UnknownRounding { at: String, column: String, text: String, quantity: &'static str },
     #[error("{at}: no fitted output is given in this row")]
@@ -114,12 +120,24 @@ pub fn output_dimension(name: &str) -> Result<Dimension, ObservationFileError> {
     Ok(q.dim)
 }
 
+/// The allowed standard deviations, in SI units (rad, m/s, m, rad/s): 1/σ² stays below
+/// 10²⁰⁰, so that χ² = Σ((predicted − observed)/σ)² is finite for any difference below 10⁵⁰.
+pub const SIGMA_RANGE: (f64, f64) = (1e-100, 1e100);
+
+fn sigma_in_range(sigma: f64) -> bool {
+    (SIGMA_RANGE.0..=SIGMA_RANGE.1).contains(&sigma)
+}
+
 /// A σ rule (`theta` = 0.1° for every cell of the output), checked: the name is an output and
-/// σ is positive (`written` is the value as the user wrote it, for the message).
+/// σ is positive and within [`SIGMA_RANGE`] (`written` is the value as the user wrote it, for
+/// the message).
 pub fn sigma_rule(name: &str, sigma: f64, written: &str) -> Result<(String, f64), ObservationFileError> {
-    output_dimension(name)?;
+    let dim = output_dimension(name)?;
     if !(sigma > 0.0) {
         return Err(ObservationFileError::SigmaNotPositive { name: name.to_string(), value: written.to_string() });
+    }
+    if !sigma_in_range(sigma) {
+        return Err(ObservationFileError::SigmaOutOfRange { name: name.to_string(), value: written.to_string(), si: sigma, unit: dim.si_unit() });
     }
     Ok((name.to_string(), sigma))
 }
@@ -411,6 +429,9 @@ pub fn observations(csv: &DataFile, spec: &DataSpec) -> Result<Dataset, Observat
                     quantity: c.q.base,
                 })?
             };
+            if !sigma_in_range(sigma) {
+                return Err(E::SigmaCellOutOfRange { at: csv.at(r), column: c.name.clone(), si: sigma, unit: c.q.dim.si_unit() });
+            }
             measurements.push(Measurement { output: *o, value, sigma });
         }
         if measurements.is_empty() {

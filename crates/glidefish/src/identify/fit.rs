@@ -1,12 +1,14 @@
-//! The fit: Levenberg–Marquardt on the σ-weighted residuals, its options and its result
-//! (values, covariance, standard errors, correlation, residuals, convergence).
+//! The fit: Levenberg–Marquardt ([`crate::numerics::levenberg_marquardt`]) on the σ-weighted
+//! residuals, its options and its result (values, covariance, standard errors, correlation,
+//! residuals, convergence).
 
 use std::fmt;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 use crate::dynamics::Model;
 use crate::equilibrium::NewtonOptions;
+use crate::numerics::levenberg_marquardt::{self, LeastSquares, LmError, Sample, Termination};
 
 use super::problem::describe;
 use super::*;
@@ -131,19 +133,44 @@ pub struct Fit {
     pub states: Vec<Vec<f64>>,
 }
 
-pub(super) fn chi2(r: &[f64]) -> f64 {
-    r.iter().map(|v| v * v).sum()
+/// The σ-weighted problem as [`levenberg_marquardt`] sees it: r = (predicted − observed)/σ,
+/// J = ∂r/∂p (the rows of ∂y/∂p divided by σ); a trial point at which some row's equilibrium
+/// cannot be solved is a rejected step.
+struct Weighted<'a> {
+    problem: &'a Problem,
+    opts: &'a FitOptions,
 }
 
-/// Fit the problem's parameters by Levenberg–Marquardt, starting from `initial` (default:
-/// the parameters' values in [`Problem::model`]).
-///
-/// The step solves (JᵀJ + μD)δ = −Jᵀr with D = diag(JᵀJ), kept non-decreasing (Marquardt's
-/// scaling, as in MINPACK `lmder`, so that parameters of any unit are treated alike); μ is
-/// updated by the gain ratio ρ of actual to predicted reduction (Nielsen's rule: μ ←
-/// μ·max(1/3, 1 − (2ρ − 1)³) after an accepted step, μ ← μν, ν ← 2ν after a rejected one).
-/// A trial step at which some row's equilibrium cannot be solved is rejected like a step
-/// that increases χ²; at the starting values it is an error naming the row.
+impl LeastSquares for Weighted<'_> {
+    type Point = Evaluation;
+    type Error = IdentifyError;
+
+    fn evaluate(&mut self, p: &[f64], near: Option<&Evaluation>) -> Result<Sample<Evaluation>, IdentifyError> {
+        let e = self.problem.evaluate(p, near.map(|e| &e.states[..]), self.opts)?;
+        let mut j = e.jacobian.clone();
+        let mut r = 0;
+        for o in &self.problem.observations {
+            for meas in &o.measurements {
+                for c in 0..j.ncols() {
+                    j[(r, c)] /= meas.sigma;
+                }
+                r += 1;
+            }
+        }
+        Ok(Sample { residuals: DVector::from_vec(e.residuals.clone()), jacobian: j, point: e })
+    }
+
+    fn rejects_step(&self, e: &IdentifyError) -> bool {
+        matches!(e, IdentifyError::RowFailed { .. })
+    }
+}
+
+/// Fit the problem's parameters by Levenberg–Marquardt ([`levenberg_marquardt::solve`], on
+/// the σ-weighted residuals), starting from `initial` (default: the parameters' values in
+/// [`Problem::model`]). A trial step at which some row's equilibrium cannot be solved is
+/// rejected like a step that increases χ²; at the starting values it is an error naming the
+/// row. Residuals, a Jacobian or a covariance that are not finite (a σ so small that 1/σ²
+/// overflows) are an error, [`IdentifyError::NonFinite`].
 pub fn fit(problem: &Problem, initial: Option<&[f64]>, opts: &FitOptions) -> Result<Fit, IdentifyError> {
     problem.validate()?;
     let n = problem.parameters.len();
@@ -157,171 +184,53 @@ pub fn fit(problem: &Problem, initial: Option<&[f64]>, opts: &FitOptions) -> Res
     if let Some((q, v)) = problem.parameters.iter().zip(&p0).find(|(_, v)| !v.is_finite()) {
         return Err(IdentifyError::Conflict(format!("parameter {} has no finite starting value (got {v})", q.name)));
     }
-    let mut p = p0.clone();
-    let mut eval = problem.evaluate(&p, None, opts)?;
-    let mut solves = problem.observations.len();
-    let m = eval.residuals.len();
-    let weighted = |e: &Evaluation| -> DMatrix<f64> {
-        // J of the normalised residuals: rows divided by σ.
-        let mut j = e.jacobian.clone();
-        let mut r = 0;
-        for o in &problem.observations {
-            for meas in &o.measurements {
-                for c in 0..n {
-                    j[(r, c)] /= meas.sigma;
-                }
-                r += 1;
-            }
-        }
-        j
+    let lm = levenberg_marquardt::Options {
+        max_iterations: opts.max_iterations,
+        gradient_tolerance: opts.gradient_tolerance,
+        step_tolerance: opts.step_tolerance,
+        cost_tolerance: opts.chi_square_tolerance,
+        ..Default::default()
     };
-    let mut jac = weighted(&eval);
-    for c in 0..n {
-        if jac.column(c).iter().all(|v| *v == 0.0) {
-            return Err(IdentifyError::Insensitive(problem.parameters[c].name.clone()));
+    let names = |at: &[f64]| describe(&problem.parameters, at);
+    let solution = levenberg_marquardt::solve(&mut Weighted { problem, opts }, p0.clone(), &lm).map_err(|e| match e {
+        LmError::Problem(e) => e,
+        LmError::ZeroColumn { column } => IdentifyError::Insensitive(problem.parameters[column].name.clone()),
+        LmError::NonFinite { what, cost, at } => IdentifyError::NonFinite { what, chi_square: cost, at: names(&at) },
+        LmError::MaxIterations { limit, iterations, cost, at } => IdentifyError::NotConverged {
+            reason: format!("the iteration limit ({limit}) was reached"),
+            iterations,
+            chi_square: cost,
+            at: names(&at),
+        },
+        LmError::DampingOverflow { iterations, cost, at } => IdentifyError::NotConverged {
+            reason: "no step reduces chi-square (damping overflowed)".into(),
+            iterations,
+            chi_square: cost,
+            at: names(&at),
+        },
+        LmError::Singular { condition, direction } => {
+            let combination = problem
+                .parameters
+                .iter()
+                .zip(&direction)
+                .filter(|(_, v)| v.abs() > 0.05)
+                .map(|(q, v)| format!("{v:+.3}·{}", q.name))
+                .collect::<Vec<_>>()
+                .join(" ");
+            IdentifyError::NotIdentifiable { combination: format!("{combination} (in units of each parameter's standard error)"), condition }
         }
-    }
-    let initial_chi_square = chi2(&eval.residuals);
-    let mut f = initial_chi_square;
-    let mut d = DVector::<f64>::zeros(n);
-    let mut mu = 1e-3; // relative to D = diag(JᵀJ): dimensionless
-    let mut nu = 2.0;
-    let mut iterations = 0;
-    let mut accepted = 0;
-    let convergence;
-    'outer: loop {
-        let r = DVector::from_vec(eval.residuals.clone());
-        let a = jac.transpose() * &jac;
-        let g = jac.transpose() * &r;
-        for c in 0..n {
-            d[c] = d[c].max(a[(c, c)]);
-        }
-        // rms residual below 1e-10 σ: the equilibria's own solve tolerance is the floor
-        if f <= 1e-20 * m as f64 {
-            convergence = Convergence::ExactFit;
-            break;
-        }
-        // gradient test (cosine of the angle between r and each column of J)
-        let rn = r.norm();
-        let gmax = (0..n).map(|c| g[c].abs() / (a[(c, c)].sqrt() * rn).max(f64::MIN_POSITIVE)).fold(0.0, f64::max);
-        if gmax <= opts.gradient_tolerance {
-            convergence = Convergence::Gradient;
-            break;
-        }
-        loop {
-            if iterations >= opts.max_iterations {
-                return Err(IdentifyError::NotConverged {
-                    reason: format!("the iteration limit ({}) was reached", opts.max_iterations),
-                    iterations,
-                    chi_square: f,
-                    at: describe(&problem.parameters, &p),
-                });
-            }
-            iterations += 1;
-            let mut lhs = a.clone();
-            for c in 0..n {
-                lhs[(c, c)] += mu * d[c];
-            }
-            let delta = match lhs.clone().cholesky() {
-                Some(ch) => ch.solve(&(-&g)),
-                None => match lhs.lu().solve(&(-&g)) {
-                    Some(s) => s,
-                    None => {
-                        mu *= nu;
-                        nu *= 2.0;
-                        continue;
-                    }
-                },
-            };
-            let dsq: DVector<f64> = d.map(f64::sqrt);
-            let step_scaled = delta.component_mul(&dsq).norm();
-            let p_scaled = DVector::from_vec(p.clone()).component_mul(&dsq).norm();
-            if step_scaled <= opts.step_tolerance * (p_scaled + opts.step_tolerance) {
-                convergence = Convergence::Step;
-                break 'outer;
-            }
-            let trial: Vec<f64> = p.iter().zip(delta.iter()).map(|(a, b)| a + b).collect();
-            // predicted reduction of ½χ²: ½ δᵀ(μDδ − g)
-            let predicted = 0.5 * delta.dot(&(delta.component_mul(&d) * mu - &g));
-            solves += problem.observations.len();
-            let trial_eval = match problem.evaluate(&trial, Some(&eval.states), opts) {
-                Ok(e) => Some(e),
-                Err(IdentifyError::RowFailed { .. }) => None,
-                Err(e) => return Err(e),
-            };
-            let gain = trial_eval.as_ref().map(|e| {
-                let fnew = chi2(&e.residuals);
-                (fnew, if predicted > 0.0 { 0.5 * (f - fnew) / predicted } else { -1.0 })
-            });
-            match gain {
-                Some((fnew, rho)) if rho > 0.0 && fnew.is_finite() => {
-                    let small = (f - fnew) <= opts.chi_square_tolerance * f && 2.0 * predicted <= opts.chi_square_tolerance * f;
-                    p = trial;
-                    eval = trial_eval.expect("some");
-                    jac = weighted(&eval);
-                    f = fnew;
-                    accepted += 1;
-                    mu *= (1.0f64 / 3.0).max(1.0 - (2.0 * rho - 1.0).powi(3));
-                    nu = 2.0;
-                    if small {
-                        convergence = Convergence::ChiSquare;
-                        break 'outer;
-                    }
-                    continue 'outer;
-                }
-                Some((fnew, _)) if fnew.is_finite()
-                    && (fnew - f).abs() <= opts.chi_square_tolerance * f
-                    && 2.0 * predicted <= opts.chi_square_tolerance * f =>
-                {
-                    // MINPACK's ftol test on a rejected step: neither the actual nor the
-                    // predicted change of χ² is significant.
-                    convergence = Convergence::ChiSquare;
-                    break 'outer;
-                }
-                _ => {
-                    mu *= nu;
-                    nu *= 2.0;
-                    if !mu.is_finite() || mu > 1e300 {
-                        return Err(IdentifyError::NotConverged {
-                            reason: "no step reduces chi-square (damping overflowed)".into(),
-                            iterations,
-                            chi_square: f,
-                            at: describe(&problem.parameters, &p),
-                        });
-                    }
-                }
-            }
-        }
-    }
-
-    // Covariance (JᵀJ)⁻¹ through the correlation-scaled matrix, which shows identifiability.
-    let a = jac.transpose() * &jac;
-    let s: DVector<f64> = DVector::from_fn(n, |i, _| 1.0 / a[(i, i)].sqrt());
-    let scaled = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * s[i] * s[j]);
-    let eig = scaled.clone().symmetric_eigen();
-    let (mut lo, mut hi, mut lo_i) = (f64::INFINITY, 0.0f64, 0);
-    for (i, v) in eig.eigenvalues.iter().enumerate() {
-        if *v < lo {
-            lo = *v;
-            lo_i = i;
-        }
-        hi = hi.max(*v);
-    }
-    let condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
-    if !(condition < 1e12) {
-        let v = eig.eigenvectors.column(lo_i);
-        let combination = problem
-            .parameters
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| v[*i].abs() > 0.05)
-            .map(|(i, q)| format!("{:+.3}·{}", v[i], q.name))
-            .collect::<Vec<_>>()
-            .join(" ");
-        return Err(IdentifyError::NotIdentifiable { combination: format!("{combination} (in units of each parameter's standard error)"), condition });
-    }
-    let inv_scaled = eig.eigenvectors.clone() * DMatrix::from_diagonal(&eig.eigenvalues.map(|l| 1.0 / l)) * eig.eigenvectors.transpose();
-    let cov = DMatrix::from_fn(n, n, |i, j| inv_scaled[(i, j)] * s[i] * s[j]);
+        LmError::Decomposition => IdentifyError::Decomposition,
+    })?;
+    let d = solution.diagnostics;
+    let (p, cov, eval) = (solution.parameters, solution.covariance, solution.sample.point);
+    let (m, f, condition) = (eval.residuals.len(), d.cost, d.condition);
+    let convergence = match d.termination {
+        Termination::Gradient => Convergence::Gradient,
+        Termination::Step => Convergence::Step,
+        Termination::CostReduction => Convergence::ChiSquare,
+        Termination::ExactFit => Convergence::ExactFit,
+    };
+    let (initial_chi_square, iterations, accepted, solves) = (d.initial_cost, d.iterations, d.accepted_steps, d.evaluations * problem.observations.len());
     let dof = m - n;
     let reduced = if dof > 0 { f / dof as f64 } else { f64::NAN };
     let parameters = problem

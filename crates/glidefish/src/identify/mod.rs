@@ -109,4 +109,10 @@ pub enum IdentifyError {
     NotIdentifiable { combination: String, condition: f64 },
     #[error("Levenberg–Marquardt did not converge: {reason} after {iterations} steps, chi-square {chi_square:.6e} at {at}")]
     NotConverged { reason: String, iterations: usize, chi_square: f64, at: String },
+    /// Residuals, their Jacobian or the covariance are inf or NaN: no result is given.
+    #[error("{what} not finite (chi-square {chi_square:e} at {at}); a σ so small that 1/σ² overflows, or a prediction that is not finite, does this")]
+    NonFinite { what: crate::numerics::levenberg_marquardt::Quantity, chi_square: f64, at: String },
+    /// The eigen-decomposition of the covariance did not converge within its iteration cap.
+    #[error("the eigen-decomposition of the scaled JᵀJ did not converge in {} iterations", crate::numerics::levenberg_marquardt::EIGEN_MAX_ITERATIONS)]
+    Decomposition,
 }

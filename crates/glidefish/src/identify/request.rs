@@ -201,12 +201,14 @@ impl Identification {
                     format!("{n} {unit}")
                 }
             };
+            // the scaled standard error needs m > n residuals (s² = χ²/(m − n))
+            let se_text = if se.is_finite() { with_unit(se) } else { "undetermined (as many residuals as parameters)".to_string() };
             let note = format!(
                 "glidefish identify: fitted to {file} ({} {}s; outputs {}); standard error {}; before: {}",
                 self.dataset.observations.len(),
                 self.dataset.kind.as_str(),
                 outputs.join(" "),
-                with_unit(se),
+                se_text,
                 format_si(self.vehicle_values[i] * factor, dimension_of(unit)),
             );
             updates.push(FieldUpdate { path, si_value, note });

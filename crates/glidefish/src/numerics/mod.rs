@@ -8,4 +8,5 @@
 //! `glidefish::sim::dopri`.
 
 pub mod dopri;
+pub mod levenberg_marquardt;
 pub mod newton;
