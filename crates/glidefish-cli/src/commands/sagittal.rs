@@ -8,11 +8,12 @@ pub mod stability;
 use std::fmt::Write;
 
 use clap::{Args, Subcommand};
-use glidefish::sagittal::observer::{design, ObserverDesign, ObserverSettings, C0};
+use glidefish::sagittal::observer::ObserverSettings;
 use glidefish::sagittal::study::equilibrium::EquilibriumRecord;
-use glidefish::sagittal::{Equilibrium, SagittalError, SagittalModel, SagittalParams};
+use glidefish::sagittal::study::observer::ObserverRecord;
+use glidefish::sagittal::{SagittalError, SagittalParams};
 use glidefish::units::Dimension;
-use nalgebra::{Complex, SMatrix};
+use nalgebra::Complex;
 
 use super::args::quantity;
 use super::steady::print_output;
@@ -99,12 +100,6 @@ pub(crate) fn map_sagittal(e: SagittalError) -> CliError {
     }
 }
 
-pub(crate) fn solve(p: &SagittalParams) -> CliResult<(SagittalModel, Equilibrium)> {
-    let m = SagittalModel::new(*p).map_err(map_sagittal)?;
-    let eq = m.equilibrium().map_err(map_sagittal)?;
-    Ok((m, eq))
-}
-
 /// A table that prints numbers unrounded (shortest round-trip form).
 fn full_table(r: &Record) -> String {
     let w = r.fields.iter().map(|(_, l, _)| l.chars().count()).max().unwrap_or(0);
@@ -140,13 +135,6 @@ pub struct EquilibriumArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
-}
-
-fn params_record(r: &mut Record, p: &SagittalParams) {
-    r.num("k_fd_kg_m_rad", "K_Fδ (kg/m/rad)", p.k_fd);
-    r.num("actuator_tau_s", "actuator time constant (s)", p.actuator_tau);
-    r.num("m0_kg", "excess mass m0 (kg)", p.m0);
-    r.num("g_m_s2", "gravity g (m/s²)", p.g);
 }
 
 fn equilibrium(a: EquilibriumArgs) -> CliResult<String> {
@@ -215,43 +203,9 @@ impl ObserverWeights {
     }
 }
 
-fn matrix_value<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> String {
-    let rows: Vec<String> = (0..R).map(|i| format!("[{}]", (0..C).map(|j| format!("{:?}", m[(i, j)])).collect::<Vec<_>>().join(", "))).collect();
-    format!("[{}]", rows.join(", "))
-}
-
-fn observer_record(d: &ObserverDesign) -> Record {
-    let mut r = Record::new();
-    r.text("A0", "A0 = ∂f/∂x at the equilibrium (exact, row-major)", matrix_value(&d.a0));
-    r.num("A0_printed_max_abs_deviation", "A0 as printed in §6.3 vs exact: max |difference|", (d.a0 - d.a0_printed).abs().max());
-    r.text("C0", "C0 (measured pitch θ_g + α)", format!("{C0:?}"));
-    r.text("Q", "Q diagonal ((m/s)²/s, rad²/s, rad²/s, (rad/s)²/s)", format!("{:?}", d.settings.q));
-    r.num("R_rad2_s", "R (rad²·s)", d.settings.r);
-    r.int("observability_rank", "rank of the observability matrix of (A0, C0)", d.observability.rank as u64);
-    r.flag("observable", "observable from the pitch", d.observability.is_full());
-    r.num(
-        "observability_condition",
-        "observability matrix σ_max/σ_min",
-        d.observability.singular_values.first().copied().unwrap_or(f64::NAN) / d.observability.singular_values.last().copied().unwrap_or(f64::NAN),
-    );
-    r.text("P", "P, stabilising solution of (6.36) (row-major)", matrix_value(&d.p));
-    r.num("H0_V_m_s_per_rad_s", "H0[V] ((m/s)/rad/s)", d.gain[0]);
-    r.num("H0_theta_g_1_s", "H0[θ_g] (1/s)", d.gain[1]);
-    r.num("H0_alpha_1_s", "H0[α] (1/s)", d.gain[2]);
-    r.num("H0_omega2_1_s2", "H0[ω2] (1/s²)", d.gain[3]);
-    r.num("riccati_relative_residual", "relative residual of (6.36)", d.residual.relative);
-    r.eigen("eig_plant", "eigenvalues of A0 (1/s)", &d.eig_plant);
-    r.eigen("eig_error", "eigenvalues of A0 − H0 C0 (1/s)", &d.eig_error);
-    r
-}
-
 fn observer(a: ObserverArgs) -> CliResult<String> {
     let p = a.model.params()?;
-    let (m, eq) = solve(&p)?;
-    let d = design(&m, &eq, &a.weights.settings()?).map_err(map_sagittal)?;
-    let mut r = Record::new();
-    params_record(&mut r, &p);
-    r.fields.extend(observer_record(&d).fields);
+    let r = Record::of(&ObserverRecord::compute(&p, &a.weights.settings()?).map_err(map_sagittal)?);
     Ok(match a.format {
         Format::Table => full_table(&r),
         f => render(&r, f),

@@ -129,20 +129,8 @@ impl Record {
         self.fields.push((key.into(), label.into(), Value::Num(v)));
         self
     }
-    pub fn int(&mut self, key: &str, label: &str, v: u64) -> &mut Self {
-        self.fields.push((key.into(), label.into(), Value::Int(v)));
-        self
-    }
-    pub fn flag(&mut self, key: &str, label: &str, v: bool) -> &mut Self {
-        self.fields.push((key.into(), label.into(), Value::Bool(v)));
-        self
-    }
     pub fn text(&mut self, key: &str, label: &str, v: impl Into<String>) -> &mut Self {
         self.fields.push((key.into(), label.into(), Value::Text(v.into())));
-        self
-    }
-    pub fn eigen(&mut self, key: &str, label: &str, v: &[Complex<f64>]) -> &mut Self {
-        self.fields.push((key.into(), label.into(), Value::Eigen(v.to_vec())));
         self
     }
 }
