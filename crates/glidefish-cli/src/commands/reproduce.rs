@@ -176,9 +176,7 @@ pub fn run(a: ReproduceArgs) -> CliResult {
                 if let (Some(p), What::Table42) = (&a.plot, a.what) {
                     let base = builtin_vehicle("miniature-glider")?;
                     let curve = table_4_2::curve(&base, study.law, &NewtonOptions::default());
-                    let figure = glidefish::figures::scaling::figure(&study, curve);
-                    let glidefish::figures::FigureData::Scaling(f) = &figure.data else { unreachable!("a scaling figure") };
-                    let files = scaling_figures(p, f)?;
+                    let files = scaling_figures(p, &glidefish::figures::scaling::data(&study, curve))?;
                     if !a.quiet {
                         eprintln!("wrote {}", files.iter().map(|f| p.join(f).display().to_string()).collect::<Vec<_>>().join(", "));
                     }

@@ -51,15 +51,20 @@ pub fn statistics(study: &Reproduction) -> String {
     }
 }
 
-/// The figure of a computed study and its curve.
-pub fn figure(study: &Reproduction, curve: Vec<CurvePoint>) -> Figure {
+/// The data of the figures: the table's points of a computed study beside `curve`.
+pub fn data(study: &Reproduction, curve: Vec<CurvePoint>) -> ScalingFigure {
     let table = study
         .rows
         .iter()
         .map(|r| TablePoint { scale: r.table.scale, cost_index_per_kg: r.table.cost_index_per_kg, horizontal_speed_m_s: r.table.v_h_m_s })
         .collect();
+    ScalingFigure { law: study.law, table, curve }
+}
+
+/// The figure (data, caption, notes) of a computed study and its curve.
+pub fn figure(study: &Reproduction, curve: Vec<CurvePoint>) -> Figure {
     Figure {
-        data: FigureData::Scaling(ScalingFigure { law: study.law, table, curve }),
+        data: FigureData::Scaling(data(study, curve)),
         caption: super::scaling_caption(&statistics(study)),
         notes: vec!["eq (4.14) defines the index with V_h; the printed column agrees with V/(V_v·m0), so both are drawn (docs/discrepancies.md)".into()],
     }
