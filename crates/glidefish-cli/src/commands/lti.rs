@@ -54,11 +54,10 @@ pub fn run(c: LtiCmd) -> CliResult {
             let out = care(&a).inspect_err(|e| {
                 if a.format == CareFormat::Json {
                     let kind = if e.exit_code() == 2 { "bad_input" } else { "solve_failed" };
-                    print!("{}", error_json(kind, &e.to_string()));
+                    let _ = crate::render::output::write_stdout(error_json(kind, &e.to_string()).as_bytes());
                 }
             })?;
-            print!("{out}");
-            Ok(())
+            crate::render::output::write_stdout(out.as_bytes())
         }
     }
 }

@@ -190,7 +190,7 @@ pub fn run(a: ReproduceArgs) -> CliResult {
         tables.push(t);
     }
     if !tables.is_empty() {
-        print!("{}", render_all(&tables, a.format));
+        crate::render::output::write_stdout(render_all(&tables, a.format).as_bytes())?;
     }
     if let Some(r) = &request {
         figures::write(r)?;

@@ -232,7 +232,7 @@ pub fn run(a: SimulateArgs) -> CliResult {
 
     match &run.out {
         Some(p) if p.as_os_str() == "-" => {
-            print!("{}", render::csv::trajectory_csv(&traj));
+            render::output::write_stdout(render::csv::trajectory_csv(&traj).as_bytes())?;
         }
         Some(p) => render::write_trajectory(&traj, p)?,
         None => {}
