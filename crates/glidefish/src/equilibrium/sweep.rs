@@ -144,15 +144,7 @@ pub enum SweepError {
 }
 
 fn fmt_thousands(n: usize) -> String {
-    let s = n.to_string();
-    let mut out = String::new();
-    for (i, ch) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(ch);
-    }
-    out
+    crate::units::range::thousands(n as u64)
 }
 
 /// One point of a grid sweep: its controls, and its record or why it could not be solved.

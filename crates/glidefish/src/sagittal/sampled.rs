@@ -154,12 +154,14 @@ impl SampledLoop {
         self.states.contains(&"theta_g_hat")
     }
 
-    fn new(law: String, period: f64, states: Vec<&'static str>, matrix: DMatrix<f64>) -> Self {
-        let mut ev: Vec<Complex<f64>> = matrix.complex_eigenvalues().iter().copied().collect();
+    /// The loop's eigenvalues come from the capped real Schur form on a finite matrix
+    /// ([`crate::lti::eigenvalues`]): never an uncapped QR iteration (issue 16).
+    fn new(law: String, period: f64, states: Vec<&'static str>, matrix: DMatrix<f64>) -> Result<Self, SagittalError> {
+        let mut ev: Vec<Complex<f64>> = crate::lti::eigenvalues(&matrix).map_err(SagittalError::Eigenvalues)?;
         ev.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
         let rho = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
         let rates = ev.iter().map(|z| Complex::new(z.norm().ln(), z.im.atan2(z.re)) / period).collect();
-        SampledLoop { law, period, states, matrix, eigenvalues: ev, rates, spectral_radius: rho, max_rate: rho.ln() / period, stable: rho < 1.0 }
+        Ok(SampledLoop { law, period, states, matrix, eigenvalues: ev, rates, spectral_radius: rho, max_rate: rho.ln() / period, stable: rho < 1.0 })
     }
 }
 
@@ -335,7 +337,7 @@ fn discretise(model: &SagittalModel, eq: &Equilibrium, period: f64, fed: &Fed) -
     Ok(Discretised { plant, observer })
 }
 
-fn memoryless_fed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, d: &Discretised, law: &L, name: impl Into<String>) -> SampledLoop {
+fn memoryless_fed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, d: &Discretised, law: &L, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
     let kx = law_gain(eq, law);
     let tau = model.p.actuator_tau;
     let (states, m) = match &d.observer {
@@ -357,12 +359,12 @@ fn pi_fed(model: &SagittalModel, eq: &Equilibrium, d: &Discretised, k_p: f64, k_
         }
         Some(o) => (format!("PI (K_p = {k_p}, K_i = {k_i} 1/s), observer feedback"), observed_states(tau, true), observed_matrix(&d.plant, o, kx, pi)),
     };
-    Ok(SampledLoop::new(name, d.plant.period, states, m))
+    SampledLoop::new(name, d.plant.period, states, m)
 }
 
 /// A memoryless law's sampled loop at `period` (s), the law fed as `fed`.
 pub fn analyse_memoryless_fed<L: SmoothLaw>(model: &SagittalModel, eq: &Equilibrium, law: &L, fed: &Fed, period: f64, name: impl Into<String>) -> Result<SampledLoop, SagittalError> {
-    Ok(memoryless_fed(model, eq, &discretise(model, eq, period, fed)?, law, name))
+    memoryless_fed(model, eq, &discretise(model, eq, period, fed)?, law, name)
 }
 
 /// The PI law's sampled loop at `period` (s), the law fed as `fed`.
@@ -387,7 +389,7 @@ pub fn kc_boundaries(params: &SagittalParams, period: f64, fed: &Fed, lo: f64, h
     let eq = model.equilibrium()?;
     let d = discretise(&model, &eq, period, fed)?;
     boundaries(
-        |k_c| Ok(memoryless_fed(&model, &eq, &d, &passivity_design(&model, &eq, k_c)?, "").spectral_radius - 1.0),
+        |k_c| Ok(memoryless_fed(&model, &eq, &d, &passivity_design(&model, &eq, k_c)?, "")?.spectral_radius - 1.0),
         lo,
         hi,
         n,
@@ -401,7 +403,7 @@ pub fn kp_boundaries(params: &SagittalParams, period: f64, fed: &Fed, lo: f64, h
     let model = SagittalModel::new(*params)?;
     let eq = model.equilibrium()?;
     let d = discretise(&model, &eq, period, fed)?;
-    boundaries(|k_p| Ok(memoryless_fed(&model, &eq, &d, &p_law(&eq, k_p), "").spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
+    boundaries(|k_p| Ok(memoryless_fed(&model, &eq, &d, &p_law(&eq, k_p), "")?.spectral_radius - 1.0), lo, hi, n, lo > 0.0, 1e-10)
 }
 
 /// The PI law's boundaries in K_i ∈ [lo, hi] (1/s, log scan) at proportional gain `k_p`.
