@@ -133,3 +133,18 @@ fn inverse_spiral_round_trip_every_row() {
         }
     }
 }
+
+/// The default trust region falls back to the line search from the same start when the
+/// dogleg fails: at (5 g, 0.45 cm, 59.75°) every start fails with the dogleg alone (one of the
+/// 410 points of an 89,318-point sweep where only the line search converges), and the default
+/// solve converges to a true root.
+#[test]
+fn the_trust_region_falls_back_to_the_line_search() {
+    let m = model();
+    let u = Controls::new(0.005, 0.0045, 59.75 * DEG);
+    let bare = NewtonOptions { line_search_fallback: false, ..NewtonOptions::default() };
+    assert!(spiral::solve(&m, u, None, &bare).is_err());
+    let s = spiral::solve(&m, u, None, &NewtonOptions::default()).unwrap();
+    assert!(s.newton.fell_back_to_line_search);
+    assert!(s.newton.residual_norm <= 1e-11, "{}", s.newton.residual_norm);
+}

@@ -197,10 +197,11 @@ impl RegionMap<'_> {
             .iter()
             .map(|m| {
                 // The map shows where the bare iteration converges within its iteration budget
-                // (Figs 5.1a–b), so the trust region's progress test is off: with the default
+                // (Figs 5.1a–b), so the trust region runs bare: no line-search fallback, and
+                // no progress test (with the default
                 // 20 slow steps, 100 of the 8,083 Fig 5.1a starts that reach the target would
-                // be cut short.
-                let o = NewtonOptions { damping: m.damping(), max_iterations: self.max_iterations, max_slow_steps: 0, ..Default::default() };
+                // be cut short).
+                let o = NewtonOptions { damping: m.damping(), max_iterations: self.max_iterations, max_slow_steps: 0, line_search_fallback: false, ..Default::default() };
                 let pt = classify(self.model, self.controls, &self.target, guess, &o, 1e-6);
                 let (outcome, reason, root) = match &pt.outcome {
                     Outcome::Target => (0, 0, self.target),

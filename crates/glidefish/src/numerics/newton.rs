@@ -48,6 +48,9 @@ pub struct NewtonOptions {
     /// 10 % of itself, end the solve as [`NewtonError::NoProgress`] (MINPACK `hybrj`'s
     /// progress test, which uses 5); 0 turns the test off. Default 20.
     pub max_slow_steps: usize,
+    /// Trust region only: when the dogleg fails, try the line search from the same start
+    /// (the error returned, if that fails too, is the dogleg's). Default on.
+    pub line_search_fallback: bool,
 }
 
 /// The most Newton iterations a solve may be given.
@@ -81,7 +84,7 @@ impl NewtonOptions {
 
 impl Default for NewtonOptions {
     fn default() -> Self {
-        NewtonOptions { max_iterations: 100, residual_tolerance: 1e-11, damping: Damping::TrustRegion, max_condition: 1e13, max_slow_steps: 20 }
+        NewtonOptions { max_iterations: 100, residual_tolerance: 1e-11, damping: Damping::TrustRegion, max_condition: 1e13, max_slow_steps: 20, line_search_fallback: true }
     }
 }
 
@@ -96,6 +99,9 @@ pub struct NewtonReport<const N: usize> {
     pub jacobian_condition: f64,
     /// Number of steps the line search shortened.
     pub damped_steps: usize,
+    /// The trust region failed and the line search from the same start converged
+    /// ([`NewtonOptions::line_search_fallback`]).
+    pub fell_back_to_line_search: bool,
 }
 
 /// A failed solve, with where it stopped.
@@ -252,7 +258,7 @@ fn stopping_tests<const N: usize>(o: &NewtonOptions, it: usize, x: &[f64; N], f:
         if cond > o.max_condition {
             return Some(Err(NewtonError::SingularJacobian { iteration: it, condition: cond, x: x.to_vec() }));
         }
-        return Some(Ok(NewtonReport { x: *x, iterations: it, residual_norm: fnorm, jacobian_condition: cond, damped_steps: damped }));
+        return Some(Ok(NewtonReport { x: *x, iterations: it, residual_norm: fnorm, jacobian_condition: cond, damped_steps: damped, fell_back_to_line_search: false }));
     }
     if it == o.max_iterations {
         return Some(Err(NewtonError::MaxIterations { iterations: it, residual_norm: fnorm, x: x.to_vec() }));
@@ -268,7 +274,16 @@ pub fn solve<const N: usize, S: System<N>>(s: &S, x0: [f64; N], o: &NewtonOption
         return Err(NewtonError::NonFinite { iteration: 0, x: x0.to_vec() });
     }
     if o.damping == Damping::TrustRegion {
-        return solve_dogleg(s, x0, o);
+        return match solve_dogleg(s, x0, o) {
+            // Neither method dominates: on a 89,318-point spiral sweep of the miniature glider
+            // (m0 5–40 g, r_p1 0.1–0.9 cm, tail 5–60°) the dogleg converges at 138 points where
+            // the line search fails, and the line search at 410 where the dogleg fails.
+            Err(e) if o.line_search_fallback => {
+                let ls = NewtonOptions { damping: Damping::LineSearch, ..*o };
+                solve(s, x0, &ls).map(|r| NewtonReport { fell_back_to_line_search: true, ..r }).map_err(|_| e)
+            }
+            r => r,
+        };
     }
     let mut x = x0;
     s.normalise(&mut x);
