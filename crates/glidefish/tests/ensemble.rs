@@ -442,3 +442,35 @@ fn parquet_output_has_the_columns_and_values_of_the_csv() {
     left.sort();
     assert_eq!(left, ["b.csv", "b.parquet"]);
 }
+
+/// A map whose own settings are out of bounds is refused once, before any row, with the
+/// field named: not 12 rows each "failed" for a reason that is not theirs.
+#[test]
+fn maps_with_settings_out_of_bounds_are_refused_before_any_row() {
+    use glidefish::ensemble::region_map::{self, Method, RegionMap};
+    use glidefish::ensemble::component::GuessComponent;
+    use glidefish::ensemble::SpecError;
+    let (m, u, s) = setup();
+    let mut map = small_map(&m, u, &s);
+    map.spec.max_time = -1.0;
+    let mut rows = MemorySink::<BasinRow>::default();
+    let e = basin_map::run(&map, &mut rows, &mut NoProgress, 4).unwrap_err();
+    assert!(matches!(e, runner::RunnerError::Spec(SpecError::Basin(_))), "{e}");
+    assert!(e.to_string().contains("max_time"), "{e}");
+    assert!(rows.rows.is_empty());
+
+    let region = RegionMap {
+        model: &m,
+        controls: u,
+        target: s.state(),
+        components: vec![GuessComponent::Phi],
+        sampling: Sampling::Grid(vec![Axis { name: "phi".into(), values: vec![-10.0 * DEG, 10.0 * DEG] }]),
+        methods: vec![Method::Plain, Method::Damped],
+        max_iterations: 0,
+    };
+    let mut rows = MemorySink::<region_map::RegionRow>::default();
+    let e = region_map::run(&region, &mut rows, &mut NoProgress, 4).unwrap_err();
+    assert!(matches!(e, runner::RunnerError::Spec(SpecError::Newton(_))), "{e}");
+    assert!(e.to_string().contains("max_iterations"), "{e}");
+    assert!(rows.rows.is_empty());
+}

@@ -146,6 +146,7 @@ pub fn runner_error(e: RunnerError) -> CliError {
         )),
         e @ RunnerError::StreamResume { .. } => CliError::bad(format!("--resume: {e}")),
         RunnerError::Output(e) => crate::render::output::output_error(e),
+        e @ RunnerError::Spec(_) => CliError::bad(e.to_string()),
         e => CliError::failed(e.to_string()),
     }
 }

@@ -239,6 +239,7 @@ pub fn summarize(rows: &[BasinRow]) -> BasinSummary {
 
 /// Map the basin in memory: every row into `sink`, in index order.
 pub fn run(map: &BasinMap, sink: &mut (impl Sink<BasinRow> + ?Sized), progress: &mut (impl Progress + ?Sized), block: u64) -> Result<BasinSummary, RunnerError> {
+    map.spec.validate().map_err(super::SpecError::from)?;
     let mut tally = BasinTally::default();
     runner::run(map.sampling.len(), block, |i| map.row(i), &mut (&mut tally, sink), progress)?;
     Ok(tally.summary())
@@ -247,6 +248,7 @@ pub fn run(map: &BasinMap, sink: &mut (impl Sink<BasinRow> + ?Sized), progress: 
 /// Map the basin into the file `out` (CSV, or Parquet with the `parquet` feature) with
 /// checkpoints and resume ([`run_to_file`]), and into `sink`; the summary when complete.
 pub fn run_to(map: &BasinMap, out: &std::path::Path, fingerprint: &str, sink: &mut (impl Sink<BasinRow> + ?Sized), progress: &mut (impl Progress + ?Sized), options: &FileOptions) -> Result<Ran<BasinSummary>, RunnerError> {
+    map.spec.validate().map_err(super::SpecError::from)?;
     let mut tally = BasinTally::default();
     let job = FileJob { out, fingerprint, rows: map.sampling.len(), layout: &map.components };
     Ok(match run_to_file(&job, |i| map.row(i), &mut (&mut tally, sink), progress, options)? {

@@ -27,6 +27,17 @@ pub use component::{Component, GuessComponent, StartComponent, UnknownComponent}
 
 use rayon::prelude::*;
 
+
+/// A map whose settings are outside their documented bounds: refused by `run`/`run_to`
+/// before any row is computed (a point would otherwise fail for a reason that is not its own).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SpecError {
+    #[error("basin map: {0}")]
+    Basin(#[from] basin::BasinSpecError),
+    #[error("Newton map: {0}")]
+    Newton(#[from] crate::equilibrium::NewtonError),
+}
+
 /// One axis of a grid: a named component and its values (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {

@@ -93,7 +93,8 @@ pub fn classify(model: &Model, controls: Controls, target: &[f64; 6], guess: [f6
                     (FailReason::TrustRegion, iteration, residual_norm)
                 }
                 NewtonError::NonFinite { iteration, .. } => (FailReason::NonFinite, iteration, f64::NAN),
-                // refused before the first iteration (the map's options are checked when it is built)
+                // refused before the first iteration; `region_map::run`/`run_to` check the map's
+                // options before any point, so a map never gets here
                 NewtonError::InvalidOptions { .. } => (FailReason::MaxIterations, 0, f64::NAN),
             };
             RegionPoint { outcome: Outcome::Failed(reason), iterations, residual }

@@ -181,6 +181,19 @@ impl TableRow for RegionRow {
 }
 
 impl RegionMap<'_> {
+    /// The Newton settings of one method. The map shows where the bare iteration converges
+    /// within its iteration budget (Figs 5.1a–b), so the trust region runs bare: no
+    /// line-search fallback, and no progress test (with the default 20 slow steps, 100 of the
+    /// 8,083 Fig 5.1a starts that reach the target would be cut short).
+    pub fn newton_options(&self, m: Method) -> NewtonOptions {
+        NewtonOptions { damping: m.damping(), max_iterations: self.max_iterations, max_slow_steps: 0, line_search_fallback: false, ..Default::default() }
+    }
+
+    /// Every method's settings inside their bounds.
+    fn validate(&self) -> Result<(), super::SpecError> {
+        self.methods.iter().try_for_each(|m| self.newton_options(*m).validate().map_err(super::SpecError::from))
+    }
+
     pub fn layout(&self) -> RegionLayout {
         RegionLayout { components: self.components.clone(), methods: self.methods.clone() }
     }
@@ -196,12 +209,7 @@ impl RegionMap<'_> {
             .methods
             .iter()
             .map(|m| {
-                // The map shows where the bare iteration converges within its iteration budget
-                // (Figs 5.1a–b), so the trust region runs bare: no line-search fallback, and
-                // no progress test (with the default
-                // 20 slow steps, 100 of the 8,083 Fig 5.1a starts that reach the target would
-                // be cut short).
-                let o = NewtonOptions { damping: m.damping(), max_iterations: self.max_iterations, max_slow_steps: 0, line_search_fallback: false, ..Default::default() };
+                let o = self.newton_options(*m);
                 let pt = classify(self.model, self.controls, &self.target, guess, &o, 1e-6);
                 let (outcome, reason, root) = match &pt.outcome {
                     Outcome::Target => (0, 0, self.target),
@@ -233,12 +241,14 @@ impl RegionMap<'_> {
 
 /// Run the map in memory: every row into `sink`, in index order.
 pub fn run(map: &RegionMap, sink: &mut (impl Sink<RegionRow> + ?Sized), progress: &mut (impl Progress + ?Sized), block: u64) -> Result<(), RunnerError> {
+    map.validate()?;
     runner::run(map.sampling.len(), block, |i| map.row(i), sink, progress).map(|_| ())
 }
 
 /// Run the map into the file `out` (CSV, or Parquet with the `parquet` feature) with
 /// checkpoints and resume ([`run_to_file`]), and into `sink`.
 pub fn run_to(map: &RegionMap, out: &std::path::Path, fingerprint: &str, sink: &mut (impl Sink<RegionRow> + ?Sized), progress: &mut (impl Progress + ?Sized), options: &FileOptions) -> Result<Ran<()>, RunnerError> {
+    map.validate()?;
     let layout = map.layout();
     let job = FileJob { out, fingerprint, rows: map.sampling.len(), layout: &layout };
     Ok(match run_to_file(&job, |i| map.row(i), sink, progress, options)? {

@@ -108,6 +108,9 @@ pub enum RunnerError {
     /// A fault injected for testing ([`file::FileOptions::fail_at_step`]).
     #[error("injected fault at write-path step {n} ({step:?})")]
     Injected { step: fault::Step, n: u64 },
+    /// The map's own settings are outside their bounds (checked once, before any work).
+    #[error("{0}")]
+    Spec(#[from] crate::ensemble::SpecError),
     /// A row of the partial results does not parse.
     #[error("{}, line {line}: {source}", path.display())]
     PartialRow { path: PathBuf, line: u64, source: ParseError },
