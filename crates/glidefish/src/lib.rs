@@ -33,6 +33,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod continuation;
 pub mod control;
 pub mod datafile;
 pub mod ensemble;
