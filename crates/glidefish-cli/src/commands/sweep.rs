@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
+use glidefish::continuation::ContinuationOptions;
 use glidefish::equilibrium::sweep;
 use glidefish::units::Dimension;
 
@@ -117,18 +118,35 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
         ("r_p1_m", values("--rp1", &a.rp1, Dimension::LENGTH)?),
         ("tail_deg", values("--tail", &a.tail, Dimension::ANGLE)?),
     ];
-    let points = sweep::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &opts).map_err(sweep_err)?;
-    write_spiral(&vehicle.name, &axes, &points, &a.output)
+    let points = glidefish::continuation::grid::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &opts, &ContinuationOptions::default()).map_err(sweep_err)?;
+    let rows: Vec<SpiralRow> = points.iter().map(|p| (p.controls, &p.outcome, Some((p.spirals, p.stable_spirals)))).collect();
+    write_spiral_rows(&vehicle.name, &axes, &rows, &a.output)
 }
+
+/// A spiral sweep point for output: controls, record or error, and (for a grid completed by
+/// arclength continuation) the numbers of spirals and stable spirals found there.
+type SpiralRow<'a> = (glidefish::dynamics::Controls, &'a Result<glidefish::equilibrium::record::SpiralRecord, glidefish::equilibrium::EquilibriumError>, Option<(usize, usize)>);
 
 /// Write a spiral sweep's points as `--format`, `--out` and `--plot` say (also the sweep
 /// figures of `reproduce figures`); failed points are in the output, not an error.
 pub fn write_spiral(vehicle: &str, axes: &[(&str, Vec<f64>)], points: &[sweep::SweepPoint<glidefish::equilibrium::record::SpiralRecord>], output: &SweepOutput) -> CliResult<Counts> {
+    let rows: Vec<SpiralRow> = points.iter().map(|p| (p.controls, &p.outcome, None)).collect();
+    write_spiral_rows(vehicle, axes, &rows, output)
+}
+
+fn write_spiral_rows(vehicle: &str, axes: &[(&str, Vec<f64>)], points: &[SpiralRow], output: &SweepOutput) -> CliResult<Counts> {
     let recs: Vec<Row> = points
         .par_iter()
-        .map(|p| match &p.outcome {
-            Ok(r) => Ok(solved_row(Record::of(r))),
-            Err(e) => Err((vec![p.controls.m0, p.controls.r_p1, p.controls.tail.to_degrees()], e.to_string())),
+        .map(|(u, outcome, found)| {
+            let mut row = match outcome {
+                Ok(r) => Record::of(r),
+                Err(e) => return Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], e.to_string(), *found)),
+            };
+            if let Some((n, stable)) = found {
+                row.int("spirals", "steady spirals found at these controls", *n as u64);
+                row.int("stable_spirals", "stable ones among them", *stable as u64);
+            }
+            Ok(solved_row(row))
         })
         .collect();
     let (template, failures) = template_and_failures(&recs);
@@ -145,7 +163,7 @@ pub fn run_glide(a: SweepGlideArgs) -> CliResult<Counts> {
         .par_iter()
         .map(|p| match &p.outcome {
             Ok(r) => Ok(solved_row(Record::of(r))),
-            Err(e) => Err((vec![p.controls.m0, p.controls.r_p1], e.to_string())),
+            Err(e) => Err((vec![p.controls.m0, p.controls.r_p1], e.to_string(), None)),
         })
         .collect();
     let (template, failures) = template_and_failures(&recs);
@@ -163,7 +181,7 @@ fn solved_row(mut rec: Record) -> Record {
     rec
 }
 
-type Row = Result<Record, (Vec<f64>, String)>;
+type Row = Result<Record, (Vec<f64>, String, Option<(usize, usize)>)>;
 
 /// The first solved point's record (the shape of a failed point's row) and the number of
 /// failed points.
@@ -219,7 +237,20 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
         .into_par_iter()
         .map(|r| match r {
             Ok(rec) => rec,
-            Err((inputs, why)) => failed_record(vehicle, &template, &keys, &inputs, &why),
+            Err((inputs, why, found)) => {
+                let mut r = failed_record(vehicle, &template, &keys, &inputs, &why);
+                // the counts of a failed point are known (no spiral found), not absent
+                if let Some((n, stable)) = found {
+                    for (k, _, v) in &mut r.fields {
+                        match k.as_str() {
+                            "spirals" => *v = Value::Int(n as u64),
+                            "stable_spirals" => *v = Value::Int(stable as u64),
+                            _ => {}
+                        }
+                    }
+                }
+                r
+            }
         })
         .collect();
     let text = match o.format {

@@ -102,6 +102,10 @@ impl Record {
         self.fields.push((key.into(), label.into(), Value::Num(v)));
         self
     }
+    pub fn int(&mut self, key: &str, label: &str, v: u64) -> &mut Self {
+        self.fields.push((key.into(), label.into(), Value::Int(v)));
+        self
+    }
     pub fn text(&mut self, key: &str, label: &str, v: impl Into<String>) -> &mut Self {
         self.fields.push((key.into(), label.into(), Value::Text(v.into())));
         self

@@ -15,6 +15,7 @@
 pub mod arclength;
 pub mod branch;
 pub mod family;
+pub mod grid;
 pub mod record;
 pub mod special;
 

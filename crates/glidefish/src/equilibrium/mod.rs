@@ -30,6 +30,8 @@ pub enum Start {
     UserGuess,
     /// Continuation from another equilibrium along a path in the controls.
     Continuation { from: String, steps: usize },
+    /// Pseudo-arclength continuation along a branch (through folds), from the point named.
+    Arclength { from: String },
 }
 
 impl std::fmt::Display for Start {
@@ -38,6 +40,7 @@ impl std::fmt::Display for Start {
             Start::DefaultGuess => f.write_str("default guess"),
             Start::UserGuess => f.write_str("user guess"),
             Start::Continuation { from, steps } => write!(f, "continuation from {from} in {steps} steps"),
+            Start::Arclength { from } => write!(f, "arclength continuation from {from}"),
         }
     }
 }

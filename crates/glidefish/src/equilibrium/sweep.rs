@@ -138,6 +138,10 @@ pub enum SweepError {
     /// The grid is larger than [`MAX_POINTS`].
     #[error("the sweep has {points} points, more than the limit of {}", fmt_thousands(MAX_POINTS))]
     TooLarge { points: usize },
+    /// The continuation settings of a sweep that completes its lines by arclength
+    /// continuation are out of range.
+    #[error("{0}")]
+    Options(String),
     /// A control has no values: the grid would have no point.
     #[error("no values of {}: a sweep needs at least one point", .control.name())]
     Empty { control: Control },
@@ -154,7 +158,7 @@ pub struct SweepPoint<R> {
     pub outcome: Result<R, EquilibriumError>,
 }
 
-fn check_grid(vehicle: &Vehicle, axes: &[(Control, &[f64])]) -> Result<(), SweepError> {
+pub(crate) fn check_grid(vehicle: &Vehicle, axes: &[(Control, &[f64])]) -> Result<(), SweepError> {
     if let Some((c, _)) = axes.iter().find(|(_, v)| v.is_empty()) {
         return Err(SweepError::Empty { control: *c });
     }
