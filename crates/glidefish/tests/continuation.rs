@@ -227,3 +227,17 @@ fn the_record_has_one_row_per_point_and_per_special_point() {
     assert!(h.hopf_period_s.unwrap() > 0.0 && h.fold_relative_eigenvalue.is_none());
     assert!(r.branch.iter().all(|row| row.motion.m0_kg == 0.015 && row.motion.r_p1_m == 0.003));
 }
+
+#[test]
+fn spirals_at_one_set_of_controls_finds_all_three() {
+    use glidefish::continuation::coexisting::spirals_at;
+    let v = builtin::load("miniature-glider").unwrap();
+    let c = spirals_at(&v, Controls::new(0.015, 0.003, 39.2 * D), &NewtonOptions::default(), &ContinuationOptions::default()).unwrap();
+    assert_eq!(c.spirals.len(), 3, "{:#?}", c.spirals.iter().map(|f| f.spiral.theta / D).collect::<Vec<_>>());
+    assert_eq!(c.spirals.iter().filter(|f| f.stability.stable).count(), 2);
+    assert_eq!(c.branches.len(), 3);
+    // away from the folds there is one
+    let one = spirals_at(&v, Controls::new(0.015, 0.003, 45.0 * D), &NewtonOptions::default(), &ContinuationOptions::default()).unwrap();
+    assert_eq!(one.spirals.len(), 1);
+    assert!(one.branches.iter().all(|(_, e)| e.is_ok()), "{:?}", one.branches);
+}

@@ -14,6 +14,7 @@
 
 pub mod arclength;
 pub mod branch;
+pub mod coexisting;
 pub mod family;
 pub mod grid;
 pub mod record;

@@ -1,0 +1,113 @@
+//! Every steady spiral at one set of controls that the branches through it reveal
+//! (issue 11, item 4).
+//!
+//! The spiral at the controls ([`spiral::solve`]) is continued in each control — the tail
+//! angle, m0 and r_p1 — over the vehicle's actuator range (the tail angle and m0 on the side
+//! of their sign: crossing zero turns a spiral into a glide or a neutral float). Wherever
+//! one of these branches comes back to the requested controls, its crossing is polished by
+//! Newton; the distinct roots are the coexisting spirals. A spiral on a closed branch
+//! (isola) that none of the three branches meets is not found; the result lists the branches
+//! it looked along and how each ended.
+
+use super::{spiral_branch, BranchEnd, BranchRequest, ContinuationError, ContinuationOptions, Direction, Parameter};
+use crate::dynamics::{Controls, Model};
+use crate::equilibrium::spiral::{self, Spiral};
+use crate::equilibrium::{EquilibriumError, NewtonOptions, Start};
+use crate::stability::Stability;
+use crate::vehicle::{Control, Vehicle};
+
+/// A spiral with its stability.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoundSpiral {
+    pub spiral: Spiral,
+    pub stability: Stability,
+}
+
+/// The spirals found at one set of controls.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coexisting {
+    pub controls: Controls,
+    /// Distinct spirals; the multi-start solve's first, when it found one.
+    pub spirals: Vec<FoundSpiral>,
+    /// The branches traced (parameter and how it ended), or why one could not be traced.
+    pub branches: Vec<(Control, Result<BranchEnd, ContinuationError>)>,
+}
+
+/// The range a branch in `control` is traced over from `value`.
+fn range_of(vehicle: &Vehicle, control: Control, value: f64) -> (f64, f64) {
+    let a = vehicle.actuators.of(control);
+    match control {
+        Control::RP1 => (a.min, a.max),
+        _ if value >= 0.0 => (a.min.max(0.0), a.max),
+        _ => (a.min, a.max.min(0.0)),
+    }
+}
+
+/// Same spiral: states within 1e-7 (rad, m/s, rad/s).
+fn same(a: &Spiral, b: &Spiral) -> bool {
+    a.state().iter().zip(b.state()).all(|(x, y)| (x - y).abs() < 1e-7)
+}
+
+/// Every spiral at `controls` the branches in the three controls find (module text). When
+/// the multi-start solve fails at the controls (between two folds it can), the branch in
+/// the tail angle is traced from the spiral at a tail angle of 1° (of the same sign) instead.
+/// An error only when no spiral is found at all.
+pub fn spirals_at(vehicle: &Vehicle, controls: Controls, newton: &NewtonOptions, cont: &ContinuationOptions) -> Result<Coexisting, EquilibriumError> {
+    let model = Model::new(vehicle);
+    let solved = spiral::solve(&model, controls, None, newton);
+    let mut found: Vec<Spiral> = solved.iter().cloned().collect();
+    let mut branches = Vec::new();
+    for control in [Control::Tail, Control::M0, Control::RP1] {
+        let value = match control {
+            Control::M0 => controls.m0,
+            Control::RP1 => controls.r_p1,
+            Control::Tail => controls.tail,
+        };
+        // the start: a spiral found so far, or (for the tail branch) the one at 1°
+        let start = match found.first() {
+            Some(s) => Some((controls, s.state(), "the spiral solved at these controls".to_string())),
+            None if control == Control::Tail => {
+                let u = Controls { tail: 1f64.to_radians().copysign(controls.tail), ..controls };
+                spiral::solve(&model, u, None, newton).ok().map(|s| (u, s.state(), "the spiral at tail 1°".to_string()))
+            }
+            None => None,
+        };
+        let Some((u, x0, what)) = start else { continue };
+        let request = BranchRequest { controls: u, parameter: Parameter::Control(control), range: range_of(vehicle, control, value), direction: Direction::Both };
+        let branch = match spiral_branch(&model, &request, Some(x0), cont, newton) {
+            Ok(b) => b,
+            Err(e) => {
+                branches.push((control, Err(e)));
+                continue;
+            }
+        };
+        let from = format!("the branch in {} through {what}", control.name());
+        for (_, x) in branch.crossings(value) {
+            let Ok(g) = <[f64; 6]>::try_from(x) else { continue };
+            if let Ok(s) = spiral::solve_from(&model, controls, g, newton, Start::Arclength { from: from.clone() }) {
+                if !found.iter().any(|o| same(o, &s)) {
+                    found.push(s);
+                }
+            }
+        }
+        branches.push((control, Ok(branch.end.clone())));
+    }
+    if found.is_empty() {
+        return Err(solved.err().unwrap_or_else(|| EquilibriumError::InvalidRequest("no spiral found".into())));
+    }
+    let spirals = found
+        .into_iter()
+        .map(|s| s.stability(&model).map(|stability| FoundSpiral { spiral: s, stability }))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Coexisting { controls, spirals, branches })
+}
+
+/// The spiral of `found` closest to `state` (θ, φ, ω3, V, α, β), and the largest state
+/// difference (rad, m/s, rad/s): which coexisting spiral a settled simulation reached.
+pub fn nearest<'a>(found: &'a [FoundSpiral], state: &[f64; 6]) -> Option<(usize, &'a FoundSpiral, f64)> {
+    found
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (i, f, f.spiral.state().iter().zip(state).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)))
+        .min_by(|a, b| a.2.partial_cmp(&b.2).unwrap_or(std::cmp::Ordering::Equal))
+}
