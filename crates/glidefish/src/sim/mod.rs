@@ -5,9 +5,12 @@
 //! command). Output is sampled on a fixed interval from the integrator's dense output, so
 //! the sample grid does not constrain the step size.
 
+pub mod motion;
+pub mod periodic;
 pub mod record;
 pub mod scenario;
 pub mod schedule;
+pub mod summary;
 
 use nalgebra::SVector;
 
