@@ -2,8 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use glidefish::dynamics::derived;
+use glidefish::sim::motion::{ClassifyOptions, LongTimeMotion, MotionClass};
+use glidefish::sim::summary::RunSummary;
 use glidefish::sim::scenario::{default_controls, At, Scenario, MAX_ATOL, MAX_DURATION, MAX_RTOL, MAX_SAMPLES, MIN_ATOL, MIN_RTOL};
 use glidefish::sim::{rate_about_vertical, ControlSchedule, InitialState, SimConfig, Simulator, StopReason, Trajectory};
 use glidefish::units::Dimension;
@@ -76,6 +78,17 @@ pub struct SimulateArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Summary format: text on standard error, or one JSON object on standard output (the
+    /// final sample and the long-time motion class).
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: SummaryFormat,
+}
+
+/// How the run's summary is printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SummaryFormat {
+    Text,
+    Json,
 }
 
 /// Everything a run needs, resolved from scenario and flags.
@@ -215,6 +228,9 @@ fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
 
 pub fn run(a: SimulateArgs) -> CliResult {
     let run = resolve_run(&a)?;
+    if a.format == SummaryFormat::Json && run.out.as_deref().is_some_and(|p| p.as_os_str() == "-") {
+        return Err(CliError::bad("--format json prints the summary on standard output: write the CSV to a file (--out FILE), not to `-`"));
+    }
     if let Some(p) = run.out.as_deref().filter(|p| p.as_os_str() != "-") {
         render::check_output_path(p).map_err(|e| match &run.out_at {
             Some(at) => CliError::bad(format!("{at}: output.csv: {e}")),
@@ -247,13 +263,20 @@ pub fn run(a: SimulateArgs) -> CliResult {
         );
         render::plot::trajectory_figure(&traj, &title, p).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
-    if !a.quiet {
-        eprint!("{}", summary(&run.vehicle.name, &traj, run.out.as_deref(), run.plot.as_deref()));
+    let json = a.format == SummaryFormat::Json;
+    if json || !a.quiet {
+        let rs = RunSummary::new(&run.vehicle.name, &sim.model, &traj, &run.schedule, &ClassifyOptions::default());
+        if json {
+            render::output::write_stdout((render::json::to_string(&rs, render::json::Layout::Records) + "\n").as_bytes())?;
+        }
+        if !a.quiet {
+            eprint!("{}", summary(&run.vehicle.name, &traj, run.out.as_deref(), run.plot.as_deref(), &rs.motion));
+        }
     }
     Ok(())
 }
 
-fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>) -> String {
+fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>, motion: &LongTimeMotion) -> String {
     let last = t.samples.last().expect("a trajectory has at least its initial sample");
     let d = derived(&last.state);
     let why = match t.stop {
@@ -276,6 +299,7 @@ fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>) 
         d.beta.to_degrees(),
         d.yaw_rate
     );
+    s += &format!("long-time motion: {}\n", motion_text(motion, last.t));
     if let Some(p) = out {
         if p.as_os_str() != "-" {
             s += &format!("wrote {} ({} samples)\n", p.display(), t.samples.len());
@@ -285,4 +309,80 @@ fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>) 
         s += &format!("wrote {}\n", p.display());
     }
     s
+}
+
+/// The long-time motion in words, for the summary's `long-time motion:` line.
+fn motion_text(m: &LongTimeMotion, simulated: f64) -> String {
+    let c = match m {
+        LongTimeMotion::Classified(c) => c,
+        LongTimeMotion::ControlsChange => return "controls change: not classified".to_string(),
+        LongTimeMotion::Failed(e) => return format!("not classified: {e}"),
+    };
+    let d = |x: f64| x.to_degrees();
+    match c {
+        MotionClass::SteadySpiral(s) => format!(
+            "steady spiral (theta {:.2} deg, phi {:.2} deg, V {:.4} m/s, w3 {:.4} rad/s, settled by t = {:.1} s)",
+            d(s.theta),
+            d(s.phi),
+            s.speed,
+            s.w3,
+            s.settled_at
+        ),
+        MotionClass::SteadyGlide(s) => format!("steady glide (theta {:.2} deg, V {:.4} m/s, settled by t = {:.1} s)", d(s.theta), s.speed, s.settled_at),
+        MotionClass::Periodic(p) => {
+            let mut t = format!(
+                "periodic (period {:.3} s; amplitude phi {:.3} deg, theta {:.3} deg, V {:.5} m/s; mean phi {:.2} deg, theta {:.2} deg, V {:.4} m/s)",
+                p.period,
+                d(p.amplitude.phi),
+                d(p.amplitude.theta),
+                p.amplitude.speed,
+                d(p.mean.phi),
+                d(p.mean.theta),
+                p.mean.speed
+            );
+            match (&p.orbit, &p.shooting_failure) {
+                (Some(o), _) => {
+                    t += &format!(
+                        "; periodic orbit by shooting: period {:.5} s, Floquet multipliers |mu| <= {:.4} besides the trivial 1 (off by {:.1e}): {}",
+                        o.period,
+                        o.largest_nontrivial_modulus,
+                        o.trivial_multiplier_error,
+                        if o.stable { "orbitally stable" } else { "unstable" }
+                    );
+                }
+                (None, Some(e)) => t += &format!("; no periodic orbit by shooting: {e}"),
+                (None, None) => {}
+            }
+            t
+        }
+        MotionClass::Tumbling(t) => format!(
+            "tumbling: {} over at t = {:.1} s, {} roll-overs, {} pitch-overs, mean speed {:.4} m/s",
+            if t.roll_overs > 0 { "rolls" } else { "pitches" },
+            t.first_roll_over,
+            t.roll_overs,
+            t.pitch_overs,
+            t.mean_speed
+        ),
+        MotionClass::NotSettled(n) => {
+            let parts: Vec<String> = n
+                .changing
+                .iter()
+                .map(|c| {
+                    let unit = match c.quantity {
+                        "angle" => " rad",
+                        "velocity" => " m/s",
+                        "rate" => " rad/s",
+                        _ => "",
+                    };
+                    let what = if c.quantity == "field" { "field norm".to_string() } else { format!("{} spread", c.quantity) };
+                    format!("{what} {:.2e}{unit} (tolerance {:e})", c.value, c.tolerance)
+                })
+                .collect();
+            let mut t = format!("not settled within {simulated:.1} s");
+            if !parts.is_empty() {
+                t += &format!(" (still changing: {})", parts.join(", "));
+            }
+            t
+        }
+    }
 }
