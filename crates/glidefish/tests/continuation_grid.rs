@@ -2,8 +2,7 @@
 //! issue, `--m0 5g..40g:1g --rp1 0.1cm..0.9cm:0.1cm --tail 5deg..60deg:2.5deg`, had 207 points
 //! that natural continuation could not solve.
 
-use glidefish::continuation::grid::spiral_grid;
-use glidefish::continuation::ContinuationOptions;
+use glidefish::continuation::grid::{spiral_grid, GridOptions};
 use glidefish::equilibrium::sweep;
 use glidefish::equilibrium::NewtonOptions;
 use glidefish::vehicle::builtin;
@@ -22,7 +21,7 @@ fn the_issue_sweep_has_no_failure_and_finds_the_settled_spirals() {
     let natural = sweep::spiral_grid(&v, &m0, &rp1, &tail, &newton).unwrap();
     let natural_failures = natural.iter().filter(|p| p.outcome.is_err()).count();
     assert_eq!(natural_failures, 207, "natural continuation alone (the issue's count)");
-    let g = spiral_grid(&v, &m0, &rp1, &tail, &newton, &ContinuationOptions::default()).unwrap();
+    let g = spiral_grid(&v, &m0, &rp1, &tail, &GridOptions::default()).unwrap();
     assert_eq!(g.len(), 7452);
     let failures: Vec<_> = g.iter().filter(|p| p.outcome.is_err()).map(|p| p.controls).collect();
     assert!(failures.is_empty(), "{failures:?}");
@@ -49,7 +48,7 @@ fn the_issue_sweep_has_no_failure_and_finds_the_settled_spirals() {
 fn three_spirals_are_counted_between_the_folds() {
     let v = builtin::load("miniature-glider").unwrap();
     let d = std::f64::consts::PI / 180.0;
-    let g = spiral_grid(&v, &[0.015], &[0.003], &[30.0 * d, 39.2 * d, 45.0 * d], &NewtonOptions::default(), &ContinuationOptions::default()).unwrap();
+    let g = spiral_grid(&v, &[0.015], &[0.003], &[30.0 * d, 39.2 * d, 45.0 * d], &GridOptions::default()).unwrap();
     let counts: Vec<(usize, usize)> = g.iter().map(|p| (p.spirals, p.stable_spirals)).collect();
     assert_eq!(counts, [(1, 1), (3, 2), (1, 1)]);
 }

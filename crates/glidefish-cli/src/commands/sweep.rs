@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
-use glidefish::continuation::ContinuationOptions;
+use glidefish::continuation::grid::GridOptions;
 use glidefish::equilibrium::sweep;
 use glidefish::units::Dimension;
 
@@ -118,7 +118,7 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
         ("r_p1_m", values("--rp1", &a.rp1, Dimension::LENGTH)?),
         ("tail_deg", values("--tail", &a.tail, Dimension::ANGLE)?),
     ];
-    let points = glidefish::continuation::grid::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &opts, &ContinuationOptions::default()).map_err(sweep_err)?;
+    let points = glidefish::continuation::grid::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &GridOptions { newton: opts, ..GridOptions::default() }).map_err(sweep_err)?;
     let rows: Vec<SpiralRow> = points.iter().map(|p| (p.controls, &p.outcome, Some((p.spirals, p.stable_spirals)))).collect();
     write_spiral_rows(&vehicle.name, &axes, &rows, &a.output)
 }

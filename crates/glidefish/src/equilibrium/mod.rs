@@ -32,6 +32,8 @@ pub enum Start {
     Continuation { from: String, steps: usize },
     /// Pseudo-arclength continuation along a branch (through folds), from the point named.
     Arclength { from: String },
+    /// A simulation of the full model that settled, polished by Newton.
+    SettledSimulation { duration: f64 },
 }
 
 impl std::fmt::Display for Start {
@@ -41,6 +43,7 @@ impl std::fmt::Display for Start {
             Start::UserGuess => f.write_str("user guess"),
             Start::Continuation { from, steps } => write!(f, "continuation from {from} in {steps} steps"),
             Start::Arclength { from } => write!(f, "arclength continuation from {from}"),
+            Start::SettledSimulation { duration } => write!(f, "simulation from the dissertation's initial state settled within {duration} s, polished by Newton"),
         }
     }
 }

@@ -24,6 +24,19 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 /// V = 0.3 m/s, α = β = 0.
 pub const DISSERTATION_GUESS: [f64; 6] = [-10.0 * DEG, -10.0 * DEG, 0.1, 0.3, 0.0, 0.0];
 
+/// The spiral unknowns (θ, φ, ω3, V, α, β) of an 8-state reduced point (φ, θ, v, ω) of
+/// [`crate::stability::attitude_velocity_field`] (e.g. a settled simulation): V = |v|,
+/// α = atan2(v3, v1), β = asin(v2/V) (3.6), ω3 = ω·Rᵀk (5.3). A start for Newton.
+pub fn state_from_reduced(s: &[f64; 8]) -> [f64; 6] {
+    let (phi, theta) = (s[0], s[1]);
+    let (v1, v2, v3) = (s[2], s[3], s[4]);
+    let speed = (v1 * v1 + v2 * v2 + v3 * v3).sqrt();
+    let k = [-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()];
+    let w3 = s[5] * k[0] + s[6] * k[1] + s[7] * k[2];
+    let beta = if speed > 0.0 { (v2 / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
+    [theta, phi, w3, speed, v3.atan2(v1), beta]
+}
+
 /// Spiral ansatz: gravity direction k, body velocity and rate from (θ, φ, ω3, V, α, β).
 #[inline(always)]
 pub fn ansatz<T: Scalar>(x: &[T; 6]) -> ([T; 3], [T; 3], [T; 3]) {
