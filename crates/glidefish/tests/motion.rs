@@ -99,7 +99,7 @@ fn zero_tail_settles_on_a_straight_glide() {
 fn periodic_point() -> Periodic {
     // the buoyant miniature glider (m0 = −10 g, r_p1 = 0, δ = 30°) rises in a limit cycle
     match settled(-10.0, 0.0, 30.0, 600.0) {
-        MotionClass::Periodic(p) => p,
+        MotionClass::Periodic(p) => *p,
         other => panic!("expected periodic, got {other:?}"),
     }
 }
@@ -227,7 +227,7 @@ fn classes_serialize_with_their_tag_and_units() {
     assert_eq!(j["class"], "steady_spiral");
     assert!((j["theta_deg"].as_f64().unwrap() + 61.97).abs() < 0.005, "{j}");
     assert!(j["settled_at_s"].as_f64().is_some() && j["V_m_s"].as_f64().is_some(), "{j}");
-    let j = serde_json::to_value(MotionClass::Periodic(periodic_point())).unwrap();
+    let j = serde_json::to_value(MotionClass::Periodic(Box::new(periodic_point()))).unwrap();
     assert_eq!(j["class"], "periodic");
     assert!((j["period_s"].as_f64().unwrap() - 24.4129).abs() < 2e-3, "{j}");
     assert_eq!(j["orbit"]["floquet_multipliers"].as_array().unwrap().len(), 8);

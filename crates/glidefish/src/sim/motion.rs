@@ -248,8 +248,8 @@ pub enum MotionClass {
     SteadySpiral(Steady),
     /// Steady straight glide: settled with φ ≈ 0 and ω3 ≈ 0.
     SteadyGlide(Steady),
-    /// A limit cycle in roll, pitch and speed.
-    Periodic(Periodic),
+    /// A limit cycle in roll, pitch and speed (boxed: it carries the orbit's monodromy).
+    Periodic(Box<Periodic>),
     /// Roll past ±180° or pitch past ±90°.
     Tumbling(Tumbling),
     /// None of the above within the run.
@@ -545,7 +545,7 @@ pub fn classify(model: &Model, traj: &Trajectory, opts: &ClassifyOptions) -> Res
                 Ok(o) => (Some(o), None),
                 Err(e) => (None, Some(e)),
             };
-            return Ok(MotionClass::Periodic(Periodic {
+            return Ok(MotionClass::Periodic(Box::new(Periodic {
                 period: c.period,
                 amplitude: c.amplitude,
                 mean: c.mean,
@@ -554,7 +554,7 @@ pub fn classify(model: &Model, traj: &Trajectory, opts: &ClassifyOptions) -> Res
                 section: cy.section,
                 orbit,
                 shooting_failure,
-            }));
+            })));
         }
     }
     // 4. tumbling earlier in the run
