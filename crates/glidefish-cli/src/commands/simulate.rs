@@ -318,6 +318,11 @@ fn motion_text(m: &LongTimeMotion, simulated: f64) -> String {
         LongTimeMotion::ControlsChange => return "controls change: not classified".to_string(),
         LongTimeMotion::Failed(e) => return format!("not classified: {e}"),
     };
+    class_text(c, simulated)
+}
+
+/// A motion class in words (the summary's `long-time motion:` line, the sweep's `motion` column).
+pub(crate) fn class_text(c: &MotionClass, simulated: f64) -> String {
     let d = |x: f64| x.to_degrees();
     match c {
         MotionClass::SteadySpiral(s) => format!(

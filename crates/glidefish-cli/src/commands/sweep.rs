@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
-use glidefish::continuation::grid::GridOptions;
+use glidefish::continuation::grid::{GridOptions, Simulate};
 use glidefish::equilibrium::sweep;
 use glidefish::units::Dimension;
 
@@ -47,7 +47,11 @@ pub struct SweepOutput {
     pub y: Option<String>,
 }
 
-/// Steady spirals over a grid of controls, each solve continued from its neighbour.
+/// Steady spirals over a grid of controls: each solve continued from its neighbour, every
+/// line in the tail angle traced as a branch by arclength continuation (through folds; the
+/// `spirals` and `stable_spirals` columns count the spirals that coexist at a point), and
+/// doubtful points checked by simulating the full model (`--simulate`; the `motion` column
+/// names what the glider does: steady spiral, periodic, tumbling, not settled).
 ///
 /// Values: `30g`, a list `10g,20g,35g`, a range with a step `10g..40g:5g` or with a count
 /// `30deg..60deg:7`. A point that cannot be solved is reported in its row (column `error`)
@@ -62,10 +66,26 @@ pub struct SweepSpiralArgs {
     pub rp1: String,
     #[arg(long, allow_hyphen_values = true)]
     pub tail: String,
+    /// Which points are checked by simulating the full model from the dissertation's initial
+    /// state: `doubtful` (no spiral found, several, no stable one, or one far from a grid
+    /// neighbour's; then the neighbours of any point whose spiral changed), `all`, or `never`
+    /// (the branches only: no `motion` column).
+    #[arg(long, value_enum, default_value = "doubtful")]
+    pub simulate: SimulatePolicy,
+    /// Simulated time of each checking run, e.g. 600s.
+    #[arg(long, default_value = "600s", allow_hyphen_values = true)]
+    pub settle_time: String,
     #[command(flatten)]
     pub solver: SolverArgs,
     #[command(flatten)]
     pub output: SweepOutput,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SimulatePolicy {
+    Doubtful,
+    All,
+    Never,
 }
 
 /// Steady glides over a grid of (m0, r_p1), each solve continued from its neighbour.
@@ -96,17 +116,43 @@ pub fn run(cmd: SweepCmd) -> CliResult {
         SweepCmd::Glide(a) => ("glide", run_glide(a)?),
     };
     eprintln!("{kind} sweep: {} points, {} solved, {} failed", c.points, c.points - c.failures, c.failures);
+    if let Some(g) = &c.grid {
+        eprintln!(
+            "  {} with coexisting spirals, {} without a stable spiral; {} simulated ({})",
+            points(g.coexisting),
+            points(g.no_stable),
+            points(g.simulated),
+            if g.classes.is_empty() { "none".to_string() } else { g.classes.iter().map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ") }
+        );
+    }
     if c.failures > 0 {
         return Err(CliError::failed(format!("{} of {} points could not be solved; see the `error` column", c.failures, c.points)));
     }
     Ok(())
 }
 
+/// "1 point", "3 points".
+fn points(n: usize) -> String {
+    if n == 1 { "1 point".into() } else { format!("{n} points") }
+}
+
 /// How many points a sweep had and how many could not be solved (their rows say why).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Counts {
     pub points: usize,
     pub failures: usize,
+    /// For a spiral grid: coexistence and the simulated motion classes.
+    pub grid: Option<GridCounts>,
+}
+
+/// What a spiral grid found beyond the spirals themselves.
+#[derive(Debug, Clone, Default)]
+pub struct GridCounts {
+    pub coexisting: usize,
+    pub no_stable: usize,
+    pub simulated: usize,
+    /// Simulated points per motion class name, in name order.
+    pub classes: std::collections::BTreeMap<&'static str, usize>,
 }
 
 /// Run a spiral sweep and write its output; failed points are in the output, not an error.
@@ -118,14 +164,53 @@ pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
         ("r_p1_m", values("--rp1", &a.rp1, Dimension::LENGTH)?),
         ("tail_deg", values("--tail", &a.tail, Dimension::ANGLE)?),
     ];
-    let points = glidefish::continuation::grid::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &GridOptions { newton: opts, ..GridOptions::default() }).map_err(sweep_err)?;
-    let rows: Vec<SpiralRow> = points.iter().map(|p| (p.controls, &p.outcome, Some((p.spirals, p.stable_spirals)))).collect();
-    write_spiral_rows(&vehicle.name, &axes, &rows, &a.output)
+    let duration = super::args::quantity("--settle-time", &a.settle_time, Dimension::TIME)?;
+    if !(duration > 0.0 && duration <= glidefish::continuation::grid::MAX_DURATION) {
+        return Err(CliError::bad(format!("--settle-time {}: allowed more than 0 s and at most 1000000 s", a.settle_time)));
+    }
+    let simulate = match a.simulate {
+        SimulatePolicy::Doubtful => Simulate::Doubtful,
+        SimulatePolicy::All => Simulate::All,
+        SimulatePolicy::Never => Simulate::Never,
+    };
+    let points = glidefish::continuation::grid::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &GridOptions { newton: opts, duration, simulate, ..GridOptions::default() }).map_err(sweep_err)?;
+    let rows: Vec<SpiralRow> = points
+        .iter()
+        .map(|p| {
+            let motion = (simulate != Simulate::Never).then(|| match &p.motion {
+                Some(Ok(c)) => (super::simulate::class_text(c, duration), p.reached_by_simulation),
+                Some(Err(e)) => (format!("simulation failed: {e}"), false),
+                None => (String::new(), false),
+            });
+            (p.controls, &p.outcome, Some(Found { spirals: p.spirals, stable: p.stable_spirals, motion }))
+        })
+        .collect();
+    let mut counts = write_spiral_rows(&vehicle.name, &axes, &rows, &a.output)?;
+    let mut g = GridCounts::default();
+    for p in &points {
+        g.coexisting += usize::from(p.spirals > 1);
+        g.no_stable += usize::from(p.stable_spirals == 0);
+        if let Some(m) = &p.motion {
+            g.simulated += 1;
+            *g.classes.entry(m.as_ref().map_or("failed simulations", |c| c.name())).or_default() += 1;
+        }
+    }
+    counts.grid = Some(g);
+    Ok(counts)
 }
 
-/// A spiral sweep point for output: controls, record or error, and (for a grid completed by
-/// arclength continuation) the numbers of spirals and stable spirals found there.
-type SpiralRow<'a> = (glidefish::dynamics::Controls, &'a Result<glidefish::equilibrium::record::SpiralRecord, glidefish::equilibrium::EquilibriumError>, Option<(usize, usize)>);
+/// What a grid completed by arclength continuation and simulation adds to a row: the
+/// numbers of spirals and stable spirals found, and (when simulated) the motion class in
+/// words with whether the reported spiral is the one the simulation reached.
+#[derive(Debug, Clone)]
+struct Found {
+    spirals: usize,
+    stable: usize,
+    motion: Option<(String, bool)>,
+}
+
+/// A spiral sweep point for output: controls, record or error, and the grid's additions.
+type SpiralRow<'a> = (glidefish::dynamics::Controls, &'a Result<glidefish::equilibrium::record::SpiralRecord, glidefish::equilibrium::EquilibriumError>, Option<Found>);
 
 /// Write a spiral sweep's points as `--format`, `--out` and `--plot` say (also the sweep
 /// figures of `reproduce figures`); failed points are in the output, not an error.
@@ -140,11 +225,16 @@ fn write_spiral_rows(vehicle: &str, axes: &[(&str, Vec<f64>)], points: &[SpiralR
         .map(|(u, outcome, found)| {
             let mut row = match outcome {
                 Ok(r) => Record::of(r),
-                Err(e) => return Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], e.to_string(), *found)),
+                Err(e) => {
+                    let why = match found.as_ref().and_then(|f| f.motion.as_ref()).filter(|m| !m.0.is_empty()) {
+                        Some((m, _)) => format!("no steady spiral found; the simulation from the dissertation's initial state: {m} ({e})"),
+                        None => e.to_string(),
+                    };
+                    return Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], why, found.clone()));
+                }
             };
-            if let Some((n, stable)) = found {
-                row.int("spirals", "steady spirals found at these controls", *n as u64);
-                row.int("stable_spirals", "stable ones among them", *stable as u64);
+            if let Some(f) = found {
+                add_found(&mut row, f);
             }
             Ok(solved_row(row))
         })
@@ -181,7 +271,17 @@ fn solved_row(mut rec: Record) -> Record {
     rec
 }
 
-type Row = Result<Record, (Vec<f64>, String, Option<(usize, usize)>)>;
+type Row = Result<Record, (Vec<f64>, String, Option<Found>)>;
+
+/// The grid's columns: spirals, stable_spirals and (when simulated) motion, reached_by_simulation.
+fn add_found(row: &mut Record, f: &Found) {
+    row.int("spirals", "steady spirals found at these controls", f.spirals as u64);
+    row.int("stable_spirals", "stable ones among them", f.stable as u64);
+    if let Some((m, reached)) = &f.motion {
+        row.text("motion", "long-time motion of the simulation from the dissertation's initial state", m.clone());
+        row.fields.push(("reached_by_simulation".into(), "the spiral is the one that simulation reached".into(), Value::Bool(*reached)));
+    }
+}
 
 /// The first solved point's record (the shape of a failed point's row) and the number of
 /// failed points.
@@ -239,13 +339,14 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
             Ok(rec) => rec,
             Err((inputs, why, found)) => {
                 let mut r = failed_record(vehicle, &template, &keys, &inputs, &why);
-                // the counts of a failed point are known (no spiral found), not absent
-                if let Some((n, stable)) = found {
-                    for (k, _, v) in &mut r.fields {
-                        match k.as_str() {
-                            "spirals" => *v = Value::Int(n as u64),
-                            "stable_spirals" => *v = Value::Int(stable as u64),
-                            _ => {}
+                // the grid's columns of a failed point are known, not absent
+                if let Some(f) = found {
+                    let mut extra = Record::new();
+                    add_found(&mut extra, &f);
+                    for (k, l, v) in extra.fields {
+                        match r.fields.iter_mut().find(|x| x.0 == k) {
+                            Some(x) => x.2 = v,
+                            None => r.fields.push((k, l, v)),
                         }
                     }
                 }
@@ -285,7 +386,7 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
         let title = format!("{vehicle}: steady {kind}s, {} against {}", names.join(", "), crate::render::split_unit(&x).0);
         stacked(p, &title, &x, Look::Sweep, &panels).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
-    Ok(Counts { points: recs.len(), failures })
+    Ok(Counts { points: recs.len(), failures, grid: None })
 }
 
 /// The points (x = input `keys[xi]`, y = output `y`) as one series per combination of the
@@ -317,7 +418,7 @@ fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str) -> Vec<Ser
 
 fn table(recs: &[Record], kind: &str) -> String {
     let cols: &[&str] = if kind == "spiral" {
-        &["m0_kg", "r_p1_m", "tail_deg", "theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg", "V_vertical_m_s", "R_m", "curvature_per_m", "torsion_per_m", "stable"]
+        &["m0_kg", "r_p1_m", "tail_deg", "theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg", "V_vertical_m_s", "R_m", "curvature_per_m", "torsion_per_m", "stable", "spirals", "stable_spirals"]
     } else {
         &["m0_kg", "r_p1_m", "V_m_s", "alpha_deg", "theta_deg", "glide_angle_deg", "V_h_m_s", "V_v_m_s", "stable"]
     };
@@ -325,18 +426,24 @@ fn table(recs: &[Record], kind: &str) -> String {
     for c in cols {
         s += &format!("{c:>16}");
     }
-    s += "  error\n";
+    s += if kind == "spiral" { "  error / simulated motion\n" } else { "  error\n" };
     for r in recs {
         for c in cols {
             let cell = match r.fields.iter().find(|f| f.0 == *c).map(|f| &f.2) {
                 Some(Value::Num(x)) => format!("{x:.6}"),
                 Some(Value::Bool(b)) => if *b { "yes" } else { "no" }.into(),
+                Some(Value::Int(n)) => n.to_string(),
                 _ => String::new(),
             };
             s += &format!("{cell:>16}");
         }
         if let Some((_, _, Value::Text(e))) = r.fields.iter().find(|f| f.0 == "error") {
             s += &format!("  {e}");
+        }
+        if let Some((_, _, Value::Text(m))) = r.fields.iter().find(|f| f.0 == "motion") {
+            if !m.is_empty() {
+                s += &format!("  simulated: {m}");
+            }
         }
         s.push('\n');
     }

@@ -65,6 +65,9 @@ pub struct GridOptions {
     pub simulate: Simulate,
 }
 
+/// The longest settling simulation (s).
+pub const MAX_DURATION: f64 = 1e6;
+
 /// Which points of a grid are checked by simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Simulate {
@@ -130,8 +133,8 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
     check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1), (Control::Tail, tail)])?;
     opts.continuation.validate().map_err(|e| SweepError::Options(e.to_string()))?;
     opts.classify.validate().map_err(|e| SweepError::Options(e.to_string()))?;
-    if !(opts.duration > 0.0 && opts.duration <= 1e6) {
-        return Err(SweepError::Options(format!("simulated time {} s: allowed 0 < duration ≤ 10⁶ s", opts.duration)));
+    if !(opts.duration > 0.0 && opts.duration <= MAX_DURATION) {
+        return Err(SweepError::Options(format!("settling simulation time {} s: allowed 0 < duration ≤ 10⁶ s", opts.duration)));
     }
     if !(opts.jump > 0.0 && opts.jump.is_finite()) {
         return Err(SweepError::Options(format!("jump {} rad: must be positive and finite", opts.jump)));
