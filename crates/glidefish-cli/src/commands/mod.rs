@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod continue_;
 pub mod datafile;
 pub mod ensemble;
 pub mod ensemble_run;

@@ -1,5 +1,6 @@
 //! Rendering of results: CSV, tables, plots, and safe file writing.
 
+pub mod bifurcation;
 pub mod collect;
 pub mod csv;
 pub mod heatmap;

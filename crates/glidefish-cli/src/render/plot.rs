@@ -25,7 +25,7 @@ const TITLE_H: u32 = 48;
 /// Width of the 3-D view on the left.
 const LEFT_W: u32 = 610;
 /// Font family name the embedded font is registered under.
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// Longest series drawn; longer trajectories are thinned evenly (first and last kept).
 const MAX_POINTS: usize = 4000;
 
@@ -39,7 +39,7 @@ const C_GREEN: RGBColor = RGBColor(0, 158, 115);
 const C_VERMILION: RGBColor = RGBColor(213, 94, 0);
 const C_PURPLE: RGBColor = RGBColor(204, 121, 167);
 const C_GREY: RGBColor = RGBColor(150, 150, 150);
-const C_TEXT: RGBColor = RGBColor(30, 30, 30);
+pub(crate) const C_TEXT: RGBColor = RGBColor(30, 30, 30);
 
 /// Render `traj` as a figure titled `title` into `path` (`.svg` or `.png`).
 ///
@@ -206,7 +206,7 @@ fn wrap_pi(a: f64) -> f64 {
 /// thick-line joins then sprout little spikes. So: drop points closer than `min_px` to
 /// the previously kept one, then drop the points that deviate less than `tol_px` from the
 /// chord of their neighbours (Douglas–Peucker). First and last points are always kept.
-fn thin_px<P: Copy>(pts: &[P], px: impl Fn(&P) -> (i32, i32), min_px: f64, tol_px: f64) -> Vec<P> {
+pub(crate) fn thin_px<P: Copy>(pts: &[P], px: impl Fn(&P) -> (i32, i32), min_px: f64, tol_px: f64) -> Vec<P> {
     if pts.len() <= 2 {
         return pts.to_vec();
     }
@@ -266,12 +266,12 @@ fn thin_px<P: Copy>(pts: &[P], px: impl Fn(&P) -> (i32, i32), min_px: f64, tol_p
 }
 
 /// A backend pixel position.
-type Px = (i32, i32);
+pub(crate) type Px = (i32, i32);
 
 /// Minimum pixel spacing of drawn polyline points, and the largest deviation (px) a
 /// dropped point may have from the drawn line.
-const MIN_PX: f64 = 2.0;
-const TOL_PX: f64 = 0.6;
+pub(crate) const MIN_PX: f64 = 2.0;
+pub(crate) const TOL_PX: f64 = 0.6;
 
 /// The finite extent of some series, or `None`.
 fn extent<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Option<(f64, f64)> {
@@ -289,7 +289,7 @@ fn extent<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Option<(f64, f64)>
 }
 
 /// An axis range around `[lo, hi]`: 5 % padding, and a non-zero width for constant data.
-fn padded(ext: Option<(f64, f64)>) -> Range<f64> {
+pub(crate) fn padded(ext: Option<(f64, f64)>) -> Range<f64> {
     let Some((lo, hi)) = ext else { return -1.0..1.0 };
     let span = hi - lo;
     if !(span.is_finite() && lo.abs() < 1e15 && hi.abs() < 1e15) {
@@ -316,7 +316,7 @@ fn time_range(t: &[f64]) -> Range<f64> {
 /// Decimals for the tick labels of an axis over `range` with at most `n` labels: as many
 /// as the ticks plotters will place there need (the same key-point computation), so all
 /// labels of one axis share one format.
-fn axis_decimals(range: &Range<f64>, n: usize) -> usize {
+pub(crate) fn axis_decimals(range: &Range<f64>, n: usize) -> usize {
     let span = (range.end - range.start).abs();
     if !(span > 0.0 && span.is_finite()) {
         return 2;
@@ -336,7 +336,7 @@ fn round_to(v: f64, decimals: usize) -> f64 {
 }
 
 /// A tick label with a fixed number of decimals, a true minus sign, and no "−0".
-fn tick_label(v: f64, decimals: usize) -> String {
+pub(crate) fn tick_label(v: f64, decimals: usize) -> String {
     let s = format!("{:.*}", decimals, v);
     let is_zero = s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.');
     if is_zero {
@@ -348,11 +348,11 @@ fn tick_label(v: f64, decimals: usize) -> String {
     }
 }
 
-fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
+pub(crate) fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
     e.to_string()
 }
 
-fn text_style(size: u32, color: RGBColor) -> TextStyle<'static> {
+pub(crate) fn text_style(size: u32, color: RGBColor) -> TextStyle<'static> {
     let mut style = TextStyle::from((FONT, size).into_font());
     style.color = color.to_backend_color();
     style
@@ -381,14 +381,14 @@ where
 /// out notched on slanted lines; its one-pixel lines are anti-aliased and clean. So on a
 /// bitmap a thick line is drawn as one-pixel lines side by side; SVG gets real strokes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Pen {
+pub(crate) enum Pen {
     Vector,
     Raster,
 }
 
 impl Pen {
     /// Stroke the polyline `px` (backend pixels; `root` must be the whole figure).
-    fn stroke<DB: DrawingBackend>(self, root: &DrawingArea<DB, Shift>, px: &[(i32, i32)], color: RGBColor, width: u32, dashed: bool) -> Result<(), String>
+    pub(crate) fn stroke<DB: DrawingBackend>(self, root: &DrawingArea<DB, Shift>, px: &[(i32, i32)], color: RGBColor, width: u32, dashed: bool) -> Result<(), String>
     where
         DB::ErrorType: 'static,
     {

@@ -1,0 +1,632 @@
+//! Bifurcation diagrams: one or more output quantities against a continuation parameter,
+//! SVG or PNG, written atomically ([`super::render_atomic`]).
+//!
+//! The input is a render-level [`Diagram`], independent of the library's types: branches
+//! (one colour each) made of polyline [`Segment`]s, each stable (solid) or unstable
+//! (dashed), and [`Special`] points (folds, Hopf points, branch points, real eigenvalue
+//! crossings) drawn with one marker shape per kind and labelled beside the marker, at the
+//! candidate position that covers the least of the curves and of the other labels. Panels
+//! (one per y quantity) are stacked over the shared parameter axis; the legend sits in a
+//! strip above them, so it never hides a curve. Text uses the embedded DejaVu Sans.
+
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::plot::{axis_decimals, draw_err, padded, text_style, thin_px, tick_label, Pen, Px, C_TEXT, MIN_PX, TOL_PX};
+
+/// What a diagram shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagram {
+    /// Title above everything.
+    pub title: String,
+    /// The horizontal axis: the parameter with its unit, written for people
+    /// ("tail angle δ (deg)").
+    pub x_label: String,
+    /// One panel per vertical quantity, top to bottom, each with its unit ("θ (deg)").
+    pub y_labels: Vec<String>,
+    pub branches: Vec<Branch>,
+}
+
+/// One branch: a legend label, its pieces in order along the branch, its special points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Branch {
+    pub label: String,
+    pub segments: Vec<Segment>,
+    pub special: Vec<Special>,
+}
+
+/// A polyline of constant stability. Each point carries one y value per panel; a
+/// non-finite coordinate breaks the line there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    pub stable: bool,
+    pub points: Vec<Point>,
+}
+
+/// A point of a branch: the parameter and one value per panel (display units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    pub x: f64,
+    pub y: Vec<f64>,
+}
+
+/// The kinds of special points, each with its own marker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A fold (limit point): the parameter turns. Square.
+    Fold,
+    /// A Hopf point: a complex pair crosses the imaginary axis. Diamond.
+    Hopf,
+    /// A branch point: branches cross. Triangle.
+    BranchPoint,
+    /// A real eigenvalue crosses zero away from a fold. Cross.
+    RealCrossing,
+}
+
+impl Kind {
+    /// The short code printed in labels: LP, H, BP, ZC.
+    pub fn code(self) -> &'static str {
+        match self {
+            Kind::Fold => "LP",
+            Kind::Hopf => "H",
+            Kind::BranchPoint => "BP",
+            Kind::RealCrossing => "ZC",
+        }
+    }
+    /// What the code means, for the legend.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Fold => "fold",
+            Kind::Hopf => "Hopf point",
+            Kind::BranchPoint => "branch point",
+            Kind::RealCrossing => "real eigenvalue crossing",
+        }
+    }
+    const ALL: [Kind; 4] = [Kind::Fold, Kind::Hopf, Kind::BranchPoint, Kind::RealCrossing];
+}
+
+/// A special point: its kind, its label ("LP 39.27°") and where it is (one y per panel).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Special {
+    pub kind: Kind,
+    pub label: String,
+    pub point: Point,
+}
+
+impl Segment {
+    /// Cut a branch into segments of constant stability. `points[i]` is stable when
+    /// `stable[i]`; where stability changes between two points, both segments share the
+    /// boundary point, so the drawn curve stays connected.
+    pub fn split(points: &[Point], stable: &[bool]) -> Vec<Segment> {
+        let mut out: Vec<Segment> = Vec::new();
+        for (p, &s) in points.iter().zip(stable) {
+            match out.last_mut() {
+                Some(seg) if seg.stable == s => seg.points.push(p.clone()),
+                Some(seg) => {
+                    let joint = seg.points.last().cloned();
+                    out.push(Segment { stable: s, points: joint.into_iter().chain(std::iter::once(p.clone())).collect() });
+                }
+                None => out.push(Segment { stable: s, points: vec![p.clone()] }),
+            }
+        }
+        out
+    }
+}
+
+const WIDTH: u32 = 1100;
+const TITLE_H: u32 = 44;
+const LEGEND_H: u32 = 30;
+/// Height of one panel of several; a single panel gets [`SINGLE_H`].
+const PANEL_H: u32 = 380;
+const SINGLE_H: u32 = 620;
+const X_AREA: u32 = 50;
+const Y_AREA: u32 = 74;
+const X_LABELS: usize = 10;
+const Y_LABELS: usize = 7;
+const LABEL_FONT: u32 = 13;
+const LEGEND_FONT: u32 = 13;
+const MARKER_R: i32 = 6;
+const C_KEY: RGBColor = RGBColor(70, 70, 70);
+const C_LEADER: RGBColor = RGBColor(110, 110, 110);
+
+/// The figure size for `panels` panels.
+fn size(panels: usize) -> (u32, u32) {
+    let body = if panels == 1 { SINGLE_H } else { PANEL_H * panels as u32 };
+    (WIDTH, TITLE_H + LEGEND_H + body + 10)
+}
+
+/// Draw `d` into `path` (.svg or .png, any case).
+pub fn diagram(path: &Path, d: &Diagram) -> Result<(), String> {
+    super::plot::ensure_font()?;
+    if d.y_labels.is_empty() {
+        return Err("a bifurcation diagram needs at least one quantity to plot".into());
+    }
+    let n = d.y_labels.len();
+    let bad = d.branches.iter().flat_map(|b| b.segments.iter().flat_map(|s| s.points.iter()).chain(b.special.iter().map(|s| &s.point))).any(|p| p.y.len() != n);
+    if bad {
+        return Err(format!("every point of a bifurcation diagram needs {n} values, one per panel"));
+    }
+    if !d.branches.iter().flat_map(|b| &b.segments).flat_map(|s| &s.points).any(|p| p.x.is_finite() && p.y.iter().any(|y| y.is_finite())) {
+        return Err("nothing to plot: the branches have no finite point".into());
+    }
+    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
+    let dims = size(n);
+    match ext.as_str() {
+        "svg" => super::render_atomic(path, |tmp| {
+            let root = SVGBackend::new(tmp, dims).into_drawing_area();
+            draw_all(&root, d, Pen::Vector)?;
+            root.present().map_err(draw_err)
+        }),
+        "png" => super::render_atomic(path, |tmp| {
+            let root = BitMapBackend::new(tmp, dims).into_drawing_area();
+            draw_all(&root, d, Pen::Raster)?;
+            root.present().map_err(draw_err)
+        }),
+        _ => Err(format!("cannot write figure {}: unsupported format '.{ext}' (accepted: .svg, .png)", path.display())),
+    }
+}
+
+/// The colour of branch `i`.
+fn colour(i: usize) -> RGBColor {
+    super::PALETTE[i % super::PALETTE.len()]
+}
+
+fn draw_all<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Diagram, pen: Pen) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(draw_err)?;
+    let (head, rest) = root.split_vertically(TITLE_H);
+    head.draw(&Text::new(d.title.clone(), (WIDTH as i32 / 2, TITLE_H as i32 / 2 + 2), text_style(22, C_TEXT).pos(Pos::new(HPos::Center, VPos::Center))))
+        .map_err(draw_err)?;
+    let (legend, body) = rest.split_vertically(LEGEND_H);
+    draw_legend(&legend, d)?;
+
+    let xr = padded(extent(d, |p| Some(p.x)));
+    let n = d.y_labels.len();
+    let body = body.margin(0, 10, 12, 18);
+    let areas = body.split_evenly((n, 1));
+    for (k, area) in areas.iter().enumerate() {
+        draw_panel(root, area, d, k, xr.clone(), k + 1 == n, pen)?;
+    }
+    Ok(())
+}
+
+/// The finite extent of `f` over every point of `d`, special points included.
+fn extent(d: &Diagram, f: impl Fn(&Point) -> Option<f64>) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let pts = d.branches.iter().flat_map(|b| b.segments.iter().flat_map(|s| s.points.iter()).chain(b.special.iter().map(|s| &s.point)));
+    for p in pts {
+        if let Some(v) = f(p).filter(|v| v.is_finite() && p.x.is_finite()) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// A pixel rectangle [x0, x1) × [y0, y1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rect {
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
+}
+
+impl Rect {
+    fn overlaps(&self, o: &Rect) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+    fn contains(&self, (x, y): Px) -> bool {
+        x >= self.x0 && x < self.x1 && y >= self.y0 && y < self.y1
+    }
+    fn inside(&self, o: &Rect) -> bool {
+        self.x0 >= o.x0 && self.x1 <= o.x1 && self.y0 >= o.y0 && self.y1 <= o.y1
+    }
+    fn grow(&self, by: i32) -> Rect {
+        Rect { x0: self.x0 - by, y0: self.y0 - by, x1: self.x1 + by, y1: self.y1 + by }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_panel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, area: &DrawingArea<DB, Shift>, d: &Diagram, k: usize, xr: Range<f64>, bottom: bool, pen: Pen) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let yr = padded(extent(d, |p| Some(p.y[k])));
+    let (dx, dy) = (axis_decimals(&xr, X_LABELS), axis_decimals(&yr, Y_LABELS));
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(8)
+        .margin_bottom(if bottom { 0 } else { 8 })
+        .x_label_area_size(if bottom { X_AREA } else { 22 })
+        .y_label_area_size(Y_AREA)
+        .build_cartesian_2d(xr.clone(), yr.clone())
+        .map_err(draw_err)?;
+    let fx = move |v: &f64| tick_label(*v, dx);
+    let fy = move |v: &f64| tick_label(*v, dy);
+    {
+        let mut mesh = chart.configure_mesh();
+        mesh.x_labels(X_LABELS)
+            .y_labels(Y_LABELS)
+            .light_line_style(BLACK.mix(0.04))
+            .bold_line_style(BLACK.mix(0.12))
+            .axis_style(BLACK.mix(0.7))
+            .label_style(text_style(13, C_TEXT))
+            .axis_desc_style(text_style(15, C_TEXT))
+            .y_desc(d.y_labels[k].clone())
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy);
+        if bottom {
+            mesh.x_desc(d.x_label.clone());
+        }
+        mesh.draw().map_err(draw_err)?;
+    }
+    let coord = chart.plotting_area().as_coord_spec().clone();
+    let (px_range, py_range) = chart.plotting_area().get_pixel_range();
+    let plot_rect = Rect { x0: px_range.start, y0: py_range.start, x1: px_range.end, y1: py_range.end };
+    let to_px = |p: &(f64, f64)| coord.translate(p);
+
+    // the curves, and the pixels they cover (obstacles for the labels)
+    let mut covered: Vec<Px> = Vec::new();
+    for (i, b) in d.branches.iter().enumerate() {
+        for s in &b.segments {
+            for run in finite_runs(&s.points, k) {
+                let px: Vec<Px> = thin_px(&run, to_px, MIN_PX, TOL_PX).iter().map(to_px).collect();
+                densify(&px, &mut covered);
+                if px.len() == 1 {
+                    root.draw(&Circle::new(px[0], 2, colour(i).filled())).map_err(draw_err)?;
+                }
+                pen.stroke(root, &px, colour(i), 2, !s.stable)?;
+            }
+        }
+    }
+
+    // markers, then their labels placed around them
+    let marks: Vec<(Px, Kind, RGBColor, &str)> = d
+        .branches
+        .iter()
+        .enumerate()
+        .flat_map(|(i, b)| b.special.iter().map(move |s| (s, i)))
+        .filter(|(s, _)| s.point.x.is_finite() && s.point.y[k].is_finite())
+        .map(|(s, i)| (to_px(&(s.point.x, s.point.y[k])), s.kind, colour(i), s.label.as_str()))
+        .collect();
+    let mut taken: Vec<Rect> = marks.iter().map(|m| Rect { x0: m.0 .0 - MARKER_R, y0: m.0 .1 - MARKER_R, x1: m.0 .0 + MARKER_R + 1, y1: m.0 .1 + MARKER_R + 1 }).collect();
+    for &(at, kind, c, _) in &marks {
+        draw_marker(root, at, kind, c, MARKER_R)?;
+    }
+    let style = text_style(LABEL_FONT, C_TEXT);
+    for &(at, _, _, label) in &marks {
+        if label.is_empty() {
+            continue;
+        }
+        let (w, h) = style.font.box_size(label).map(|(w, h)| (w as i32, h as i32)).unwrap_or((7 * label.chars().count() as i32, LABEL_FONT as i32));
+        let (bx, lead) = place_label(at, (w + 6, h + 4), &covered, &taken, &plot_rect);
+        taken.push(bx);
+        if lead {
+            let centre = ((bx.x0 + bx.x1) / 2, (bx.y0 + bx.y1) / 2);
+            let end = nearest_on(&bx, at);
+            let start = toward(at, centre, MARKER_R + 2);
+            root.draw(&PathElement::new(vec![start, end], C_LEADER.stroke_width(1))).map_err(draw_err)?;
+        }
+        root.draw(&Rectangle::new([(bx.x0, bx.y0), (bx.x1, bx.y1)], WHITE.mix(0.85).filled())).map_err(draw_err)?;
+        root.draw(&Text::new(label.to_string(), ((bx.x0 + bx.x1) / 2, (bx.y0 + bx.y1) / 2), style.pos(Pos::new(HPos::Center, VPos::Center)))).map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// The runs of consecutive finite (x, y_k) points of `pts`.
+fn finite_runs(pts: &[Point], k: usize) -> Vec<Vec<(f64, f64)>> {
+    let mut runs = vec![Vec::new()];
+    for p in pts {
+        let q = (p.x, p.y[k]);
+        if q.0.is_finite() && q.1.is_finite() {
+            runs.last_mut().expect("never empty").push(q);
+        } else if !runs.last().expect("never empty").is_empty() {
+            runs.push(Vec::new());
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
+/// Every pixel step along the polyline `px`, appended to `out`.
+fn densify(px: &[Px], out: &mut Vec<Px>) {
+    if let Some(&p) = px.first() {
+        out.push(p);
+    }
+    for w in px.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let n = (b.0 - a.0).abs().max((b.1 - a.1).abs()).min(100_000);
+        for s in 1..=n {
+            let t = s as f64 / n as f64;
+            out.push(((a.0 as f64 + t * (b.0 - a.0) as f64).round() as i32, (a.1 as f64 + t * (b.1 - a.1) as f64).round() as i32));
+        }
+    }
+}
+
+/// Where a `(w, h)` label of the marker at `at` goes: the candidate box (eight directions,
+/// three distances) that covers the fewest curve pixels, overlaps no other label or marker
+/// and stays in the plot, nearer ones preferred. Also whether it is far enough from the
+/// marker to need a leader line.
+fn place_label(at: Px, (w, h): (i32, i32), covered: &[Px], taken: &[Rect], plot: &Rect) -> (Rect, bool) {
+    const DIRS: [(i32, i32); 8] = [(1, -1), (1, 1), (-1, -1), (-1, 1), (1, 0), (-1, 0), (0, -1), (0, 1)];
+    const GAPS: [i32; 4] = [4, 16, 34, 60];
+    let mut best: Option<(f64, Rect, bool)> = None;
+    for (gi, &gap) in GAPS.iter().enumerate() {
+        for (di, &(sx, sy)) in DIRS.iter().enumerate() {
+            let r = MARKER_R + gap;
+            let x0 = match sx {
+                1 => at.0 + r,
+                -1 => at.0 - r - w,
+                _ => at.0 - w / 2,
+            };
+            let y0 = match sy {
+                1 => at.1 + r,
+                -1 => at.1 - r - h,
+                _ => at.1 - h / 2,
+            };
+            let bx = Rect { x0, y0, x1: x0 + w, y1: y0 + h };
+            let hits = covered.iter().filter(|&&p| bx.grow(2).contains(p)).count() as f64;
+            let clashes = taken.iter().filter(|t| t.overlaps(&bx.grow(2))).count() as f64;
+            let outside = if bx.inside(plot) { 0.0 } else { 1.0 };
+            let cost = 1e6 * outside + 1e4 * clashes + 40.0 * hits + 30.0 * gi as f64 + di as f64;
+            if best.as_ref().is_none_or(|b| cost < b.0) {
+                best = Some((cost, bx, gi > 1));
+            }
+        }
+    }
+    let (_, bx, lead) = best.expect("candidates are never empty");
+    (bx, lead)
+}
+
+/// The point of `r` nearest to `p`.
+fn nearest_on(r: &Rect, p: Px) -> Px {
+    (p.0.clamp(r.x0, r.x1), p.1.clamp(r.y0, r.y1))
+}
+
+/// The point `dist` pixels from `a` toward `b`.
+fn toward(a: Px, b: Px, dist: i32) -> Px {
+    let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+    let len = dx.hypot(dy).max(1.0);
+    ((a.0 as f64 + dx / len * dist as f64).round() as i32, (a.1 as f64 + dy / len * dist as f64).round() as i32)
+}
+
+/// The marker of `kind` at `at`: filled with the branch colour, outlined in black.
+fn draw_marker<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, (x, y): Px, kind: Kind, c: RGBColor, r: i32) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let outline = BLACK.stroke_width(1);
+    let polygon = |pts: Vec<Px>| -> Result<(), String> {
+        area.draw(&Polygon::new(pts.clone(), c.filled())).map_err(draw_err)?;
+        let mut ring = pts.clone();
+        ring.push(pts[0]);
+        area.draw(&PathElement::new(ring, outline)).map_err(draw_err)
+    };
+    match kind {
+        Kind::Fold => polygon(vec![(x - r + 1, y - r + 1), (x + r - 1, y - r + 1), (x + r - 1, y + r - 1), (x - r + 1, y + r - 1)]),
+        Kind::Hopf => polygon(vec![(x, y - r - 1), (x + r + 1, y), (x, y + r + 1), (x - r - 1, y)]),
+        Kind::BranchPoint => polygon(vec![(x, y - r - 1), (x + r + 1, y + r), (x - r - 1, y + r)]),
+        Kind::RealCrossing => {
+            for (a, b) in [((x - r, y - r), (x + r, y + r)), ((x - r, y + r), (x + r, y - r))] {
+                area.draw(&PathElement::new(vec![a, b], BLACK.stroke_width(4))).map_err(draw_err)?;
+                area.draw(&PathElement::new(vec![a, b], c.stroke_width(2))).map_err(draw_err)?;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// One legend entry's key.
+enum Key {
+    Line(RGBColor),
+    Dashed(RGBColor),
+    Mark(Kind),
+}
+
+/// The legend strip: the branches by colour, solid = stable, dashed = unstable, and the
+/// marker of each kind of special point that occurs.
+fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Diagram) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let mut entries: Vec<(Key, String)> = Vec::new();
+    if d.branches.len() > 1 || d.branches.iter().any(|b| !b.label.is_empty()) {
+        entries.extend(d.branches.iter().enumerate().map(|(i, b)| (Key::Line(colour(i)), b.label.clone())));
+    }
+    entries.push((Key::Line(C_KEY), "stable".into()));
+    entries.push((Key::Dashed(C_KEY), "unstable".into()));
+    for kind in Kind::ALL {
+        if d.branches.iter().flat_map(|b| &b.special).any(|s| s.kind == kind) {
+            entries.push((Key::Mark(kind), format!("{} {}", kind.code(), kind.name())));
+        }
+    }
+    let style = text_style(LEGEND_FONT, C_TEXT);
+    let width = |t: &str| style.font.box_size(t).map(|(w, _)| w as i32).unwrap_or(7 * t.chars().count() as i32);
+    const KEY_W: i32 = 28;
+    const GAP: i32 = 22;
+    let total: i32 = entries.iter().map(|(_, t)| KEY_W + 6 + width(t) + GAP).sum::<i32>() - GAP;
+    let mut x = ((WIDTH as i32 - total) / 2).max(10);
+    let cy = LEGEND_H as i32 / 2;
+    for (key, text) in &entries {
+        match key {
+            Key::Line(c) => area.draw(&PathElement::new(vec![(x, cy), (x + KEY_W, cy)], c.stroke_width(3))).map_err(draw_err)?,
+            Key::Dashed(c) => {
+                for (a, b) in [(0, 8), (13, 21)] {
+                    area.draw(&PathElement::new(vec![(x + a, cy), (x + b, cy)], c.stroke_width(3))).map_err(draw_err)?;
+                }
+            }
+            Key::Mark(kind) => draw_marker(area, (x + KEY_W / 2, cy), *kind, RGBColor(200, 200, 200), MARKER_R)?,
+        }
+        area.draw(&Text::new(text.clone(), (x + KEY_W + 6, cy), style.pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)?;
+        x += KEY_W + 6 + width(text) + GAP;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(x: f64, y: &[f64]) -> Point {
+        Point { x, y: y.to_vec() }
+    }
+
+    /// An S-shaped branch in x (two folds), parametrised by s, with θ and V: the middle part
+    /// unstable; and a second, separate branch.
+    pub(crate) fn made_up(panels: usize) -> Diagram {
+        let n = 200;
+        let pts: Vec<Point> = (0..n)
+            .map(|i| {
+                let s = -1.6 + 3.2 * i as f64 / (n - 1) as f64;
+                let x = 35.0 + 8.0 * (s * s * s - 1.5 * s);
+                let theta = -42.0 - 14.0 * s;
+                let v = 0.25 - 0.03 * s;
+                p(x, &[theta, v][..panels])
+            })
+            .collect();
+        let s_of = |i: usize| -1.6 + 3.2 * i as f64 / (n - 1) as f64;
+        let stable: Vec<bool> = (0..n).map(|i| s_of(i).abs() > 0.7071).collect();
+        let fold = |s: f64| p(35.0 + 8.0 * (s * s * s - 1.5 * s), &[-42.0 - 14.0 * s, 0.25 - 0.03 * s][..panels]);
+        let (f1, f2) = (fold(-0.7071), fold(0.7071));
+        let other: Vec<Point> = (0..60).map(|i| 10.0 + 50.0 * i as f64 / 59.0).map(|x| p(x, &[-20.0 - 0.2 * x, 0.32 - 0.001 * x][..panels])).collect();
+        let other_stable: Vec<bool> = other.iter().map(|q| q.x < 48.0).collect();
+        let h = p(48.0, &[-29.6, 0.272][..panels]);
+        Diagram {
+            title: "Made-up spiral branches".into(),
+            x_label: "tail angle δ (deg)".into(),
+            y_labels: ["θ (deg)", "V (m/s)"][..panels].iter().map(|s| s.to_string()).collect(),
+            branches: vec![
+                Branch {
+                    label: "branch 1".into(),
+                    segments: Segment::split(&pts, &stable),
+                    special: vec![
+                        Special { kind: Kind::Fold, label: format!("LP {:.2}°", f1.x), point: f1 },
+                        Special { kind: Kind::Fold, label: format!("LP {:.2}°", f2.x), point: f2 },
+                    ],
+                },
+                Branch {
+                    label: "branch 2".into(),
+                    segments: Segment::split(&other, &other_stable),
+                    special: vec![
+                        Special { kind: Kind::Hopf, label: "H 48.00°".into(), point: h },
+                        Special { kind: Kind::BranchPoint, label: "BP 20.00°".into(), point: p(20.0, &[-24.0, 0.30][..panels]) },
+                        Special { kind: Kind::RealCrossing, label: "ZC 55.00°".into(), point: p(55.0, &[-31.0, 0.265][..panels]) },
+                    ],
+                },
+            ],
+        }
+    }
+
+    fn tmp(name: &str) -> std::path::PathBuf {
+        std::env::temp_dir().join(format!("glidefish-bif-test-{}-{name}", std::process::id()))
+    }
+
+    #[test]
+    fn split_shares_the_boundary_points() {
+        let pts: Vec<Point> = (0..6).map(|i| p(i as f64, &[0.0])).collect();
+        let segs = Segment::split(&pts, &[true, true, false, false, false, true]);
+        assert_eq!(segs.len(), 3);
+        assert_eq!(segs.iter().map(|s| s.stable).collect::<Vec<_>>(), [true, false, true]);
+        assert_eq!(segs.iter().map(|s| s.points.len()).collect::<Vec<_>>(), [2, 4, 2]);
+        assert_eq!(segs[1].points[0], pts[1]);
+        assert_eq!(segs[2].points[0], pts[4]);
+        assert!(Segment::split(&[], &[]).is_empty());
+    }
+
+    #[test]
+    fn renders_svg_with_labels_legend_and_dashes() {
+        let path = tmp("two.svg");
+        diagram(&path, &made_up(2)).expect("svg renders");
+        let text = std::fs::read_to_string(&path).expect("svg readable");
+        for s in ["Made-up spiral branches", "tail angle δ (deg)", "θ (deg)", "V (m/s)", "LP 29.34°", "LP 40.66°", "H 48.00°", "BP 20.00°", "ZC 55.00°", "stable", "unstable", "LP fold", "H Hopf point", "branch 2"] {
+            assert!(text.contains(s), "svg lacks {s:?}");
+        }
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn dashes_only_where_unstable() {
+        // an all-stable branch draws a few long polylines; the same branch unstable is cut
+        // into many dashes
+        let pts: Vec<Point> = (0..50).map(|i| p(i as f64, &[(i as f64 * 0.1).sin()])).collect();
+        let mut d = Diagram { title: "t".into(), x_label: "x".into(), y_labels: vec!["y".into()], branches: vec![Branch { label: String::new(), segments: Segment::split(&pts, &[true; 50]), special: vec![] }] };
+        let count = |d: &Diagram, name: &str| {
+            let path = tmp(name);
+            diagram(&path, d).expect("renders");
+            let n = std::fs::read_to_string(&path).unwrap().matches("<polyline").count();
+            let _ = std::fs::remove_file(&path);
+            n
+        };
+        let solid = count(&d, "solid.svg");
+        d.branches[0].segments = Segment::split(&pts, &[false; 50]);
+        let dashed = count(&d, "dashed.svg");
+        assert!(dashed > solid + 20, "solid {solid}, dashed {dashed}");
+    }
+
+    #[test]
+    fn renders_png() {
+        let path = tmp("one.png");
+        diagram(&path, &made_up(1)).expect("png renders");
+        let bytes = std::fs::read(&path).expect("png readable");
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        let (w, h) = size(1);
+        assert_eq!(&bytes[16..24], [w.to_be_bytes(), h.to_be_bytes()].concat().as_slice());
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn bad_diagrams_are_errors_not_panics() {
+        let mut d = made_up(2);
+        d.y_labels.pop();
+        assert!(diagram(&tmp("x.svg"), &d).unwrap_err().contains("values, one per panel"));
+        let d = Diagram { title: String::new(), x_label: "x".into(), y_labels: vec![], branches: vec![] };
+        assert!(diagram(&tmp("x.svg"), &d).is_err());
+        let d = Diagram { title: String::new(), x_label: "x".into(), y_labels: vec!["y".into()], branches: vec![Branch { label: String::new(), segments: vec![Segment { stable: true, points: vec![p(f64::NAN, &[1.0])] }], special: vec![] }] };
+        assert!(diagram(&tmp("x.svg"), &d).unwrap_err().contains("no finite point"));
+        assert!(diagram(&tmp("x.pdf"), &made_up(1)).unwrap_err().contains(".pdf"));
+        assert!(!tmp("x.svg").exists());
+        // a single point and NaN gaps still render
+        let d = Diagram {
+            title: String::new(),
+            x_label: "x".into(),
+            y_labels: vec!["y".into()],
+            branches: vec![Branch {
+                label: String::new(),
+                segments: vec![Segment { stable: false, points: vec![p(1.0, &[1.0]), p(2.0, &[f64::NAN]), p(3.0, &[2.0]), p(4.0, &[3.0])] }],
+                special: vec![Special { kind: Kind::Fold, label: "LP".into(), point: p(1.0, &[1.0]) }],
+            }],
+        };
+        let path = tmp("gaps.png");
+        diagram(&path, &d).expect("renders");
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn labels_avoid_curves_and_each_other() {
+        // a horizontal line through the marker: the label goes above or below it, clear of it
+        let covered: Vec<Px> = (0..400).map(|x| (x, 200)).collect();
+        let plot = Rect { x0: 0, y0: 0, x1: 400, y1: 400 };
+        let (b, _) = place_label((200, 200), (60, 16), &covered, &[], &plot);
+        assert!(!covered.iter().any(|&q| b.grow(2).contains(q)), "{b:?}");
+        // a second label at the same marker does not land on the first
+        let (c, _) = place_label((200, 200), (60, 16), &covered, &[b], &plot);
+        assert!(!c.overlaps(&b), "{b:?} {c:?}");
+        // near the plot's corner the label stays inside
+        let (e, _) = place_label((395, 5), (60, 16), &[], &[], &plot);
+        assert!(e.inside(&plot), "{e:?}");
+    }
+
+    #[test]
+    #[ignore = "writes /tmp/bif_demo.{svg,png} to look at"]
+    fn demo() {
+        diagram(Path::new("/tmp/bif_demo.png"), &made_up(2)).unwrap();
+        diagram(Path::new("/tmp/bif_demo1.png"), &made_up(1)).unwrap();
+        diagram(Path::new("/tmp/bif_demo.svg"), &made_up(2)).unwrap();
+    }
+}
