@@ -43,6 +43,10 @@ pub enum Command {
     /// Sweep steady glides or spirals over ranges of the controls (table, CSV, JSON, plots).
     #[command(subcommand)]
     Sweep(crate::commands::sweep::SweepCmd),
+    /// Trace a branch of steady spirals or glides in one parameter (arclength continuation):
+    /// folds, Hopf points, stability along it, and its bifurcation diagram.
+    #[command(subcommand)]
+    Continue(crate::commands::continue_::ContinueCmd),
     /// Linear-systems tools: continuous algebraic Riccati equations (control and filter forms).
     #[command(subcommand)]
     Lti(crate::commands::lti::LtiCmd),

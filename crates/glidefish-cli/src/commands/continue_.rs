@@ -2,18 +2,25 @@
 //! pseudo-arclength continuation (the library's [`glidefish::continuation`]), with its
 //! stability and special points, as a table, CSV or JSON, and as a bifurcation diagram.
 
+use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
+use glidefish::continuation::{self, Branch, BranchMotion, BranchRecord, BranchRequest, ContinuationError, ContinuationOptions, Direction, Parameter, SpecialKind};
+use glidefish::dynamics::{Controls, Model};
+use glidefish::equilibrium::NewtonOptions;
 use glidefish::identify::parameter::Parameter as Coefficient;
-use glidefish::units::{parse_quantity, Dimension};
+use glidefish::units::{format_number, parse_quantity, Dimension};
 use glidefish::vehicle::Control;
 use glidefish::Vehicle;
 
 use super::args::quantity;
-use super::steady::check_range;
+use super::steady::{check_range, report_json_error};
+use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
-use crate::render::record::Format;
+use crate::render::bifurcation::{self, Diagram, Kind, Point, Segment, Special};
+use crate::render::json::{self, Layout};
+use crate::render::record::{csv_row, Format, Record, Value};
 
 #[derive(Debug, Subcommand)]
 pub enum ContinueCmd {
@@ -41,7 +48,8 @@ pub struct ContinueArgs {
     /// Built-in vehicle name or vehicle file.
     #[arg(long, default_value = "miniature-glider")]
     pub vehicle: String,
-    /// Excess mass while it is not varied [default: 15g].
+    /// Excess mass while it is not varied [default: 25g; with 0.3cm and 45deg Table 5.2's
+    /// first spiral].
     #[arg(long, allow_hyphen_values = true)]
     pub m0: Option<String>,
     /// Movable-mass position while it is not varied [default: 0.3cm].
@@ -69,6 +77,11 @@ pub struct ContinueArgs {
     /// Most points of the branch (2 to 1000000).
     #[arg(long, default_value_t = 20_000)]
     pub max_points: usize,
+    /// Start of a spiral branch: a guess of the spiral at FROM, polished by Newton, instead
+    /// of the default starts (e.g. the state a simulation settled on):
+    /// "theta=-62deg,phi=-48deg,w3=0.6rad/s,V=0.22m/s,alpha=-3deg,beta=7deg".
+    #[arg(long, allow_hyphen_values = true)]
+    pub guess: Option<String>,
     /// Largest arclength step, in the scaled variables (the unknowns in SI, the parameter
     /// as a fraction of the interval), from 1e-6 to 1 [default: 0.05].
     #[arg(long, allow_hyphen_values = true)]
@@ -220,8 +233,8 @@ pub fn parse_vary(text: &str, motion: Motion, vehicle: &Vehicle) -> CliResult<Va
     Ok(Vary { what, from, to })
 }
 
-/// The controls held fixed: `--m0`, `--rp1`, `--tail` or their defaults (15 g, 0.3 cm,
-/// 45°; a glide's tail is 0), each inside the vehicle's actuator range. The varied control
+/// The controls held fixed: `--m0`, `--rp1`, `--tail` or their defaults (25 g, 0.3 cm,
+/// 45°: Table 5.2's first spiral; a glide's tail is 0), each inside the vehicle's actuator range. The varied control
 /// may not be given as well; it is set from `--vary` by the continuation.
 pub fn fixed_controls(a: &ContinueArgs, motion: Motion, varied: &Varied, vehicle: &Vehicle) -> CliResult<glidefish::dynamics::Controls> {
     let given = |o: &Option<String>, flag: &str, c: Control| -> CliResult<Option<String>> {
@@ -249,7 +262,7 @@ pub fn fixed_controls(a: &ContinueArgs, motion: Motion, varied: &Varied, vehicle
         }
         Ok(v)
     };
-    let m0 = read(m0, "--m0", "15g", Control::M0)?;
+    let m0 = read(m0, "--m0", "25g", Control::M0)?;
     let rp1 = read(rp1, "--rp1", "0.3cm", Control::RP1)?;
     let tail = match motion {
         Motion::Spiral => read(tail, "--tail", "45deg", Control::Tail)?,
@@ -329,12 +342,371 @@ pub fn parse_step(text: Option<&str>) -> CliResult<Option<f64>> {
     }
 }
 
-/// `--max-points`: 2 to 1,000,000.
-pub fn check_max_points(n: usize) -> CliResult<usize> {
-    if (2..=1_000_000).contains(&n) {
-        Ok(n)
+/// The continuation options of `--max-points` and `--step`, checked against the library's
+/// bounds ([`ContinuationOptions::validate`]); a value outside them is bad input naming the flag.
+pub fn options(max_points: usize, step: Option<f64>) -> CliResult<ContinuationOptions> {
+    let d = ContinuationOptions::default();
+    let o = match step {
+        Some(h) => ContinuationOptions { max_points, max_step: h, initial_step: d.initial_step.min(h), min_step: d.min_step.min(h * 1e-3), ..d },
+        None => ContinuationOptions { max_points, ..d },
+    };
+    o.validate().map_err(|e| match e {
+        ContinuationError::InvalidOptions { field, value, allowed } => {
+            let flag = match field {
+                "max_points" => "--max-points",
+                "max_step" | "initial_step" | "min_step" => "--step",
+                f => f,
+            };
+            let shown = if value.fract() == 0.0 && value.abs() < 1e15 { format!("{value}") } else { format_number(value) };
+            CliError::bad(format!("{flag}: {shown} is outside the allowed range ({allowed})"))
+        }
+        e => CliError::bad(e.to_string()),
+    })?;
+    Ok(o)
+}
+
+/// A continuation that could not start: bad input (exit 2) or a failed computation (exit 1).
+fn continuation_err(e: ContinuationError) -> CliError {
+    if e.is_input_error() {
+        CliError::bad(e.to_string())
     } else {
-        Err(CliError::bad(format!("--max-points: {n} is outside the allowed range 2 to 1000000")))
+        CliError::failed(e.to_string())
+    }
+}
+
+pub fn run(cmd: ContinueCmd) -> CliResult {
+    let (motion, a) = match cmd {
+        ContinueCmd::Spiral(a) => (Motion::Spiral, a),
+        ContinueCmd::Glide(a) => (Motion::Glide, a),
+    };
+    let dest = destination(a.out.as_deref(), a.format);
+    let format = dest.as_ref().map(|d| d.format).unwrap_or(a.format.unwrap_or_default());
+    let outcome = dest.and_then(|d| trace_and_write(&a, motion, &d));
+    match outcome {
+        Ok(Some(early)) => Err(early),
+        Ok(None) => Ok(()),
+        Err(e) => Err(report_json_error(format, e)),
+    }
+}
+
+/// The request of `a`: the vehicle, the varied parameter, the controls at the branch's
+/// start, and the library's branch request.
+pub struct Request {
+    pub vehicle: Vehicle,
+    pub model: Model,
+    pub vary: Vary,
+    /// The controls at the start (the varied control at FROM).
+    pub controls: Controls,
+    pub branch: BranchRequest,
+}
+
+/// Read and check every flag of `a` (before anything is computed).
+pub fn request(a: &ContinueArgs, motion: Motion) -> CliResult<Request> {
+    let vehicle = resolve(&a.vehicle)?;
+    let vary = parse_vary(&a.vary, motion, &vehicle)?;
+    let mut controls = fixed_controls(a, motion, &vary.what, &vehicle)?;
+    let mut model = Model::new(&vehicle);
+    let parameter = match &vary.what {
+        Varied::Control(c) => {
+            match c {
+                Control::M0 => controls.m0 = vary.from,
+                Control::RP1 => controls.r_p1 = vary.from,
+                Control::Tail => controls.tail = vary.from,
+            }
+            Parameter::Control(*c)
+        }
+        Varied::Coefficient(p) => {
+            p.apply(&mut model, &mut None, vary.from);
+            Parameter::Coefficient(p.clone())
+        }
+    };
+    let direction = if vary.to > vary.from { Direction::Increasing } else { Direction::Decreasing };
+    let range = (vary.from.min(vary.to), vary.from.max(vary.to));
+    let branch = BranchRequest { controls, parameter, range, direction };
+    Ok(Request { vehicle, model, vary, controls, branch })
+}
+
+/// Trace the branch and write it (output, figure); `Some(error)` when it stopped early
+/// (exit 1, after everything traced was written).
+fn trace_and_write(a: &ContinueArgs, motion: Motion, dest: &Destination) -> CliResult<Option<CliError>> {
+    if let Some(p) = &a.plot {
+        crate::render::check_figure_path(p)?;
+    }
+    let ys = parse_y(a.y.as_deref(), motion)?;
+    let opts = options(a.max_points, parse_step(a.step.as_deref())?)?;
+    let req = request(a, motion)?;
+    let guess = match (&a.guess, motion) {
+        (Some(g), Motion::Spiral) => Some(super::spiral::parse_guess(g)?),
+        (Some(_), Motion::Glide) => return Err(CliError::bad("--guess: only a spiral branch takes a start guess (a glide starts from its own solve)")),
+        (None, _) => None,
+    };
+    let newton = NewtonOptions::default();
+    let branch = match motion {
+        Motion::Spiral => continuation::spiral_branch(&req.model, &req.branch, guess, &opts, &newton),
+        Motion::Glide => continuation::glide_branch(&req.model, &req.branch, &opts, &newton),
+    }
+    .map_err(|e| match e {
+        e @ ContinuationError::StartSolve(_) => CliError::failed(format!(
+            "{e}; start the branch where the motion can be solved (from the other end of the interval){}",
+            if motion == Motion::Spiral { ", or give a start with --guess" } else { "" }
+        )),
+        e => continuation_err(e),
+    })?;
+    let kind = match motion {
+        Motion::Spiral => BranchMotion::SteadySpiral,
+        Motion::Glide => BranchMotion::SteadyGlide,
+    };
+    let rec = BranchRecord::new(&req.vehicle.name, kind, &req.controls, &branch);
+    let text = match dest.format {
+        Format::Json => json::to_string(&rec, Layout::Sections) + "\n",
+        Format::Csv => csv(&rec),
+        Format::Table => table(&rec, &req, motion),
+    };
+    match &dest.file {
+        Some(p) => crate::render::write_atomic(p, text.as_bytes())?,
+        None => crate::render::output::write_stdout(text.as_bytes())?,
+    }
+    if let Some(p) = &a.plot {
+        let d = diagram(&branch, &req, motion, &ys);
+        bifurcation::diagram(p, &d).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+    }
+    eprintln!("{}", summary(&branch, &req, motion));
+    Ok((!branch.end.is_complete()).then(|| early_end(&branch, &req)))
+}
+
+/// A parameter value (SI) in its display unit, for people: `39.3515°`, `15 g`, `0.0021 kg*m`.
+fn show_parameter(v: &Varied, si: f64) -> String {
+    let (_, unit, f) = v.display();
+    match unit {
+        "deg" => format!("{}°", format_number(glidefish::units::round6(si * f))),
+        "" => format_number(si * f),
+        u => format!("{} {u}", format_number(si * f)),
+    }
+}
+
+/// The fixed controls as text: `m0 = 15 g, r_p1 = 0.3 cm` (the varied one left out).
+fn fixed_text(req: &Request, motion: Motion) -> String {
+    let mut parts = Vec::new();
+    let u = &req.controls;
+    for (c, v) in [(Control::M0, u.m0), (Control::RP1, u.r_p1), (Control::Tail, u.tail)] {
+        if req.vary.what == Varied::Control(c) || (c == Control::Tail && motion == Motion::Glide) {
+            continue;
+        }
+        let (unit, f) = c.display_unit();
+        let unit = if unit == "deg" { "°".to_string() } else { format!(" {unit}") };
+        parts.push(format!("{} = {}{unit}", c.name(), format_number(glidefish::units::round6(v * f))));
+    }
+    parts.join(", ")
+}
+
+fn summary(b: &Branch, req: &Request, motion: Motion) -> String {
+    let specials: Vec<String> = b.special.iter().map(|q| format!("{} {}", q.kind.label(), show_parameter(&req.vary.what, q.parameter))).collect();
+    format!(
+        "{} branch in {}: {} points, {} special point{}{}; {}",
+        motion.name(),
+        req.branch.parameter.name(),
+        b.points.len(),
+        b.special.len(),
+        if b.special.len() == 1 { "" } else { "s" },
+        if specials.is_empty() { String::new() } else { format!(" ({})", specials.join(", ")) },
+        b.end
+    )
+}
+
+/// Why and where a branch stopped before the end of its interval.
+fn early_end(b: &Branch, req: &Request) -> CliError {
+    let last = b.points.last().map(|p| p.parameter).unwrap_or(req.vary.from);
+    let at = match &b.end {
+        continuation::BranchEnd::StepTooSmall { parameter, .. } | continuation::BranchEnd::Inadmissible { parameter, .. } => *parameter,
+        _ => last,
+    };
+    CliError::failed(format!(
+        "the branch stopped at {} = {} before reaching {}: {}; the {} points traced so far are written",
+        req.branch.parameter.name(),
+        show_parameter(&req.vary.what, at),
+        show_parameter(&req.vary.what, req.vary.to),
+        b.end,
+        b.points.len()
+    ))
+}
+
+/// The CSV columns, in order: the row's kind and the parameter first, then the branch
+/// rows' and the special rows' keys (a key a row does not have is an empty cell).
+const CSV_COLUMNS: [&str; 32] = [
+    "row",
+    "parameter",
+    "parameter_unit",
+    "parameter_value",
+    "index",
+    "after",
+    "arclength",
+    "m0_kg",
+    "r_p1_m",
+    "tail_deg",
+    "theta_deg",
+    "phi_deg",
+    "w3_rad_s",
+    "V_m_s",
+    "alpha_deg",
+    "beta_deg",
+    "V_vertical_m_s",
+    "R_m",
+    "stable",
+    "unstable_eigenvalues",
+    "spectral_abscissa_per_s",
+    "eigenvalues",
+    "tangent_parameter",
+    "corrector_iterations",
+    "residual_norm",
+    "fold_relative_eigenvalue",
+    "hopf_real_part_per_s",
+    "hopf_frequency_rad_s",
+    "hopf_period_s",
+    "zero_eigenvalue_per_s",
+    "locate_iterations",
+    "end",
+];
+
+/// One CSV of the whole branch: a row per branch point (`row` = `point`) and, after the
+/// branch point it follows, a row per special point (`row` = LP, H, BP or ZC), in the order
+/// along the branch; the last line's `end` says how the branch ended.
+pub fn csv(rec: &BranchRecord) -> String {
+    let mut rows: Vec<(String, Record)> = Vec::with_capacity(rec.branch.len() + rec.special_points.len());
+    for (i, r) in rec.branch.iter().enumerate() {
+        rows.push(("point".into(), Record::of_row(r)));
+        for q in rec.special_points.iter().filter(|q| q.after == i) {
+            rows.push((q.label.into(), Record::of_row(q)));
+        }
+    }
+    // the reason's tag as JSON has it (`parameter_bound`, `max_points`, ...)
+    let end = serde_json::to_value(&rec.end).ok().and_then(|v| v["reason"].as_str().map(str::to_string)).unwrap_or_default();
+    let n = rows.len();
+    let mut out = CSV_COLUMNS.join(",") + "\n";
+    for (k, (row, r)) in rows.into_iter().enumerate() {
+        let mut line = Record::new();
+        for col in CSV_COLUMNS {
+            let v = match col {
+                "row" => Value::Text(row.clone()),
+                "parameter" => Value::Text(rec.parameter.clone()),
+                "parameter_unit" => Value::Text(rec.parameter_unit.to_string()),
+                "end" => Value::Text(if k + 1 == n { end.clone() } else { String::new() }),
+                c => r.fields.iter().find(|f| f.0 == c).map(|f| f.2.clone()).unwrap_or(Value::Missing),
+            };
+            line.fields.push((col.to_string(), col.to_string(), v));
+        }
+        out += &csv_row(&line);
+        out.push('\n');
+    }
+    out
+}
+
+fn cell(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "none".into()
+    }
+}
+
+/// The table for people: the branch points, then the special points with their checks.
+fn table(rec: &BranchRecord, req: &Request, motion: Motion) -> String {
+    let (name, unit, _) = req.vary.what.display();
+    let mut s = String::new();
+    let fixed = fixed_text(req, motion);
+    let _ = writeln!(s, "{}: steady {} branch in {name} ({unit}){}", rec.vehicle, motion.name(), if fixed.is_empty() { String::new() } else { format!(", {fixed}") });
+    let _ = writeln!(s, "{} points, {} special points; {}", rec.branch.len(), rec.special_points.len(), req_end_text(rec));
+    let _ = writeln!(s);
+    let pcol = format!("{name} ({unit})");
+    let pw = pcol.chars().count().max(12);
+    let _ = writeln!(s, "{:>6}  {pcol:>pw$}  {:>10}  {:>10}  {:>9}  {:>10}  {:>10}  {:>10}  {:>6}  {:>8}", "point", "θ (deg)", "φ (deg)", "V (m/s)", "ω3 (rad/s)", "α (deg)", "β (deg)", "stable", "unstable");
+    for r in &rec.branch {
+        let m = &r.motion;
+        let _ = writeln!(
+            s,
+            "{:>6}  {:>pw$}  {:>10}  {:>10}  {:>9}  {:>10}  {:>10}  {:>10}  {:>6}  {:>8}",
+            r.index,
+            cell(m.parameter_value, 6),
+            cell(m.theta_deg, 4),
+            cell(m.phi_deg, 4),
+            cell(m.speed_m_s, 5),
+            cell(m.w3_rad_s, 5),
+            cell(m.alpha_deg, 4),
+            cell(m.beta_deg, 4),
+            if m.stable { "yes" } else { "no" },
+            m.unstable_eigenvalues
+        );
+    }
+    let _ = writeln!(s);
+    if rec.special_points.is_empty() {
+        let _ = writeln!(s, "special points: none");
+        return s;
+    }
+    let _ = writeln!(s, "special points");
+    let _ = writeln!(s, "{:>4}  {:>6}  {pcol:>pw$}  {:>10}  {:>10}  {:>9}  {:>10}  {:>10}  {:>10}  check", "kind", "after", "θ (deg)", "φ (deg)", "V (m/s)", "ω3 (rad/s)", "α (deg)", "β (deg)");
+    for q in &rec.special_points {
+        let m = &q.motion;
+        let check = match q.kind {
+            SpecialKind::Fold => format!("|λ|min/|λ|max of F_x = {:.3e}", q.fold_relative_eigenvalue.unwrap_or(f64::NAN)),
+            SpecialKind::Hopf => format!(
+                "Re λ = {:.3e} 1/s, ω = {} rad/s, period {} s",
+                q.hopf_real_part_per_s.unwrap_or(f64::NAN),
+                format_number(q.hopf_frequency_rad_s.unwrap_or(f64::NAN)),
+                q.hopf_period_s.map_or("none".to_string(), format_number)
+            ),
+            SpecialKind::BranchPoint | SpecialKind::RealCrossing => format!("λ = {} 1/s", q.zero_eigenvalue_per_s.map_or("none".to_string(), |v| format!("{v:.3e}"))),
+        };
+        let _ = writeln!(
+            s,
+            "{:>4}  {:>6}  {:>pw$}  {:>10}  {:>10}  {:>9}  {:>10}  {:>10}  {:>10}  {check}",
+            q.label,
+            q.after,
+            cell(m.parameter_value, 6),
+            cell(m.theta_deg, 4),
+            cell(m.phi_deg, 4),
+            cell(m.speed_m_s, 5),
+            cell(m.w3_rad_s, 5),
+            cell(m.alpha_deg, 4),
+            cell(m.beta_deg, 4)
+        );
+    }
+    s
+}
+
+fn req_end_text(rec: &BranchRecord) -> String {
+    match &rec.start_end {
+        Some(e) => format!("{} (the other side: {e})", rec.end),
+        None => rec.end.to_string(),
+    }
+}
+
+/// The bifurcation diagram of `b`: the `ys` against the parameter in display units, the
+/// library's stability segments, the special points labelled with their parameter.
+fn diagram(b: &Branch, req: &Request, motion: Motion, ys: &[Quantity]) -> Diagram {
+    let (name, unit, f) = req.vary.what.display();
+    let point = |p: f64, x: &[f64]| Point { x: p * f, y: ys.iter().map(|q| x[q.index] * q.factor).collect() };
+    let segments = b.segments().into_iter().map(|s| Segment { stable: s.stable, points: s.vertices.iter().map(|(p, x)| point(*p, x)).collect() }).collect();
+    let special = b
+        .special
+        .iter()
+        .map(|q| Special {
+            kind: match q.kind {
+                SpecialKind::Fold => Kind::Fold,
+                SpecialKind::Hopf => Kind::Hopf,
+                SpecialKind::BranchPoint => Kind::BranchPoint,
+                SpecialKind::RealCrossing => Kind::RealCrossing,
+            },
+            label: format!("{} {}", q.kind.label(), show_parameter(&req.vary.what, q.parameter)),
+            point: point(q.parameter, &q.x),
+        })
+        .collect();
+    let x_label = crate::render::axis_label(&format!("{name}_{unit}"));
+    let x_label = if x_label.contains('(') { x_label } else { format!("{name} ({unit})") };
+    let fixed = fixed_text(req, motion);
+    Diagram {
+        title: format!("{}: steady {}s{}", req.vehicle.name, motion.name(), if fixed.is_empty() { String::new() } else { format!(", {fixed}") }),
+        x_label,
+        y_labels: ys.iter().map(|q| crate::render::axis_label(q.key)).collect(),
+        branches: vec![bifurcation::Branch { label: String::new(), segments, special }],
     }
 }
 
@@ -408,6 +780,7 @@ mod tests {
             out: None,
             plot: None,
             y: None,
+            guess: None,
             max_points: 20_000,
             step: None,
         }
@@ -418,7 +791,7 @@ mod tests {
         let v = glider();
         let a = args("tail=5deg..60deg");
         let u = fixed_controls(&a, Motion::Spiral, &Varied::Control(Control::Tail), &v).unwrap();
-        assert!((u.m0 - 0.015).abs() < 1e-15 && (u.r_p1 - 0.003).abs() < 1e-15 && (u.tail - 45f64.to_radians()).abs() < 1e-15);
+        assert!((u.m0 - 0.025).abs() < 1e-15 && (u.r_p1 - 0.003).abs() < 1e-15 && (u.tail - 45f64.to_radians()).abs() < 1e-15);
         let a = ContinueArgs { m0: Some("20g".into()), ..args("rp1=0.1cm..0.5cm") };
         let u = fixed_controls(&a, Motion::Glide, &Varied::Control(Control::RP1), &v).unwrap();
         assert!((u.m0 - 0.02).abs() < 1e-15 && u.tail == 0.0);
@@ -469,8 +842,10 @@ mod tests {
         for t in ["0", "-1", "2", "nan", "1e-9", "x"] {
             assert!(bad(parse_step(Some(t))).contains(&format!("\"{t}\"")));
         }
-        assert_eq!(check_max_points(500).unwrap(), 500);
-        assert!(bad(check_max_points(1)).contains("--max-points: 1"));
-        assert!(bad(check_max_points(2_000_000)).contains("2000000"));
+        assert_eq!(options(500, None).unwrap().max_points, 500);
+        let o = options(500, Some(1e-6)).unwrap();
+        assert!(o.max_step == 1e-6 && o.initial_step <= 1e-6 && o.min_step < 1e-6);
+        assert!(bad(options(1, None)).contains("--max-points: 1 "));
+        assert!(bad(options(2_000_000, None)).contains("--max-points: 2000000 "));
     }
 }

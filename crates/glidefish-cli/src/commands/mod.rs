@@ -39,6 +39,7 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Spiral(args) => spiral::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Sweep(cmd) => sweep::run(cmd),
+        Command::Continue(cmd) => continue_::run(cmd),
         Command::Lti(cmd) => lti::run(cmd),
         Command::NewtonRegion(a) => ensemble::run_newton_region(a),
         Command::Basin(a) => ensemble::run_basin(a),

@@ -97,26 +97,6 @@ pub struct Special {
     pub point: Point,
 }
 
-impl Segment {
-    /// Cut a branch into segments of constant stability. `points[i]` is stable when
-    /// `stable[i]`; where stability changes between two points, both segments share the
-    /// boundary point, so the drawn curve stays connected.
-    pub fn split(points: &[Point], stable: &[bool]) -> Vec<Segment> {
-        let mut out: Vec<Segment> = Vec::new();
-        for (p, &s) in points.iter().zip(stable) {
-            match out.last_mut() {
-                Some(seg) if seg.stable == s => seg.points.push(p.clone()),
-                Some(seg) => {
-                    let joint = seg.points.last().cloned();
-                    out.push(Segment { stable: s, points: joint.into_iter().chain(std::iter::once(p.clone())).collect() });
-                }
-                None => out.push(Segment { stable: s, points: vec![p.clone()] }),
-            }
-        }
-        out
-    }
-}
-
 const WIDTH: u32 = 1100;
 const TITLE_H: u32 = 44;
 const LEGEND_H: u32 = 30;
@@ -473,6 +453,22 @@ where
 mod tests {
     use super::*;
 
+    /// Cut a branch into segments of constant stability sharing their boundary points.
+    fn split(points: &[Point], stable: &[bool]) -> Vec<Segment> {
+        let mut out: Vec<Segment> = Vec::new();
+        for (p, &s) in points.iter().zip(stable) {
+            match out.last_mut() {
+                Some(seg) if seg.stable == s => seg.points.push(p.clone()),
+                Some(seg) => {
+                    let joint = seg.points.last().cloned();
+                    out.push(Segment { stable: s, points: joint.into_iter().chain(std::iter::once(p.clone())).collect() });
+                }
+                None => out.push(Segment { stable: s, points: vec![p.clone()] }),
+            }
+        }
+        out
+    }
+
     fn p(x: f64, y: &[f64]) -> Point {
         Point { x, y: y.to_vec() }
     }
@@ -491,9 +487,10 @@ mod tests {
             })
             .collect();
         let s_of = |i: usize| -1.6 + 3.2 * i as f64 / (n - 1) as f64;
-        let stable: Vec<bool> = (0..n).map(|i| s_of(i).abs() > 0.7071).collect();
+        let stable: Vec<bool> = (0..n).map(|i| s_of(i).abs() > std::f64::consts::FRAC_1_SQRT_2).collect();
         let fold = |s: f64| p(35.0 + 8.0 * (s * s * s - 1.5 * s), &[-42.0 - 14.0 * s, 0.25 - 0.03 * s][..panels]);
-        let (f1, f2) = (fold(-0.7071), fold(0.7071));
+        let r = std::f64::consts::FRAC_1_SQRT_2;
+        let (f1, f2) = (fold(-r), fold(r));
         let other: Vec<Point> = (0..60).map(|i| 10.0 + 50.0 * i as f64 / 59.0).map(|x| p(x, &[-20.0 - 0.2 * x, 0.32 - 0.001 * x][..panels])).collect();
         let other_stable: Vec<bool> = other.iter().map(|q| q.x < 48.0).collect();
         let h = p(48.0, &[-29.6, 0.272][..panels]);
@@ -504,7 +501,7 @@ mod tests {
             branches: vec![
                 Branch {
                     label: "branch 1".into(),
-                    segments: Segment::split(&pts, &stable),
+                    segments: split(&pts, &stable),
                     special: vec![
                         Special { kind: Kind::Fold, label: format!("LP {:.2}°", f1.x), point: f1 },
                         Special { kind: Kind::Fold, label: format!("LP {:.2}°", f2.x), point: f2 },
@@ -512,7 +509,7 @@ mod tests {
                 },
                 Branch {
                     label: "branch 2".into(),
-                    segments: Segment::split(&other, &other_stable),
+                    segments: split(&other, &other_stable),
                     special: vec![
                         Special { kind: Kind::Hopf, label: "H 48.00°".into(), point: h },
                         Special { kind: Kind::BranchPoint, label: "BP 20.00°".into(), point: p(20.0, &[-24.0, 0.30][..panels]) },
@@ -525,18 +522,6 @@ mod tests {
 
     fn tmp(name: &str) -> std::path::PathBuf {
         std::env::temp_dir().join(format!("glidefish-bif-test-{}-{name}", std::process::id()))
-    }
-
-    #[test]
-    fn split_shares_the_boundary_points() {
-        let pts: Vec<Point> = (0..6).map(|i| p(i as f64, &[0.0])).collect();
-        let segs = Segment::split(&pts, &[true, true, false, false, false, true]);
-        assert_eq!(segs.len(), 3);
-        assert_eq!(segs.iter().map(|s| s.stable).collect::<Vec<_>>(), [true, false, true]);
-        assert_eq!(segs.iter().map(|s| s.points.len()).collect::<Vec<_>>(), [2, 4, 2]);
-        assert_eq!(segs[1].points[0], pts[1]);
-        assert_eq!(segs[2].points[0], pts[4]);
-        assert!(Segment::split(&[], &[]).is_empty());
     }
 
     #[test]
@@ -555,7 +540,7 @@ mod tests {
         // an all-stable branch draws a few long polylines; the same branch unstable is cut
         // into many dashes
         let pts: Vec<Point> = (0..50).map(|i| p(i as f64, &[(i as f64 * 0.1).sin()])).collect();
-        let mut d = Diagram { title: "t".into(), x_label: "x".into(), y_labels: vec!["y".into()], branches: vec![Branch { label: String::new(), segments: Segment::split(&pts, &[true; 50]), special: vec![] }] };
+        let mut d = Diagram { title: "t".into(), x_label: "x".into(), y_labels: vec!["y".into()], branches: vec![Branch { label: String::new(), segments: split(&pts, &[true; 50]), special: vec![] }] };
         let count = |d: &Diagram, name: &str| {
             let path = tmp(name);
             diagram(&path, d).expect("renders");
@@ -564,7 +549,7 @@ mod tests {
             n
         };
         let solid = count(&d, "solid.svg");
-        d.branches[0].segments = Segment::split(&pts, &[false; 50]);
+        d.branches[0].segments = split(&pts, &[false; 50]);
         let dashed = count(&d, "dashed.svg");
         assert!(dashed > solid + 20, "solid {solid}, dashed {dashed}");
     }
