@@ -170,8 +170,9 @@ where
     let n = d.y_labels.len();
     let body = body.margin(0, 10, 12, 18);
     let areas = body.split_evenly((n, 1));
+    let zoom = zoom_window(d, &xr);
     for (k, area) in areas.iter().enumerate() {
-        draw_panel(root, area, d, k, xr.clone(), k + 1 == n, pen)?;
+        draw_panel(root, area, d, k, xr.clone(), zoom.clone(), k + 1 == n, pen)?;
     }
     Ok(())
 }
@@ -214,7 +215,16 @@ impl Rect {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn draw_panel<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, area: &DrawingArea<DB, Shift>, d: &Diagram, k: usize, xr: Range<f64>, bottom: bool, pen: Pen) -> Result<(), String>
+fn draw_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Shift>,
+    d: &Diagram,
+    k: usize,
+    xr: Range<f64>,
+    zoom: Option<Range<f64>>,
+    bottom: bool,
+    pen: Pen,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -267,6 +277,7 @@ where
     }
 
     // markers, then their labels placed around them
+    let mut taken: Vec<Rect> = Vec::new();
     let marks: Vec<(Px, Kind, RGBColor, &str)> = d
         .branches
         .iter()
@@ -275,7 +286,12 @@ where
         .filter(|(s, _)| s.point.x.is_finite() && s.point.y[k].is_finite())
         .map(|(s, i)| (to_px(&(s.point.x, s.point.y[k])), s.kind, colour(i), s.label.as_str()))
         .collect();
-    let mut taken: Vec<Rect> = marks.iter().map(|m| Rect { x0: m.0 .0 - MARKER_R, y0: m.0 .1 - MARKER_R, x1: m.0 .0 + MARKER_R + 1, y1: m.0 .1 + MARKER_R + 1 }).collect();
+    taken.extend(marks.iter().map(|m| Rect { x0: m.0 .0 - MARKER_R, y0: m.0 .1 - MARKER_R, x1: m.0 .0 + MARKER_R + 1, y1: m.0 .1 + MARKER_R + 1 }));
+    if let Some(zx) = zoom {
+        if let Some(inset) = draw_inset(root, d, k, zx, &coord, &plot_rect, &covered, &taken, pen)? {
+            taken.push(inset);
+        }
+    }
     for &(at, kind, c, _) in &marks {
         draw_marker(root, at, kind, c, MARKER_R)?;
     }
@@ -297,6 +313,187 @@ where
         root.draw(&Text::new(label.to_string(), ((bx.x0 + bx.x1) / 2, (bx.y0 + bx.y1) / 2), style.pos(Pos::new(HPos::Center, VPos::Center)))).map_err(draw_err)?;
     }
     Ok(())
+}
+
+/// Special points closer together than this fraction of the parameter axis get a
+/// magnified inset (the two folds of a narrow S, a few hundredths of a degree apart).
+const ZOOM_SPAN: f64 = 0.02;
+
+/// The parameter interval worth a magnified inset: the largest cluster of at least two
+/// special points within [`ZOOM_SPAN`] of the axis, widened on both sides; `None` if none.
+fn zoom_window(d: &Diagram, xr: &Range<f64>) -> Option<Range<f64>> {
+    let span = xr.end - xr.start;
+    let mut xs: Vec<f64> = d.branches.iter().flat_map(|b| &b.special).map(|s| s.point.x).filter(|x| x.is_finite()).collect();
+    xs.sort_by(f64::total_cmp);
+    let mut best: Option<(usize, f64, f64)> = None;
+    for i in 0..xs.len() {
+        let j = (i..xs.len()).take_while(|&j| xs[j] - xs[i] < ZOOM_SPAN * span).last().unwrap_or(i);
+        let n = j - i + 1;
+        if n >= 2 && best.is_none_or(|b| n > b.0) {
+            best = Some((n, xs[i], xs[j]));
+        }
+    }
+    let (_, lo, hi) = best?;
+    let w = (hi - lo).max(1e-3 * span);
+    Some((lo - 0.75 * w)..(hi + 0.75 * w))
+}
+
+/// The segment a–b clipped to the box xr × yr (Liang–Barsky), or `None` outside it.
+fn clip(a: (f64, f64), b: (f64, f64), xr: &Range<f64>, yr: &Range<f64>) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, a.0 - xr.start), (dx, xr.end - a.0), (-dy, a.1 - yr.start), (dy, yr.end - a.1)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let at = |t: f64| if t == 0.0 { a } else if t == 1.0 { b } else { (a.0 + t * dx, a.1 + t * dy) };
+    Some((at(t0), at(t1)))
+}
+
+/// The parts of the polyline `run` inside xr × yr, each a polyline.
+fn clipped_runs(run: &[(f64, f64)], xr: &Range<f64>, yr: &Range<f64>) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for w in run.windows(2) {
+        match clip(w[0], w[1], xr, yr) {
+            Some((p, q)) => {
+                if cur.last() != Some(&p) {
+                    if cur.len() >= 2 {
+                        out.push(std::mem::take(&mut cur));
+                    }
+                    cur = vec![p];
+                }
+                cur.push(q);
+            }
+            None => {
+                if cur.len() >= 2 {
+                    out.push(std::mem::take(&mut cur));
+                }
+                cur.clear();
+            }
+        }
+    }
+    if cur.len() >= 2 {
+        out.push(cur);
+    }
+    out
+}
+
+/// A magnified view of the parameter interval `zx` of panel `k`, in the corner of the plot
+/// that hides the least of the curves and none of the markers, with a box in the main
+/// chart showing what it magnifies. Returns the inset's rectangle, or `None` when the
+/// interval holds no finite point.
+#[allow(clippy::too_many_arguments)]
+fn draw_inset<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    d: &Diagram,
+    k: usize,
+    zx: Range<f64>,
+    main: &plotters::coord::cartesian::Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    plot: &Rect,
+    covered: &[Px],
+    taken: &[Rect],
+    pen: Pen,
+) -> Result<Option<Rect>, String>
+where
+    DB::ErrorType: 'static,
+{
+    let wide = -f64::MAX..f64::MAX;
+    let runs: Vec<(usize, bool, Vec<(f64, f64)>)> = d
+        .branches
+        .iter()
+        .enumerate()
+        .flat_map(|(i, b)| b.segments.iter().map(move |s| (i, s)))
+        .flat_map(|(i, s)| finite_runs(&s.points, k).into_iter().flat_map(|r| clipped_runs(&r, &zx, &wide)).map(move |r| (i, s.stable, r)))
+        .collect();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(_, y) in runs.iter().flat_map(|r| &r.2) {
+        lo = lo.min(y);
+        hi = hi.max(y);
+    }
+    if lo > hi {
+        return Ok(None);
+    }
+    let zy = padded(Some((lo, hi)));
+    let zy = {
+        // a little more room above and below than the main axes have
+        let h = 0.08 * (zy.end - zy.start);
+        (zy.start - h)..(zy.end + h)
+    };
+    // the magnified region, outlined in the main chart
+    let (a, b) = (main.translate(&(zx.start, zy.end)), main.translate(&(zx.end, zy.start)));
+    let outline = Rect { x0: a.0.min(b.0) - 2, y0: a.1.max(plot.y0), x1: a.0.max(b.0) + 2, y1: b.1.min(plot.y1) };
+    root.draw(&Rectangle::new([(outline.x0, outline.y0), (outline.x1, outline.y1)], C_LEADER.mix(0.8).stroke_width(1))).map_err(draw_err)?;
+
+    let (w, h) = (((plot.x1 - plot.x0) as f64 * 0.34) as i32, ((plot.y1 - plot.y0) as f64 * 0.5) as i32);
+    let m = 10;
+    let corners = [(plot.x1 - w - m, plot.y0 + m), (plot.x1 - w - m, plot.y1 - h - m), (plot.x0 + m, plot.y0 + m), (plot.x0 + m, plot.y1 - h - m)];
+    let (x0, y0) = corners
+        .iter()
+        .copied()
+        .min_by_key(|&(x0, y0)| {
+            let r = Rect { x0, y0, x1: x0 + w, y1: y0 + h };
+            let hidden = covered.iter().filter(|&&p| r.contains(p)).count();
+            let clashes = taken.iter().chain(std::iter::once(&outline)).filter(|t| t.overlaps(&r)).count();
+            clashes * 1_000_000 + hidden
+        })
+        .expect("four corners");
+    let frame = Rect { x0, y0, x1: x0 + w, y1: y0 + h };
+    root.draw(&Rectangle::new([(frame.x0, frame.y0), (frame.x1, frame.y1)], WHITE.filled())).map_err(draw_err)?;
+    root.draw(&Rectangle::new([(frame.x0, frame.y0), (frame.x1, frame.y1)], C_LEADER.stroke_width(1))).map_err(draw_err)?;
+    let area = root.clone().shrink((frame.x0 + 1, frame.y0 + 1), ((w - 2) as u32, (h - 2) as u32));
+    let (dx, dy) = (axis_decimals(&zx, 4), axis_decimals(&zy, 5));
+    let mut chart = ChartBuilder::on(&area)
+        .margin(6)
+        .margin_right(12)
+        .x_label_area_size(24)
+        .y_label_area_size(52)
+        .build_cartesian_2d(zx.clone(), zy.clone())
+        .map_err(draw_err)?;
+    let fx = move |v: &f64| tick_label(*v, dx);
+    let fy = move |v: &f64| tick_label(*v, dy);
+    chart
+        .configure_mesh()
+        .x_labels(4)
+        .y_labels(5)
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(BLACK.mix(0.08))
+        .axis_style(BLACK.mix(0.6))
+        .label_style(text_style(11, C_TEXT))
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .draw()
+        .map_err(draw_err)?;
+    let coord = chart.plotting_area().as_coord_spec().clone();
+    let to_px = |p: &(f64, f64)| coord.translate(p);
+    for (i, stable, run) in &runs {
+        for part in clipped_runs(run, &zx, &zy) {
+            let px: Vec<Px> = thin_px(&part, to_px, MIN_PX, TOL_PX).iter().map(to_px).collect();
+            pen.stroke(root, &px, colour(*i), 2, !stable)?;
+        }
+    }
+    for (i, b) in d.branches.iter().enumerate() {
+        for s in &b.special {
+            let q = (s.point.x, s.point.y[k]);
+            if zx.contains(&q.0) && zy.contains(&q.1) {
+                draw_marker(root, to_px(&q), s.kind, colour(i), MARKER_R - 1)?;
+            }
+        }
+    }
+    Ok(Some(frame))
 }
 
 /// The runs of consecutive finite (x, y_k) points of `pts`.
@@ -607,9 +804,75 @@ mod tests {
         assert!(e.inside(&plot), "{e:?}");
     }
 
+    /// A narrow S: folds 0.27 apart on an axis from 5 to 60, as the miniature glider's
+    /// spiral branch at 15 g, 0.3 cm.
+    fn narrow() -> Diagram {
+        let n = 300;
+        let pts: Vec<Point> = (0..n)
+            .map(|i| {
+                let s = -3.0 + 6.0 * i as f64 / (n - 1) as f64;
+                // x(s) = 39.215 + c (s³/3 − s) − odd growth away from the folds, folds at s = ±1
+                let x = 39.215 + 0.2 * (s * s * s / 3.0 - s) + if s.abs() > 1.0 { 2.5 * (s - s.signum()).powi(3) } else { 0.0 };
+                p(x.clamp(5.0, 60.0), &[-42.0 - 12.0 * s])
+            })
+            .collect();
+        let stable: Vec<bool> = (0..n).map(|i| (-3.0 + 6.0 * i as f64 / (n - 1) as f64).abs() > 1.0).collect();
+        let fold = |s: f64| p(39.215 + 0.2 * (s * s * s / 3.0 - s), &[-42.0 - 12.0 * s]);
+        Diagram {
+            title: "narrow S".into(),
+            x_label: "tail angle δ (deg)".into(),
+            y_labels: vec!["θ (deg)".into()],
+            branches: vec![Branch {
+                label: String::new(),
+                segments: split(&pts, &stable),
+                special: vec![
+                    Special { kind: Kind::Fold, label: format!("LP {:.4}°", fold(-1.0).x), point: fold(-1.0) },
+                    Special { kind: Kind::Fold, label: format!("LP {:.4}°", fold(1.0).x), point: fold(1.0) },
+                ],
+            }],
+        }
+    }
+
+    #[test]
+    fn crowded_special_points_get_a_magnified_inset() {
+        let d = narrow();
+        let xr = padded(extent(&d, |p| Some(p.x)));
+        let z = zoom_window(&d, &xr).expect("the folds crowd");
+        assert!(z.start < 39.08 && z.end > 39.35 && z.end - z.start < 1.0, "{z:?}");
+        // spread-out special points get none
+        assert_eq!(zoom_window(&made_up(1), &padded(extent(&made_up(1), |p| Some(p.x)))), None);
+        // the inset draws the curve a second time: more polylines than without it
+        let path = tmp("narrow.svg");
+        diagram(&path, &d).expect("renders");
+        let with = std::fs::read_to_string(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(with.matches("LP 39.").count(), 2, "labels once, in the main chart");
+        let mut spread = d.clone();
+        spread.branches[0].special[1].point.x = 50.0;
+        diagram(&path, &spread).expect("renders");
+        let without = std::fs::read_to_string(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        assert!(with.matches("<polyline").count() > without.matches("<polyline").count() + 5);
+    }
+
+    #[test]
+    fn clipping() {
+        let (xr, yr) = (0.0..1.0, 0.0..1.0);
+        assert_eq!(clip((0.2, 0.2), (0.8, 0.8), &xr, &yr), Some(((0.2, 0.2), (0.8, 0.8))));
+        assert_eq!(clip((-1.0, 0.5), (2.0, 0.5), &xr, &yr), Some(((0.0, 0.5), (1.0, 0.5))));
+        assert_eq!(clip((2.0, 2.0), (3.0, 3.0), &xr, &yr), None);
+        assert_eq!(clip((-1.0, 0.5), (-0.5, 0.5), &xr, &yr), None);
+        // in, out, in again: two runs
+        let runs = clipped_runs(&[(0.1, 0.5), (0.5, 0.5), (0.5, 2.0), (0.9, 0.5), (0.95, 0.5)], &xr, &yr);
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        assert_eq!(runs[0], vec![(0.1, 0.5), (0.5, 0.5), (0.5, 1.0)]);
+        assert_eq!(runs[1].last(), Some(&(0.95, 0.5)));
+    }
+
     #[test]
     #[ignore = "writes /tmp/bif_demo.{svg,png} to look at"]
     fn demo() {
+        diagram(Path::new("/tmp/bif_narrow.png"), &narrow()).unwrap();
         diagram(Path::new("/tmp/bif_demo.png"), &made_up(2)).unwrap();
         diagram(Path::new("/tmp/bif_demo1.png"), &made_up(1)).unwrap();
         diagram(Path::new("/tmp/bif_demo.svg"), &made_up(2)).unwrap();
