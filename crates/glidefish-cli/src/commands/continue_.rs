@@ -26,9 +26,17 @@ use crate::render::record::{csv_row, Format, Record, Value};
 pub enum ContinueCmd {
     /// Continue steady spirals (5.7)–(5.8) in one parameter: the tail angle, m0, r_p1 or a
     /// vehicle coefficient.
+    ///
+    /// Exit status: 0 when the branch was traced to the end of the interval (or closed on
+    /// itself); 1 when it stopped early (the points traced so far are still written) or no
+    /// spiral could be solved at its start; 2 for bad input. See docs/continuation.md.
     Spiral(ContinueArgs),
     /// Continue steady glides (4.7)–(4.9) in one parameter: m0, r_p1 or a vehicle
     /// coefficient (the glide is sagittal: no tail angle).
+    ///
+    /// Exit status: 0 when the branch was traced to the end of the interval; 1 when it
+    /// stopped early (the points traced so far are still written) or no glide could be
+    /// solved at its start; 2 for bad input. See docs/continuation.md.
     Glide(ContinueArgs),
 }
 
@@ -42,7 +50,7 @@ pub enum ContinueCmd {
 pub struct ContinueArgs {
     /// What to vary and over which interval: NAME=FROM..TO with units, e.g. tail=5deg..60deg,
     /// m0=5g..40g, rp1=0.1cm..0.9cm, or a vehicle coefficient (the names of `identify`, e.g.
-    /// KL_alpha=2kg/m/rad..4kg/m/rad, mw_rw3=...). The branch starts at FROM.
+    /// CL_alpha=19.58/rad..12/rad, mw_rw3=6e-3kg*m..3e-3kg*m). The branch starts at FROM.
     #[arg(long, allow_hyphen_values = true)]
     pub vary: String,
     /// Built-in vehicle name or vehicle file.

@@ -412,7 +412,9 @@ where
     DB::ErrorType: 'static,
 {
     let wide = -f64::MAX..f64::MAX;
-    let runs: Vec<(usize, bool, Vec<(f64, f64)>)> = d
+    // (branch, stable, polyline) inside the interval
+    type Run = (usize, bool, Vec<(f64, f64)>);
+    let runs: Vec<Run> = d
         .branches
         .iter()
         .enumerate()
