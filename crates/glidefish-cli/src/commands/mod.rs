@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod continue_;
 pub mod datafile;
 pub mod ensemble;
 pub mod ensemble_run;
@@ -38,6 +39,7 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Spiral(args) => spiral::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Sweep(cmd) => sweep::run(cmd),
+        Command::Continue(cmd) => continue_::run(cmd),
         Command::Lti(cmd) => lti::run(cmd),
         Command::NewtonRegion(a) => ensemble::run_newton_region(a),
         Command::Basin(a) => ensemble::run_basin(a),
