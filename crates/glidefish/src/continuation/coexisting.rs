@@ -13,6 +13,10 @@ use super::{spiral_branch, BranchEnd, BranchRequest, ContinuationError, Continua
 use crate::dynamics::{Controls, Model};
 use crate::equilibrium::spiral::{self, Spiral};
 use crate::equilibrium::{EquilibriumError, NewtonOptions, Start};
+use super::grid::GridOptions;
+use crate::equilibrium::record::SpiralRecord;
+use crate::sim::motion::{MotionClass, MotionError};
+use crate::sim::Simulator;
 use crate::stability::Stability;
 use crate::vehicle::{Control, Vehicle};
 
@@ -110,4 +114,108 @@ pub fn nearest<'a>(found: &'a [FoundSpiral], state: &[f64; 6]) -> Option<(usize,
         .enumerate()
         .map(|(i, f)| (i, f, f.spiral.state().iter().zip(state).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)))
         .min_by(|a, b| a.2.partial_cmp(&b.2).unwrap_or(std::cmp::Ordering::Equal))
+}
+
+/// Which of the coexisting spirals a simulation from the dissertation's initial state
+/// reaches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationCheck {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// The long-time motion of the run, or why the run failed.
+    pub motion: Result<MotionClass, MotionError>,
+    /// Index into [`Coexisting::spirals`] of the spiral it settled on (or is approaching);
+    /// a spiral the branches had not found is appended first.
+    pub reached: Option<usize>,
+}
+
+/// Simulate the full model at `found.controls` from the dissertation's initial state for
+/// `opts.duration` and say which spiral it reaches (see [`super::grid`]: a settled run is
+/// polished by Newton; a run still approaching a stable spiral counts).
+pub fn check_by_simulation(vehicle: &Vehicle, found: &mut Coexisting, opts: &GridOptions) -> Result<SimulationCheck, EquilibriumError> {
+    let model = Model::new(vehicle);
+    let sim = Simulator::new(vehicle);
+    let (motion, polished) = super::grid::settled(&sim, &model, found.controls, opts);
+    let reached = match polished {
+        Some(s) => Some(match found.spirals.iter().position(|f| same(&f.spiral, &s)) {
+            Some(i) => i,
+            None => {
+                let stability = s.stability(&model)?;
+                found.spirals.push(FoundSpiral { spiral: s, stability });
+                found.spirals.len() - 1
+            }
+        }),
+        None => None,
+    };
+    Ok(SimulationCheck { duration: opts.duration, motion, reached })
+}
+
+/// What `glidefish spiral` reports at one set of controls: the spiral (the multi-start
+/// solve's, else the one a simulation reaches, else a stable one), every spiral found, and
+/// the simulation check.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct SpiralsReport {
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub spiral: SpiralRecord,
+    /// Every spiral found at these controls (the first is `spiral`).
+    pub spirals: Vec<SpiralRecord>,
+    pub stable_spirals: usize,
+    /// The branches looked along, and how each ended.
+    pub branches: Vec<BranchLook>,
+    pub simulation: Option<SimulationRecord>,
+}
+
+/// One branch looked along.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct BranchLook {
+    pub parameter: &'static str,
+    /// How it ended, or why it could not be traced.
+    pub end: String,
+}
+
+/// The simulation check as a record.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct SimulationRecord {
+    pub duration_s: f64,
+    /// The long-time motion; none when the simulation failed (`error` says why).
+    pub motion: Option<MotionClass>,
+    pub error: Option<String>,
+    /// Index into `spirals` of the spiral it reached, if any.
+    pub reached_spiral: Option<usize>,
+}
+
+impl SpiralsReport {
+    /// The report of `found` (and its simulation check) for `vehicle`, with the multi-start
+    /// solve's spiral first when it found one (`solved_first`).
+    pub fn new(vehicle: &str, found: &Coexisting, check: Option<&SimulationCheck>, solved_first: bool) -> Self {
+        let mut order: Vec<usize> = (0..found.spirals.len()).collect();
+        let lead = if solved_first {
+            0
+        } else {
+            check.and_then(|c| c.reached).or_else(|| found.spirals.iter().position(|f| f.stability.stable)).unwrap_or(0)
+        };
+        order.retain(|&i| i != lead);
+        order.insert(0, lead);
+        let spirals: Vec<SpiralRecord> = order.iter().map(|&i| SpiralRecord::new(vehicle, &found.spirals[i].spiral, &found.spirals[i].stability, None)).collect();
+        let simulation = check.map(|c| SimulationRecord {
+            duration_s: c.duration,
+            motion: c.motion.as_ref().ok().cloned(),
+            error: c.motion.as_ref().err().map(|e| e.to_string()),
+            reached_spiral: c.reached.and_then(|r| order.iter().position(|&i| i == r)),
+        });
+        SpiralsReport {
+            spiral: spirals[0].clone(),
+            stable_spirals: found.spirals.iter().filter(|f| f.stability.stable).count(),
+            branches: found
+                .branches
+                .iter()
+                .map(|(c, e)| BranchLook { parameter: c.name(), end: match e { Ok(end) => end.to_string(), Err(e) => format!("not traced: {e}") } })
+                .collect(),
+            spirals,
+            simulation,
+        }
+    }
 }

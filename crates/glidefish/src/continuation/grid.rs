@@ -271,7 +271,7 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
 /// glide) is polished by Newton. A run that has not settled but ends within
 /// [`APPROACH`] of a stable spiral that Newton finds from its last state is taken to be
 /// approaching that spiral (a weakly damped mode: its class stays "not settled").
-fn settled(sim: &Simulator, model: &Model, u: Controls, opts: &GridOptions) -> (Result<MotionClass, MotionError>, Option<Spiral>) {
+pub(crate) fn settled(sim: &Simulator, model: &Model, u: Controls, opts: &GridOptions) -> (Result<MotionClass, MotionError>, Option<Spiral>) {
     let init = InitialState::dissertation_spiral_start();
     let cfg = SimConfig { duration: opts.duration, ..SimConfig::default() };
     let traj = match sim.simulate(&init, &ControlSchedule::constant(u), &cfg) {
