@@ -82,7 +82,8 @@ fn tumbling_point_rolls_over() {
             assert_eq!(t.roll_overs, 27, "{t:?}");
             assert_eq!(t.pitch_overs, 0, "{t:?}");
             assert_eq!(t.overs_in_window, 27, "{t:?}");
-            assert!(t.mean_speed > 0.05 && t.mean_speed < 0.25, "{t:?}");
+            // from the first roll-over on (the speed keeps falling as it tumbles: 0.034 m/s by 1200 s)
+            assert!((t.mean_speed - 0.0724).abs() < 1e-3, "{t:?}");
         }
         other => panic!("expected tumbling, got {other:?}"),
     }

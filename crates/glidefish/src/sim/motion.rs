@@ -210,7 +210,7 @@ pub struct Tumbling {
     pub pitch_overs: usize,
     /// Roll-overs and pitch-overs within the cycle window.
     pub overs_in_window: usize,
-    /// Mean speed over the cycle window (m/s).
+    /// Mean speed from the first roll-over or pitch-over to the end of the run (m/s).
     #[cfg_attr(feature = "serde", serde(rename = "mean_speed_m_s"))]
     pub mean_speed: f64,
 }
@@ -529,7 +529,8 @@ pub fn classify(model: &Model, traj: &Trajectory, opts: &ClassifyOptions) -> Res
             (Some(a), None) | (None, Some(a)) => a,
             (None, None) => t_end,
         };
-        let mean_speed = tr.speed[c_from..].iter().sum::<f64>() / (n - c_from) as f64;
+        let from = tr.index_from(first).min(n - 1);
+        let mean_speed = tr.speed[from..].iter().sum::<f64>() / (n - from) as f64;
         MotionClass::Tumbling(Tumbling { first_roll_over: first, roll_overs: rolls, pitch_overs: pitches, overs_in_window: rolls_w + pitches_w, mean_speed })
     };
     // 2. tumbling within the cycle window
