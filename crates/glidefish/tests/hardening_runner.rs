@@ -45,7 +45,10 @@ const ROWS: u64 = 10;
 const FP: &str = "hardening v1";
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("glidefish-hardening-runner-{}-{name}", std::process::id()));
+    // a counter too: tests run in parallel and several ask for the same name (`out.csv`)
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = std::env::temp_dir().join(format!("glidefish-hardening-runner-{}-{k}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
