@@ -54,6 +54,14 @@ pub struct SpiralArgs {
     /// Also print the eigenvalues of the dissertation's recipe (5.24) (not a true Jacobian).
     #[arg(long)]
     pub as_printed: bool,
+    /// Only the multi-start solve: do not look for coexisting spirals along the branches in
+    /// the tail angle, m0 and r_p1, nor simulate (implied by --guess and --as-printed).
+    #[arg(long)]
+    pub single: bool,
+    /// Simulated time of the run from the dissertation's initial state that says which
+    /// spiral the glider reaches, e.g. 600s.
+    #[arg(long, default_value = "600s", allow_hyphen_values = true)]
+    pub settle_time: String,
     #[command(flatten)]
     pub solver: SolverArgs,
     /// Output format.
@@ -118,6 +126,13 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
             check_range(&vehicle, "r_p1", rp1)?;
             check_range(&vehicle, "tail", tail)?;
             let guess = a.guess.as_deref().map(parse_guess).transpose()?;
+            if !(a.single || guess.is_some() || a.as_printed) {
+                let duration = quantity("--settle-time", &a.settle_time, Dimension::TIME)?;
+                if !(duration > 0.0 && duration <= glidefish::continuation::grid::MAX_DURATION) {
+                    return Err(CliError::bad(format!("--settle-time {}: allowed more than 0 s and at most 1000000 s", a.settle_time)));
+                }
+                return coexisting(&vehicle, Controls::new(m0, rp1, tail), opts, duration, a.format);
+            }
             spiral::solve(&model, Controls::new(m0, rp1, tail), guess, &opts).map_err(map_err)?
         }
         (false, true) => {
@@ -139,4 +154,73 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
     let printed = if a.as_printed { Some(s.stability_as_printed(&model).map_err(map_err)?) } else { None };
     let rec = SpiralRecord { inverse_iterations, ..SpiralRecord::new(&vehicle.name, &s, &st, printed.as_ref()) };
     Ok(render(&Record::of(&rec), a.format))
+}
+
+/// Every spiral the branches through the controls find, and which one a simulation from the
+/// dissertation's initial state reaches (issue 11).
+fn coexisting(vehicle: &glidefish::Vehicle, u: Controls, newton: glidefish::equilibrium::NewtonOptions, duration: f64, format: Format) -> CliResult<String> {
+    use glidefish::continuation::coexisting::{check_by_simulation, spirals_at, SpiralsReport};
+    use glidefish::continuation::grid::GridOptions;
+    let grid = GridOptions { newton, duration, ..GridOptions::default() };
+    let mut found = spirals_at(vehicle, u, &grid.newton, &grid.continuation).map_err(map_err)?;
+    let check = check_by_simulation(vehicle, &mut found, &grid).map_err(map_err)?;
+    let report = SpiralsReport::new(&vehicle.name, &found, Some(&check), found.solved);
+    let reached = report.simulation.as_ref().and_then(|s| s.reached_spiral);
+    let settled = report.simulation.as_ref().is_some_and(|s| matches!(s.motion, Some(glidefish::sim::motion::MotionClass::SteadySpiral(_) | glidefish::sim::motion::MotionClass::SteadyGlide(_))));
+    Ok(match format {
+        Format::Json => crate::render::json::to_string(&report, crate::render::json::Layout::Pretty) + "\n",
+        Format::Csv => {
+            let rows: Vec<Record> = report
+                .spirals
+                .iter()
+                .enumerate()
+                .map(|(i, r)| {
+                    let mut rec = Record::of(r);
+                    rec.fields.push(("reached_by_simulation".into(), "the spiral a simulation from the dissertation's initial state reaches".into(), crate::render::record::Value::Bool(reached == Some(i))));
+                    rec
+                })
+                .collect();
+            let mut s = crate::render::record::csv_header(&rows[0]) + "\n";
+            for r in &rows {
+                s += &(crate::render::record::csv_row(r) + "\n");
+            }
+            s
+        }
+        Format::Table => {
+            let mut s = render(&Record::of(&report.spiral), Format::Table);
+            s += &format!(
+                "\nspirals at these controls: {} ({} stable), found along the branches in {}\n",
+                report.spirals.len(),
+                report.stable_spirals,
+                report.branches.iter().map(|b| format!("{} ({})", b.parameter, b.end)).collect::<Vec<_>>().join(", ")
+            );
+            s += &format!("{:>3} {:>10} {:>10} {:>9} {:>11} {:>7}  found by\n", "#", "θ (deg)", "φ (deg)", "V (m/s)", "ω3 (rad/s)", "stable");
+            for (i, r) in report.spirals.iter().enumerate() {
+                s += &format!(
+                    "{:>3} {:>10.4} {:>10.4} {:>9.5} {:>11.5} {:>7}  {}{}\n",
+                    i + 1,
+                    r.theta_deg,
+                    r.phi_deg,
+                    r.speed_m_s,
+                    r.w3_rad_s,
+                    if r.stability.stable { "yes" } else { "no" },
+                    r.solve.start,
+                    match (reached == Some(i), settled) {
+                        (true, true) => "  <- reached by the simulation",
+                        (true, false) => "  <- the simulation approaches it",
+                        _ => "",
+                    }
+                );
+            }
+            if let Some(sim) = &report.simulation {
+                let motion = match (&sim.motion, &sim.error) {
+                    (Some(m), _) => super::simulate::class_text(m, sim.duration_s),
+                    (None, Some(e)) => format!("failed: {e}"),
+                    (None, None) => String::new(),
+                };
+                s += &format!("simulation from the dissertation's initial state ({} s): {motion}\n", sim.duration_s);
+            }
+            s
+        }
+    })
 }

@@ -35,6 +35,8 @@ pub struct Coexisting {
     pub spirals: Vec<FoundSpiral>,
     /// The branches traced (parameter and how it ended), or why one could not be traced.
     pub branches: Vec<(Control, Result<BranchEnd, ContinuationError>)>,
+    /// The multi-start solve at the controls succeeded (its spiral is the first).
+    pub solved: bool,
 }
 
 /// The range a branch in `control` is traced over from `value`.
@@ -103,7 +105,7 @@ pub fn spirals_at(vehicle: &Vehicle, controls: Controls, newton: &NewtonOptions,
         .into_iter()
         .map(|s| s.stability(&model).map(|stability| FoundSpiral { spiral: s, stability }))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Coexisting { controls, spirals, branches })
+    Ok(Coexisting { controls, spirals, branches, solved: solved.is_ok() })
 }
 
 /// The spiral of `found` closest to `state` (θ, φ, ω3, V, α, β), and the largest state
