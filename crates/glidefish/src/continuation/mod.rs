@@ -17,6 +17,7 @@ pub mod branch;
 pub mod family;
 pub mod record;
 pub mod special;
+pub mod two_parameter;
 
 pub use branch::{Branch, BranchEnd, BranchPoint, BranchStats, Segment, SpecialCheck, SpecialKind, SpecialPoint};
 pub use family::{Family, GlideFamily, Parameter, SpiralFamily};
