@@ -57,6 +57,9 @@ pub enum Command {
     Reproduce(crate::commands::reproduce::ReproduceArgs),
     /// Fit vehicle parameters to observed steady motions (least squares).
     Identify(crate::commands::identify::IdentifyArgs),
+    /// Two-parameter bifurcation picture: regions with no, one, several or only unstable spirals, bounded by fold and Hopf curves.
+    #[command(subcommand)]
+    Bifurcations(crate::commands::bifurcations::BifurcationsCmd),
 }
 
 #[derive(Debug, Subcommand)]

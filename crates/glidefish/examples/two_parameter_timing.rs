@@ -47,6 +47,7 @@ fn main() {
     }
     println!("classes {:?}", counts);
     let un = map.unexplained_changes();
+    if let Some(u) = un.first() { debug(&map, u.a.first); }
     println!("unexplained changes {}", un.len());
     for u in un.iter().take(10) {
         println!("  {:?} -> {:?}", u.a, u.b);
@@ -55,5 +56,23 @@ fn main() {
     let co: Vec<f64> = map.cells.iter().filter(|c| c.spirals >= 2).map(|c| c.first).collect();
     if !co.is_empty() {
         println!("coexisting spirals for m0 in {:.3}..{:.3} g (grid)", co.iter().cloned().fold(f64::INFINITY, f64::min) * 1e3, co.iter().cloned().fold(f64::NEG_INFINITY, f64::max) * 1e3);
+    }
+}
+
+#[allow(dead_code)]
+fn debug(map: &glidefish::continuation::two_parameter::RegionMap, p: f64) {
+    let d = std::f64::consts::PI / 180.0;
+    for c in &map.columns {
+        if (c.first - p).abs() < 1e-9 {
+            let b = c.branch.as_ref().unwrap();
+            for q in &b.special { println!("column special {:?} at {:.6}°", q.kind, q.parameter / d); }
+        }
+    }
+    for cv in &map.curves {
+        for w in cv.points.windows(2) {
+            if (w[0].first - p) * (w[1].first - p) <= 0.0 {
+                println!("curve {:?} segment m0 {:.6}..{:.6} g tail {:.6}..{:.6}°", cv.kind, w[0].first * 1e3, w[1].first * 1e3, w[0].second / d, w[1].second / d);
+            }
+        }
     }
 }

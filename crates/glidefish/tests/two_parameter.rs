@@ -164,3 +164,22 @@ fn bad_requests_name_what_is_wrong() {
     let e = tp::region_map(&m, &req, &ContinuationOptions::default(), &NewtonOptions::default()).unwrap_err();
     assert!(e.is_input_error() && e.to_string().contains("m0 grid"), "{e}");
 }
+
+/// At r_p1 = 0.2 cm the steep spirals near m0 = 5.6 g lie on a branch whose fold is above
+/// 60°: the branch traced from 5° at that m0 does not reach them. Followed in m0 from the
+/// neighbouring column, they start a second branch there, and the map again changes class
+/// only across the curves.
+#[test]
+fn spirals_on_a_branch_that_turns_outside_the_box_are_counted() {
+    let m = model();
+    let fixed = Controls::new(0.015, 0.002, 30.0 * D);
+    let req = RegionRequest { fixed, plane: PLANE, first: grid(0.005, 0.040, 24), second: grid(5.0 * D, 60.0 * D, 28) };
+    let map = tp::region_map(&m, &req, &ContinuationOptions::default(), &NewtonOptions::default()).unwrap();
+    assert!(map.columns.iter().any(|c| !c.extra.is_empty()));
+    assert_eq!(map.unexplained_changes(), []);
+    // 5 g at 49.8°: the shallow stable spiral and the steep pair beyond the fold above 60°
+    let c = map.cell(0, 22);
+    assert!((c.second / D - 49.815).abs() < 1e-3);
+    assert!(!map.columns[0].extra.is_empty());
+    assert_eq!(c.spirals, 3, "{:?}", (0..28).map(|j| map.cell(0, j).spirals).collect::<Vec<_>>());
+}

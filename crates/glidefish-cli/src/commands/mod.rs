@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod bifurcations;
 pub mod datafile;
 pub mod ensemble;
 pub mod ensemble_run;
@@ -43,5 +44,6 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Basin(a) => ensemble::run_basin(a),
         Command::Sagittal(cmd) => sagittal::run(cmd),
         Command::Identify(args) => identify::run(args),
+        Command::Bifurcations(cmd) => bifurcations::run(cmd),
     }
 }

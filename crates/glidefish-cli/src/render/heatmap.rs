@@ -47,6 +47,26 @@ pub struct MapOptions {
     pub categories: Vec<String>,
 }
 
+/// A curve drawn over a 2-D map (vertices in the display units of its axes), labelled a
+/// third along it and listed once per distinct (label, dash) in the legend.
+#[derive(Debug, Clone, Default)]
+pub struct OverlayCurve {
+    pub vertices: Vec<(f64, f64)>,
+    pub dashed: bool,
+    /// Drawn beside the curve (e.g. `LP`, `H`) …
+    pub label: String,
+    /// … and in the legend (e.g. `fold curve (LP)`).
+    pub legend: String,
+}
+
+/// Curves and labelled points drawn over a 2-D map.
+#[derive(Debug, Clone, Default)]
+pub struct Overlay {
+    pub curves: Vec<OverlayCurve>,
+    /// A dot and its label (e.g. a cusp `CP`).
+    pub marks: Vec<((f64, f64), String)>,
+}
+
 /// Distinct colours for categorical maps (the first, for code 0, is the darkest).
 const CATEGORY_COLOURS: [RGBColor; 6] = [RGBColor(38, 24, 95), RGBColor(33, 145, 140), RGBColor(240, 160, 40), RGBColor(200, 60, 50), RGBColor(120, 120, 120), RGBColor(150, 90, 190)];
 
@@ -108,10 +128,29 @@ pub fn draw_map(map: &HeatMap, out: &Path, axes: &[(String, Vec<f64>)], value_co
             }
         })
         .collect();
-    draw(out, title, value_label, &options.categories, &panels)
+    draw(out, title, value_label, &options.categories, &panels, &Overlay::default())
 }
 
-fn draw(out: &Path, title: &str, value_label: &str, categories: &[String], panels: &[Panel]) -> Result<(), String> {
+/// Draw a 2-D `map` as [`draw_map`] does, with `overlay`'s curves and marks on top.
+#[allow(clippy::too_many_arguments)]
+pub fn draw_map_with_overlay(map: &HeatMap, out: &Path, axes: &[(String, Vec<f64>)], value_col: &str, value_label: &str, title: &str, options: &MapOptions, overlay: &Overlay) -> Result<(), String> {
+    if axes.len() != 2 || map.panels.len() != 1 {
+        return Err("an overlay is drawn on a single 2-D map".into());
+    }
+    let g = &map.panels[0];
+    let panel = Panel {
+        title: value_col.to_string(),
+        marker: options.marker.as_ref().map(|m| (m[g.x], m[g.y])),
+        xl: super::axis_label(&axes[g.x].0),
+        yl: super::axis_label(&axes[g.y].0),
+        xs: axes[g.x].1.clone(),
+        ys: axes[g.y].1.clone(),
+        values: g.values.clone(),
+    };
+    draw(out, title, value_label, &options.categories, &[panel], overlay)
+}
+
+fn draw(out: &Path, title: &str, value_label: &str, categories: &[String], panels: &[Panel], overlay: &Overlay) -> Result<(), String> {
     super::plot::ensure_font()?;
     let n = panels.len();
     let cols = n.min(3);
@@ -119,8 +158,8 @@ fn draw(out: &Path, title: &str, value_label: &str, categories: &[String], panel
     let (w, h) = (520 * cols as u32 + 140, 470 * rows as u32 + 70);
     let ext = out.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
     match ext.as_str() {
-        "svg" => super::render_atomic(out, |tmp| render(SVGBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, categories, panels, cols, rows)),
-        "png" => super::render_atomic(out, |tmp| render(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, categories, panels, cols, rows)),
+        "svg" => super::render_atomic(out, |tmp| render(SVGBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, categories, panels, cols, rows, overlay)),
+        "png" => super::render_atomic(out, |tmp| render(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), title, value_label, categories, panels, cols, rows, overlay)),
         other => Err(format!("unsupported figure format '.{other}' (accepted: .svg, .png)")),
     }
 }
@@ -140,7 +179,7 @@ fn edges(v: &[f64]) -> Vec<f64> {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, value_label: &str, categories: &[String], panels: &[Panel], cols: usize, rows: usize) -> Result<(), String>
+fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, value_label: &str, categories: &[String], panels: &[Panel], cols: usize, rows: usize, overlay: &Overlay) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -192,6 +231,27 @@ where
                 })
             }))
             .map_err(|e| er(&e))?;
+        for c in &overlay.curves {
+            let style = BLACK.stroke_width(2);
+            if c.dashed {
+                chart.draw_series(DashedLineSeries::new(c.vertices.iter().copied(), 8, 5, style)).map_err(|e| er(&e))?;
+            } else {
+                chart.draw_series(LineSeries::new(c.vertices.iter().copied(), style)).map_err(|e| er(&e))?;
+            }
+            if let Some(&(x, y)) = c.vertices.get(c.vertices.len() / 3) {
+                // the label on a white box beside the vertex a third along the curve
+                let w = 9 * c.label.chars().count() as i32 + 6;
+                let font = ("sans-serif", 14).into_font();
+                let label = EmptyElement::at((x, y)) + Rectangle::new([(6, -22), (6 + w, -4)], WHITE.mix(0.85).filled()) + Text::new(c.label.clone(), (9, -20), font);
+                chart.draw_series(std::iter::once(label)).map_err(|e| er(&e))?;
+            }
+        }
+        for ((x, y), label) in &overlay.marks {
+            let font = ("sans-serif", 14).into_font();
+            let w = 9 * label.chars().count() as i32 + 6;
+            let mark = EmptyElement::at((*x, *y)) + Circle::new((0, 0), 5, BLACK.filled()) + Rectangle::new([(7, 2), (7 + w, 20)], WHITE.mix(0.85).filled()) + Text::new(label.clone(), (10, 4), font);
+            chart.draw_series(std::iter::once(mark)).map_err(|e| er(&e))?;
+        }
         if let Some((mx, my)) = p.marker {
             let inside = |x: f64, e: &[f64]| x >= e[0].min(e[e.len() - 1]) && x <= e[0].max(e[e.len() - 1]);
             if inside(mx, &xe) && inside(my, &ye) {
@@ -212,9 +272,27 @@ where
             bar_area.draw(&Rectangle::new([(0, y), (16, y + 16)], c.filled())).map_err(|e| er(&e))?;
             bar_area.draw(&Text::new(format!("{i} {label}"), (22, y + 2), font.clone())).map_err(|e| er(&e))?;
         }
-        let y = 64 + 24 * categories.len() as i32;
-        bar_area.draw(&Rectangle::new([(0, y), (16, y + 16)], MISSING.filled())).map_err(|e| er(&e))?;
-        bar_area.draw(&Text::new("no data", (22, y + 2), font)).map_err(|e| er(&e))?;
+        let mut y = 64 + 24 * categories.len() as i32;
+        if overlay.curves.is_empty() {
+            bar_area.draw(&Rectangle::new([(0, y), (16, y + 16)], MISSING.filled())).map_err(|e| er(&e))?;
+            bar_area.draw(&Text::new("no data", (22, y + 2), font.clone())).map_err(|e| er(&e))?;
+        }
+        // one legend line per distinct curve legend
+        let mut seen: Vec<(&str, bool)> = Vec::new();
+        for c in &overlay.curves {
+            if seen.contains(&(c.legend.as_str(), c.dashed)) {
+                continue;
+            }
+            seen.push((c.legend.as_str(), c.dashed));
+            y += 24;
+            let pts = vec![(0, y + 8), (18, y + 8)];
+            if c.dashed {
+                bar_area.draw(&plotters::element::DashedPathElement::new(pts, 5, 3, BLACK.stroke_width(2))).map_err(|e| er(&e))?;
+            } else {
+                bar_area.draw(&PathElement::new(pts, BLACK.stroke_width(2))).map_err(|e| er(&e))?;
+            }
+            bar_area.draw(&Text::new(c.legend.clone(), (22, y + 2), font.clone())).map_err(|e| er(&e))?;
+        }
         root.present().map_err(|e| er(&e))?;
         return Ok(());
     }

@@ -408,7 +408,10 @@ fn half<const N: usize, S: CurveSystem<N>>(tr: &mut Tracer<'_, N, S>, start: Nod
         }
         codim2.extend(found.into_iter().map(|f| f.0));
         let arc = arclength + step;
-        points.push(point(tr, &next, arc));
+        // a bound met at the node itself (a seed on the box's edge) adds no second point there
+        if bound.is_none() || step > 10.0 * opts.locate_tolerance {
+            points.push(point(tr, &next, arc));
+        }
         if let Some((i, b)) = bound {
             break if i == N { CurveEnd::FirstBound { value: b * scale } } else { CurveEnd::SecondBound { value: b } };
         }

@@ -15,9 +15,10 @@ use rayon::prelude::*;
 
 use super::curve::{self, Bounds, Curve, CurveKind, Seed};
 use super::systems::Plane;
-use crate::continuation::branch::{Branch, SpecialKind};
+use crate::continuation::branch::{Branch, BranchEnd, SpecialKind};
 use crate::continuation::{self, BranchRequest, ContinuationError, ContinuationOptions, Direction, Parameter};
 use crate::dynamics::{Controls, Model};
+use crate::equilibrium::{spiral, Start};
 use crate::equilibrium::NewtonOptions;
 
 /// What exists at one cell.
@@ -86,6 +87,9 @@ pub struct RegionColumn {
     pub first: f64,
     /// The branch, or why it could not be traced.
     pub branch: Result<Branch, ContinuationError>,
+    /// Further branches found from the neighbouring columns: spirals there that the first
+    /// branch does not reach within the interval of the second control.
+    pub extra: Vec<Branch>,
 }
 
 /// A curve that could not be traced from its seed.
@@ -145,37 +149,30 @@ fn column(model: &Model, req: &RegionRequest, p: f64, opts: &ContinuationOptions
     Err(first_error.expect("the grid has values"))
 }
 
-/// The spirals on `branch` at q and how many are stable.
+/// The spirals on `branch` at q and how many are stable: the crossings of q by the branch
+/// drawn through its points and its special points (a fold is the exact tip of the branch
+/// between two points, so that a q just inside the fold counts both spirals there). Each
+/// piece between consecutive vertices has the stability of its branch point end.
 pub fn count(branch: &Branch, q: f64) -> (usize, usize) {
-    let mut stable = 0;
-    let crossings = branch.crossings(q);
-    for (i, _) in &crossings {
-        let (a, b) = (&branch.points[*i], &branch.points[*i + 1]);
-        let st = if a.stability.stable == b.stability.stable {
-            a.stability.stable
-        } else {
-            // the stability changes in this interval: which side of its special point?
-            let s = a.arclength + (q - a.parameter) / (b.parameter - a.parameter) * (b.arclength - a.arclength);
-            match branch.special.iter().find(|sp| sp.after == *i) {
-                Some(sp) => {
-                    if s < sp.arclength {
-                        a.stability.stable
-                    } else {
-                        b.stability.stable
-                    }
-                }
-                None => {
-                    if s - a.arclength < b.arclength - s {
-                        a.stability.stable
-                    } else {
-                        b.stability.stable
-                    }
-                }
-            }
-        };
+    // vertices in arclength order: (parameter, stability if a branch point)
+    let mut v: Vec<(f64, f64, Option<bool>)> = branch.points.iter().map(|p| (p.arclength, p.parameter, Some(p.stability.stable))).collect();
+    v.extend(branch.special.iter().map(|sp| (sp.arclength, sp.parameter, None)));
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut n, mut stable) = (0, 0);
+    for (i, w) in v.windows(2).enumerate() {
+        let (a, b) = (w[0], w[1]);
+        if !((a.1 - q) * (b.1 - q) <= 0.0 && a.1 != b.1) {
+            continue;
+        }
+        // q exactly on a vertex shared by two pieces counts once
+        if b.1 == q && i + 2 < v.len() {
+            continue;
+        }
+        n += 1;
+        let st = a.2.or(b.2).unwrap_or_else(|| v[i + 1..].iter().find_map(|x| x.2).unwrap_or(false));
         stable += st as usize;
     }
-    (crossings.len(), stable)
+    (n, stable)
 }
 
 /// Is q covered by the branch (within the parameter range it reached, or anywhere when it
@@ -198,7 +195,7 @@ pub fn region_map(model: &Model, req: &RegionRequest, opts: &ContinuationOptions
     increasing(req.plane.first.name(), &req.first)?;
     increasing(req.plane.second.name(), &req.second)?;
     opts.validate()?;
-    let columns: Vec<RegionColumn> = req.first.par_iter().map(|&p| RegionColumn { first: p, branch: column(model, req, p, opts, newton) }).collect();
+    let columns: Vec<RegionColumn> = req.first.par_iter().map(|&p| RegionColumn { first: p, branch: column(model, req, p, opts, newton), extra: Vec::new() }).collect();
     // an input error is the request's, not a column's
     for c in &columns {
         if let Err(e) = &c.branch {
@@ -208,51 +205,73 @@ pub fn region_map(model: &Model, req: &RegionRequest, opts: &ContinuationOptions
         }
     }
     let (nx, ny) = (req.first.len(), req.second.len());
-    let mut cells = Vec::with_capacity(nx * ny);
-    for &q in &req.second {
-        for c in &columns {
-            let (spirals, stable, class) = match &c.branch {
-                Ok(b) if covered(b, q) => {
-                    let (n, s) = count(b, q);
-                    (n, s, RegionClass::of(n, s))
-                }
-                _ => (0, 0, RegionClass::Unknown),
-            };
-            cells.push(RegionCell { first: c.first, second: q, spirals, stable, class });
-        }
-    }
     let bounds = Bounds { first: (req.first[0], req.first[nx - 1]), second: (req.second[0], req.second[ny - 1]) };
     let seeds: Vec<Vec<Seed>> = columns.iter().map(|c| c.branch.as_ref().map(|b| seeds_of(b, Some(c.first), None)).unwrap_or_default()).collect();
-    let (mut curves, mut curve_failures) = (Vec::new(), Vec::new());
-    // curves in steps of at most CURVE_MAX_STEP: smooth when drawn, and their crossings of a
-    // grid line (linear between points) near enough to tell two nearby seeds apart
+    let mut map = RegionMap { fixed: req.fixed, plane: req.plane, first: req.first.clone(), second: req.second.clone(), cells: Vec::new(), columns, curves: Vec::new(), curve_failures: Vec::new() };
+    map.fill_cells();
+    // curves in steps of at most CURVE_MAX_STEP: smooth when drawn, and near enough to the
+    // true curve for the seed and region checks
     let curve_opts = ContinuationOptions { max_step: opts.max_step.min(CURVE_MAX_STEP), initial_step: opts.initial_step.min(CURVE_MAX_STEP), ..opts.clone() };
     let opts = &curve_opts;
-    add_curves(model, req, &seeds, &bounds, opts, &mut curves, &mut curve_failures);
-    let mut map = RegionMap { fixed: req.fixed, plane: req.plane, first: req.first.clone(), second: req.second.clone(), cells, columns, curves, curve_failures };
-    // a curve that no branch in q crosses (it runs along q) shows as a change of class
-    // between columns with no curve between: follow the branch in p across that gap and
-    // seed from its special points, until every change is explained or nothing new is found
+    add_curves(model, req, &seeds, &bounds, opts, &mut map.curves, &mut map.curve_failures);
+    // A change of class between two columns with no curve between has two causes: a curve
+    // that runs along q (no branch in q crosses it), or spirals in one column on a branch
+    // that does not meet the one traced there within the interval of q (it turns outside).
+    // Across each such gap, follow the branches in p from the spirals of either cell: their
+    // special points seed curves, and a spiral reached in the other column that is on none
+    // of its branches starts one more branch there.
     for _ in 0..MAX_REPAIR_ROUNDS {
         let gaps: Vec<UnexplainedChange> = map.unexplained_changes().into_iter().filter(|u| u.a.second == u.b.second).collect();
         if gaps.is_empty() {
             break;
         }
-        let before = map.curves.len();
-        let extra: Vec<Vec<Seed>> = gaps.par_iter().map(|g| gap_seeds(model, &map, g, opts, newton)).collect();
-        add_curves(model, req, &extra, &bounds, opts, &mut map.curves, &mut map.curve_failures);
-        if map.curves.len() == before {
+        let (curves_before, branches_before) = (map.curves.len(), map.columns.iter().map(|c| c.extra.len()).sum::<usize>());
+        let found: Vec<GapFindings> = gaps.par_iter().map(|g| across_gap(model, &map, g, opts, newton)).collect();
+        for f in &found {
+            for (p, x, q) in &f.spirals {
+                let Some(i) = map.columns.iter().position(|c| c.first == *p) else { continue };
+                if on_column(model, map.plane, &map.fixed, &map.columns[i], *q, x, newton) {
+                    continue;
+                }
+                let u = map.plane.controls(&map.fixed, *p, *q);
+                let r = BranchRequest { controls: u, parameter: Parameter::Control(map.plane.second), range: bounds.second, direction: Direction::Both };
+                if let Ok(b) = continuation::spiral_branch(model, &r, Some(*x), opts, newton) {
+                    let seeds = vec![seeds_of(&b, Some(*p), None)];
+                    map.columns[i].extra.push(b);
+                    add_curves(model, req, &seeds, &bounds, opts, &mut map.curves, &mut map.curve_failures);
+                }
+            }
+        }
+        let seeds: Vec<Vec<Seed>> = found.into_iter().map(|f| f.seeds).collect();
+        add_curves(model, req, &seeds, &bounds, opts, &mut map.curves, &mut map.curve_failures);
+        map.fill_cells();
+        if map.curves.len() == curves_before && map.columns.iter().map(|c| c.extra.len()).sum::<usize>() == branches_before {
             break;
         }
     }
     Ok(map)
 }
 
+/// Is the spiral x at (p, q) on one of the column's branches? Each crossing of q (linear
+/// between branch points) is polished by Newton and compared with x to 10⁻⁷ in every unknown.
+fn on_column(model: &Model, plane: Plane, fixed: &Controls, c: &RegionColumn, q: f64, x: &[f64; 6], newton: &NewtonOptions) -> bool {
+    let u = plane.controls(fixed, c.first, q);
+    c.branch.iter().chain(c.extra.iter()).any(|b| {
+        b.crossings(q).iter().any(|(_, y)| {
+            let Ok(y) = <[f64; 6]>::try_from(y.clone()) else { return false };
+            match spiral::solve_from(model, u, y, newton, Start::UserGuess) {
+                Ok(s) => s.state().iter().zip(x).all(|(a, b)| (a - b).abs() < 1e-7),
+                Err(_) => false,
+            }
+        })
+    })
+}
+
 /// The largest step along a curve (scaled arclength).
 pub const CURVE_MAX_STEP: f64 = 0.01;
 
 /// Rounds of seeding curves from branches in the first control across unexplained changes.
-const MAX_REPAIR_ROUNDS: usize = 4;
+const MAX_REPAIR_ROUNDS: usize = 200;
 
 /// The fold and Hopf points of `branch` as seeds; the branch varies the second control
 /// (`first` = its fixed first control) or the first (`second` = its fixed second control).
@@ -271,34 +290,36 @@ fn seeds_of(branch: &Branch, first: Option<f64>, second: Option<f64>) -> Vec<See
         .collect()
 }
 
-/// The special points of the branches in the first control across the gap `g` (between
-/// the cells' first values at their common second value), one branch through each spiral
-/// of the left cell's column there.
-fn gap_seeds(model: &Model, map: &RegionMap, g: &UnexplainedChange, opts: &ContinuationOptions, newton: &NewtonOptions) -> Vec<Seed> {
+/// What the branches in p across a gap found: seeds, and spirals (p, x, q) at the gap's
+/// ends.
+struct GapFindings {
+    seeds: Vec<Seed>,
+    spirals: Vec<(f64, [f64; 6], f64)>,
+}
+
+/// Across the gap `g` (between the cells' first values at their common second value): one
+/// branch in p through each spiral of either cell's column, traced towards the other cell.
+fn across_gap(model: &Model, map: &RegionMap, g: &UnexplainedChange, opts: &ContinuationOptions, newton: &NewtonOptions) -> GapFindings {
     let (p0, p1, q) = (g.a.first.min(g.b.first), g.a.first.max(g.b.first), g.a.second);
-    let Some(col) = map.columns.iter().find(|c| c.first == p0) else { return Vec::new() };
-    let Ok(b) = &col.branch else { return Vec::new() };
-    let mut out = Vec::new();
-    for (_, x) in b.crossings(q) {
-        let Ok(x) = <[f64; 6]>::try_from(x) else { continue };
-        let u = map.plane.controls(&map.fixed, p0, q);
-        let r = BranchRequest { controls: u, parameter: Parameter::Control(map.plane.first), range: (p0, p1), direction: Direction::Increasing };
-        if let Ok(br) = continuation::spiral_branch(model, &r, Some(x), opts, newton) {
-            out.extend(seeds_of(&br, None, Some(q)));
+    let mut out = GapFindings { seeds: Vec::new(), spirals: Vec::new() };
+    for (p, other, direction) in [(p0, p1, Direction::Increasing), (p1, p0, Direction::Decreasing)] {
+        let Some(c) = map.columns.iter().find(|c| c.first == p) else { continue };
+        for b in c.branch.iter().chain(c.extra.iter()) {
+            for (_, x) in b.crossings(q) {
+                let Ok(x) = <[f64; 6]>::try_from(x) else { continue };
+                let u = map.plane.controls(&map.fixed, p, q);
+                let r = BranchRequest { controls: u, parameter: Parameter::Control(map.plane.first), range: (p0, p1), direction };
+                let Ok(br) = continuation::spiral_branch(model, &r, Some(x), opts, newton) else { continue };
+                out.seeds.extend(seeds_of(&br, None, Some(q)));
+                if let Some(last) = br.points.last().filter(|l| l.parameter == other && matches!(br.end, BranchEnd::ParameterBound { .. })) {
+                    if let Ok(y) = <[f64; 6]>::try_from(last.x.clone()) {
+                        out.spirals.push((other, y, q));
+                    }
+                }
+            }
         }
     }
     out
-}
-
-/// Where `curve` crosses the line first = v (the second control's values there), or, with
-/// `of_second`, the line second = v (the first control's values); linear between points.
-fn crossings_at(curve: &Curve, v: f64, of_second: bool) -> Vec<f64> {
-    curve
-        .segments()
-        .map(|(a, b)| if of_second { ((a.1, a.0), (b.1, b.0)) } else { (a, b) })
-        .filter(|((p0, _), (p1, _))| (p0 - v) * (p1 - v) <= 0.0 && p0 != p1)
-        .map(|((p0, q0), (p1, q1))| q0 + (v - p0) / (p1 - p0) * (q1 - q0))
-        .collect()
 }
 
 /// Trace one curve per seed that no curve traced before passes through; `seeds` in groups
@@ -321,35 +342,24 @@ fn add_curves(model: &Model, req: &RegionRequest, seeds: &[Vec<Seed>], bounds: &
     }
 }
 
-/// The seeds of a group that no traced curve passes through. The group's seeds lie on one
-/// line (first or second control fixed); the curves' crossings of that line are matched
-/// one to one with the seeds of the same kind, nearest pairs first, within 10⁻³ of the
-/// line's span. A curve crossing the line twice near a cusp thus covers both seeds there,
-/// and one curve does not cover a second, nearby seed on another curve.
+/// The seeds of a group that no traced curve passes through: a seed is on a curve of its
+/// kind when the curve's polyline passes within [`SEED_TOLERANCE`] of it (in units of the
+/// box's sides).
 fn uncovered(curves: &[Curve], group: &[Seed], bounds: &Bounds) -> Vec<usize> {
-    let Some(s0) = group.first() else { return Vec::new() };
-    let along_second = group.iter().all(|s| s.first == s0.first);
-    let span = if along_second { bounds.second.1 - bounds.second.0 } else { bounds.first.1 - bounds.first.0 };
-    let tol = 1e-3 * span;
-    let own = |s: &Seed| if along_second { s.second } else { s.first };
-    let mut out = Vec::new();
-    for kind in [CurveKind::Fold, CurveKind::Hopf] {
-        let idx: Vec<usize> = (0..group.len()).filter(|k| group[*k].kind == kind).collect();
-        let cross: Vec<f64> = curves.iter().filter(|c| c.kind == kind).flat_map(|c| if along_second { crossings_at(c, s0.first, false) } else { crossings_at(c, s0.second, true) }).collect();
-        let mut pairs: Vec<(f64, usize, usize)> = idx.iter().flat_map(|k| cross.iter().enumerate().map(move |(j, v)| ((v - own(&group[*k])).abs(), *k, j))).filter(|p| p.0 < tol).collect();
-        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let (mut seed_used, mut cross_used) = (vec![false; group.len()], vec![false; cross.len()]);
-        for (_, k, j) in pairs {
-            if !seed_used[k] && !cross_used[j] {
-                seed_used[k] = true;
-                cross_used[j] = true;
-            }
-        }
-        out.extend(idx.into_iter().filter(|k| !seed_used[*k]));
-    }
-    out.sort_unstable();
-    out
+    let (sp, sq) = (bounds.first.1 - bounds.first.0, bounds.second.1 - bounds.second.0);
+    (0..group.len())
+        .filter(|k| {
+            let s = &group[*k];
+            let at = (s.first / sp, s.second / sq);
+            !curves.iter().filter(|c| c.kind == s.kind).flat_map(|c| c.segments()).any(|(a, b)| segment_distance(at, at, (a.0 / sp, a.1 / sq), (b.0 / sp, b.1 / sq)) < SEED_TOLERANCE)
+        })
+        .collect()
 }
+
+/// How near a traced curve must pass to a seed to be its curve (units of the box's sides):
+/// far above the chords' distance from the true curve, far below the distance between two
+/// curves except where they cross.
+pub const SEED_TOLERANCE: f64 = 2e-3;
 
 /// A pair of neighbouring cells of different classes with no fold or Hopf curve crossing
 /// the segment between their centres.
@@ -366,13 +376,52 @@ fn segments_cross(a: (f64, f64), b: (f64, f64), c: (f64, f64), d: (f64, f64)) ->
     d1 * d2 <= 0.0 && d3 * d4 <= 0.0
 }
 
+/// The distance between segments ab and cd.
+fn segment_distance(a: (f64, f64), b: (f64, f64), c: (f64, f64), d: (f64, f64)) -> f64 {
+    if segments_cross(a, b, c, d) {
+        return 0.0;
+    }
+    let to_segment = |p: (f64, f64), s: (f64, f64), e: (f64, f64)| {
+        let (dx, dy) = (e.0 - s.0, e.1 - s.1);
+        let l2 = dx * dx + dy * dy;
+        let t = if l2 > 0.0 { (((p.0 - s.0) * dx + (p.1 - s.1) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+        ((p.0 - s.0 - t * dx).powi(2) + (p.1 - s.1 - t * dy).powi(2)).sqrt()
+    };
+    to_segment(a, c, d).min(to_segment(b, c, d)).min(to_segment(c, a, b)).min(to_segment(d, a, b))
+}
+
+/// How near (in units of the box's sides) a curve's polyline must pass to the segment between
+/// two cell centres to explain a change of class there: the polyline's chords lie off the
+/// true curve by up to about h²κ/8 (steps h ≤ [`CURVE_MAX_STEP`], curvature κ), so a cell
+/// centre closer to the curve than that can fall on the chord's other side.
+pub const CURVE_TOLERANCE: f64 = 1e-4;
+
 impl RegionMap {
+    /// (Re)count every cell from the columns' branches.
+    fn fill_cells(&mut self) {
+        let mut cells = Vec::with_capacity(self.first.len() * self.second.len());
+        for &q in &self.second {
+            for c in &self.columns {
+                let (spirals, stable, class) = match &c.branch {
+                    Ok(b) if covered(b, q) => {
+                        let (n, s) = c.extra.iter().map(|e| count(e, q)).fold(count(b, q), |a, e| (a.0 + e.0, a.1 + e.1));
+                        (n, s, RegionClass::of(n, s))
+                    }
+                    _ => (0, 0, RegionClass::Unknown),
+                };
+                cells.push(RegionCell { first: c.first, second: q, spirals, stable, class });
+            }
+        }
+        self.cells = cells;
+    }
+
     pub fn cell(&self, i: usize, j: usize) -> &RegionCell {
         &self.cells[j * self.first.len() + i]
     }
 
     /// Neighbouring cells (in either direction) whose classes differ although no curve
-    /// crosses between them; cells not traced are skipped. Empty when the curves bound the
+    /// crosses between them (or passes within [`CURVE_TOLERANCE`]); cells not traced are
+    /// skipped. Empty when the curves bound the
     /// regions.
     pub fn unexplained_changes(&self) -> Vec<UnexplainedChange> {
         let (nx, ny) = (self.first.len(), self.second.len());
@@ -392,7 +441,7 @@ impl RegionMap {
                         continue;
                     }
                     let (pa, pb) = ((a.first / sp, a.second / sq), (b.first / sp, b.second / sq));
-                    if !segs.iter().any(|(c, d)| segments_cross(pa, pb, *c, *d)) {
+                    if !segs.iter().any(|(c, d)| segment_distance(pa, pb, *c, *d) <= CURVE_TOLERANCE) {
                         out.push(UnexplainedChange { a, b });
                     }
                 }
