@@ -41,13 +41,32 @@ fn main() {
             println!("   m0 {:8.4} g tail {:8.4}° θ {:8.3}° ω {:?}", p.first * 1e3, p.second / d, p.x[0] / d, p.frequency);
         }
     }
+    // the curves alone, from the fold and Hopf points of the 15 g branch (median of 5)
+    let b15 = glidefish::continuation::spiral_branch(&model, &glidefish::continuation::BranchRequest { controls: Controls::new(0.015, rp1 * 1e-2, t_lo), parameter: glidefish::continuation::Parameter::Control(Control::Tail), range: (t_lo, t_hi), direction: glidefish::continuation::Direction::Increasing }, None, &ContinuationOptions::default(), &NewtonOptions::default());
+    if let Ok(b15) = b15 {
+        let bounds = tp::Bounds { first: (m_lo, m_hi), second: (t_lo, t_hi) };
+        let curve_opts = ContinuationOptions { max_step: tp::region::CURVE_MAX_STEP, ..Default::default() };
+        for q in b15.special.iter().filter(|q| matches!(q.kind, glidefish::continuation::SpecialKind::Fold | glidefish::continuation::SpecialKind::Hopf)) {
+            let kind = if q.kind == glidefish::continuation::SpecialKind::Fold { tp::CurveKind::Fold } else { tp::CurveKind::Hopf };
+            let seed = tp::Seed { kind, first: 0.015, second: q.parameter, x: q.x.clone().try_into().unwrap() };
+            let mut times = Vec::new();
+            let mut n = 0;
+            for _ in 0..5 {
+                let t = Instant::now();
+                let c = tp::curve(&model, &req.fixed, req.plane, &seed, &bounds, &curve_opts).expect("curve");
+                times.push(t.elapsed().as_secs_f64());
+                n = c.points.len();
+            }
+            times.sort_by(|a, b| a.total_cmp(b));
+            println!("{kind:?} curve from 15 g, {:.4}°: {n} points in {:.1} ms ({:.1} µs per point)", q.parameter / d, times[2] * 1e3, times[2] / n as f64 * 1e6);
+        }
+    }
     let mut counts = [0usize; 5];
     for c in &map.cells {
         counts[c.class.code()] += 1;
     }
     println!("classes {:?}", counts);
     let un = map.unexplained_changes();
-    if let Some(u) = un.first() { debug(&map, u.a.first); }
     println!("unexplained changes {}", un.len());
     for u in un.iter().take(10) {
         println!("  {:?} -> {:?}", u.a, u.b);
@@ -59,20 +78,3 @@ fn main() {
     }
 }
 
-#[allow(dead_code)]
-fn debug(map: &glidefish::continuation::two_parameter::RegionMap, p: f64) {
-    let d = std::f64::consts::PI / 180.0;
-    for c in &map.columns {
-        if (c.first - p).abs() < 1e-9 {
-            let b = c.branch.as_ref().unwrap();
-            for q in &b.special { println!("column special {:?} at {:.6}°", q.kind, q.parameter / d); }
-        }
-    }
-    for cv in &map.curves {
-        for w in cv.points.windows(2) {
-            if (w[0].first - p) * (w[1].first - p) <= 0.0 {
-                println!("curve {:?} segment m0 {:.6}..{:.6} g tail {:.6}..{:.6}°", cv.kind, w[0].first * 1e3, w[1].first * 1e3, w[0].second / d, w[1].second / d);
-            }
-        }
-    }
-}
