@@ -19,6 +19,7 @@ pub mod family;
 pub mod grid;
 pub mod record;
 pub mod special;
+pub mod two_parameter;
 
 pub use branch::{Branch, BranchEnd, BranchPoint, BranchStats, Segment, SpecialCheck, SpecialKind, SpecialPoint};
 pub use family::{Family, GlideFamily, Parameter, SpiralFamily};
