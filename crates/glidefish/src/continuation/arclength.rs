@@ -137,6 +137,21 @@ impl<'a, const N: usize, F: Family<N>> Tracer<'a, N, F> {
         })
     }
 
+    /// One predictor–corrector step of length `h` from `a`, accepted only when the tangent
+    /// turns by at most `max_turn` and the corrected point lies within h/2 of its predictor.
+    pub fn step(&mut self, a: &Node<N>, h: f64) -> Result<Node<N>, String> {
+        let n = self.node_at(a, h)?;
+        let turn = n.t.dot(&a.t).clamp(-1.0, 1.0).acos();
+        let drift = (&n.y - (&a.y + &a.t * h)).amax();
+        if turn > self.opts.max_turn {
+            Err(format!("the tangent turned by {:.1}° in one step", turn.to_degrees()))
+        } else if drift > 0.5 * h.max(self.opts.min_step) {
+            Err(format!("the corrector moved {drift:.2e} from its predictor (step {h:.2e})"))
+        } else {
+            Ok(n)
+        }
+    }
+
     /// The node at arclength `h` from `a` along a's tangent, corrected in the plane through
     /// the predictor orthogonal to that tangent.
     pub fn node_at(&mut self, a: &Node<N>, h: f64) -> Result<Node<N>, String> {
@@ -198,21 +213,7 @@ pub fn trace<const N: usize, F: Family<N>>(
         if points.len() >= opts.max_points {
             break BranchEnd::MaxPoints { points: points.len() };
         }
-        let next = match tr.node_at(&node, h) {
-            Ok(n) => {
-                let turn = n.t.dot(&node.t).clamp(-1.0, 1.0).acos();
-                let drift = (&n.y - (&node.y + &node.t * h)).amax();
-                if turn > opts.max_turn {
-                    Err(format!("the tangent turned by {:.1}° in one step", turn.to_degrees()))
-                } else if drift > 0.5 * h.max(opts.min_step) {
-                    Err(format!("the corrector moved {drift:.2e} from its predictor (step {h:.2e})"))
-                } else {
-                    Ok(n)
-                }
-            }
-            Err(why) => Err(why),
-        };
-        let next = match next {
+        let next = match tr.step(&node, h) {
             Ok(n) => n,
             Err(why) => {
                 tr.stats.rejected_steps += 1;

@@ -333,18 +333,7 @@ fn half<const N: usize, S: CurveSystem<N>>(tr: &mut Tracer<'_, N, S>, start: Nod
         if points.len() >= opts.max_points {
             break CurveEnd::MaxPoints { points: points.len() };
         }
-        let next = tr.node_at(&node, h).and_then(|n| {
-            let turn = n.t.dot(&node.t).clamp(-1.0, 1.0).acos();
-            let drift = (&n.y - (&node.y + &node.t * h)).amax();
-            if turn > opts.max_turn {
-                Err(format!("the tangent turned by {:.1}° in one step", turn.to_degrees()))
-            } else if drift > 0.5 * h.max(opts.min_step) {
-                Err(format!("the corrector moved {drift:.2e} from its predictor (step {h:.2e})"))
-            } else {
-                Ok(n)
-            }
-        });
-        let next = match next {
+        let next = match tr.step(&node, h) {
             Ok(n) => n,
             Err(why) => {
                 tr.stats.rejected_steps += 1;
