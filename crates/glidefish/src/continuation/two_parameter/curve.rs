@@ -179,20 +179,25 @@ pub struct Seed {
 
 /// The left and right null vectors of a square matrix (unit; the singular vectors of its
 /// smallest singular value) and that singular value.
-fn null_vectors<const N: usize>(a: &SMatrix<f64, N, N>) -> ([f64; N], [f64; N], f64) {
+/// `None` for a matrix with a non-finite entry or an SVD that does not converge within
+/// [`crate::numerics::newton::SVD_MAX_ITERATIONS`].
+fn null_vectors<const N: usize>(a: &SMatrix<f64, N, N>) -> Option<([f64; N], [f64; N], f64)> {
+    if !a.iter().all(|v| v.is_finite()) {
+        return None;
+    }
     let d = nalgebra::DMatrix::from_fn(N, N, |r, c| a[(r, c)]);
-    let svd = d.svd(true, true);
+    let svd = nalgebra::linalg::SVD::try_new(d, true, true, 5.0 * f64::EPSILON, crate::numerics::newton::SVD_MAX_ITERATIONS)?;
     let (k, smin) = svd.singular_values.iter().enumerate().fold((0, f64::INFINITY), |(k, m), (i, s)| if *s < m { (i, *s) } else { (k, m) });
-    let u = svd.u.expect("requested");
-    let vt = svd.v_t.expect("requested");
-    (std::array::from_fn(|i| u[(i, k)]), std::array::from_fn(|i| vt[(k, i)]), smin)
+    let (u, vt) = (svd.u?, svd.v_t?);
+    Some((std::array::from_fn(|i| u[(i, k)]), std::array::from_fn(|i| vt[(k, i)]), smin))
 }
 
 /// The fold's quadratic coefficient a = wᵀF_xx[v, v], signed by wᵀF_q (the cusp test).
 pub(crate) fn cusp_test(model: &Model, fixed: &Controls, plane: Plane, x: &[f64; 6], p: f64, q: f64) -> f64 {
     let u = plane.controls(fixed, p, q);
     let (_, fx) = crate::numerics::newton::residual_and_jacobian(&crate::equilibrium::spiral::SpiralEquations { model, controls: u }, x);
-    let (w, v, _) = null_vectors(&fx);
+    // a test that cannot be evaluated is NaN: no sign change is seen across it
+    let Some((w, v, _)) = null_vectors(&fx) else { return f64::NAN };
     // F_xx[v, v]: the ε1ε2-part of F(x + (ε1 + ε2) v)
     let xh: [HyperDual64; 6] = std::array::from_fn(|i| HyperDual64::new(x[i], v[i], v[i], 0.0));
     let uh = plane.controls(fixed, HyperDual64::from(p), HyperDual64::from(q));
@@ -456,7 +461,7 @@ pub fn fold_curve(model: &Model, fixed: &Controls, plane: Plane, seed: &Seed, bo
     let scale = opts.parameter_scale.unwrap_or(bounds.first.1 - bounds.first.0);
     let u = plane.controls(fixed, seed.first, seed.second);
     let (_, fx) = crate::numerics::newton::residual_and_jacobian(&crate::equilibrium::spiral::SpiralEquations { model, controls: u }, &seed.x);
-    let (_, v, _) = null_vectors(&fx);
+    let (_, v, _) = null_vectors(&fx).ok_or_else(|| ContinuationError::Start { parameter: seed.first, why: "the null vector of F_x at the fold could not be computed (non-finite Jacobian or SVD not converged)".into() })?;
     let mut y = DVector::zeros(14);
     y.as_mut_slice()[..6].copy_from_slice(&seed.x);
     y[6] = seed.second;
@@ -492,7 +497,7 @@ pub fn hopf_curve(model: &Model, fixed: &Controls, plane: Plane, seed: &Seed, bo
             _ => 0.0,
         }
     });
-    let (_, n, _) = null_vectors(&m);
+    let (_, n, _) = null_vectors(&m).ok_or_else(|| ContinuationError::Start { parameter: seed.first, why: "the critical eigenvector at the Hopf point could not be computed (non-finite Jacobian or SVD not converged)".into() })?;
     let (mut vr, mut vi): ([f64; 8], [f64; 8]) = (std::array::from_fn(|i| n[i]), std::array::from_fn(|i| n[8 + i]));
     // rotate the phase so that ⟨v_r, v_i⟩ = 0, then take ℓ = v_r
     let dot = |a: &[f64; 8], b: &[f64; 8]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
