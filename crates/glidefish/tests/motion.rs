@@ -240,3 +240,14 @@ fn classes_serialize_with_their_tag_and_units() {
     let j = serde_json::to_value(LongTimeMotion::ControlsChange).unwrap();
     assert_eq!(j["class"], "not_classified");
 }
+
+/// Past the Hopf point at 14 g, 0.2 cm the spiral is a weakly unstable focus (largest
+/// Re λ ≈ +0.0058 1/s): a 600 s run rests near it within the steady tolerances, but it is not
+/// a steady motion — the class says so, with the growth rate.
+#[test]
+fn a_run_resting_near_an_unstable_spiral_is_not_settled() {
+    let MotionClass::NotSettled(n) = settled(14.0, 0.2, 50.0, 600.0) else { panic!("expected not settled") };
+    let g = n.changing.iter().find(|c| c.quantity == "growth").expect("a growth entry");
+    assert!(g.value > 0.005 && g.value < 0.007, "{}", g.value);
+    assert_eq!(n.changing.len(), 1, "{:?}", n.changing);
+}

@@ -379,6 +379,9 @@ pub(crate) fn class_text(c: &MotionClass, simulated: f64) -> String {
                         "rate" => " rad/s",
                         _ => "",
                     };
+                    if c.quantity == "growth" {
+                        return format!("rests near an unstable steady motion, largest Re λ {:+.2e} 1/s", c.value);
+                    }
                     let what = if c.quantity == "field" { "field norm".to_string() } else { format!("{} spread", c.quantity) };
                     format!("{what} {:.2e}{unit} (tolerance {:e})", c.value, c.tolerance)
                 })

@@ -219,7 +219,9 @@ pub struct Tumbling {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Change {
-    /// "angle" (rad), "velocity" (m/s), "rate" (rad/s) or "field" (max-norm of the reduced field).
+    /// "angle" (rad), "velocity" (m/s), "rate" (rad/s), "field" (max-norm of the reduced
+    /// field) or "growth" (1/s: the largest real part of the linearisation at the last sample
+    /// of a run that rests near an unstable steady motion; tolerance 0).
     pub quantity: &'static str,
     /// Its spread over the final window (the field: its norm at the last sample).
     pub value: f64,
@@ -501,11 +503,17 @@ pub fn classify(model: &Model, traj: &Trajectory, opts: &ClassifyOptions) -> Res
     let spread_now = Spread { angle: sp(&[0, 1]), velocity: sp(&[2, 3, 4]), rate: sp(&[5, 6, 7]) };
     let last = tr.s[n - 1];
     let field_norm = max_abs(&attitude_velocity_field(model, &last, u));
+    // a run that rests near a linearly unstable steady motion (a weakly unstable focus past a
+    // Hopf point) has not settled: it will leave it. The largest real part of the reduced
+    // field's linearisation at the last sample, when the run looks steady.
+    let quiet = spread_now.angle < opts.angle_tolerance && spread_now.velocity < opts.velocity_tolerance && spread_now.rate < opts.rate_tolerance && field_norm < opts.field_tolerance;
+    let growth = if quiet { crate::stability::assess(&crate::stability::linearise(model, &last, &u)).map(|st| st.spectral_abscissa).unwrap_or(f64::NAN) } else { f64::NEG_INFINITY };
     let checks = [
         ("angle", spread_now.angle, opts.angle_tolerance),
         ("velocity", spread_now.velocity, opts.velocity_tolerance),
         ("rate", spread_now.rate, opts.rate_tolerance),
         ("field", field_norm, opts.field_tolerance),
+        ("growth", growth, 0.0),
     ];
     if checks.iter().all(|&(_, v, tol)| v < tol) {
         // last sample at which some state is outside its tolerance of the final value
