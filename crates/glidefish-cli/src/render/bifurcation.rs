@@ -871,12 +871,4 @@ mod tests {
         assert_eq!(runs[1].last(), Some(&(0.95, 0.5)));
     }
 
-    #[test]
-    #[ignore = "writes /tmp/bif_demo.{svg,png} to look at"]
-    fn demo() {
-        diagram(Path::new("/tmp/bif_narrow.png"), &narrow()).unwrap();
-        diagram(Path::new("/tmp/bif_demo.png"), &made_up(2)).unwrap();
-        diagram(Path::new("/tmp/bif_demo1.png"), &made_up(1)).unwrap();
-        diagram(Path::new("/tmp/bif_demo.svg"), &made_up(2)).unwrap();
-    }
 }
