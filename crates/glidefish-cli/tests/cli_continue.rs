@@ -212,12 +212,19 @@ fn an_early_stop_is_exit_1_with_the_rows_traced_so_far() {
 }
 
 #[test]
-fn a_start_that_cannot_be_solved_is_exit_1_and_a_guess_starts_it() {
-    // 15 g, 0.3 cm, 45°: the default starts fail there (the failing sweep point)
-    let o = run(&["continue", "spiral", "--vary", "tail=45deg..5deg", "--m0", "15g"]);
+fn a_start_that_cannot_be_solved_starts_from_a_settled_simulation_or_a_guess() {
+    // 15 g, 0.3 cm, 45°: the default starts fail there (the failing sweep point), but
+    // the simulation from the dissertation's initial state settles: the branch starts there
+    let o = run(&["continue", "spiral", "--vary", "tail=45deg..5deg", "--m0", "15g", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("simulation from the dissertation's initial state settled"), "{}", stderr(&o));
+    let v = json(&o);
+    assert!((f(&v["branch"][0], "theta_deg") + 61.974).abs() < 1e-3);
+    // 17 g, 0.2 cm, 57.5°: no solve and the simulation tumbles: exit 1, saying both
+    let o = run(&["continue", "spiral", "--vary", "tail=57.5deg..50deg", "--m0", "17g", "--rp1", "0.2cm"]);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
-    assert!(e.contains("no steady motion to start the branch from") && e.contains("--guess"), "{e}");
+    assert!(e.contains("no steady motion to start the branch from") && e.contains("it is tumbling") && e.contains("--guess"), "{e}");
     assert!(o.stdout.is_empty());
     // from the state the simulation settles on (the table), it runs down through both folds
     let o = run(&["continue", "spiral", "--vary", "tail=45deg..5deg", "--m0", "15g", "--guess", "theta=-62deg,phi=-48deg,w3=0.6rad/s,V=0.22m/s,alpha=-3deg,beta=7deg", "--format", "json"]);

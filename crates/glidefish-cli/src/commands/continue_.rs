@@ -449,11 +449,38 @@ fn trace_and_write(a: &ContinueArgs, motion: Motion, dest: &Destination) -> CliR
         (None, _) => None,
     };
     let newton = NewtonOptions::default();
-    let branch = match motion {
+    let traced = match motion {
         Motion::Spiral => continuation::spiral_branch(&req.model, &req.branch, guess, &opts, &newton),
         Motion::Glide => continuation::glide_branch(&req.model, &req.branch, &opts, &newton),
+    };
+    // no spiral solved at the start: start from a simulation that settles there
+    let mut start_note = None;
+    let traced = match traced {
+        Err(ContinuationError::StartSolve(first)) if motion == Motion::Spiral && guess.is_none() => {
+            let mut sim = glidefish::sim::Simulator::new(&req.vehicle);
+            sim.model = req.model.clone();
+            let grid = glidefish::continuation::grid::GridOptions::default();
+            match continuation::settled_start(&sim, req.branch.controls, &grid) {
+                Ok(x) => {
+                    start_note = Some(format!("start: no spiral solved from the usual guesses; a {} s simulation from the dissertation's initial state settled, polished by Newton", grid.duration));
+                    continuation::spiral_branch(&req.model, &req.branch, Some(x), &opts, &newton)
+                }
+                Err(ContinuationError::NoSettledStart { why }) => {
+                    return Err(CliError::failed(format!(
+                        "{}; nor does a {} s simulation from the dissertation's initial state give one ({why}); start the branch where the motion can be solved (from the other end of the interval), or give a start with --guess",
+                        ContinuationError::StartSolve(first),
+                        grid.duration
+                    )))
+                }
+                Err(e) => Err(e),
+            }
+        }
+        other => other,
+    };
+    if let Some(n) = &start_note {
+        eprintln!("{n}");
     }
-    .map_err(|e| match e {
+    let branch = traced.map_err(|e| match e {
         e @ ContinuationError::StartSolve(_) => CliError::failed(format!(
             "{e}; start the branch where the motion can be solved (from the other end of the interval){}",
             if motion == Motion::Spiral { ", or give a start with --guess" } else { "" }

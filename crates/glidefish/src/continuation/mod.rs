@@ -123,6 +123,9 @@ pub enum ContinuationError {
     Stability { parameter: f64, source: StabilityError },
     #[error("a special point after parameter {parameter} could not be located: {why}")]
     Locate { parameter: f64, why: String },
+    /// The simulation meant to give a start did not settle on (or approach) a stable spiral.
+    #[error("the simulation from the dissertation's initial state gives no start: {why}")]
+    NoSettledStart { why: String },
 }
 
 impl ContinuationError {
@@ -230,4 +233,17 @@ pub fn glide_branch(model: &Model, request: &BranchRequest, opts: &ContinuationO
     let g = glide::solve(model, controls, None, newton).map_err(ContinuationError::StartSolve)?;
     let family = GlideFamily { model: model.clone(), controls, parameter: parameter.clone() };
     trace(&family, parameter, ([g.theta, g.speed, g.alpha], p0), range, direction, opts)
+}
+
+/// A start for a spiral branch from a simulation of `sim` at `controls` from the dissertation's
+/// initial state (`opts.duration`, classified by [`crate::sim::motion::classify`]) that settles
+/// on a spiral, or ends within [`grid::APPROACH`] of a stable one: the spiral's unknowns
+/// (θ, φ, ω3, V, α, β), polished by Newton. For a start where the multi-start solve fails.
+pub fn settled_start(sim: &crate::sim::Simulator, controls: Controls, opts: &grid::GridOptions) -> Result<[f64; 6], ContinuationError> {
+    let (motion, polished) = grid::settled(sim, &sim.model, controls, opts);
+    match (polished, motion) {
+        (Some(s), _) => Ok(s.state()),
+        (None, Ok(m)) => Err(ContinuationError::NoSettledStart { why: format!("after {} s it is {}", opts.duration, m.name()) }),
+        (None, Err(e)) => Err(ContinuationError::NoSettledStart { why: e.to_string() }),
+    }
 }
