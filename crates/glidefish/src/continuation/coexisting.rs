@@ -50,8 +50,22 @@ fn range_of(vehicle: &Vehicle, control: Control, value: f64) -> (f64, f64) {
 }
 
 /// Same spiral: states within 1e-7 (rad, m/s, rad/s).
-fn same(a: &Spiral, b: &Spiral) -> bool {
+pub(crate) fn same(a: &Spiral, b: &Spiral) -> bool {
     a.state().iter().zip(b.state()).all(|(x, y)| (x - y).abs() < 1e-7)
+}
+
+/// Every crossing of `branch` with the parameter value of `controls` (`value`), polished by
+/// Newton at `controls` (start: arclength continuation from `from`), added to `found` unless
+/// it is already there.
+pub(crate) fn add_crossings(model: &Model, branch: &super::Branch, value: f64, controls: Controls, newton: &NewtonOptions, from: &str, found: &mut Vec<Spiral>) {
+    for (_, x) in branch.crossings(value) {
+        let Ok(g) = <[f64; 6]>::try_from(x) else { continue };
+        if let Ok(s) = spiral::solve_from(model, controls, g, newton, Start::Arclength { from: from.to_string() }) {
+            if !found.iter().any(|o| same(o, &s)) {
+                found.push(s);
+            }
+        }
+    }
 }
 
 /// Every spiral at `controls` the branches in the three controls find (module text). When
@@ -87,15 +101,7 @@ pub fn spirals_at(vehicle: &Vehicle, controls: Controls, newton: &NewtonOptions,
                 continue;
             }
         };
-        let from = format!("the branch in {} through {what}", control.name());
-        for (_, x) in branch.crossings(value) {
-            let Ok(g) = <[f64; 6]>::try_from(x) else { continue };
-            if let Ok(s) = spiral::solve_from(&model, controls, g, newton, Start::Arclength { from: from.clone() }) {
-                if !found.iter().any(|o| same(o, &s)) {
-                    found.push(s);
-                }
-            }
-        }
+        add_crossings(&model, &branch, value, controls, newton, &format!("the branch in {} through {what}", control.name()), &mut found);
         branches.push((control, Ok(branch.end.clone())));
     }
     if found.is_empty() {

@@ -22,6 +22,7 @@
 
 use rayon::prelude::*;
 
+use super::coexisting::{add_crossings, same};
 use super::{spiral_branch, BranchRequest, ContinuationOptions, Direction, Parameter};
 use crate::sim::motion::{classify, ClassifyOptions, MotionClass, MotionError};
 use crate::sim::{ControlSchedule, InitialState, SimConfig, Simulator};
@@ -89,12 +90,6 @@ impl Default for GridOptions {
 /// points whose spiral changed in the previous one).
 const MAX_ROUNDS: usize = 20;
 
-/// Two solutions are the same spiral when their states agree to this (rad, m/s, rad/s).
-const SAME: f64 = 1e-7;
-
-fn same(a: &Spiral, b: &Spiral) -> bool {
-    a.state().iter().zip(b.state()).all(|(x, y)| (x - y).abs() < SAME)
-}
 
 /// The spirals at each tail angle of one line of the grid, from the branch through its
 /// first solved point (or through the spiral at 1° when none was solved).
@@ -112,15 +107,7 @@ fn line_spirals(model: &Model, vehicle: &Vehicle, m0: f64, r_p1: f64, tails: &[f
     let Ok(branch) = spiral_branch(model, &request, Some(x0), cont, newton) else { return out };
     let from = format!("the spiral at tail {:.4}° along the tail angle", t0.to_degrees());
     for (k, &t) in tails.iter().enumerate() {
-        let u = Controls::new(m0, r_p1, t);
-        for (_, x) in branch.crossings(t) {
-            let Ok(g) = <[f64; 6]>::try_from(x) else { continue };
-            if let Ok(s) = spiral::solve_from(model, u, g, newton, Start::Arclength { from: from.clone() }) {
-                if !out[k].iter().any(|o| same(o, &s)) {
-                    out[k].push(s);
-                }
-            }
-        }
+        add_crossings(model, &branch, t, Controls::new(m0, r_p1, t), newton, &from, &mut out[k]);
     }
     out
 }
@@ -177,7 +164,7 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
                     all.push(s);
                 }
             }
-            all.into_iter().map(|s| Candidate { stable: s.stability(&model).map(|st| st.stable).unwrap_or(false), spiral: s }).collect()
+            all.into_iter().map(|s| Candidate::new(&model, s)).collect()
         })
         .collect();
     let mut chosen: Vec<Option<usize>> = cands.iter().zip(&natural).map(|(c, nat)| initial_choice(c, nat.is_ok())).collect();
@@ -230,7 +217,7 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
             let i = match cands[k].iter().position(|c| same(&c.spiral, &s)) {
                 Some(i) => i,
                 None => {
-                    cands[k].push(Candidate { stable: s.stability(&model).map(|st| st.stable).unwrap_or(false), spiral: s });
+                    cands[k].push(Candidate::new(&model, s));
                     cands[k].len() - 1
                 }
             };
@@ -258,8 +245,8 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
         .zip(motion.into_par_iter().zip(reached.into_par_iter()))
         .map(|(((controls, nat), (cands, chosen)), (motion, reached))| {
             let stable_spirals = cands.iter().filter(|c| c.stable).count();
-            let outcome = match chosen.map(|i| &cands[i].spiral) {
-                Some(s) => s.stability(&model).map(|st| SpiralRecord::new(&vehicle.name, s, &st, None)),
+            let outcome = match chosen.map(|i| &cands[i]) {
+                Some(c) => c.stability.as_ref().map(|st| SpiralRecord::new(&vehicle.name, &c.spiral, st, None)).map_err(Clone::clone),
                 None => Err(nat.err().unwrap_or_else(|| EquilibriumError::InvalidRequest("no spiral".into()))),
             };
             GridPoint { controls, outcome, spirals: cands.len(), stable_spirals, motion, reached_by_simulation: reached }
@@ -307,11 +294,20 @@ fn reduced(x: &crate::dynamics::State) -> [f64; 8] {
     [d.phi, d.theta, x[idx::VEL], x[idx::VEL + 1], x[idx::VEL + 2], x[idx::RATE], x[idx::RATE + 1], x[idx::RATE + 2]]
 }
 
-/// A spiral found at a point, with its verdict.
+/// A spiral found at a point, with its stability.
 #[derive(Debug, Clone)]
 struct Candidate {
     spiral: Spiral,
+    stability: Result<crate::stability::Stability, EquilibriumError>,
     stable: bool,
+}
+
+impl Candidate {
+    fn new(model: &Model, spiral: Spiral) -> Self {
+        let stability = spiral.stability(model);
+        let stable = stability.as_ref().is_ok_and(|st| st.stable);
+        Candidate { spiral, stability, stable }
+    }
 }
 
 /// Before any simulation: natural continuation's spiral when it found one, else a stable
