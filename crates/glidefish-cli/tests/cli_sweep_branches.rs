@@ -70,3 +70,23 @@ fn never_simulating_drops_the_motion_columns_and_bad_settle_times_are_refused() 
         assert!(String::from_utf8_lossy(&o.stderr).contains("--settle-time"), "{bad}");
     }
 }
+
+#[test]
+fn a_point_with_no_spiral_has_empty_cells_not_nan() {
+    // tail 0 is a straight glide: the row says so and its outputs are absent (never NaN)
+    let o = run(&["sweep", "spiral", "--m0", "15g", "--rp1", "0.3cm", "--tail", "0deg,10deg", "--format", "csv"]);
+    assert_eq!(o.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+    let failed = text.lines().nth(1).unwrap();
+    assert!(failed.contains(",0.0,,,") && failed.ends_with("solve a glide instead"), "{failed}");
+    let j = common::json(&run(&["sweep", "spiral", "--m0", "15g", "--rp1", "0.3cm", "--tail", "0deg", "--format", "json"]));
+    assert!(j[0]["theta_deg"].is_null() && j[0]["stable"].is_null(), "{j}");
+}
+
+#[test]
+fn a_branch_that_starts_where_no_steady_motion_exists_is_bad_input() {
+    let o = run(&["continue", "spiral", "--vary", "m0=0g..40g", "--tail", "45deg"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("neutral buoyancy"));
+}

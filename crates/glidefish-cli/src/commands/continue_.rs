@@ -456,6 +456,8 @@ fn trace_and_write(a: &ContinueArgs, motion: Motion, dest: &Destination) -> CliR
     // no spiral solved at the start: start from a simulation that settles there
     let mut start_note = None;
     let traced = match traced {
+        // controls with no steady motion at all (m0 = 0) are bad input, not a failed solve
+        Err(ContinuationError::StartSolve(e @ glidefish::equilibrium::EquilibriumError::InvalidRequest(_))) => return Err(CliError::bad(format!("--vary {}: at its start {e}", a.vary))),
         Err(ContinuationError::StartSolve(first)) if motion == Motion::Spiral && guess.is_none() => {
             let mut sim = glidefish::sim::Simulator::new(&req.vehicle);
             sim.model = req.model.clone();

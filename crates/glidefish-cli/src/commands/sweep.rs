@@ -290,7 +290,7 @@ fn template_and_failures(rows: &[Row]) -> (Option<Record>, usize) {
 }
 
 /// A failed point as a record of the same shape as the successful ones: inputs filled in,
-/// outputs NaN (JSON null), the reason in `error`.
+/// outputs missing (empty CSV cells, JSON null), the reason in `error`.
 fn failed_record(vehicle: &str, template: &Option<Record>, keys: &[&str], inputs: &[f64], why: &str) -> Record {
     let mut r = Record::new();
     match template {
@@ -304,8 +304,9 @@ fn failed_record(vehicle: &str, template: &Option<Record>, keys: &[&str], inputs
                         ("error", _) => Value::Text(why.into()),
                         (_, Value::Text(_)) => Value::Text(String::new()),
                         (_, Value::Eigen(_)) => Value::Eigen(vec![]),
-                        (_, Value::Bool(_)) => Value::Bool(false),
-                        _ => Value::Num(f64::NAN),
+                        // a point with no solution has no value here: an empty CSV cell,
+                        // JSON null, "none" in a table (never NaN)
+                        _ => Value::Missing,
                     }
                 };
                 r.fields.push((k.clone(), l.clone(), nv));

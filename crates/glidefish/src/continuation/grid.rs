@@ -106,7 +106,8 @@ fn line_spirals(model: &Model, vehicle: &Vehicle, m0: f64, r_p1: f64, tails: &[f
     let request = BranchRequest { controls: Controls::new(m0, r_p1, t0), parameter: Parameter::Control(Control::Tail), range: (lo, hi), direction: Direction::Both };
     let Ok(branch) = spiral_branch(model, &request, Some(x0), cont, newton) else { return out };
     let from = format!("the spiral at tail {:.4}° along the tail angle", t0.to_degrees());
-    for (k, &t) in tails.iter().enumerate() {
+    // a tail angle of 0 is a straight glide, not a spiral: that point keeps its error
+    for (k, &t) in tails.iter().enumerate().filter(|(_, t)| **t != 0.0) {
         add_crossings(model, &branch, t, Controls::new(m0, r_p1, t), newton, &from, &mut out[k]);
     }
     out
@@ -194,10 +195,11 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
     // round 0: the doubtful points and every point far from a neighbour
     let doubtful = |c: &[Candidate]| c.len() != 1 || !c.iter().any(|x| x.stable);
     let mut todo: Vec<usize> = (0..points.len())
+        .filter(|&k| points[k].tail != 0.0)
         .filter(|&k| opts.simulate == Simulate::All || (opts.simulate == Simulate::Doubtful && (doubtful(&cands[k]) || neighbours(k).into_iter().any(|j| far(pick(&cands, &chosen, k).as_ref(), pick(&cands, &chosen, j).as_ref())))))
         .collect();
     for _round in 0..MAX_ROUNDS {
-        todo.retain(|&k| motion[k].is_none());
+        todo.retain(|&k| motion[k].is_none() && points[k].tail != 0.0);
         todo.sort_unstable();
         todo.dedup();
         if todo.is_empty() {
