@@ -40,6 +40,7 @@ pub mod ensemble;
 pub mod equilibrium;
 pub mod figures;
 pub mod files;
+pub mod heading;
 pub mod identify;
 pub mod lti;
 pub mod model;
