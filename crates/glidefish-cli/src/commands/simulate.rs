@@ -101,6 +101,8 @@ struct Run {
     plot: Option<PathBuf>,
     /// Where the scenario file names `out` (`None`: from a flag, or no file).
     out_at: Option<At>,
+    /// The scenario's uniform current (m/s, inertial frame).
+    current: [f64; 3],
 }
 
 fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
@@ -204,6 +206,7 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
         out: a.out.clone().or(sc.out),
         plot: a.plot.clone().or(sc.plot),
         out_at,
+        current: sc.current.unwrap_or([0.0; 3]),
     })
 }
 
@@ -241,7 +244,8 @@ pub fn run(a: SimulateArgs) -> CliResult {
     if let Some(p) = &run.plot {
         render::check_figure_path(p)?;
     }
-    let sim = Simulator::new(&run.vehicle);
+    // the parser bounded the current already (scenario field current.velocity)
+    let sim = Simulator::new(&run.vehicle).with_current(run.current).map_err(|e| CliError::bad(e.to_string()))?;
     let traj = sim
         .simulate(&run.init, &run.schedule, &run.config)
         .map_err(|e| CliError::failed(format!("{}: {e}", run.vehicle.name)))?;

@@ -194,16 +194,42 @@ fn actuator_rate(a: &Actuator, command: f64, x: f64) -> f64 {
 }
 
 /// A simulator for one vehicle.
+///
+/// **Current** (issue 12, first piece): a uniform, constant ambient current v_c (inertial
+/// frame, m/s). The state's body velocity v is then the velocity *relative to the water*,
+/// and the only change to (3.1)–(3.5) is the position kinematics, ṗ = R v + v_c. This is
+/// exact for a uniform constant current: the flow seen from a frame moving with the water is
+/// still water (Galilean invariance), so the hydrodynamic loads, added mass included, depend
+/// on the relative motion only. Speed, α and β of the outputs are relative to the water.
+/// Depth-sheared and time-varying currents (which add Froude–Krylov and shear terms) are not
+/// modelled yet.
 #[derive(Debug, Clone)]
 pub struct Simulator {
     pub model: Model,
     pub actuators: [Actuator; 3],
+    /// Uniform constant ambient current, inertial frame (m/s); zero for still water.
+    pub current: [f64; 3],
 }
+
+/// The largest current speed a simulation accepts (m/s): far beyond any ocean current, so a
+/// larger value is a units mistake.
+pub const MAX_CURRENT: f64 = 10.0;
 
 impl Simulator {
     pub fn new(vehicle: &Vehicle) -> Self {
         let a = &vehicle.actuators;
-        Simulator { model: Model::new(vehicle), actuators: [a.m0.clone(), a.r_p1.clone(), a.tail.clone()] }
+        Simulator { model: Model::new(vehicle), actuators: [a.m0.clone(), a.r_p1.clone(), a.tail.clone()], current: [0.0; 3] }
+    }
+
+    /// In a uniform constant current `v_c` (inertial frame, m/s; see the type's text). Each
+    /// component must be finite with a speed of at most [`MAX_CURRENT`].
+    pub fn with_current(mut self, v_c: [f64; 3]) -> Result<Self, SimError> {
+        let speed = (v_c[0] * v_c[0] + v_c[1] * v_c[1] + v_c[2] * v_c[2]).sqrt();
+        if !(speed <= MAX_CURRENT) {
+            return Err(SimError::InvalidConfig(format!("current {v_c:?} m/s: each component finite and a speed of at most {MAX_CURRENT} m/s")));
+        }
+        self.current = v_c;
+        Ok(self)
     }
 
     /// With the hydrodynamic forces and moments removed (Kirchhoff's equations).
@@ -230,6 +256,10 @@ impl Simulator {
         let f = self.model.field_generic(&x, u);
         let mut out = SimState::zeros();
         out.fixed_rows_mut::<13>(0).copy_from_slice(&f);
+        // ṗ = R v + v_c: v is relative to the water
+        for i in 0..3 {
+            out[idx::POS + i] += self.current[i];
+        }
         for i in 0..3 {
             out[13 + i] = actuator_rate(&self.actuators[i], cmd[i], y[13 + i]);
         }

@@ -84,6 +84,9 @@ pub struct Scenario {
     pub out: Option<PathBuf>,
     /// `[output] plot`.
     pub plot: Option<PathBuf>,
+    /// `[current] velocity`: a uniform constant current, inertial frame (m/s; x north, y east,
+    /// z down), see [`super::Simulator`].
+    pub current: Option<[f64; 3]>,
     /// Where the scenario came from (a path; "" if not given), for messages.
     pub origin: String,
     /// The line (from 1) of every field the file gives, by dotted path: `vehicle`,
@@ -199,7 +202,14 @@ struct RawScenario {
     initial: Option<RawInitial>,
     controls: Option<RawControls>,
     stop: Option<RawStop>,
+    current: Option<RawCurrent>,
     output: Option<RawOutput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCurrent {
+    velocity: Option<[Text; 3]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -524,6 +534,25 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         }
         cfg.stop.surfacing = st.surfacing.unwrap_or(false);
     }
+    let current = match raw.current.as_ref().and_then(|c| c.velocity.as_ref()) {
+        None => None,
+        Some(v) => {
+            let mut c = [0.0; 3];
+            for i in 0..3 {
+                c[i] = rd.quantity(&format!("current.velocity[{i}]"), &v[i], Dimension::SPEED)?;
+            }
+            let speed = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+            if !(speed <= super::MAX_CURRENT) {
+                return Err(rd.out_of_range(
+                    "current.velocity",
+                    &v[0],
+                    format!("[{}, {}, {}]", quoted(&v[0]), quoted(&v[1]), quoted(&v[2])),
+                    format!("a current of at most {} m/s (this one is {} m/s)", super::MAX_CURRENT, format_number(speed)),
+                ));
+            }
+            Some(c)
+        }
+    };
     let output = |field: &'static str, s: &Option<Text>, allowed: &[&str], list: &'static str| -> Result<Option<PathBuf>, ScenarioError> {
         match s {
             None => Ok(None),
@@ -551,6 +580,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         config: any_cfg.then_some(cfg),
         out,
         plot,
+        current,
         origin: origin.to_string(),
         lines: rd.lines,
     })
