@@ -637,6 +637,20 @@ pub fn csv(rec: &BranchRecord) -> String {
     out
 }
 
+/// The parameter and state cells of a table row (parameter column `pw` wide).
+fn motion_cells(m: &glidefish::continuation::record::MotionFields, pw: usize) -> String {
+    format!(
+        "{:>pw$}  {:>10}  {:>10}  {:>9}  {:>10}  {:>10}  {:>10}",
+        cell(m.parameter_value, 6),
+        cell(m.theta_deg, 4),
+        cell(m.phi_deg, 4),
+        cell(m.speed_m_s, 5),
+        cell(m.w3_rad_s, 5),
+        cell(m.alpha_deg, 4),
+        cell(m.beta_deg, 4)
+    )
+}
+
 fn cell(x: f64, decimals: usize) -> String {
     if x.is_finite() {
         format!("{x:.decimals$}")
@@ -660,15 +674,9 @@ fn table(rec: &BranchRecord, req: &Request, motion: Motion) -> String {
         let m = &r.motion;
         let _ = writeln!(
             s,
-            "{:>6}  {:>pw$}  {:>10}  {:>10}  {:>9}  {:>10}  {:>10}  {:>10}  {:>6}  {:>8}",
+            "{:>6}  {}  {:>6}  {:>8}",
             r.index,
-            cell(m.parameter_value, 6),
-            cell(m.theta_deg, 4),
-            cell(m.phi_deg, 4),
-            cell(m.speed_m_s, 5),
-            cell(m.w3_rad_s, 5),
-            cell(m.alpha_deg, 4),
-            cell(m.beta_deg, 4),
+            motion_cells(m, pw),
             if m.stable { "yes" } else { "no" },
             m.unstable_eigenvalues
         );
@@ -694,16 +702,10 @@ fn table(rec: &BranchRecord, req: &Request, motion: Motion) -> String {
         };
         let _ = writeln!(
             s,
-            "{:>4}  {:>6}  {:>pw$}  {:>10}  {:>10}  {:>9}  {:>10}  {:>10}  {:>10}  {check}",
+            "{:>4}  {:>6}  {}  {check}",
             q.label,
             q.after,
-            cell(m.parameter_value, 6),
-            cell(m.theta_deg, 4),
-            cell(m.phi_deg, 4),
-            cell(m.speed_m_s, 5),
-            cell(m.w3_rad_s, 5),
-            cell(m.alpha_deg, 4),
-            cell(m.beta_deg, 4)
+            motion_cells(m, pw)
         );
     }
     s

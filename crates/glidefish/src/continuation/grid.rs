@@ -191,12 +191,11 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
         (Some(a), Some(b)) => (a.theta - b.theta).abs() > opts.jump || (a.phi - b.phi).abs() > opts.jump,
         _ => false,
     };
-    let pick = |cands: &[Vec<Candidate>], chosen: &[Option<usize>], k: usize| chosen[k].map(|i| cands[k][i].spiral.clone());
     // round 0: the doubtful points and every point far from a neighbour
     let doubtful = |c: &[Candidate]| c.len() != 1 || !c.iter().any(|x| x.stable);
     let mut todo: Vec<usize> = (0..points.len())
         .filter(|&k| points[k].tail != 0.0)
-        .filter(|&k| opts.simulate == Simulate::All || (opts.simulate == Simulate::Doubtful && (doubtful(&cands[k]) || neighbours(k).into_iter().any(|j| far(pick(&cands, &chosen, k).as_ref(), pick(&cands, &chosen, j).as_ref())))))
+        .filter(|&k| opts.simulate == Simulate::All || (opts.simulate == Simulate::Doubtful && (doubtful(&cands[k]) || neighbours(k).into_iter().any(|j| far(pick(&cands, &chosen, k), pick(&cands, &chosen, j))))))
         .collect();
     for _round in 0..MAX_ROUNDS {
         todo.retain(|&k| motion[k].is_none() && points[k].tail != 0.0);
@@ -236,7 +235,7 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
         todo = changed
             .iter()
             .flat_map(|&k| neighbours(k).into_iter().map(move |j| (k, j)))
-            .filter(|&(k, j)| chosen[j].is_none() || far(pick(&cands, &chosen, k).as_ref(), pick(&cands, &chosen, j).as_ref()))
+            .filter(|&(k, j)| chosen[j].is_none() || far(pick(&cands, &chosen, k), pick(&cands, &chosen, j)))
             .map(|(_, j)| j)
             .collect();
     }
@@ -294,6 +293,11 @@ fn reduced(x: &crate::dynamics::State) -> [f64; 8] {
     use crate::dynamics::idx;
     let d = crate::dynamics::derived(x);
     [d.phi, d.theta, x[idx::VEL], x[idx::VEL + 1], x[idx::VEL + 2], x[idx::RATE], x[idx::RATE + 1], x[idx::RATE + 2]]
+}
+
+/// The spiral chosen at point `k`, if any.
+fn pick<'a>(cands: &'a [Vec<Candidate>], chosen: &[Option<usize>], k: usize) -> Option<&'a Spiral> {
+    chosen[k].map(|i| &cands[k][i].spiral)
 }
 
 /// A spiral found at a point, with its stability.
