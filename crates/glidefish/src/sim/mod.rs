@@ -248,18 +248,33 @@ impl Simulator {
         Controls { m0: pick(0), r_p1: pick(1), tail: pick(2) }
     }
 
+    /// The plant's vector field at time `t` (s): the model's 13 states under the controls
+    /// acting on the body `u`, in this simulator's current, with an external moment
+    /// `moment` (body frame, N·m; a disturbance) added to (3.5). The actuators are not part
+    /// of it (the open-loop simulator integrates them as states, the closed loop holds them
+    /// in closed form over a sample period).
+    #[inline]
+    pub fn plant_field(&self, _t: f64, x: &[f64; 13], u: Controls, moment: [f64; 3]) -> [f64; 13] {
+        let mut f = self.model.field_generic(x, u);
+        // ṗ = R v + v_c: v is relative to the water
+        for i in 0..3 {
+            f[idx::POS + i] += self.current[i];
+        }
+        // J is diagonal: an external moment adds T/J to ω̇ (3.5)
+        for i in 0..3 {
+            f[idx::RATE + i] += moment[i] / self.model.j[i];
+        }
+        f
+    }
+
     /// The simulated vector field (model + actuators).
     fn rhs(&self, sched: &ControlSchedule, t: f64, y: &SimState) -> SimState {
         let cmd = self.commanded(sched, t);
         let u = self.acting(&cmd, y);
         let x: [f64; 13] = std::array::from_fn(|i| y[i]);
-        let f = self.model.field_generic(&x, u);
+        let f = self.plant_field(t, &x, u, [0.0; 3]);
         let mut out = SimState::zeros();
         out.fixed_rows_mut::<13>(0).copy_from_slice(&f);
-        // ṗ = R v + v_c: v is relative to the water
-        for i in 0..3 {
-            out[idx::POS + i] += self.current[i];
-        }
         for i in 0..3 {
             out[13 + i] = actuator_rate(&self.actuators[i], cmd[i], y[13 + i]);
         }
