@@ -5,6 +5,7 @@
 //! command). Output is sampled on a fixed interval from the integrator's dense output, so
 //! the sample grid does not constrain the step size.
 
+pub mod closed_loop;
 pub mod motion;
 pub mod periodic;
 pub mod record;
@@ -185,7 +186,7 @@ impl From<DopriError> for SimError {
 
 /// Actuator slot derivative: `ẋ = clamp((u − x)/τ, ±rate)` for a lagged actuator, else 0.
 #[inline(always)]
-fn actuator_rate(a: &Actuator, command: f64, x: f64) -> f64 {
+pub(crate) fn actuator_rate(a: &Actuator, command: f64, x: f64) -> f64 {
     if a.has_lag() {
         ((command - x) / a.time_constant).clamp(-a.rate_limit, a.rate_limit)
     } else {
@@ -391,7 +392,7 @@ impl Simulator {
 }
 
 /// Time in the last step at which component `i` of the dense output crosses `level`.
-fn locate<const N: usize>(s: &Dopri5<N>, i: usize, level: f64) -> f64 {
+pub(crate) fn locate<const N: usize>(s: &Dopri5<N>, i: usize, level: f64) -> f64 {
     let (mut a, mut b) = (s.t_previous(), s.t());
     let fa = s.dense(a)[i] - level;
     for _ in 0..60 {
