@@ -2,7 +2,7 @@
 //! still-water motion, and the position drifts with the current (Galilean invariance).
 
 use glidefish::dynamics::Controls;
-use glidefish::sim::{ControlSchedule, InitialState, SimConfig, SimError, Simulator};
+use glidefish::sim::{ControlSchedule, CurrentError, InitialState, SimConfig, SimError, Simulator};
 use glidefish::vehicle::builtin;
 
 #[test]
@@ -40,6 +40,6 @@ fn an_impossible_current_is_refused() {
     let v = builtin::load("grace").unwrap();
     for bad in [[f64::NAN, 0.0, 0.0], [11.0, 0.0, 0.0], [0.0, f64::INFINITY, 0.0]] {
         let e = Simulator::new(&v).with_current(bad).unwrap_err();
-        assert!(matches!(e, SimError::InvalidConfig(_)) && e.to_string().contains("at most 10 m/s"), "{e}");
+        assert!(matches!(e, SimError::Current(CurrentError::UniformTooFast { .. })) && e.to_string().contains("at most 10 m/s"), "{e}");
     }
 }

@@ -7,7 +7,7 @@ use glidefish::dynamics::derived;
 use glidefish::sim::motion::{ClassifyOptions, LongTimeMotion, MotionClass};
 use glidefish::sim::summary::RunSummary;
 use glidefish::sim::scenario::{default_controls, At, Scenario, MAX_ATOL, MAX_DURATION, MAX_RTOL, MAX_SAMPLES, MIN_ATOL, MIN_RTOL};
-use glidefish::sim::{rate_about_vertical, ControlSchedule, InitialState, SimConfig, Simulator, StopReason, Trajectory};
+use glidefish::sim::{rate_about_vertical, ControlSchedule, Current, Disturbance, InitialState, SimConfig, Simulator, StopReason, Trajectory};
 use glidefish::units::Dimension;
 use glidefish::vehicle::Control;
 
@@ -101,8 +101,9 @@ struct Run {
     plot: Option<PathBuf>,
     /// Where the scenario file names `out` (`None`: from a flag, or no file).
     out_at: Option<At>,
-    /// The scenario's uniform current (m/s, inertial frame).
-    current: [f64; 3],
+    /// The scenario's current (m/s, inertial frame) and disturbance.
+    current: Current,
+    disturbance: Disturbance,
 }
 
 fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
@@ -189,6 +190,12 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
             config.sample_interval, config.duration
         )));
     }
+    if sc.disturbance.is_some_and(|d| d.random_walk.is_some()) {
+        return Err(CliError::bad(format!(
+            "{}: disturbance.random_walk: a random walk is sampled at the ticks of a closed loop; `glidefish simulate` runs open loop and applies the constant yaw_moment only",
+            sc.at("disturbance.random_walk")
+        )));
+    }
     let out_at = a.out.is_none().then(|| sc.at("output.csv"));
     // the scenario's plot name was checked with its line by the parser; a flag's here,
     // before any work is done
@@ -206,7 +213,8 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
         out: a.out.clone().or(sc.out),
         plot: a.plot.clone().or(sc.plot),
         out_at,
-        current: sc.current.unwrap_or([0.0; 3]),
+        current: sc.current.unwrap_or_default(),
+        disturbance: sc.disturbance.unwrap_or_default(),
     })
 }
 
@@ -244,8 +252,8 @@ pub fn run(a: SimulateArgs) -> CliResult {
     if let Some(p) = &run.plot {
         render::check_figure_path(p)?;
     }
-    // the parser bounded the current already (scenario field current.velocity)
-    let sim = Simulator::new(&run.vehicle).with_current(run.current).map_err(|e| CliError::bad(e.to_string()))?;
+    // the parser validated the current and the disturbance already (scenario [current], [disturbance])
+    let sim = Simulator::new(&run.vehicle).in_current(run.current.clone()).with_disturbance(run.disturbance);
     let traj = sim
         .simulate(&run.init, &run.schedule, &run.config)
         .map_err(|e| CliError::failed(format!("{}: {e}", run.vehicle.name)))?;

@@ -5,6 +5,8 @@
 //! command). Output is sampled on a fixed interval from the integrator's dense output, so
 //! the sample grid does not constrain the step size.
 
+pub mod current;
+pub mod disturbance;
 pub mod motion;
 pub mod periodic;
 pub mod record;
@@ -15,9 +17,12 @@ pub mod summary;
 use nalgebra::SVector;
 
 use crate::dynamics::{self, idx, Controls, Model, State};
+use crate::frames::{mat_t_vec, mat_vec, quaternion_rate, rotation_from_quaternion};
 use crate::vehicle::{Actuator, Vehicle};
 use dopri::{Dopri5, DopriError, DopriOptions, DopriStats};
 pub use crate::numerics::dopri;
+pub use current::{Current, CurrentError, MAX_CURRENT};
+pub use disturbance::{Disturbance, DisturbanceError};
 pub use schedule::{Schedule, ScheduleError};
 
 /// Length of the simulated state: 13 model states + 3 actuator states.
@@ -151,6 +156,9 @@ pub struct Trajectory {
 pub enum SimError {
     #[error("invalid simulation settings: {0}")]
     InvalidConfig(String),
+    /// A current that is not allowed.
+    #[error("invalid current: {0}")]
+    Current(#[source] CurrentError),
     /// The integrator refused its options (tolerances, step limits).
     #[error("invalid simulation settings: {0}")]
     IntegratorOptions(#[source] DopriError),
@@ -195,41 +203,56 @@ fn actuator_rate(a: &Actuator, command: f64, x: f64) -> f64 {
 
 /// A simulator for one vehicle.
 ///
-/// **Current** (issue 12, first piece): a uniform, constant ambient current v_c (inertial
-/// frame, m/s). The state's body velocity v is then the velocity *relative to the water*,
-/// and the only change to (3.1)–(3.5) is the position kinematics, ṗ = R v + v_c. This is
-/// exact for a uniform constant current: the flow seen from a frame moving with the water is
-/// still water (Galilean invariance), so the hydrodynamic loads, added mass included, depend
-/// on the relative motion only. Speed, α and β of the outputs are relative to the water.
-/// Depth-sheared and time-varying currents (which add Froude–Krylov and shear terms) are not
-/// modelled yet.
+/// **Current** ([`Current`], issue 12): the ambient current v_c(z, t), inertial frame (m/s).
+/// The state's body velocity v is the velocity *relative to the local water*, and
+/// ṗ = R v + v_c(z, t) replaces (3.2). A uniform constant current changes nothing else: the
+/// flow seen from a frame moving with the water is still water (Galilean invariance), so the
+/// hydrodynamic loads, added mass included, depend on the relative motion only. A current
+/// that varies in time or with depth adds its acceleration along the path,
+/// a_c = ∂v_c/∂t + (∂v_c/∂z)·ż, as an apparent gravity g·Rᵀk → Rᵀ(g k − a_c) in (3.4)–(3.5):
+/// the Froude–Krylov force and the added-mass reaction against the body's own inertia
+/// (exact for a uniform flow; what is neglected for shear is listed in [`current`]).
+/// Speed, α and β of the outputs are relative to the water.
+///
+/// **Disturbance** ([`Disturbance`]): the open-loop simulator applies the constant yaw moment
+/// through [`Simulator::plant_field`]'s moment; the random walk is sampled at the ticks of a
+/// sampled loop ([`Disturbance::sampler`]).
 #[derive(Debug, Clone)]
 pub struct Simulator {
     pub model: Model,
     pub actuators: [Actuator; 3],
-    /// Uniform constant ambient current, inertial frame (m/s); zero for still water.
-    pub current: [f64; 3],
+    /// Ambient current; [`Current::Still`] for still water.
+    pub current: Current,
+    /// External moments; none by default.
+    pub disturbance: Disturbance,
 }
-
-/// The largest current speed a simulation accepts (m/s): far beyond any ocean current, so a
-/// larger value is a units mistake.
-pub const MAX_CURRENT: f64 = 10.0;
 
 impl Simulator {
     pub fn new(vehicle: &Vehicle) -> Self {
         let a = &vehicle.actuators;
-        Simulator { model: Model::new(vehicle), actuators: [a.m0.clone(), a.r_p1.clone(), a.tail.clone()], current: [0.0; 3] }
+        Simulator { model: Model::new(vehicle), actuators: [a.m0.clone(), a.r_p1.clone(), a.tail.clone()], current: Current::Still, disturbance: Disturbance::default() }
     }
 
     /// In a uniform constant current `v_c` (inertial frame, m/s; see the type's text). Each
     /// component must be finite with a speed of at most [`MAX_CURRENT`].
-    pub fn with_current(mut self, v_c: [f64; 3]) -> Result<Self, SimError> {
-        let speed = (v_c[0] * v_c[0] + v_c[1] * v_c[1] + v_c[2] * v_c[2]).sqrt();
-        if !(speed <= MAX_CURRENT) {
-            return Err(SimError::InvalidConfig(format!("current {v_c:?} m/s: each component finite and a speed of at most {MAX_CURRENT} m/s")));
-        }
-        self.current = v_c;
-        Ok(self)
+    pub fn with_current(self, v_c: [f64; 3]) -> Result<Self, SimError> {
+        let c = Current::uniform(v_c).map_err(SimError::Current)?;
+        Ok(self.in_current(c))
+    }
+
+    /// In any current (validated when it was built: [`Current::uniform`],
+    /// [`Current::profile`], [`Current::series`], [`current::Tide::new`]).
+    pub fn in_current(mut self, current: Current) -> Self {
+        self.current = current;
+        self
+    }
+
+    /// With external moments (validated by [`Disturbance::new`]); the open-loop
+    /// [`Simulator::simulate`] applies the constant yaw moment and refuses a random walk,
+    /// which needs the ticks of a sampled loop.
+    pub fn with_disturbance(mut self, d: Disturbance) -> Self {
+        self.disturbance = d;
+        self
     }
 
     /// With the hydrodynamic forces and moments removed (Kirchhoff's equations).
@@ -252,13 +275,18 @@ impl Simulator {
     /// acting on the body `u`, in this simulator's current, with an external moment
     /// `moment` (body frame, N·m; a disturbance) added to (3.5). The actuators are not part
     /// of it (the open-loop simulator integrates them as states, the closed loop holds them
-    /// in closed form over a sample period).
+    /// in closed form over a sample period). The current is evaluated at the body's depth
+    /// x[2] and time t.
     #[inline]
-    pub fn plant_field(&self, _t: f64, x: &[f64; 13], u: Controls, moment: [f64; 3]) -> [f64; 13] {
-        let mut f = self.model.field_generic(x, u);
+    pub fn plant_field(&self, t: f64, x: &[f64; 13], u: Controls, moment: [f64; 3]) -> [f64; 13] {
+        let (mut f, v_c) = match self.current.steady_uniform() {
+            // still water or a uniform constant current: the still-water field (Galilean invariance)
+            Some(v_c) => (self.model.field_generic(x, u), v_c),
+            None => self.field_in_varying_current(t, x, u),
+        };
         // ṗ = R v + v_c: v is relative to the water
         for i in 0..3 {
-            f[idx::POS + i] += self.current[i];
+            f[idx::POS + i] += v_c[i];
         }
         // J is diagonal: an external moment adds T/J to ω̇ (3.5)
         for i in 0..3 {
@@ -267,12 +295,36 @@ impl Simulator {
         f
     }
 
+    /// The model's field in a current that varies in time or depth (without the v_c of ṗ,
+    /// which is returned beside it): (3.4)–(3.5) with gravity g·Rᵀk replaced by the apparent
+    /// gravity Rᵀ(g k − a_c), a_c = ∂v_c/∂t + (∂v_c/∂z)·ż the water's acceleration along the
+    /// path (see [`current`]).
+    fn field_in_varying_current(&self, t: f64, x: &[f64; 13], u: Controls) -> ([f64; 13], [f64; 3]) {
+        let q = [x[3], x[4], x[5], x[6]];
+        let v = [x[7], x[8], x[9]];
+        let w = [x[10], x[11], x[12]];
+        let r = rotation_from_quaternion(q);
+        let bdot = mat_vec(&r, v); // (3.2), relative to the water
+        let qdot = quaternion_rate(q, w); // (3.3)
+        let z = x[idx::POS + 2];
+        let v_c = self.current.velocity(t, z);
+        let a_c = self.current.rate_along_path(t, z, bdot[2] + v_c[2]);
+        // Rᵀ(k − a_c/g): the model takes gravity as g times this body-frame vector
+        let g = self.model.g;
+        let k_eff = mat_t_vec(&r, [-a_c[0] / g, -a_c[1] / g, 1.0 - a_c[2] / g]);
+        let (vdot, wdot) = self.model.accelerations(k_eff, v, w, u);
+        let f = [
+            bdot[0], bdot[1], bdot[2], qdot[0], qdot[1], qdot[2], qdot[3], vdot[0], vdot[1], vdot[2], wdot[0], wdot[1], wdot[2],
+        ];
+        (f, v_c)
+    }
+
     /// The simulated vector field (model + actuators).
     fn rhs(&self, sched: &ControlSchedule, t: f64, y: &SimState) -> SimState {
         let cmd = self.commanded(sched, t);
         let u = self.acting(&cmd, y);
         let x: [f64; 13] = std::array::from_fn(|i| y[i]);
-        let f = self.plant_field(t, &x, u, [0.0; 3]);
+        let f = self.plant_field(t, &x, u, self.disturbance.constant_moment());
         let mut out = SimState::zeros();
         out.fixed_rows_mut::<13>(0).copy_from_slice(&f);
         for i in 0..3 {
@@ -304,6 +356,11 @@ impl Simulator {
                 cfg.sample_interval
             )));
         }
+        if self.disturbance.random_walk.is_some() {
+            return Err(SimError::InvalidConfig(
+                "a random-walk disturbance is sampled at the ticks of a sampled loop; the open-loop simulator applies the constant yaw moment only".into(),
+            ));
+        }
         let x0 = init.to_state();
         if !x0.iter().all(|v| v.is_finite()) {
             return Err(SimError::InvalidConfig(format!("initial state is not finite: {:?}", init)));
@@ -318,9 +375,11 @@ impl Simulator {
         let mut s = Dopri5::new(&f, 0.0, y0, cfg.integrator)?;
 
         // Kinks of the schedule: the integrator stops on them so that no step straddles one.
+        // So are the times where a current's ∂v_c/∂t jumps.
         let mut breaks: Vec<f64> = [&sched.m0, &sched.r_p1, &sched.tail]
             .iter()
             .flat_map(|s| s.breakpoints_in(0.0, cfg.duration).collect::<Vec<_>>())
+            .chain(self.current.time_knots_in(0.0, cfg.duration))
             .collect();
         breaks.push(cfg.duration);
         breaks.sort_by(|a, b| a.partial_cmp(b).unwrap());

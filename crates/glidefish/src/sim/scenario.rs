@@ -29,6 +29,13 @@
 //! depth_limit = "50m"
 //! surfacing = true
 //!
+//! [current]                           # one of velocity, profile, series, tide
+//! profile = [["0m", "0.1m/s", "0m/s", "0m/s"], ["50m", "0m/s", "0m/s", "0m/s"]]
+//!
+//! [disturbance]
+//! yaw_moment = "1e-4N*m"              # about the body 3-axis
+//! random_walk = { intensity = "2e-5N*m/sqrt(s)", seed = 7 }
+//!
 //! [output]
 //! csv = "run.csv"                     # relative to the working directory
 //! plot = "run.svg"
@@ -46,6 +53,8 @@ use serde::Deserialize;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::current::{Current, CurrentError, Tide};
+use super::disturbance::{Disturbance, DisturbanceError, RandomWalk};
 use super::schedule::{Schedule, ScheduleError};
 use super::{rate_about_vertical, ControlSchedule, InitialState, SimConfig};
 use crate::dynamics::Controls;
@@ -84,9 +93,12 @@ pub struct Scenario {
     pub out: Option<PathBuf>,
     /// `[output] plot`.
     pub plot: Option<PathBuf>,
-    /// `[current] velocity`: a uniform constant current, inertial frame (m/s; x north, y east,
+    /// `[current]`: a uniform constant current (`velocity`), a depth profile (`profile`), a
+    /// time series (`series`) or a tide (`tide`), inertial frame (m/s; x north, y east,
     /// z down), see [`super::Simulator`].
-    pub current: Option<[f64; 3]>,
+    pub current: Option<Current>,
+    /// `[disturbance]`: a constant yaw moment and a random walk.
+    pub disturbance: Option<Disturbance>,
     /// Where the scenario came from (a path; "" if not given), for messages.
     pub origin: String,
     /// The line (from 1) of every field the file gives, by dotted path: `vehicle`,
@@ -156,6 +168,22 @@ pub enum ScenarioError {
         #[source]
         source: Box<OutOfRange>,
     },
+    /// A current the simulator cannot take (a table out of order, too fast, ...).
+    #[error("{at}: {field}: {source}")]
+    Current {
+        at: At,
+        field: String,
+        #[source]
+        source: CurrentError,
+    },
+    /// A disturbance out of its range.
+    #[error("{at}: {field}: {source}")]
+    Disturbance {
+        at: At,
+        field: String,
+        #[source]
+        source: DisturbanceError,
+    },
     /// An output file name whose extension names no format.
     #[error("{at}: {field} = \"{written}\": unknown extension; accepted: {allowed}")]
     Extension { at: At, field: &'static str, written: String, allowed: &'static str },
@@ -171,6 +199,8 @@ impl ScenarioError {
             | ScenarioError::Conflict { at, .. }
             | ScenarioError::OutOfRange { at, .. }
             | ScenarioError::Actuator { at, .. }
+            | ScenarioError::Current { at, .. }
+            | ScenarioError::Disturbance { at, .. }
             | ScenarioError::Extension { at, .. } => at,
         }
     }
@@ -185,6 +215,7 @@ impl ScenarioError {
         match self {
             ScenarioError::Syntax { field, .. } => field.as_deref(),
             ScenarioError::Quantity { field, .. } | ScenarioError::Schedule { field, .. } | ScenarioError::Actuator { field, .. } => Some(field),
+            ScenarioError::Current { field, .. } | ScenarioError::Disturbance { field, .. } => Some(field),
             ScenarioError::Conflict { field, .. } | ScenarioError::OutOfRange { field, .. } | ScenarioError::Extension { field, .. } => Some(field),
         }
     }
@@ -203,14 +234,49 @@ struct RawScenario {
     controls: Option<RawControls>,
     stop: Option<RawStop>,
     current: Option<RawCurrent>,
+    disturbance: Option<RawDisturbance>,
     output: Option<RawOutput>,
 }
+
+/// A current table: rows [key, v_north, v_east, v_down].
+type RawTable = Spanned<Vec<[Text; 4]>>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCurrent {
     velocity: Option<[Text; 3]>,
+    profile: Option<RawTable>,
+    series: Option<RawTable>,
+    tide: Option<Spanned<RawTide>>,
 }
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTide {
+    mean: Option<[Text; 3]>,
+    amplitude: [Text; 3],
+    period: Text,
+    phase: Option<Text>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDisturbance {
+    yaw_moment: Option<Text>,
+    random_walk: Option<Spanned<RawWalk>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWalk {
+    intensity: Text,
+    seed: Spanned<i64>,
+}
+
+/// A moment (N·m).
+const MOMENT: Dimension = Dimension::new([1, 2, -2, 0], "moment", "N*m", &["N*m"]);
+/// How a random-walk intensity's unit ends: a moment per square root of a second.
+const PER_ROOT_SECOND: [&str; 4] = ["/sqrt(s)", "/√s", "/s^0.5", "/s^(1/2)"];
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -363,6 +429,125 @@ impl Reader<'_> {
                 Schedule::piecewise_linear(knots).map_err(|source| ScenarioError::Schedule { at: self.at_line(line), field, source })
             }
         }
+    }
+}
+
+impl Reader<'_> {
+    /// `[current]`: at most one of `velocity`, `profile`, `series`, `tide`.
+    fn current(&self, c: &RawCurrent) -> Result<Option<Current>, ScenarioError> {
+        let given: Vec<(&'static str, usize)> = [
+            ("current.velocity", c.velocity.as_ref().map(|v| v[0].span().start)),
+            ("current.profile", c.profile.as_ref().map(|v| v.span().start)),
+            ("current.series", c.series.as_ref().map(|v| v.span().start)),
+            ("current.tide", c.tide.as_ref().map(|v| v.span().start)),
+        ]
+        .into_iter()
+        .filter_map(|(f, o)| o.map(|o| (f, o)))
+        .collect();
+        if given.len() > 1 {
+            let (first, second) = (given[0], given[1]);
+            return Err(ScenarioError::Conflict { at: self.at_line(line_of(self.text, second.1)), field: second.0, other: first.0 });
+        }
+        if let Some(v) = &c.velocity {
+            let vc = self.velocity3("current.velocity", v)?;
+            let speed = (vc[0] * vc[0] + vc[1] * vc[1] + vc[2] * vc[2]).sqrt();
+            if !(speed <= super::MAX_CURRENT) {
+                return Err(self.out_of_range(
+                    "current.velocity",
+                    &v[0],
+                    format!("[{}, {}, {}]", quoted(&v[0]), quoted(&v[1]), quoted(&v[2])),
+                    format!("a current of at most {} m/s (this one is {} m/s)", super::MAX_CURRENT, format_number(speed)),
+                ));
+            }
+            return Current::uniform(vc).map(Some).map_err(|source| ScenarioError::Current { at: self.at(&v[0]), field: "current.velocity".into(), source });
+        }
+        for (name, table, key_dim) in [("profile", &c.profile, Dimension::LENGTH), ("series", &c.series, Dimension::TIME)] {
+            let Some(table) = table else { continue };
+            let field = format!("current.{name}");
+            let mut rows = Vec::with_capacity(table.get_ref().len());
+            for (i, row) in table.get_ref().iter().enumerate() {
+                let f = format!("{field}[{i}]");
+                let key = self.quantity(&f, &row[0], key_dim)?;
+                let mut v = [0.0; 3];
+                for j in 0..3 {
+                    v[j] = self.quantity(&f, &row[1 + j], Dimension::SPEED)?;
+                }
+                rows.push((key, v));
+            }
+            let built = if name == "profile" { Current::profile(rows) } else { Current::series(rows) };
+            return built.map(Some).map_err(|e| {
+                let f = match &e {
+                    CurrentError::NonFiniteKey { row, .. }
+                    | CurrentError::NotIncreasing { row, .. }
+                    | CurrentError::TooFast { row, .. }
+                    | CurrentError::VerticalShear { row, .. } => format!("{field}[{row}]"),
+                    _ => field.clone(),
+                };
+                let at = self.at_line(self.lines.get(&f).or(self.lines.get(&field)).copied().unwrap_or(line_of(self.text, table.span().start)));
+                ScenarioError::Current { at, field: f, source: e }
+            });
+        }
+        if let Some(t) = &c.tide {
+            let r = t.get_ref();
+            let mean = match &r.mean {
+                Some(m) => self.velocity3("current.tide.mean", m)?,
+                None => [0.0; 3],
+            };
+            let amplitude = self.velocity3("current.tide.amplitude", &r.amplitude)?;
+            let period = self.quantity("current.tide.period", &r.period, Dimension::TIME)?;
+            let phase = r.phase.as_ref().map(|p| self.quantity("current.tide.phase", p, Dimension::ANGLE)).transpose()?.unwrap_or(0.0);
+            return Tide::new(mean, amplitude, period, phase).map(|td| Some(Current::Tidal(td))).map_err(|e| {
+                let f = match &e {
+                    CurrentError::Tide { field, .. } => format!("current.tide.{field}"),
+                    _ => "current.tide".into(),
+                };
+                let at = self.at_line(self.lines.get(&f).copied().unwrap_or(line_of(self.text, t.span().start)));
+                ScenarioError::Current { at, field: f, source: e }
+            });
+        }
+        Ok(None)
+    }
+
+    fn velocity3(&self, field: &str, v: &[Text; 3]) -> Result<[f64; 3], ScenarioError> {
+        let mut c = [0.0; 3];
+        for i in 0..3 {
+            c[i] = self.quantity(&format!("{field}[{i}]"), &v[i], Dimension::SPEED)?;
+        }
+        Ok(c)
+    }
+
+    /// `[disturbance]`: `yaw_moment` (N·m) and `random_walk = { intensity, seed }`.
+    fn disturbance(&self, d: &RawDisturbance) -> Result<Disturbance, ScenarioError> {
+        let err = |field: &str, s: &Text, source: DisturbanceError| ScenarioError::Disturbance { at: self.at(s), field: field.to_string(), source };
+        let yaw = match &d.yaw_moment {
+            Some(s) => {
+                let m = self.quantity("disturbance.yaw_moment", s, MOMENT)?;
+                Disturbance::new(m, None).map_err(|e| err("disturbance.yaw_moment", s, e))?;
+                m
+            }
+            None => 0.0,
+        };
+        let walk = match &d.random_walk {
+            None => None,
+            Some(w) => {
+                let w = w.get_ref();
+                let field = "disturbance.random_walk.intensity";
+                let text = w.intensity.get_ref().trim();
+                let Some(moment) = PER_ROOT_SECOND.iter().find_map(|suffix| text.strip_suffix(suffix)) else {
+                    return Err(self.out_of_range(field, &w.intensity, quoted(&w.intensity), "give a moment per square root of a second, e.g. \"2e-5N*m/sqrt(s)\"".into()));
+                };
+                let sigma = parse_quantity(moment, MOMENT).map_err(|source| ScenarioError::Quantity { at: self.at(&w.intensity), field: field.into(), source })?;
+                let seed = *w.seed.get_ref();
+                if seed < 0 {
+                    return Err(self.out_of_range("disturbance.random_walk.seed", &w.seed, seed, format!("must lie in [0, {}]", i64::MAX)));
+                }
+                let walk = RandomWalk { intensity: sigma, seed: seed as u64 };
+                Disturbance::new(0.0, Some(walk)).map_err(|e| err(field, &w.intensity, e))?;
+                Some(walk)
+            }
+        };
+        // both parts were checked above
+        Ok(Disturbance { yaw_moment: yaw, random_walk: walk })
     }
 }
 
@@ -534,25 +719,8 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         }
         cfg.stop.surfacing = st.surfacing.unwrap_or(false);
     }
-    let current = match raw.current.as_ref().and_then(|c| c.velocity.as_ref()) {
-        None => None,
-        Some(v) => {
-            let mut c = [0.0; 3];
-            for i in 0..3 {
-                c[i] = rd.quantity(&format!("current.velocity[{i}]"), &v[i], Dimension::SPEED)?;
-            }
-            let speed = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-            if !(speed <= super::MAX_CURRENT) {
-                return Err(rd.out_of_range(
-                    "current.velocity",
-                    &v[0],
-                    format!("[{}, {}, {}]", quoted(&v[0]), quoted(&v[1]), quoted(&v[2])),
-                    format!("a current of at most {} m/s (this one is {} m/s)", super::MAX_CURRENT, format_number(speed)),
-                ));
-            }
-            Some(c)
-        }
-    };
+    let current = raw.current.as_ref().map(|c| rd.current(c)).transpose()?.flatten();
+    let disturbance = raw.disturbance.as_ref().map(|d| rd.disturbance(d)).transpose()?;
     let output = |field: &'static str, s: &Option<Text>, allowed: &[&str], list: &'static str| -> Result<Option<PathBuf>, ScenarioError> {
         match s {
             None => Ok(None),
@@ -581,6 +749,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         out,
         plot,
         current,
+        disturbance,
         origin: origin.to_string(),
         lines: rd.lines,
     })
