@@ -134,10 +134,10 @@ fn a_tide_is_integrated_through_its_rate() {
 /// Simpson's rule on equally spaced samples (an even number of intervals).
 fn simpson(h: f64, f: &[f64]) -> f64 {
     let n = f.len() - 1;
-    assert!(n % 2 == 0 && n >= 2);
+    assert!(n.is_multiple_of(2) && n >= 2);
     let mut s = f[0] + f[n];
     for (i, y) in f.iter().enumerate().take(n).skip(1) {
-        s += if i % 2 == 1 { 4.0 * y } else { 2.0 * y };
+        s += if !i.is_multiple_of(2) { 4.0 * y } else { 2.0 * y };
     }
     s * h / 3.0
 }
