@@ -49,7 +49,8 @@
 //! limit, before the clamp, counts as saturated).
 //!
 //! Every time reported is a time of the series (s), every error a signed unwrapped error (rad).
-//! Deterministic; no printing, no clock, no allocation beyond the crossing lists.
+//! Deterministic; no printing, no clock; it allocates only the lists of crossings, periods and
+//! amplitudes of the window.
 
 use std::f64::consts::PI;
 
