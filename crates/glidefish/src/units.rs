@@ -16,6 +16,7 @@
 //! | `s`, `ms`, `min`, `h` | second, millisecond, minute, hour | 1, 1e-3, 60, 3600 s |
 //! | `rad`, `deg` (`°`) | radian, degree | 1, π/180 rad |
 //! | `N` | newton | 1 kg·m/s² |
+//! | `Hz`, `kHz` | hertz, kilohertz (a sample rate) | 1, 1e3 1/s |
 //!
 //! Angles are a dimension of their own: `rad/s` is an angular rate, `m/s` a speed, and a
 //! coefficient "per radian" must say `1/rad`. So a value is accepted exactly when its unit
@@ -114,11 +115,14 @@ impl Dimension {
     pub const PER_LENGTH: Dimension = Dimension::new([0, -1, 0, 0], "curvature (per length)", "1/m", &["1/m", "1/cm"]);
     /// 1/s (integral gains K_i, eigenvalues).
     pub const PER_TIME: Dimension = Dimension::new([0, 0, -1, 0], "rate (per time)", "1/s", &["1/s", "/s"]);
+    /// A frequency, such as a sensor's sample rate (Hz; the same powers as [`Self::PER_TIME`],
+    /// named for messages).
+    pub const FREQUENCY: Dimension = Dimension::new([0, 0, -1, 0], "frequency", "Hz", &["Hz", "kHz", "1/s"]);
     /// rad² (the variance of an angle measurement).
     pub const ANGLE_SQUARED: Dimension = Dimension::new([0, 0, 0, 2], "squared angle", "rad^2", &["rad^2", "deg^2"]);
 
     /// Every named dimension.
-    pub const ALL: [Dimension; 26] = [
+    pub const ALL: [Dimension; 27] = [
         Dimension::DIMENSIONLESS,
         Dimension::MASS,
         Dimension::LENGTH,
@@ -145,6 +149,7 @@ impl Dimension {
         Dimension::PER_LENGTH,
         Dimension::PER_TIME,
         Dimension::ANGLE_SQUARED,
+        Dimension::FREQUENCY,
     ];
 
     /// The powers of (kg, m, s, rad).
@@ -573,6 +578,8 @@ fn symbol(name: &str) -> Option<(f64, Signature)> {
         "rad" | "radian" | "radians" => (1.0, [0, 0, 0, 1]),
         "deg" | "degree" | "degrees" => (PI / 180.0, [0, 0, 0, 1]),
         "N" => (1.0, [1, 1, -2, 0]),
+        "Hz" => (1.0, [0, 0, -1, 0]),
+        "kHz" => (1e3, [0, 0, -1, 0]),
         _ => return None,
     })
 }
@@ -1217,5 +1224,20 @@ mod tests {
         let msg = parse_quantity("2 m/s", JERK).unwrap_err().to_string();
         assert!(msg.contains("a jerk needs one of: m/s^3"), "{msg}");
         assert_eq!(JERK.signature(), [0, 1, -3, 0]);
+    }
+
+    #[test]
+    fn hertz_is_a_frequency_and_not_an_angular_rate() {
+        assert_eq!(parse_quantity("10 Hz", Dimension::FREQUENCY).unwrap(), 10.0);
+        assert_eq!(parse_quantity("10Hz", Dimension::FREQUENCY).unwrap(), 10.0);
+        assert_eq!(parse_quantity("0.2 kHz", Dimension::FREQUENCY).unwrap(), 200.0);
+        assert_eq!(parse_quantity("10 1/s", Dimension::FREQUENCY).unwrap(), 10.0);
+        assert!(close(parse_quantity("60/min", Dimension::FREQUENCY).unwrap(), 1.0));
+        // a period is not a frequency, nor is a frequency an angular rate
+        let msg = parse_quantity("100 ms", Dimension::FREQUENCY).unwrap_err().to_string();
+        assert!(msg.contains("a frequency needs one of: Hz, kHz, 1/s"), "{msg}");
+        assert!(matches!(parse_quantity("1 Hz", Dimension::ANGULAR_RATE), Err(UnitError::WrongUnit { .. })));
+        // the case matters: "hz" is no unit
+        assert!(matches!(parse_quantity("10 hz", Dimension::FREQUENCY), Err(UnitError::UnknownUnit { .. })));
     }
 }

@@ -10,6 +10,7 @@ pub mod periodic;
 pub mod record;
 pub mod scenario;
 pub mod schedule;
+pub mod sensors;
 pub mod summary;
 
 use nalgebra::SVector;

@@ -29,6 +29,11 @@
 //! depth_limit = "50m"
 //! surfacing = true
 //!
+//! [sensors]                           # the instruments of the closed loop
+//! preset = "grace"                    # or "ideal" (the default)
+//! seed = 7
+//! attitude = { rate = "10 Hz", noise = "0.5 deg", bias = "0 deg", quantum = "0.1 deg" }
+//!
 //! [output]
 //! csv = "run.csv"                     # relative to the working directory
 //! plot = "run.svg"
@@ -47,6 +52,7 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use super::schedule::{Schedule, ScheduleError};
+use super::sensors::{Instrument, Parameter, Sensor, SensorError, SensorSetup, SensorSuite};
 use super::{rate_about_vertical, ControlSchedule, InitialState, SimConfig};
 use crate::dynamics::Controls;
 use crate::units::{format_number, parse_quantity, Dimension, UnitError};
@@ -87,6 +93,9 @@ pub struct Scenario {
     /// `[current] velocity`: a uniform constant current, inertial frame (m/s; x north, y east,
     /// z down), see [`super::Simulator`].
     pub current: Option<[f64; 3]>,
+    /// `[sensors]`: the instruments and the seed of their noise, for the closed loop (the
+    /// open-loop `simulate` does not use them); `None` if the file has no such table.
+    pub sensors: Option<SensorSetup>,
     /// Where the scenario came from (a path; "" if not given), for messages.
     pub origin: String,
     /// The line (from 1) of every field the file gives, by dotted path: `vehicle`,
@@ -203,7 +212,30 @@ struct RawScenario {
     controls: Option<RawControls>,
     stop: Option<RawStop>,
     current: Option<RawCurrent>,
+    sensors: Option<RawSensors>,
     output: Option<RawOutput>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSensors {
+    preset: Option<Text>,
+    seed: Option<Spanned<i64>>,
+    attitude: Option<RawSensor>,
+    rates: Option<RawSensor>,
+    depth: Option<RawSensor>,
+    velocity: Option<RawSensor>,
+    position: Option<RawSensor>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSensor {
+    fitted: Option<Spanned<bool>>,
+    rate: Option<Text>,
+    noise: Option<Text>,
+    bias: Option<Text>,
+    quantum: Option<Text>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -260,6 +292,26 @@ struct RawStop {
 struct RawOutput {
     csv: Option<Text>,
     plot: Option<Text>,
+}
+
+/// The keys of `[sensors.<instrument>]`, per instrument (in [`Instrument::ALL`] order):
+/// rate, noise, bias, quantum, fitted.
+const SENSOR_FIELDS: [[&str; 5]; 5] = [
+    ["sensors.attitude.rate", "sensors.attitude.noise", "sensors.attitude.bias", "sensors.attitude.quantum", "sensors.attitude.fitted"],
+    ["sensors.rates.rate", "sensors.rates.noise", "sensors.rates.bias", "sensors.rates.quantum", "sensors.rates.fitted"],
+    ["sensors.depth.rate", "sensors.depth.noise", "sensors.depth.bias", "sensors.depth.quantum", "sensors.depth.fitted"],
+    ["sensors.velocity.rate", "sensors.velocity.noise", "sensors.velocity.bias", "sensors.velocity.quantum", "sensors.velocity.fitted"],
+    ["sensors.position.rate", "sensors.position.noise", "sensors.position.bias", "sensors.position.quantum", "sensors.position.fitted"],
+];
+
+/// The unit of an instrument's noise, bias and quantum in a file.
+fn sensor_dimension(i: Instrument) -> Dimension {
+    match i {
+        Instrument::Attitude => Dimension::ANGLE,
+        Instrument::Rates => Dimension::ANGULAR_RATE,
+        Instrument::Depth | Instrument::Position => Dimension::LENGTH,
+        Instrument::Velocity => Dimension::SPEED,
+    }
 }
 
 /// The controls when a file names none: m0 = 30 g, r_p1 = 0.5 cm, δ = 45°.
@@ -343,6 +395,80 @@ impl Reader<'_> {
 
     fn out_of_range<T>(&self, field: &'static str, s: &Spanned<T>, written: impl fmt::Display, allowed: String) -> ScenarioError {
         ScenarioError::OutOfRange { at: self.at(s), field, written: written.to_string(), allowed }
+    }
+
+    /// `[sensors]`: a preset (`ideal`, the default, or `grace`), per-instrument overrides
+    /// and the seed (default 0). Every value is checked with [`Sensor::validate`].
+    fn sensors(&self, raw: &RawSensors) -> Result<SensorSetup, ScenarioError> {
+        let mut suite = match &raw.preset {
+            None => SensorSuite::ideal(),
+            Some(p) => match p.get_ref().as_str() {
+                "ideal" => SensorSuite::ideal(),
+                "grace" => SensorSuite::grace(),
+                _ => return Err(self.out_of_range("sensors.preset", p, quoted(p), "must be one of \"ideal\" (perfect, at every controller tick), \"grace\" (the robot of §7.4: 10 Hz)".into())),
+            },
+        };
+        let seed = match &raw.seed {
+            None => 0,
+            Some(n) => u64::try_from(*n.get_ref()).map_err(|_| self.out_of_range("sensors.seed", n, n.get_ref(), format!("must be a whole number from 0 to {}", i64::MAX)))?,
+        };
+        let groups = [&raw.attitude, &raw.rates, &raw.depth, &raw.velocity, &raw.position];
+        for (k, (instrument, group)) in Instrument::ALL.into_iter().zip(groups).enumerate() {
+            let Some(g) = group else { continue };
+            let fields = SENSOR_FIELDS[k];
+            let slot_optional = matches!(instrument, Instrument::Velocity | Instrument::Position);
+            if let Some(f) = g.fitted.as_ref().filter(|f| !*f.get_ref()) {
+                if !slot_optional {
+                    return Err(self.out_of_range(fields[4], f, "false", format!("{instrument} is always fitted; only velocity and position may be removed")));
+                }
+                if g.rate.is_some() || g.noise.is_some() || g.bias.is_some() || g.quantum.is_some() {
+                    return Err(self.out_of_range(fields[4], f, "false", format!("false removes the {instrument} instrument: give no rate, noise, bias or quantum with it")));
+                }
+                match instrument {
+                    Instrument::Velocity => suite.velocity = None,
+                    _ => suite.position = None,
+                }
+                continue;
+            }
+            // an override starts from the preset's sensor, or from a perfect one sampled at
+            // every controller tick if the preset has none
+            let mut sensor = suite.get(instrument).copied().unwrap_or(Sensor::ideal());
+            if let Some(r) = &g.rate {
+                sensor.rate_hz = if r.get_ref().trim() == "tick" { None } else { Some(self.quantity(fields[0], r, Dimension::FREQUENCY)?) };
+            }
+            let dim = sensor_dimension(instrument);
+            for (text, field, slot) in [(&g.noise, fields[1], &mut sensor.noise_sd), (&g.bias, fields[2], &mut sensor.bias), (&g.quantum, fields[3], &mut sensor.quantum)] {
+                if let Some(t) = text {
+                    *slot = self.quantity(field, t, dim)?;
+                }
+            }
+            if let Err(SensorError::OutOfRange { parameter, value, allowed, .. }) = sensor.validate(instrument) {
+                let (field, text) = match parameter {
+                    Parameter::RateHz => (fields[0], &g.rate),
+                    Parameter::NoiseSd => (fields[1], &g.noise),
+                    Parameter::Bias => (fields[2], &g.bias),
+                    Parameter::Quantum => (fields[3], &g.quantum),
+                };
+                let allowed = match parameter {
+                    Parameter::RateHz => format!("must be greater than 0 Hz and at most {} Hz, or \"tick\" (sampled at every controller tick)", format_number(super::sensors::MAX_RATE_HZ)),
+                    _ => format!("must be {allowed}"),
+                };
+                // a preset's values are valid, so the offending value is the file's
+                let (at, written) = match text {
+                    Some(t) => (self.at(t), quoted(t)),
+                    None => (self.at_line(self.lines.get(&format!("sensors.{instrument}")).copied().unwrap_or(1)), format_number(value)),
+                };
+                return Err(ScenarioError::OutOfRange { at, field, written, allowed });
+            }
+            match instrument {
+                Instrument::Attitude => suite.attitude = sensor,
+                Instrument::Rates => suite.rates = sensor,
+                Instrument::Depth => suite.depth = sensor,
+                Instrument::Velocity => suite.velocity = Some(sensor),
+                Instrument::Position => suite.position = Some(sensor),
+            }
+        }
+        Ok(SensorSetup { suite, seed })
     }
 
     fn schedule(&self, name: &str, raw: &Spanned<RawSchedule>, dim: Dimension) -> Result<Schedule, ScenarioError> {
@@ -553,6 +679,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
             Some(c)
         }
     };
+    let sensors = raw.sensors.as_ref().map(|r| rd.sensors(r)).transpose()?;
     let output = |field: &'static str, s: &Option<Text>, allowed: &[&str], list: &'static str| -> Result<Option<PathBuf>, ScenarioError> {
         match s {
             None => Ok(None),
@@ -581,6 +708,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         out,
         plot,
         current,
+        sensors,
         origin: origin.to_string(),
         lines: rd.lines,
     })
