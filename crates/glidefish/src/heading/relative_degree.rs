@@ -42,7 +42,7 @@ fn yaw<T: Scalar>(x: &[T; N]) -> T {
 }
 
 /// L_f h at x: the derivative of ψ along the field, by one inner dual number.
-fn lf_h<T: Scalar>(model: &Model, x: &[T; N], u: Controls<T>) -> T {
+pub(crate) fn lf_h<T: Scalar>(model: &Model, x: &[T; N], u: Controls<T>) -> T {
     let f = model.field_generic(x, u);
     let eps: Dual<T> = Dual::new(T::zero(), T::one());
     let xs: [Dual<T>; N] = std::array::from_fn(|i| Dual::from_re(x[i]) + eps * Dual::from_re(f[i]));

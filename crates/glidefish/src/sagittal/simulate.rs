@@ -269,7 +269,7 @@ pub fn simulate(model: &SagittalModel, eq: &Equilibrium, controller: &mut dyn Gl
     let metrics = metrics(&samples, theta_ge, s.settle_band, iae);
     let observer_metrics = observer.as_ref().map(|_| observer_metrics(&samples, s.transient));
     Ok(Run {
-        controller: controller.name(),
+        controller: crate::control::description(controller),
         settings: *s,
         equilibrium: *eq,
         samples,

@@ -265,7 +265,7 @@ pub fn run(req: &RunRequest) -> Result<RunStudy, SagittalError> {
     for &spec in &req.controllers {
         let mut c = spec.build(&model, &eq, &req.gains)?;
         let linear = spec.linear(&model, &eq, &req.gains, s.sample_period, &fed)?;
-        let run = simulate(&model, &eq, c.as_mut(), s).map_err(|e| SagittalError::Run { controller: c.name(), source: Box::new(e) })?;
+        let run = simulate(&model, &eq, c.as_mut(), s).map_err(|e| SagittalError::Run { controller: crate::control::description(c.as_ref()), source: Box::new(e) })?;
         runs.push(ControllerRun { spec, run, linear });
     }
     Ok(RunStudy { preset: req.preset, params: req.params, equilibrium: eq, settings: *s, gains: req.gains, fed, runs })

@@ -16,7 +16,8 @@
 //! the newest measurement over the whole past interval avoids a one-sample delay in the
 //! innovation; it is causal, because x̂(t_k) is produced only once θ_m(t_k) is known.
 
-use super::glide::ControlError;
+use crate::glide::ControlError;
+use crate::real::math;
 
 /// The model an observer runs: a vector field with a scalar input and a scalar output.
 pub trait ObserverModel<const N: usize> {
@@ -104,7 +105,7 @@ impl<M: ObserverModel<N>, const N: usize> OutputObserver<M, N> {
             return Err(ControlError::InvalidSetting { field: "observer time", value: t, allowed: "must not decrease between updates" });
         }
         let span = t - t0;
-        let n = (span / self.max_step).ceil().max(1.0) as usize;
+        let n = math::ceil(span / self.max_step).max(1.0) as usize;
         let h = span / n as f64;
         let mut x = self.x;
         if span > 0.0 {
@@ -158,7 +159,7 @@ mod tests {
         let x = o.update(1.0, 1.0, 1.0).unwrap();
         // x̂' = −x̂ + 1 + 3(1 − x̂) → 1 − x̂ = exp(−4t)
         // RK4 global error ≈ t·(λh)⁴/120 ≈ 2e-12 for λ = 4, h = 1e-3
-        assert!((1.0 - x[0] - (-4.0f64).exp()).abs() < 1e-10, "{}", x[0]);
+        assert!((1.0 - x[0] - libm::exp(-4.0)).abs() < 1e-10, "{}", x[0]);
         assert!(o.update(0.5, 1.0, 1.0).is_err());
         assert!(o.update(2.0, f64::NAN, 1.0).is_err());
         assert_eq!(o.estimate(), x);

@@ -31,31 +31,49 @@
 //! α used in §7.4 (sampling period 100 ms) is printed as ".B" in the OCR text; 0.8 is the
 //! likely reading ([`FirstOrderLowPass::SECTION_7_4_ALPHA_READING`], unconfirmed).
 //!
+//! Frequency responses and poles (complex numbers) are in `glidefish::control::response`;
+//! this crate has only what runs on the robot.
+//!
 //! Both filters start from zero state (as a difference equation with zero initial
 //! conditions); `reset_to(x)` starts them in steady state at x instead, which avoids the
 //! start-up transient when the first measurement is far from zero (a pitch angle of −30°).
 //! Nothing here depends on the simulator.
 
-use std::f64::consts::{FRAC_PI_4, PI};
+use core::f64::consts::{FRAC_PI_4, PI};
+use core::fmt;
 
-use nalgebra::Complex;
+use crate::real::math;
 
 /// An invalid filter setting: which one, its value, and what is allowed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum FilterError {
-    #[error("{field} = {value}: {allowed}")]
     InvalidSetting {
-        /// The setting (`sample_hz`, `cutoff_hz`, `alpha`, `time_constant_s`, …).
+        /// The setting (`sample_hz`, `alpha`, `time_constant_s`, …).
         field: &'static str,
         value: f64,
         /// What values are allowed, with units.
-        allowed: String,
+        allowed: &'static str,
     },
+    /// The cut-off `value` (Hz) is not in (0, f_s/2); `nyquist_hz` is f_s/2.
+    CutoffOutOfRange { value: f64, nyquist_hz: f64 },
 }
 
-fn invalid(field: &'static str, value: f64, allowed: impl Into<String>) -> FilterError {
-    FilterError::InvalidSetting { field, value, allowed: allowed.into() }
+impl fmt::Display for FilterError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FilterError::InvalidSetting { field, value, allowed } => write!(f, "{field} = {value}: {allowed}"),
+            FilterError::CutoffOutOfRange { value, nyquist_hz } => {
+                write!(f, "cutoff_hz = {value}: the cut-off frequency must lie in (0, f_s/2) = (0, {nyquist_hz}) Hz")
+            }
+        }
+    }
+}
+
+impl core::error::Error for FilterError {}
+
+fn invalid(field: &'static str, value: f64, allowed: &'static str) -> FilterError {
+    FilterError::InvalidSetting { field, value, allowed }
 }
 
 /// Coefficients of a second-order section H(z) = (a0 + a1 z⁻¹ + a2 z⁻²)/(1 + b1 z⁻¹ + b2 z⁻²)
@@ -81,7 +99,7 @@ impl ButterworthCoefficients {
     /// frequency, where tan(π f_c/f_s) is infinite).
     ///
     /// ```
-    /// use glidefish::control::filters::ButterworthCoefficients;
+    /// use glidefish_control::filters::ButterworthCoefficients;
     /// let c = ButterworthCoefficients::design(50.0, 10.0).unwrap();
     /// assert!((c.a0 - 0.206572).abs() < 1e-6 && (c.b1 + 0.369527).abs() < 1e-6);
     /// assert!((c.dc_gain() - 1.0).abs() < 1e-15);
@@ -92,45 +110,27 @@ impl ButterworthCoefficients {
             return Err(invalid("sample_hz", sample_hz, "the sample frequency must be positive and finite (Hz)"));
         }
         if !(cutoff_hz.is_finite() && cutoff_hz > 0.0 && cutoff_hz < 0.5 * sample_hz) {
-            return Err(invalid(
-                "cutoff_hz",
-                cutoff_hz,
-                format!("the cut-off frequency must lie in (0, f_s/2) = (0, {}) Hz", 0.5 * sample_hz),
-            ));
+            return Err(FilterError::CutoffOutOfRange { value: cutoff_hz, nyquist_hz: 0.5 * sample_hz });
         }
         let f_r = sample_hz / cutoff_hz; // (6.59)
-        let w = (PI / f_r).tan(); // ω_c', the prewarped cut-off
+        let w = math::tan(PI / f_r); // ω_c', the prewarped cut-off
         let w2 = w * w;
-        let k = 2.0 * FRAC_PI_4.cos() * w;
+        let k = 2.0 * math::cos(FRAC_PI_4) * w;
         let c = 1.0 + k + w2;
         let a0 = w2 / c;
         Ok(ButterworthCoefficients { a0, a1: 2.0 * a0, a2: a0, b1: 2.0 * (w2 - 1.0) / c, b2: (1.0 - k + w2) / c })
-    }
-
-    /// H(e^{jω}) at frequency `f_hz` for sample frequency `sample_hz` (ω = 2π f/f_s).
-    pub fn frequency_response(&self, f_hz: f64, sample_hz: f64) -> Complex<f64> {
-        let w = 2.0 * PI * f_hz / sample_hz;
-        let z1 = Complex::from_polar(1.0, -w); // z⁻¹
-        let z2 = z1 * z1;
-        (z1 * self.a1 + z2 * self.a2 + self.a0) / (z1 * self.b1 + z2 * self.b2 + 1.0)
     }
 
     /// H(1) = (a0 + a1 + a2)/(1 + b1 + b2).
     pub fn dc_gain(&self) -> f64 {
         (self.a0 + self.a1 + self.a2) / (1.0 + self.b1 + self.b2)
     }
-
-    /// Poles of H(z), the roots of z² + b1 z + b2.
-    pub fn poles(&self) -> [Complex<f64>; 2] {
-        let disc = Complex::new(self.b1 * self.b1 - 4.0 * self.b2, 0.0).sqrt();
-        [(-disc - self.b1) * 0.5, (disc - self.b1) * 0.5]
-    }
 }
 
 /// The second-order Butterworth low-pass (6.58)–(6.60) as a state machine.
 ///
 /// ```
-/// use glidefish::control::filters::Butterworth2;
+/// use glidefish_control::filters::Butterworth2;
 /// let mut f = Butterworth2::new(50.0, 10.0).unwrap(); // 50 Hz samples, 10 Hz cut-off
 /// let mut y = 0.0;
 /// for _ in 0..100 {
@@ -193,7 +193,7 @@ impl Butterworth2 {
 /// The first-order low-pass of §7.4, y(n) = α x(n) + (1 − α) y(n−1) (eq 7.27).
 ///
 /// ```
-/// use glidefish::control::filters::FirstOrderLowPass;
+/// use glidefish_control::filters::FirstOrderLowPass;
 /// let mut f = FirstOrderLowPass::new(0.8).unwrap();
 /// assert_eq!(f.step(1.0), 0.8);
 /// assert!((f.step(1.0) - 0.96).abs() < 1e-15);
@@ -230,7 +230,7 @@ impl FirstOrderLowPass {
         if !(time_constant_s.is_finite() && time_constant_s > 0.0) {
             return Err(invalid("time_constant_s", time_constant_s, "the time constant must be positive and finite (s)"));
         }
-        Self::new(-(-sample_period_s / time_constant_s).exp_m1())
+        Self::new(-math::exp_m1(-sample_period_s / time_constant_s))
     }
 
     /// One sample: y(n) for input x(n), eq (7.27).
@@ -253,17 +253,15 @@ impl FirstOrderLowPass {
     pub fn alpha(&self) -> f64 {
         self.alpha
     }
-
-    /// H(e^{jω}) = α / (1 − (1 − α) e^{−jω}) at `f_hz` for sample frequency `sample_hz`.
-    pub fn frequency_response(&self, f_hz: f64, sample_hz: f64) -> Complex<f64> {
-        let z1 = Complex::from_polar(1.0, -2.0 * PI * f_hz / sample_hz);
-        Complex::new(self.alpha, 0.0) / (-z1 * (1.0 - self.alpha) + 1.0)
-    }
 }
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
+    use std::vec;
+    use std::string::ToString;
+    use std::vec::Vec;
 
     /// Polynomials in z⁻¹, lowest power first.
     fn mul(p: &[f64], q: &[f64]) -> Vec<f64> {
@@ -329,13 +327,10 @@ mod tests {
             let c = ButterworthCoefficients::design(fs, fc).unwrap();
             let d = max_diff(&c, &bilinear_design(fs, fc));
             assert!(d < 1e-12, "fs = {fs}, fc = {fc}: {d:e}");
-            assert!(c.poles().iter().all(|p| p.norm() < 1.0), "stable poles for fs = {fs}, fc = {fc}");
             // 1 + b1 + b2 ≈ 4ω_c'²/c is a cancellation when f_c ≪ f_s (1.6e-6 for f_c/f_s = 2e-4):
             // the rounding of b1 ≈ −2 and b2 ≈ 1 (a few ε) is amplified by 1/(1 + b1 + b2).
             let tol = 1e-12 + 8.0 * f64::EPSILON / (1.0 + c.b1 + c.b2);
             assert!((c.dc_gain() - 1.0).abs() < tol, "fs = {fs}, fc = {fc}: DC gain {}", c.dc_gain());
-            let h = c.frequency_response(fc, fs).norm();
-            assert!((h - 0.5f64.sqrt()).abs() < tol, "fs = {fs}, fc = {fc}: −3 dB at f_c: |H| = {h}");
         }
     }
 
@@ -356,31 +351,6 @@ mod tests {
         f.reset_to(-0.5);
         for _ in 0..10 {
             assert!((f.step(-0.5) + 0.5).abs() < 1e-15);
-        }
-    }
-
-    #[test]
-    fn minus_3_db_at_the_cutoff_and_the_state_machine_has_that_response() {
-        let (fs, fc) = (50.0, 10.0);
-        let c = ButterworthCoefficients::design(fs, fc).unwrap();
-        let h = c.frequency_response(fc, fs);
-        assert!((h.norm() - 0.5f64.sqrt()).abs() < 1e-12, "|H(f_c)| = {}", h.norm());
-        // Butterworth: |H|² = 1/(1 + (tan(πf/f_s)/tan(πf_c/f_s))⁴), maximally flat, monotone
-        for f in [0.0, 1.0, 5.0, 15.0, 24.0] {
-            let r = (PI * f / fs).tan() / (PI * fc / fs).tan();
-            let want = (1.0 / (1.0 + r.powi(4))).sqrt();
-            assert!((c.frequency_response(f, fs).norm() - want).abs() < 1e-12, "f = {f}");
-        }
-        // a sinusoid at f_c through step(): after the transient (pole radius √b2 ≈ 0.44, so
-        // 0.44^300 is far below rounding) the output is |H| cos(ωn + arg H)
-        let mut filt = Butterworth2::new(fs, fc).unwrap();
-        let w = 2.0 * PI * fc / fs;
-        for n in 0..400 {
-            let y = filt.step((w * n as f64).cos());
-            if n >= 300 {
-                let want = h.norm() * (w * n as f64 + h.arg()).cos();
-                assert!((y - want).abs() < 1e-12, "n = {n}: {y} vs {want}");
-            }
         }
     }
 
@@ -414,18 +384,7 @@ mod tests {
             let want = 1.0 - (1.0 - alpha).powi(n + 1);
             assert!((y - want).abs() < 1e-15, "n = {n}: {y} vs {want}");
         }
-        // unit DC gain, and the frequency response a sinusoid actually sees
-        assert!((f.frequency_response(0.0, 10.0) - Complex::new(1.0, 0.0)).norm() < 1e-15);
-        f.reset();
-        let (fs, fx) = (10.0, 1.3);
-        let h = f.frequency_response(fx, fs);
-        let w = 2.0 * PI * fx / fs;
-        for n in 0..200 {
-            let y = f.step((w * n as f64).cos());
-            if n >= 150 {
-                assert!((y - h.norm() * (w * n as f64 + h.arg()).cos()).abs() < 1e-12);
-            }
-        }
+        // (its frequency response: glidefish::control::response)
         f.reset_to(3.0);
         assert_eq!(f.step(3.0), 3.0);
         // α = 1 − exp(−T/τ) from a time constant; T = τ·ln 2 halves the distance per sample

@@ -24,7 +24,9 @@
 //! K_Fδ = 2.95 (K_Fδ cosα_e/(K_C K_De) ≈ 0.44).
 
 use super::glide::{ControlError, GlideController, GlideMeasurement, SmoothLaw};
-use crate::scalar::{c, Scalar};
+use core::fmt;
+
+use crate::real::Real;
 
 /// Gains and limit of the P/PI laws.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,11 +67,11 @@ impl PiGains {
     }
 }
 
-fn sat<T: Scalar>(x: T, lim: f64) -> T {
-    if x.re() > lim {
-        c(lim)
-    } else if x.re() < -lim {
-        c(-lim)
+fn sat<T: Real>(x: T, lim: f64) -> T {
+    if x.value() > lim {
+        T::lift(lim)
+    } else if x.value() < -lim {
+        T::lift(-lim)
     } else {
         x
     }
@@ -86,7 +88,7 @@ pub struct ProportionalLaw {
 }
 
 impl SmoothLaw for ProportionalLaw {
-    fn command<T: Scalar>(&self, _v: T, theta_g: T) -> T {
+    fn command<T: Real>(&self, _v: T, theta_g: T) -> T {
         sat(-((theta_g - self.reference) * self.k_p), self.u_max)
     }
 }
@@ -108,11 +110,11 @@ pub struct PiLaw {
 
 impl PiLaw {
     /// ż = e = θ_g − θ_g,ref (rad), what the integrator integrates.
-    pub fn error<T: Scalar>(&self, theta_g: T) -> T {
+    pub fn error<T: Real>(&self, theta_g: T) -> T {
         theta_g - self.reference
     }
     /// The unsaturated command −K_p e − K_i z (rad) for the integrator state `z` (rad·s).
-    pub fn command<T: Scalar>(&self, theta_g: T, z: T) -> T {
+    pub fn command<T: Real>(&self, theta_g: T, z: T) -> T {
         -(self.error(theta_g) * self.k_p + z * self.k_i)
     }
 }
@@ -169,11 +171,18 @@ impl GlideController for PiController {
         self.integral = 0.0;
         self.last_t = None;
     }
-    fn name(&self) -> String {
+    fn name(&self) -> &'static str {
         if self.gains.k_i == 0.0 {
-            format!("P (K_p = {})", self.gains.k_p)
+            "P"
         } else {
-            format!("PI (K_p = {}, K_i = {} 1/s)", self.gains.k_p, self.gains.k_i)
+            "PI"
+        }
+    }
+    fn describe(&self, out: &mut dyn fmt::Write) -> fmt::Result {
+        if self.gains.k_i == 0.0 {
+            write!(out, "P (K_p = {})", self.gains.k_p)
+        } else {
+            write!(out, "PI (K_p = {}, K_i = {} 1/s)", self.gains.k_p, self.gains.k_i)
         }
     }
 }
@@ -188,18 +197,21 @@ impl GlideController for OpenLoop {
     fn update(&mut self, _m: &GlideMeasurement, _t: f64) -> f64 {
         self.u_delta
     }
-    fn name(&self) -> String {
+    fn name(&self) -> &'static str {
+        "open loop"
+    }
+    fn describe(&self, out: &mut dyn fmt::Write) -> fmt::Result {
         if self.u_delta == 0.0 {
-            "open loop".to_string()
+            out.write_str("open loop")
         } else {
-            format!("open loop (u_δ = {:.3}°)", self.u_delta.to_degrees())
+            write!(out, "open loop (u_δ = {:.3}°)", self.u_delta.to_degrees())
         }
     }
 }
 
 impl SmoothLaw for OpenLoop {
-    fn command<T: Scalar>(&self, _v: T, _theta_g: T) -> T {
-        c(self.u_delta)
+    fn command<T: Real>(&self, _v: T, _theta_g: T) -> T {
+        T::lift(self.u_delta)
     }
 }
 

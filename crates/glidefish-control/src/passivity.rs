@@ -22,7 +22,9 @@
 //! model: with the printed K_Fδ = 29.5 it is not (see `docs/chapter6.md`).
 
 use super::glide::{ControlError, GlideController, GlideMeasurement, SmoothLaw};
-use crate::scalar::Scalar;
+use core::fmt;
+
+use crate::real::{math, Real};
 
 /// The constants of (6.30): gain K_C, the model's K_Fδ and K_De, and the equilibrium.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,27 +68,27 @@ impl PassivityDesign {
     }
 
     /// y_r of (6.24)/(6.30) at speed `v` (m/s) and glide angle `theta_g` (rad).
-    pub fn passive_output<T: Scalar>(&self, v: T, theta_g: T) -> T {
+    pub fn passive_output<T: Real>(&self, v: T, theta_g: T) -> T {
         let s = v / self.v_e; // 1 + V̄
         let tb = theta_g - self.theta_ge; // θ̄_g
         let s2 = s * s;
-        let (sa, ca) = self.alpha_e.sin_cos();
+        let (sa, ca) = (math::sin(self.alpha_e), math::cos(self.alpha_e));
         (tb.sin() * s2 * ca + s2 * (s2 - tb.cos()) * sa) * (self.k_fd / self.k_de)
     }
 
     /// The command u_δ (rad), eq (6.30).
-    pub fn command<T: Scalar>(&self, v: T, theta_g: T) -> T {
+    pub fn command<T: Real>(&self, v: T, theta_g: T) -> T {
         -(self.passive_output(v, theta_g).atan() / self.k_c)
     }
 
     /// The bound π/(2K_C) of |u_δ| (rad).
     pub fn max_command(&self) -> f64 {
-        std::f64::consts::FRAC_PI_2 / self.k_c
+        core::f64::consts::FRAC_PI_2 / self.k_c
     }
 }
 
 impl SmoothLaw for PassivityDesign {
-    fn command<T: Scalar>(&self, v: T, theta_g: T) -> T {
+    fn command<T: Real>(&self, v: T, theta_g: T) -> T {
         PassivityDesign::command(self, v, theta_g)
     }
 }
@@ -107,7 +109,10 @@ impl GlideController for PassivityController {
     fn update(&mut self, m: &GlideMeasurement, _t: f64) -> f64 {
         self.design.command(m.speed, m.glide_angle)
     }
-    fn name(&self) -> String {
-        format!("passivity (K_C = {})", self.design.k_c)
+    fn name(&self) -> &'static str {
+        "passivity"
+    }
+    fn describe(&self, out: &mut dyn fmt::Write) -> fmt::Result {
+        write!(out, "passivity (K_C = {})", self.design.k_c)
     }
 }
