@@ -8,22 +8,28 @@
 # needs valgrind; builds the example in release (CARGO_TARGET_DIR is honoured).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-N1=${1:-2000}
-N2=${2:-22000}
-shift $(( $# >= 2 ? 2 : $# )) || true
-LAW=(--law yaw)
-if [ "${1:-}" = "--law" ]; then LAW=(--law "$2"); fi
+N1=2000
+N2=22000
+LAW=yaw
+NS=()
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --law) LAW=${2:?--law needs yaw or full}; shift 2 ;;
+        *) NS+=("$1"); shift ;;
+    esac
+done
+if [ ${#NS[@]} -eq 2 ]; then N1=${NS[0]}; N2=${NS[1]}; elif [ ${#NS[@]} -ne 0 ]; then echo "usage: $0 [N1 N2] [--law yaw|full]" >&2; exit 2; fi
 cargo build --release -q -p glidefish-control --example firmware_loop
 BIN="${CARGO_TARGET_DIR:-target}/release/examples/firmware_loop"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 count() {
-    valgrind --tool=callgrind --callgrind-out-file="$TMP/cg.$1" "$BIN" --steps "$1" "${LAW[@]}" >/dev/null 2>"$TMP/log.$1"
+    valgrind --tool=callgrind --callgrind-out-file="$TMP/cg.$1" "$BIN" --steps "$1" --law "$LAW" >/dev/null 2>"$TMP/log.$1"
     # "summary: N" (or "totals: N") in the callgrind output: the total instructions (Ir)
     awk '/^(summary|totals):/ {print $2; exit}' "$TMP/cg.$1"
 }
 I1=$(count "$N1")
 I2=$(count "$N2")
-echo "law: ${LAW[1]}"
+echo "law: $LAW"
 echo "instructions: $I1 for $N1 steps, $I2 for $N2 steps"
 awk -v a="$I1" -v b="$I2" -v n1="$N1" -v n2="$N2" 'BEGIN { printf "instructions per step: %.1f\n", (b - a) / (n2 - n1) }'
