@@ -26,7 +26,11 @@ pub enum GainLaw {
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum LawSign {
     /// u = −γ·sat(s/ε), as printed in (7.24) and (7.26): the sign that brings yaw back on
-    /// Grace (`../shared/reference/CH6_CH7.md`).
+    /// Grace according to the reference notes on Chapter 7 (CH6_CH7.md). Caution: on
+    /// glidefish's model L_g L_f h < 0 at Grace's glide (−0.535 1/s² per rad of tail, m0 = 40 g,
+    /// r_p1 = 5 mm, `glidefish/tests/heading.rs`), and with the pure switching law
+    /// ṡ ≈ L_g L_f h·u then has the sign of s; which sign brings yaw back is for the closed
+    /// loop on the full model to show.
     #[default]
     Printed,
     /// u = +γ·sat(s/ε): the opposite sign, which drives yaw away (for the test that shows it).
