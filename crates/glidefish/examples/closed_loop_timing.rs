@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use glidefish::dynamics::Controls;
-use glidefish::sim::closed_loop::{self, Autopilot, Commands, LoopConfig, NoDisturbance, Perfect, Readings};
+use glidefish::sim::closed_loop::{self, Autopilot, Commands, LoopConfig, Perfect, Readings};
 use glidefish::sim::{ControlSchedule, InitialState, Simulator};
 use glidefish::vehicle::builtin;
 
@@ -30,7 +30,7 @@ fn main() {
     let mut last = None;
     for _ in 0..20 {
         let t0 = Instant::now();
-        let run = closed_loop::run(&sim, &init, &sched, &mut Pd, &mut Perfect::default(), &mut NoDisturbance, &cfg).unwrap();
+        let run = closed_loop::run(&sim, &init, &sched, &mut Pd, &mut Perfect::default(), &cfg).unwrap();
         best = best.min(t0.elapsed().as_secs_f64());
         last = Some(run);
     }

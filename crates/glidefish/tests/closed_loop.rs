@@ -2,7 +2,7 @@
 //! simulator and against its continuous-time limit.
 
 use glidefish::dynamics::Controls;
-use glidefish::sim::closed_loop::{self, continuous::run_continuous, Autopilot, Commands, LoopConfig, NoDisturbance, Perfect, Readings};
+use glidefish::sim::closed_loop::{self, continuous::run_continuous, Autopilot, Commands, LoopConfig, Perfect, Readings};
 use glidefish::sim::{ControlSchedule, InitialState, SimConfig, Simulator};
 use glidefish::vehicle::builtin;
 
@@ -57,7 +57,7 @@ fn idle_autopilot_is_the_open_loop_run() {
     let sim = grace();
     let sched = glide_40g_5mm();
     let cfg = LoopConfig { duration: 30.0, ..Default::default() };
-    let run = closed_loop::run(&sim, &start(), &sched, &mut Idle, &mut Perfect::default(), &mut NoDisturbance, &cfg).unwrap();
+    let run = closed_loop::run(&sim, &start(), &sched, &mut Idle, &mut Perfect::default(), &cfg).unwrap();
     let open = sim.simulate(&start(), &sched, &SimConfig { duration: 30.0, sample_interval: 0.1, ..Default::default() }).unwrap();
     assert_eq!(run.trajectory.samples.len(), open.samples.len());
     assert_eq!(run.tick_count, 300);
@@ -85,7 +85,7 @@ fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
     let mut errs = Vec::new();
     for &period in &[0.04, 0.02, 0.01, 0.005] {
         let cfg = LoopConfig { duration, period, sample_interval: Some(0.5), integrator: tight.integrator, record_ticks: false, ..Default::default() };
-        let run = closed_loop::run(&sim, &start(), &sched, &mut Pd, &mut Perfect::default(), &mut NoDisturbance, &cfg).unwrap();
+        let run = closed_loop::run(&sim, &start(), &sched, &mut Pd, &mut Perfect::default(), &cfg).unwrap();
         assert_eq!(run.trajectory.samples.len(), cont.samples.len());
         let e = run.trajectory.samples.iter().zip(&cont.samples).map(|(a, b)| (yaw(a) - yaw(b)).abs()).fold(0.0, f64::max);
         println!("T = {period} s: max over [0, 20 s] of |ψ − ψ_continuous| = {e:.3e} rad");

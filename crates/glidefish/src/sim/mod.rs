@@ -161,6 +161,9 @@ pub enum SimError {
     /// A current that is not allowed.
     #[error("invalid current: {0}")]
     Current(#[source] CurrentError),
+    /// The disturbance's sampler refused a tick.
+    #[error("disturbance: {0}")]
+    Disturbance(#[source] disturbance::DisturbanceError),
     /// The integrator refused its options (tolerances, step limits).
     #[error("invalid simulation settings: {0}")]
     IntegratorOptions(#[source] DopriError),

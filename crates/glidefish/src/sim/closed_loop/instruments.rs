@@ -62,3 +62,18 @@ impl Instruments for Perfect {
         self.readings
     }
 }
+
+impl Instruments for crate::sim::sensors::SensorBank {
+    fn next_time(&self) -> f64 {
+        crate::sim::sensors::SensorBank::next_time(self)
+    }
+    fn sample_due(&mut self, t: f64, x: &[f64; 13]) {
+        crate::sim::sensors::SensorBank::sample_due(self, t, x)
+    }
+    fn sample_tick(&mut self, t: f64, x: &[f64; 13]) {
+        crate::sim::sensors::SensorBank::sample_tick(self, t, x)
+    }
+    fn readings(&self) -> Readings {
+        crate::sim::sensors::SensorBank::readings(self)
+    }
+}

@@ -25,7 +25,10 @@
 //! **Commands.** A command the autopilot leaves `None` follows the run's open-loop schedule,
 //! sampled at the tick and held: every command reaches the actuators through the same hold.
 //!
-//! **Reproducibility.** Nothing here is random; the instruments and disturbances carry
+//! **Disturbance.** The plant's [`Simulator::disturbance`] (a constant yaw moment and a
+//! random walk) is sampled at each tick and held over the period.
+//!
+//! **Reproducibility.** Nothing here is random; the instruments and the random walk carry
 //! their own seeded streams, consumed in time order, so a run is a function of its inputs
 //! and seeds.
 
@@ -104,23 +107,6 @@ pub struct LoopRun {
     pub segments: u64,
 }
 
-/// An external moment on the body over one tick period (N·m, body frame), chosen at the tick:
-/// a disturbance model. [`NoDisturbance`] is none.
-pub trait MomentDisturbance {
-    /// The moment held from tick time `t` (s) to the next tick.
-    fn at_tick(&mut self, t: f64) -> [f64; 3];
-}
-
-/// No disturbance moment.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct NoDisturbance;
-
-impl MomentDisturbance for NoDisturbance {
-    fn at_tick(&mut self, _t: f64) -> [f64; 3] {
-        [0.0; 3]
-    }
-}
-
 impl LoopConfig {
     fn validate(&self) -> Result<(), SimError> {
         let bad = |m: String| Err(SimError::InvalidConfig(m));
@@ -187,15 +173,15 @@ fn add_stats(total: &mut DopriStats, s: &DopriStats) {
 }
 
 /// Run the closed loop from `init` for `cfg.duration`: `autopilot` commands at every tick
-/// from what `instruments` read; commands it leaves `None` follow `schedule`; `disturbance`
-/// adds a body moment chosen at each tick.
+/// from what `instruments` read; commands it leaves `None` follow `schedule`. The plant's
+/// disturbance ([`Simulator::disturbance`]: a constant yaw moment and a seeded random walk)
+/// is sampled at each tick and held until the next.
 pub fn run(
     plant: &Simulator,
     init: &InitialState,
     schedule: &ControlSchedule,
     autopilot: &mut dyn Autopilot,
     instruments: &mut dyn Instruments,
-    disturbance: &mut dyn MomentDisturbance,
     cfg: &LoopConfig,
 ) -> Result<LoopRun, SimError> {
     cfg.validate()?;
@@ -217,9 +203,10 @@ pub fn run(
     let mut segments: u64 = 0;
     let mut h_next: Option<f64> = None;
     let z = idx::POS + 2;
+    let mut disturbance = plant.disturbance.sampler();
 
     // the tick at t: sample, command, hold
-    let mut tick = |t: f64, y: &X, a: &[f64; 3], instruments: &mut dyn Instruments, autopilot: &mut dyn Autopilot, ticks: &mut Vec<Tick>| -> Segment {
+    let mut tick = |t: f64, y: &X, a: &[f64; 3], instruments: &mut dyn Instruments, autopilot: &mut dyn Autopilot, ticks: &mut Vec<Tick>| -> Result<Segment, SimError> {
         let x: [f64; 13] = (*y).into();
         instruments.sample_tick(t, &x);
         let readings = instruments.readings();
@@ -227,14 +214,15 @@ pub fn run(
         let s = sched_at(t);
         let want = [commands.m0.unwrap_or(s[0]), commands.r_p1.unwrap_or(s[1]), commands.tail.unwrap_or(s[2])];
         let holds: [Hold; 3] = std::array::from_fn(|i| Hold::new(&acts[i], a[i], want[i]));
-        let seg = Segment { holds, t_hold: t, moment: disturbance.at_tick(t) };
+        let moment = disturbance.at_tick(t).map_err(SimError::Disturbance)?;
+        let seg = Segment { holds, t_hold: t, moment };
         if cfg.record_ticks {
             ticks.push(Tick { t, readings, commands, held: seg.held() });
         }
-        seg
+        Ok(seg)
     };
 
-    let mut seg = tick(0.0, &y, &a, instruments, autopilot, &mut ticks);
+    let mut seg = tick(0.0, &y, &a, instruments, autopilot, &mut ticks)?;
     k += 1;
     samples.push(sample_of(0.0, &y, &seg));
     let mut next_out = 1u64;
@@ -254,8 +242,10 @@ pub fn run(
             t_next = t_tick;
         }
         // integrate [t, t_next], stopping at the actuators' kinks
+        // and where a current's time series has a row (its ∂v_c/∂t jumps)
         let mut stops: Vec<f64> = seg.holds.iter().filter_map(|h| h.kink(t_next - seg.t_hold)).map(|dt| seg.t_hold + dt).filter(|&s| s > t && s < t_next).collect();
-        stops.sort_by(|p, q| p.partial_cmp(q).unwrap());
+        stops.extend(plant.current.time_knots_in(t, t_next));
+        stops.sort_by(|p, q| p.total_cmp(q));
         stops.push(t_next);
         for &t_stop in &stops {
             let f = |tt: f64, yy: &X| -> X {
@@ -317,7 +307,7 @@ pub fn run(
                 }
                 break;
             }
-            seg = tick(t, &y, &a, instruments, autopilot, &mut ticks);
+            seg = tick(t, &y, &a, instruments, autopilot, &mut ticks)?;
             k += 1;
             if cfg.sample_interval.is_none() {
                 samples.push(sample_of(t, &y, &seg));
