@@ -215,6 +215,24 @@ impl<const N: usize> Dopri5<N> {
     where
         F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     {
+        Self::start(f, t0, y0, None, opts)
+    }
+
+    /// Start at (t0, y0) with the field's value there already known (`dy0 = f(t0, y0)`):
+    /// a restart at an instant where the field is continuous (the closed loop's sample
+    /// instants, when the actuators' paths and the disturbance do not jump) costs no
+    /// evaluation. `opts.h_init` should then be given (the heuristic start would evaluate f).
+    pub fn new_with_derivative<F>(f: &F, t0: f64, y0: SVector<f64, N>, dy0: SVector<f64, N>, opts: DopriOptions) -> Result<Self, DopriError>
+    where
+        F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
+        Self::start(f, t0, y0, Some(dy0), opts)
+    }
+
+    fn start<F>(f: &F, t0: f64, y0: SVector<f64, N>, dy0: Option<SVector<f64, N>>, opts: DopriOptions) -> Result<Self, DopriError>
+    where
+        F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+    {
         if !(opts.rtol > 0.0 && opts.rtol.is_finite()) || !(opts.atol > 0.0 && opts.atol.is_finite()) {
             return Err(DopriError::InvalidOptions(format!(
                 "rtol and atol must be positive and finite (got rtol = {}, atol = {})",
@@ -233,7 +251,8 @@ impl<const N: usize> Dopri5<N> {
         if !all_finite(&y0) || !t0.is_finite() {
             return Err(DopriError::NonFinite { t: t0, state: y0.iter().copied().collect() });
         }
-        let k1 = f(t0, &y0);
+        let evaluated = dy0.is_none();
+        let k1 = dy0.unwrap_or_else(|| f(t0, &y0));
         let mut s = Dopri5 {
             opts,
             t: t0,
@@ -247,7 +266,7 @@ impl<const N: usize> Dopri5<N> {
             rcont: [y0; 5],
             window_start: (0, t0),
             slow_windows: (0, f64::INFINITY),
-            stats: DopriStats { evaluations: 1, ..Default::default() },
+            stats: DopriStats { evaluations: evaluated as u64, ..Default::default() },
         };
         if !all_finite(&k1) {
             return Err(DopriError::NonFinite { t: t0, state: y0.iter().copied().collect() });

@@ -44,7 +44,8 @@ impl Hold {
         }
         let slew_distance = self.rate * self.tau;
         if d.abs() <= slew_distance {
-            return self.command - d * (-dt / self.tau).exp();
+            // x₀ + d·(1 − e^{−t/τ}), by expm1: exactly x₀ at t = 0
+            return self.start - d * (-dt / self.tau).exp_m1();
         }
         let t_r = (d.abs() - slew_distance) / self.rate;
         if dt <= t_r {

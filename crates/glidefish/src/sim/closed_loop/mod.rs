@@ -152,6 +152,11 @@ impl Segment {
         let dt = (t - self.t_hold).max(0.0);
         Controls { m0: self.holds[0].at(dt), r_p1: self.holds[1].at(dt), tail: self.holds[2].at(dt) }
     }
+    /// Whether the actuators start this hold where they were (`a`), bit for bit: then the
+    /// acting controls, and the field, do not jump at its start.
+    fn continuous_with(&self, a: &[f64; 3]) -> bool {
+        (0..3).all(|i| self.holds[i].at(0.0) == a[i])
+    }
     fn held(&self) -> Controls {
         Controls { m0: self.holds[0].command, r_p1: self.holds[1].command, tail: self.holds[2].command }
     }
@@ -202,6 +207,8 @@ pub fn run(
     let mut k: u64 = 0; // ticks done
     let mut segments: u64 = 0;
     let mut h_next: Option<f64> = None;
+    // the field's value at the current (t, y), when still valid for the next segment
+    let mut dy: Option<X> = None;
     let z = idx::POS + 2;
     let mut disturbance = plant.disturbance.sampler();
 
@@ -253,7 +260,13 @@ pub fn run(
                 X::from(plant.plant_field(tt, &xa, seg.acting(tt), seg.moment))
             };
             let opts = DopriOptions { h_init: h_next.or(cfg.integrator.h_init), ..cfg.integrator };
-            let mut s = Dopri5::new(&f, t, y, opts)?;
+            // the field is continuous across this instant when nothing that enters it jumped
+            // (lagged actuators move continuously; an ideal one may jump, and so may the
+            // disturbance): the last step's end derivative is then the new start's
+            let mut s = match dy.take() {
+                Some(d) if opts.h_init.is_some() => Dopri5::new_with_derivative(&f, t, y, d, opts)?,
+                _ => Dopri5::new(&f, t, y, opts)?,
+            };
             segments += 1;
             while s.t() < t_stop {
                 let z_old = s.y()[z];
@@ -296,6 +309,7 @@ pub fn run(
             h_next = Some(s.next_step_size());
             add_stats(&mut stats, &s.stats);
             y = *s.y();
+            dy = Some(*s.dy());
             t = t_stop;
         }
         if is_tick {
@@ -307,8 +321,12 @@ pub fn run(
                 }
                 break;
             }
+            let before = seg.moment;
             seg = tick(t, &y, &a, instruments, autopilot, &mut ticks)?;
             k += 1;
+            if seg.moment != before || !seg.continuous_with(&a) {
+                dy = None;
+            }
             if cfg.sample_interval.is_none() {
                 samples.push(sample_of(t, &y, &seg));
             }
