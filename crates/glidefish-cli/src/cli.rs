@@ -64,6 +64,9 @@ pub enum Command {
     /// Two-parameter bifurcation picture: regions with no, one, several or only unstable spirals, bounded by fold and Hopf curves.
     #[command(subcommand)]
     Bifurcations(crate::commands::bifurcations::BifurcationsCmd),
+    /// Closed loops on the full model: a flight computer on sampled, noisy instruments (scenario `[controller]`).
+    #[command(subcommand)]
+    Control(crate::commands::control::ControlCmd),
 }
 
 #[derive(Debug, Subcommand)]

@@ -98,3 +98,52 @@ fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
         assert!((1.6..2.4).contains(&ratio), "error ratio {ratio} for halving T: {errs:?}");
     }
 }
+
+/// A noisy run is a function of its seed: the same seed gives the same run bit for bit, another
+/// seed another run.
+#[test]
+fn noisy_runs_are_reproducible_by_seed() {
+    use glidefish::heading::run::{run, HeadingRequest};
+    let v = builtin::load("grace").unwrap();
+    let mut req = HeadingRequest::section_7_3();
+    req.duration = 30.0;
+    req.sensors = glidefish::sim::sensors::SensorSuite::grace();
+    req.settings.epsilon = 20.0;
+    let a = run(&v, &req).unwrap();
+    let b = run(&v, &req).unwrap();
+    req.seed = 2;
+    let c = run(&v, &req).unwrap();
+    assert_eq!(a.trajectory, b.trajectory);
+    assert_eq!(a.ticks, b.ticks);
+    assert_ne!(a.trajectory.samples.last().unwrap().state, c.trajectory.samples.last().unwrap().state);
+}
+
+/// Each instrument samples at its own rate and is held between its samples: a 5 Hz compass
+/// read by a 10 Hz controller gives each yaw twice; a 20 Hz one restarts the integrator between
+/// ticks (two segments per tick).
+#[test]
+fn each_instrument_keeps_its_own_rate() {
+    use glidefish::sim::sensors::{SensorBank, SensorSuite};
+    let sim = grace();
+    let sched = glide_40g_5mm();
+    let cfg = LoopConfig { duration: 4.0, period: 0.1, ..Default::default() };
+    let mut slow = SensorSuite::ideal();
+    slow.attitude.rate_hz = Some(5.0);
+    let mut bank = SensorBank::new(&slow, 1).unwrap();
+    let r = closed_loop::run(&sim, &start(), &sched, &mut Pd, &mut bank, &cfg).unwrap();
+    assert_eq!(r.ticks.len(), 40);
+    for k in (0..40).step_by(2) {
+        assert_eq!(r.ticks[k].readings.attitude, r.ticks[k + 1].readings.attitude, "tick {k}");
+        if k + 2 < 40 {
+            assert_ne!(r.ticks[k].readings.attitude, r.ticks[k + 2].readings.attitude, "tick {k}");
+        }
+        // the gyro (read at every tick) moves on
+        assert_ne!(r.ticks[k].readings.rates, r.ticks[k + 1].readings.rates, "tick {k}");
+    }
+    let mut fast = SensorSuite::ideal();
+    fast.depth.rate_hz = Some(20.0);
+    let mut bank = SensorBank::new(&fast, 1).unwrap();
+    let r20 = closed_loop::run(&sim, &start(), &sched, &mut Pd, &mut bank, &cfg).unwrap();
+    let r10 = closed_loop::run(&sim, &start(), &sched, &mut Pd, &mut Perfect::default(), &cfg).unwrap();
+    assert!(r20.segments >= r10.segments + 39, "20 Hz: {} segments, 10 Hz: {}", r20.segments, r10.segments);
+}

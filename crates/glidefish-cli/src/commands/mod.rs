@@ -3,6 +3,7 @@
 pub mod args;
 pub mod bifurcations;
 pub mod continue_;
+pub mod control;
 pub mod datafile;
 pub mod ensemble;
 pub mod ensemble_run;
@@ -47,5 +48,6 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Sagittal(cmd) => sagittal::run(cmd),
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
+        Command::Control(cmd) => control::run(cmd),
     }
 }

@@ -7,6 +7,7 @@
 pub use glidefish_control::{autopilot, filters, glide, heading, observer, passivity, pid, real};
 
 pub mod response;
+pub mod run;
 pub mod yaw_lie;
 
 use glidefish_control::glide::GlideController;

@@ -7,7 +7,7 @@
 //! Everything the dissertation does not print is a field of [`HeadingRequest`] with a
 //! documented default ([`HeadingRequest::section_7_3`]).
 
-use glidefish_control::heading::{GainLaw, HeadingAutopilot, HeadingError, HeadingSettings, HeadingTelemetry};
+use glidefish_control::heading::{wrap_angle, GainLaw, HeadingAutopilot, HeadingError, HeadingSettings, HeadingTelemetry};
 use glidefish_control::{Autopilot, Commands, Readings};
 
 use super::regime::{classify, RegimeError, RegimeReport, RegimeSettings};
@@ -180,9 +180,6 @@ pub fn run(vehicle: &Vehicle, req: &HeadingRequest) -> Result<HeadingOutcome, He
             return bad("servo_lag", lag, "from 0 to 10 s");
         }
     }
-    if !(req.settings.tail_limit <= vehicle.actuators.tail.max.min(-vehicle.actuators.tail.min) * (1.0 + 1e-12)) {
-        return bad("tail_limit", req.settings.tail_limit, "at most the vehicle's tail range (its actuators.tail min and max)");
-    }
     if !(req.duration > 0.0 && req.duration <= 1e6) {
         return bad("duration", req.duration, "more than 0 and at most 1e6 s");
     }
@@ -191,35 +188,67 @@ pub fn run(vehicle: &Vehicle, req: &HeadingRequest) -> Result<HeadingOutcome, He
         vehicle.actuators.tail.time_constant = lag;
     }
     let plant = Simulator::new(&vehicle).in_current(req.current.clone()).with_disturbance(req.disturbance);
-    let (equilibrium, x_e) = glide_equilibrium(&plant.model, req.m0, req.r_p1, req.settings.reference)?;
-    let state_e = crate::dynamics::state_from_euler([0.0; 3], 0.0, equilibrium.theta, req.settings.reference, [x_e[3], x_e[4], x_e[5]], [0.0; 3]);
-    let relative_degree = yaw_relative_degree(&plant.model, &state_e, &Controls::new(req.m0, req.r_p1, 0.0));
-    let mut settings = req.settings;
+    let schedule = ControlSchedule::constant(Controls::new(req.m0, req.r_p1, 0.0));
+    let cfg = LoopConfig { duration: req.duration, period: req.period, record_ticks: false, ..Default::default() };
+    fly(&plant, &req.initial, &schedule, req.settings, &req.sensors, req.seed, &cfg, &req.regime)
+}
+
+/// Fly the heading autopilot with `settings` on `plant` from `initial`: m0 and r_p1 follow
+/// `schedule` (its tail is ignored: the autopilot moves the tail), the instruments are
+/// `sensors` with noise seed `seed`, the loop runs with `cfg` (one sample per tick unless
+/// `cfg.sample_interval` says otherwise). The regime is judged over `regime`'s window, or the
+/// whole run if it is shorter. The equilibrium x_e is the steady glide at the schedule's m0 and
+/// r_p1 at t = 0.
+#[allow(clippy::too_many_arguments)]
+pub fn fly(
+    plant: &Simulator,
+    initial: &InitialState,
+    schedule: &ControlSchedule,
+    settings: HeadingSettings,
+    sensors: &SensorSuite,
+    seed: u64,
+    cfg: &LoopConfig,
+    regime: &RegimeSettings,
+) -> Result<HeadingOutcome, HeadingRunError> {
+    let tail = &plant.actuators[2];
+    if !(settings.tail_limit <= tail.max.min(-tail.min) * (1.0 + 1e-12)) {
+        return Err(HeadingRunError::InvalidRequest { field: "tail_limit", value: settings.tail_limit, allowed: "at most the vehicle's tail range (its actuators.tail min and max)" });
+    }
+    let (m0, r_p1) = (schedule.m0.at(0.0), schedule.r_p1.at(0.0));
+    let (equilibrium, x_e) = glide_equilibrium(&plant.model, m0, r_p1, settings.reference)?;
+    let state_e = crate::dynamics::state_from_euler([0.0; 3], 0.0, equilibrium.theta, settings.reference, [x_e[3], x_e[4], x_e[5]], [0.0; 3]);
+    let relative_degree = yaw_relative_degree(&plant.model, &state_e, &Controls::new(m0, r_p1, 0.0));
+    let mut settings = settings;
     if let GainLaw::FullState { equilibrium } = &mut settings.gain {
         if equilibrium.iter().all(|v| *v == 0.0) {
             *equilibrium = x_e;
         }
     }
     let mut autopilot = Recording { autopilot: HeadingAutopilot::new(settings)?, log: Vec::new() };
-    let mut instruments = SensorBank::new(&req.sensors, req.seed)?;
-    let schedule = ControlSchedule::constant(Controls::new(req.m0, req.r_p1, 0.0));
-    let cfg = LoopConfig { duration: req.duration, period: req.period, record_ticks: false, ..Default::default() };
-    let run = closed_loop::run(&plant, &req.initial, &schedule, &mut autopilot, &mut instruments, &cfg)?;
+    let mut instruments = SensorBank::new(sensors, seed)?;
+    let run = closed_loop::run(plant, initial, schedule, &mut autopilot, &mut instruments, cfg)?;
     let trajectory = run.trajectory;
-    // the unwrapped yaw error of the true state
-    let mut yaw_error = Vec::with_capacity(trajectory.samples.len());
+    let yaw_error = unwrapped_error(&trajectory, settings.reference);
+    let t: Vec<f64> = trajectory.samples.iter().map(|s| s.t).collect();
+    let tail: Vec<f64> = trajectory.samples.iter().map(|s| s.commanded.tail).collect();
+    let span = t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0);
+    let judged = RegimeSettings { window: regime.window.min(span), ..*regime };
+    let regime = classify(&t, &yaw_error, &tail, settings.tail_limit, &judged)?;
+    Ok(HeadingOutcome { trajectory, ticks: autopilot.log, yaw_error, regime, equilibrium, relative_degree })
+}
+
+/// The yaw error ψ − r of the true state at each sample, unwrapped (continuous through ±180°).
+pub fn unwrapped_error(trajectory: &Trajectory, reference: f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(trajectory.samples.len());
     let mut last: Option<f64> = None;
     for s in &trajectory.samples {
         let psi = derived(&s.state).psi;
         let e = match last {
-            None => glidefish_control::heading::wrap_angle(psi - req.settings.reference),
-            Some(prev) => prev + glidefish_control::heading::wrap_angle(psi - req.settings.reference - prev),
+            None => wrap_angle(psi - reference),
+            Some(prev) => prev + wrap_angle(psi - reference - prev),
         };
-        yaw_error.push(e);
+        out.push(e);
         last = Some(e);
     }
-    let t: Vec<f64> = trajectory.samples.iter().map(|s| s.t).collect();
-    let tail: Vec<f64> = trajectory.samples.iter().map(|s| s.commanded.tail).collect();
-    let regime = classify(&t, &yaw_error, &tail, req.settings.tail_limit, &req.regime)?;
-    Ok(HeadingOutcome { trajectory, ticks: autopilot.log, yaw_error, regime, equilibrium, relative_degree })
+    out
 }

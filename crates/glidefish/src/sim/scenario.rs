@@ -58,6 +58,9 @@ use serde::Deserialize;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use glidefish_control::heading::{GainLaw, HeadingError, HeadingSettings, LawSign, YawRateSource};
+
+use super::closed_loop::spec::{ControllerLaw, ControllerSpec, DEFAULT_CONTROLLER_PERIOD, MAX_CONTROLLER_PERIOD, MAX_SERVO_LAG, MIN_CONTROLLER_PERIOD};
 use super::current::{Current, CurrentError, Tide};
 use super::disturbance::{Disturbance, DisturbanceError, RandomWalk};
 use super::schedule::{Schedule, ScheduleError};
@@ -108,6 +111,9 @@ pub struct Scenario {
     /// `[sensors]`: the instruments and the seed of their noise, for the closed loop (the
     /// open-loop `simulate` does not use them); `None` if the file has no such table.
     pub sensors: Option<SensorSetup>,
+    /// `[controller]`: the flight computer of a closed-loop run (`glidefish control run`);
+    /// `None` if the file has no such table.
+    pub controller: Option<ControllerSpec>,
     /// Where the scenario came from (a path; "" if not given), for messages.
     pub origin: String,
     /// The line (from 1) of every field the file gives, by dotted path: `vehicle`,
@@ -245,7 +251,28 @@ struct RawScenario {
     current: Option<RawCurrent>,
     disturbance: Option<RawDisturbance>,
     sensors: Option<RawSensors>,
+    controller: Option<RawController>,
     output: Option<RawOutput>,
+}
+
+/// `[controller]` as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawController {
+    kind: Text,
+    period: Option<Text>,
+    servo_lag: Option<Text>,
+    reference: Option<Text>,
+    k0: Option<Spanned<f64>>,
+    k1: Option<Spanned<f64>>,
+    k2: Option<Spanned<f64>>,
+    k3: Option<Spanned<f64>>,
+    law: Option<Text>,
+    boundary_layer: Option<Text>,
+    tail_limit: Option<Text>,
+    sign: Option<Text>,
+    filter_alpha: Option<Spanned<f64>>,
+    yaw_rate: Option<Text>,
 }
 
 /// A current table: rows [key, v_north, v_east, v_down].
@@ -643,6 +670,88 @@ impl Reader<'_> {
     }
 
     /// `[disturbance]`: `yaw_moment` (N·m) and `random_walk = { intensity, seed }`.
+    /// `[controller]`: the kind (`heading`, or `none` for the schedule alone), the period
+    /// and servo lag, and the heading autopilot's settings, each checked by
+    /// [`HeadingSettings::validate`] and reported at its own line.
+    fn controller(&self, c: &RawController) -> Result<ControllerSpec, ScenarioError> {
+        let choice = |field: &'static str, t: &Text, allowed: &[&'static str]| -> Result<&'static str, ScenarioError> {
+            let w = t.get_ref().trim();
+            allowed.iter().copied().find(|a| *a == w).ok_or_else(|| self.out_of_range(field, t, quoted(t), format!("one of {}", allowed.iter().map(|a| format!("\"{a}\"")).collect::<Vec<_>>().join(", "))))
+        };
+        let kind = choice("controller.kind", &c.kind, &["heading", "none"])?;
+        let period = match &c.period {
+            None => DEFAULT_CONTROLLER_PERIOD,
+            Some(t) => {
+                let p = self.quantity("controller.period", t, Dimension::TIME)?;
+                if !(p >= MIN_CONTROLLER_PERIOD && p <= MAX_CONTROLLER_PERIOD) {
+                    return Err(self.out_of_range("controller.period", t, quoted(t), format!("from {MIN_CONTROLLER_PERIOD} s to {MAX_CONTROLLER_PERIOD} s")));
+                }
+                p
+            }
+        };
+        let servo_lag = match &c.servo_lag {
+            None => None,
+            Some(t) => {
+                let l = self.quantity("controller.servo_lag", t, Dimension::TIME)?;
+                if !(0.0..=MAX_SERVO_LAG).contains(&l) {
+                    return Err(self.out_of_range("controller.servo_lag", t, quoted(t), format!("from 0 s to {MAX_SERVO_LAG} s")));
+                }
+                Some(l)
+            }
+        };
+        let mut h = HeadingSettings::default();
+        // where each setting was written, for the validation message
+        let mut at: Vec<(&'static str, &'static str, At, String)> = Vec::new();
+        let mut num = |field: &'static str, key: &'static str, v: &Option<Spanned<f64>>, slot: &mut f64| {
+            if let Some(v) = v {
+                *slot = *v.get_ref();
+                at.push((field, key, self.at(v), v.get_ref().to_string()));
+            }
+        };
+        num("k0", "controller.k0", &c.k0, &mut h.k0);
+        num("k1", "controller.k1", &c.k1, &mut h.k1);
+        num("k2", "controller.k2", &c.k2, &mut h.k2);
+        num("k3", "controller.k3", &c.k3, &mut h.k3);
+        num("alpha", "controller.filter_alpha", &c.filter_alpha, &mut h.alpha);
+        let mut q = |field: &'static str, key: &'static str, t: &Option<Text>, dim: Dimension, slot: &mut f64| -> Result<(), ScenarioError> {
+            if let Some(t) = t {
+                *slot = self.quantity(key, t, dim)?;
+                at.push((field, key, self.at(t), quoted(t)));
+            }
+            Ok(())
+        };
+        q("reference", "controller.reference", &c.reference, Dimension::ANGLE, &mut h.reference)?;
+        q("epsilon", "controller.boundary_layer", &c.boundary_layer, Dimension::ANGULAR_RATE, &mut h.epsilon)?;
+        q("tail_limit", "controller.tail_limit", &c.tail_limit, Dimension::ANGLE, &mut h.tail_limit)?;
+        if let Some(t) = &c.law {
+            h.gain = match choice("controller.law", t, &["yaw-only", "full-state"])? {
+                "yaw-only" => GainLaw::YawOnly,
+                // the equilibrium x_e is the run's steady glide, found when the run starts
+                _ => GainLaw::FullState { equilibrium: [0.0; 9] },
+            };
+        }
+        if let Some(t) = &c.sign {
+            h.sign = if choice("controller.sign", t, &["printed", "opposite"])? == "printed" { LawSign::Printed } else { LawSign::Opposite };
+        }
+        if let Some(t) = &c.yaw_rate {
+            h.yaw_rate = if choice("controller.yaw_rate", t, &["gyro", "difference"])? == "gyro" { YawRateSource::Gyro } else { YawRateSource::FilteredDifference };
+        }
+        if let Err(e) = h.validate() {
+            let (field, value, allowed) = match &e {
+                HeadingError::InvalidSetting { field, value, allowed } => (*field, *value, allowed.to_string()),
+                other => ("alpha", h.alpha, other.to_string()),
+            };
+            let (key, place, written) = at
+                .iter()
+                .find(|(f, ..)| *f == field)
+                .map(|(_, k, a, w)| (*k, a.clone(), w.clone()))
+                .unwrap_or(("controller", At { origin: self.origin.to_string(), line: None }, value.to_string()));
+            return Err(ScenarioError::OutOfRange { at: place, field: key, written, allowed });
+        }
+        let law = if kind == "heading" { ControllerLaw::Heading(h) } else { ControllerLaw::None };
+        Ok(ControllerSpec { period, servo_lag, law })
+    }
+
     fn disturbance(&self, d: &RawDisturbance) -> Result<Disturbance, ScenarioError> {
         let err = |field: &str, s: &Text, source: DisturbanceError| ScenarioError::Disturbance { at: self.at(s), field: field.to_string(), source };
         let yaw = match &d.yaw_moment {
@@ -848,6 +957,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
     let current = raw.current.as_ref().map(|c| rd.current(c)).transpose()?.flatten();
     let disturbance = raw.disturbance.as_ref().map(|d| rd.disturbance(d)).transpose()?;
     let sensors = raw.sensors.as_ref().map(|r| rd.sensors(r)).transpose()?;
+    let controller = raw.controller.as_ref().map(|c| rd.controller(c)).transpose()?;
     let output = |field: &'static str, s: &Option<Text>, allowed: &[&str], list: &'static str| -> Result<Option<PathBuf>, ScenarioError> {
         match s {
             None => Ok(None),
@@ -878,6 +988,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         current,
         disturbance,
         sensors,
+        controller,
         origin: origin.to_string(),
         lines: rd.lines,
     })

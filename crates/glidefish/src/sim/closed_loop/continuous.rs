@@ -26,7 +26,7 @@ pub fn run_continuous(
     law: &dyn Fn(f64, &Readings) -> Commands,
     cfg: &SimConfig,
 ) -> Result<Trajectory, SimError> {
-    if !(cfg.duration > 0.0 && cfg.duration.is_finite()) || !(cfg.sample_interval > 0.0 && cfg.sample_interval.is_finite()) {
+    if !(cfg.duration > 0.0 && cfg.duration.is_finite() && cfg.sample_interval > 0.0 && cfg.sample_interval.is_finite()) {
         return Err(SimError::InvalidConfig(format!("duration ({} s) and sample interval ({} s) must be positive and finite", cfg.duration, cfg.sample_interval)));
     }
     let n = (cfg.duration / cfg.sample_interval).floor();

@@ -35,9 +35,11 @@
 pub mod actuator;
 pub mod continuous;
 pub mod instruments;
+pub mod spec;
 
 pub use glidefish_control::{Autopilot, Commands, Readings};
 pub use instruments::{true_readings, Instruments, Perfect};
+pub use spec::{ControllerLaw, ControllerSpec};
 
 use nalgebra::SVector;
 
