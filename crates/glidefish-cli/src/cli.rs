@@ -64,6 +64,9 @@ pub enum Command {
     /// Two-parameter bifurcation picture: regions with no, one, several or only unstable spirals, bounded by fold and Hopf curves.
     #[command(subcommand)]
     Bifurcations(crate::commands::bifurcations::BifurcationsCmd),
+    /// Chapter 7: sliding-mode heading control on Grace (the regime map over ε, tail limit, k1, k2).
+    #[command(subcommand)]
+    Heading(crate::commands::heading::HeadingCmd),
 }
 
 #[derive(Debug, Subcommand)]

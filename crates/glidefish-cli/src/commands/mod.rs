@@ -7,6 +7,7 @@ pub mod datafile;
 pub mod ensemble;
 pub mod ensemble_run;
 pub mod glide;
+pub mod heading;
 pub mod identify;
 pub mod lti;
 pub mod reproduce;
@@ -47,5 +48,6 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Sagittal(cmd) => sagittal::run(cmd),
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
+        Command::Heading(cmd) => heading::run(cmd),
     }
 }

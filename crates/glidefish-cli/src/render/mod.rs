@@ -11,6 +11,7 @@ pub mod output;
 pub mod parquet;
 pub mod plot;
 pub mod record;
+pub mod regime_map;
 
 use std::path::Path;
 

@@ -36,6 +36,8 @@ pub enum SpecError {
     Basin(#[from] basin::BasinSpecError),
     #[error("Newton map: {0}")]
     Newton(#[from] crate::equilibrium::NewtonError),
+    #[error("heading regime map: {0}")]
+    Heading(#[from] crate::heading::map::MapSpecError),
 }
 
 /// One axis of a grid: a named component and its values (SI).
