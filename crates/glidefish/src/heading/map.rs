@@ -290,10 +290,10 @@ pub enum MapSpecError {
     #[error("the grid has {} points; at most {} allowed", shown(*points), range::thousands(range::MAX_GRID_POINTS))]
     TooManyPoints { points: u64 },
     /// An axis value the autopilot refuses (ε ≤ 0, a tail limit outside (0, 90°], k1 < 0, …).
-    #[error("{} = {value}: {source}", axis.name())]
+    #[error("{source}")]
     Setting { axis: MapAxis, value: f64, source: HeadingError },
     /// A tail limit beyond the vehicle's tail range.
-    #[error("tail-limit = {value} rad ({:.6} deg): beyond the vehicle's tail range of ±{max} rad ({:.6} deg)", value / DEG, max / DEG)]
+    #[error("tail-limit = {value} rad ({:.3} deg): beyond the vehicle's tail range of ±{max} rad ({:.3} deg)", value / DEG, max / DEG)]
     TailRange { value: f64, max: f64 },
     /// The base request's autopilot settings (k0, k3, α, …) are invalid.
     #[error("base settings: {0}")]

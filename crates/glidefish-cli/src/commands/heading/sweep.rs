@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use glidefish::heading::map::{self, MapAxis, MapSpecError, RegimeGrid, RegimeMap, RegimeSummary, RegimeTag};
+use glidefish::heading::regime::RegimeError;
 use glidefish::heading::run::HeadingRequest;
 use glidefish::units::Dimension;
 
@@ -95,10 +96,31 @@ pub struct SweepArgs {
 
 /// A list of ε values: rad/s (or deg/s), or 1/s and /s read as rad/s (s is in rad/s).
 fn epsilon_values(text: &str) -> CliResult<Vec<f64>> {
-    match glidefish::units::range::values(text, Dimension::ANGULAR_RATE) {
-        Ok(v) => Ok(v),
-        Err(e) => glidefish::units::range::values(text, Dimension::PER_TIME).map_err(|_| CliError::bad(format!("--epsilon: {e} (1/s and /s are read as rad/s)"))),
+    let dim = Dimension::ANGULAR_RATE;
+    glidefish::units::range::values(text, dim)
+        .or_else(|e| glidefish::units::range::values(&per_second_as_rad(text), dim).map_err(|_| e))
+        .map_err(|e| CliError::bad(format!("--epsilon: {e} (1/s and /s are read as rad/s)")))
+}
+
+/// `text` with every `/s` unit that is not `rad/s` or `deg/s` written `rad/s` (and the unit
+/// `1/s` after a space, as in `3 1/s`, too).
+fn per_second_as_rad(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    let mut rest = text;
+    while let Some(k) = rest.find("/s") {
+        out.push_str(&rest[..k]);
+        if !(out.ends_with("rad") || out.ends_with("deg")) {
+            // `3 1/s`: the unit 1/s after the number
+            if out.ends_with(" 1") || out.ends_with("\t1") {
+                out.pop();
+            }
+            out.push_str("rad");
+        }
+        out.push_str("/s");
+        rest = &rest[k + 2..];
     }
+    out.push_str(rest);
+    out
 }
 
 /// `--k0`: a number, or a rate in 1/s.
@@ -113,6 +135,7 @@ fn spec_error(e: MapSpecError) -> CliError {
         MapSpecError::TailRange { .. } => CliError::bad(format!("--tail-limit: {e}")),
         MapSpecError::TooManyPoints { .. } => CliError::bad(format!("--epsilon, --tail-limit, --k1, --k2: {e}")),
         MapSpecError::BaseSettings(_) => CliError::bad(format!("--k0: {e}")),
+        MapSpecError::Regime(RegimeError::RunShorterThanWindow { window, .. }) => CliError::bad(format!("--duration: {e}: give at least {window} s")),
         MapSpecError::Request { field: "duration", .. } | MapSpecError::Regime(_) => CliError::bad(format!("--duration: {e}")),
         MapSpecError::Equilibrium { .. } => CliError::failed(e.to_string()),
         _ => CliError::bad(e.to_string()),
@@ -287,4 +310,16 @@ fn compute(a: SweepArgs) -> CliResult<String> {
         return Ok(String::new());
     }
     Ok(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::per_second_as_rad;
+
+    #[test]
+    fn per_second_reads_as_radians_per_second() {
+        assert_eq!(per_second_as_rad("0.1/s..2/s:5"), "0.1rad/s..2rad/s:5");
+        assert_eq!(per_second_as_rad("0.1rad/s,20/s,3 1/s,5deg/s"), "0.1rad/s,20rad/s,3 rad/s,5deg/s");
+        assert_eq!(per_second_as_rad("1"), "1");
+    }
 }
