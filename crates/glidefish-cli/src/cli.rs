@@ -67,6 +67,9 @@ pub enum Command {
     /// Closed loops on the full model: a flight computer on sampled, noisy instruments (scenario `[controller]`).
     #[command(subcommand)]
     Control(crate::commands::control::ControlCmd),
+    /// Chapter 7: sliding-mode heading control on Grace (the regime map over ε, tail limit, k1, k2).
+    #[command(subcommand)]
+    Heading(crate::commands::heading::HeadingCmd),
 }
 
 #[derive(Debug, Subcommand)]

@@ -8,6 +8,7 @@ pub mod datafile;
 pub mod ensemble;
 pub mod ensemble_run;
 pub mod glide;
+pub mod heading;
 pub mod identify;
 pub mod lti;
 pub mod reproduce;
@@ -49,5 +50,6 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
         Command::Control(cmd) => control::run(cmd),
+        Command::Heading(cmd) => heading::run(cmd),
     }
 }
