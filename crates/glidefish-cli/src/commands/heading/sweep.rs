@@ -37,7 +37,7 @@ pub struct SweepArgs {
     pub vehicle: String,
     /// Boundary-layer widths ε of sat(s/ε): a list or range in rad/s (1/s and /s read as
     /// rad/s), e.g. 0.1rad/s,1rad/s,10rad/s or 0.1/s..2/s:5.
-    #[arg(long, allow_hyphen_values = true, default_value = "0.1rad/s,1rad/s,10rad/s")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.1rad/s,1rad/s,10rad/s,30rad/s")]
     pub epsilon: String,
     /// Tail-angle limits, e.g. 10deg,15deg,30deg,60deg (at most the vehicle's tail range).
     #[arg(long, allow_hyphen_values = true, default_value = "15deg,30deg,60deg")]
@@ -51,8 +51,9 @@ pub struct SweepArgs {
     /// k0 of the sliding surface s = ė + k0·e (7.16), in 1/s, e.g. 10 or 3/s.
     #[arg(long, allow_hyphen_values = true, default_value = "10")]
     pub k0: String,
-    /// Length of each run (at least the regime report's 30 s window), e.g. 60s.
-    #[arg(long, allow_hyphen_values = true, default_value = "60s")]
+    /// Length of each run (at least the regime report's 30 s window), e.g. 60s. The default, 120 s,
+    /// lets the final window see a settled cycle beyond the glide's slow (~20 s) mode.
+    #[arg(long, allow_hyphen_values = true, default_value = "120s")]
     pub duration: String,
     /// Output file of the rows (.csv, or .parquet with the `parquet` feature; `-` for standard
     /// output, the tally then on standard error), written as .NAME.partial beside it with a
