@@ -53,6 +53,9 @@ pub enum Command {
     /// Chapter 6: the sagittal model, passivity-based glide control, P/PI, observer, figures.
     #[command(subcommand)]
     Sagittal(crate::commands::sagittal::SagittalCmd),
+    /// Chapter 7: sliding-mode heading control on Grace (runs, regime reports, figures).
+    #[command(subcommand)]
+    Heading(crate::commands::heading::HeadingCmd),
     /// Map Newton's convergence region for a steady spiral over initial guesses (§5.2.2, Fig. 5.1).
     NewtonRegion(crate::commands::ensemble::NewtonRegionArgs),
     /// Map the basin of attraction of a steady spiral with convergence times (§5.2.4, Figs 5.2–5.3).

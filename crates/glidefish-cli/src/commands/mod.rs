@@ -7,6 +7,7 @@ pub mod datafile;
 pub mod ensemble;
 pub mod ensemble_run;
 pub mod glide;
+pub mod heading;
 pub mod identify;
 pub mod lti;
 pub mod reproduce;
@@ -45,6 +46,7 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::NewtonRegion(a) => ensemble::run_newton_region(a),
         Command::Basin(a) => ensemble::run_basin(a),
         Command::Sagittal(cmd) => sagittal::run(cmd),
+        Command::Heading(cmd) => heading::run(cmd),
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
     }

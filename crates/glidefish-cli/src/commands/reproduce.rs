@@ -37,7 +37,7 @@ use serde::Serialize;
 ///
 /// table-4.1: steady glides in the sagittal plane (both wing sets); table-4.2: the scaling
 /// study (and, with --plot DIR, Figs 4.1–4.2); table-5.2: steady spirals; figures: every
-/// figure — Figs 4.1–4.2, 5.1–5.3, 5.5–5.6, 6.2–6.6, 8.1–8.3 — as SVG with its CSV data and
+/// figure — Figs 4.1–4.2, 5.1–5.3, 5.5–5.6, 6.2–6.6, 7.1–7.7, 8.1–8.3 — as SVG with its CSV data and
 /// an index DIR/README.md (needs --out DIR); all: the three tables, and with --out DIR
 /// (or --plot DIR) every figure too.
 #[derive(Debug, Args)]
@@ -61,7 +61,8 @@ pub struct ReproduceArgs {
     #[arg(long, value_enum, default_value = "default")]
     pub resolution: figures::Resolution,
     /// Only these figures, comma-separated, e.g. 5.1,5.5,6.2 (ids: 4.1-4.2, 5.1a, 5.1b, 5.2,
-    /// 5.3, 5.5, 5.6, 6.2, 6.3-6.4, 6.5-6.6, 8.1, 8.2, 8.3; 5.1 = both panels).
+    /// 5.3, 5.5, 5.6, 6.2, 6.3-6.4, 6.5-6.6, 7.1-7.3, 7.4-7.6, 7.7, 8.1, 8.2, 8.3; 5.1 = both
+    /// panels).
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
     /// No progress lines (one per figure, with its time) on standard error.

@@ -10,10 +10,12 @@
 //!   the computation cannot drift apart;
 //! - [`ensemble`] (Figs 5.1–5.3), [`sweep`] (Figs 5.5–5.6, 8.1–8.3), [`sagittal`]
 //!   (Figs 6.2–6.6), [`scaling`] (Figs 4.1–4.2: the scaling study of Table 4.2, computed
-//!   from the table's rows and a scaling law, [`FigureSpec::compute_with`]).
+//!   from the table's rows and a scaling law, [`FigureSpec::compute_with`]), [`heading`]
+//!   (Figs 7.1–7.7: the sliding-mode heading runs of §7.3 on Grace).
 
 pub mod args;
 pub mod ensemble;
+pub mod heading;
 pub mod sagittal;
 pub mod scaling;
 pub mod sweep;
@@ -64,6 +66,8 @@ pub enum Kind {
     Sweep,
     /// Closed-loop runs of the sagittal model (`sagittal run`).
     Sagittal,
+    /// Chapter 7 heading runs on Grace (`heading run`).
+    Heading,
 }
 
 /// One figure of the dissertation.
@@ -90,6 +94,9 @@ pub const FIGURES: &[FigureSpec] = &[
     FigureSpec { id: "6.2", title: "Fig. 6.2", stems: &["fig_6_2_open_loop_vs_passivity"], kind: Kind::Sagittal },
     FigureSpec { id: "6.3-6.4", title: "Figs 6.3–6.4", stems: &["fig_6_3_6_4_passivity_gains"], kind: Kind::Sagittal },
     FigureSpec { id: "6.5-6.6", title: "Figs 6.5–6.6", stems: &["fig_6_5_6_6_observer"], kind: Kind::Sagittal },
+    FigureSpec { id: "7.1-7.3", title: "Figs 7.1–7.3", stems: &["fig_7_1_7_3_heading_k1"], kind: Kind::Heading },
+    FigureSpec { id: "7.4-7.6", title: "Figs 7.4–7.6", stems: &["fig_7_4_7_6_heading_k2"], kind: Kind::Heading },
+    FigureSpec { id: "7.7", title: "Fig. 7.7", stems: &["fig_7_7_heading_top_view"], kind: Kind::Heading },
     FigureSpec { id: "8.1", title: "Fig. 8.1", stems: &["fig_8_1_kappa_tau_V_vs_tail"], kind: Kind::Sweep },
     FigureSpec { id: "8.2", title: "Fig. 8.2", stems: &["fig_8_2_kappa_tau_V_vs_m0"], kind: Kind::Sweep },
     FigureSpec { id: "8.3", title: "Fig. 8.3", stems: &["fig_8_3_kappa_tau_V_vs_rp1"], kind: Kind::Sweep },
@@ -139,6 +146,8 @@ pub enum FigureData {
     Basin(ensemble::BasinFigure),
     Sweep(sweep::SweepFigure),
     Sagittal(Box<crate::sagittal::study::run::RunStudy>),
+    /// Figs 7.1–7.7.
+    Heading(Box<heading::HeadingFigure>),
 }
 
 /// A computed figure: its data, and the caption and notes of the index (the caption's
@@ -177,6 +186,9 @@ pub enum FigureError {
     Reference(#[from] crate::datafile::DataFileError),
     #[error(transparent)]
     Table42(#[from] crate::study::table_4_2::Table42Error),
+    /// A heading run of Figs 7.1–7.7 failed.
+    #[error(transparent)]
+    Heading(Box<crate::heading::run::HeadingRunError>),
 }
 
 /// Where the command text puts the figure's files, and how to name the reference tables.
@@ -204,6 +216,8 @@ impl FigureSpec {
             Kind::NewtonRegion | Kind::Basin => ensemble::Recipe::of(self.id, c.resolution).argv(&csv, &svg),
             Kind::Sweep => sweep::Recipe::of(self.id, c.resolution).argv(&csv, &svg),
             Kind::Sagittal => sagittal::Recipe::of(self.id).argv(&csv, &svg),
+            // several runs in one figure: the figure's own command
+            Kind::Heading => return format!("glidefish reproduce figures --out {} --only {}", c.dir.display(), self.id),
         };
         format!("glidefish {}", argv.join(" "))
     }
@@ -228,6 +242,7 @@ impl FigureSpec {
             Kind::Basin => ensemble::basin(self.id, resolution, progress),
             Kind::Sweep => sweep::compute(self.id, resolution),
             Kind::Sagittal => sagittal::compute(self.id),
+            Kind::Heading => heading::compute(self.id),
         }
     }
 }

@@ -17,6 +17,7 @@ use glidefish::ensemble::runner::sink::{csv_block, csv_header};
 use glidefish::ensemble::runner::{Sink, TableRow};
 use glidefish::ensemble::Axis;
 use glidefish::figures::ensemble::{BasinFigure, RegionFigure};
+use glidefish::figures::heading::{HeadingFigure, HeadingPanels};
 use glidefish::figures::sweep::SweepFigure;
 use glidefish::figures::scaling::ScalingInputs;
 use glidefish::figures::{self as lib, CommandContext, Figure, FigureData, FigureError, FigureSpec, Kind};
@@ -198,6 +199,10 @@ fn figure(r: &Request, spec: &'static FigureSpec) -> CliResult<Entry> {
             sagittal_files(&st, &pc, &ps)?;
             (vec![svg, csv], caption)
         }
+        FigureData::Heading(f) => {
+            heading_files(&f, &pc, &ps)?;
+            (vec![svg, csv], caption)
+        }
     };
     Ok(Entry { spec, files, command, caption, notes, seconds: 0.0 })
 }
@@ -268,6 +273,37 @@ fn sagittal_files(st: &RunStudy, csv: &Path, svg: &Path) -> CliResult {
     crate::commands::sagittal::run::figure(svg, st).map_err(CliError::failed)
 }
 
+/// Figs 7.1–7.7: every run's samples (long format, one row per run and time) and the figure.
+fn heading_files(f: &HeadingFigure, csv: &Path, svg: &Path) -> CliResult {
+    use crate::commands::heading::figure as hf;
+    let mut t = String::from("run,k1,k2,t_s,yaw_error_deg,tail_deg,tail_cmd_deg,beta_deg,x_m,y_m,z_m\n");
+    for (i, r) in f.runs.iter().enumerate() {
+        let o = &r.outcome;
+        for ((smp, e), beta) in o.trajectory.samples.iter().zip(&o.yaw_error).zip(hf::sideslip(o)) {
+            t += &format!(
+                "{i},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}\n",
+                r.k1,
+                r.k2,
+                smp.t,
+                e.to_degrees(),
+                smp.controls.tail.to_degrees(),
+                smp.commanded.tail.to_degrees(),
+                beta.1,
+                smp.state[0],
+                smp.state[1],
+                smp.state[2]
+            );
+        }
+    }
+    write_atomic(csv, t.as_bytes())?;
+    let runs: Vec<(String, &glidefish::heading::run::HeadingOutcome)> = f.runs.iter().map(|r| (r.label.clone(), &r.outcome)).collect();
+    let charts = match f.panels {
+        HeadingPanels::TimeHistories => hf::time_charts(&runs, f.duration),
+        HeadingPanels::TopView => vec![hf::top_view(&runs)],
+    };
+    hf::draw(svg, &f.title, &charts).map_err(CliError::failed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -298,6 +334,7 @@ mod tests {
                     (Kind::Basin, Command::Basin(a)) => a.plot.as_deref() == Some(Path::new("out/figs").join(format!("{}.svg", spec.stems[0])).as_path()),
                     (Kind::Sweep, Command::Sweep(crate::commands::sweep::SweepCmd::Spiral(a))) => a.output.format == Format::Csv,
                     (Kind::Sagittal, Command::Sagittal(crate::commands::sagittal::SagittalCmd::Run(_))) => true,
+                    (Kind::Heading, Command::Reproduce(a)) => a.only == [spec.id],
                     _ => false,
                 };
                 assert!(ok, "{}: `{text}` is not the figure's command", spec.id);
