@@ -317,7 +317,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
             p.req.settings.epsilon,
             round(p.req.settings.tail_limit.to_degrees()),
             round(p.req.initial.psi.to_degrees()),
-            o.regime.regime.name()
+            o.regime.regime.name().replace('_', " ")
         );
         figure::draw(path, &title, &charts).map_err(CliError::failed)?;
     }
