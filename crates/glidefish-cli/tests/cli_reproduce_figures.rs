@@ -34,6 +34,9 @@ const FILES: &[(&str, &[&str])] = &[
     ("fig_6_2_open_loop_vs_passivity", &["t_s", "theta_g_deg", "u_command_deg"]),
     ("fig_6_3_6_4_passivity_gains", &["t_s", "theta_g_deg", "u_command_deg"]),
     ("fig_6_5_6_6_observer", &["t_s", "pitch_measured_deg", "theta_g_est_deg"]),
+    ("fig_7_1_7_3_heading_k1", &["run", "k1", "k2", "t_s", "yaw_error_deg", "tail_deg", "beta_deg"]),
+    ("fig_7_4_7_6_heading_k2", &["run", "k1", "k2", "t_s", "yaw_error_deg", "tail_deg", "beta_deg"]),
+    ("fig_7_7_heading_top_view", &["run", "x_m", "y_m"]),
     ("fig_8_1_kappa_tau_V_vs_tail", &["tail_deg", "curvature_per_m", "torsion_per_m", "V_m_s"]),
     ("fig_8_2_kappa_tau_V_vs_m0", &["m0_kg", "curvature_per_m", "torsion_per_m", "V_m_s"]),
     ("fig_8_3_kappa_tau_V_vs_rp1", &["r_p1_m", "curvature_per_m", "torsion_per_m", "V_m_s"]),
@@ -89,7 +92,7 @@ fn every_figure_is_written_and_indexed_and_its_claims_hold() {
     assert!(o.stdout.is_empty(), "figures print nothing on stdout");
     // one progress line per figure, with its time
     let progress: Vec<&str> = stderr.lines().filter(|l| l.starts_with('[')).collect();
-    assert_eq!(progress.len(), 13, "{stderr}");
+    assert_eq!(progress.len(), 16, "{stderr}");
     assert!(progress.iter().all(|l| l.contains(" s  ")), "{stderr}");
 
     let index = std::fs::read_to_string(d.join("README.md")).unwrap();
@@ -104,10 +107,19 @@ fn every_figure_is_written_and_indexed_and_its_claims_hold() {
             assert!(index.contains(&f), "the index does not list {f}");
         }
     }
-    for fig in ["Figs 4.1–4.2", "Fig. 5.1a", "Fig. 5.1b", "Fig. 5.2", "Fig. 5.3", "Fig. 5.5", "Fig. 5.6", "Fig. 6.2", "Figs 6.3–6.4", "Figs 6.5–6.6", "Fig. 8.1", "Fig. 8.2", "Fig. 8.3"] {
+    for fig in ["Figs 4.1–4.2", "Fig. 5.1a", "Fig. 5.1b", "Fig. 5.2", "Fig. 5.3", "Fig. 5.5", "Fig. 5.6", "Fig. 6.2", "Figs 6.3–6.4", "Figs 6.5–6.6", "Figs 7.1–7.3", "Figs 7.4–7.6", "Fig. 7.7", "Fig. 8.1", "Fig. 8.2", "Fig. 8.3"] {
         assert!(index.contains(&format!("## {fig} ")), "the index has no section for {fig}");
     }
-    assert_eq!(index.matches("- command: `glidefish ").count(), 13);
+    assert_eq!(index.matches("- command: `glidefish ").count(), 16);
+
+    // Figs 7.1–7.3: every k1 run starts at 30° and ends within ±2° of the reference after 120 s
+    let h = Csv::read(&d.join("fig_7_1_7_3_heading_k1.csv"));
+    let (run, t, e) = (h.col("run"), h.col("t_s"), h.col("yaw_error_deg"));
+    for k in 0..3 {
+        let rows: Vec<usize> = (0..run.len()).filter(|&i| run[i] == k as f64).collect();
+        let (a, b) = (rows[0], rows[rows.len() - 1]);
+        assert!(t[a] == 0.0 && (e[a] - 30.0).abs() < 1e-9 && t[b] == 120.0 && e[b].abs() < 2.0, "run {k}: {} .. {}", e[a], e[b]);
+    }
 
     // Fig 5.1a: from the dissertation's default guess (φ = θ = −10°, V = 0.3 m/s) both plain
     // and damped Newton reach the target spiral, θ = −42.1° in Table 5.2 (±0.05°: the printed

@@ -187,8 +187,7 @@ fn flag_of(field: &str) -> &'static str {
 }
 
 fn request(a: &RunArgs) -> CliResult<Parsed> {
-    let d = HeadingRequest::section_7_3();
-    let mut req = d.clone();
+    let mut req = HeadingRequest::section_7_3();
     let s = &mut req.settings;
     (s.k0, s.k1, s.k2, s.k3) = (a.k0, a.k1, a.k2, a.k3);
     if let Some(t) = &a.epsilon {
@@ -263,7 +262,6 @@ fn request(a: &RunArgs) -> CliResult<Parsed> {
         ("filter α (7.27)", format!("{}", s.alpha), "0.8, the OCR's \".B\"", a.alpha.is_some()),
         ("servo lag", format!("{} ms", round(lag * 1e3)), "10 ms, the vehicle file's", a.servo_lag.is_some()),
     ];
-    let _ = d;
     Ok(Parsed { req, assumed, current: cur, yaw_moment, mw_rw3: vehicle.mass.mw_rw[2] })
 }
 
