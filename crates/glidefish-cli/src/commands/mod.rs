@@ -47,9 +47,9 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::NewtonRegion(a) => ensemble::run_newton_region(a),
         Command::Basin(a) => ensemble::run_basin(a),
         Command::Sagittal(cmd) => sagittal::run(cmd),
+        Command::Heading(cmd) => heading::run(cmd),
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
         Command::Control(cmd) => control::run(cmd),
-        Command::Heading(cmd) => heading::run(cmd),
     }
 }
