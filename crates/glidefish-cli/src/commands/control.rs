@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand, ValueEnum};
 use glidefish::control::run::{run as fly, ControlOutcome, ControlRequest, ControlSummary};
-use glidefish::heading::regime::{Regime, RegimeReport, RegimeSettings};
+use glidefish::heading::regime::{RegimeReport, RegimeSettings};
 use glidefish::heading::run::section_7_3_initial_state;
 use glidefish::sim::closed_loop::{ControllerLaw, ControllerSpec, LoopConfig};
 use glidefish::sim::sensors::{SensorSetup, SensorSuite};
@@ -187,14 +187,7 @@ fn text(s: &ControlSummary, c: &ControllerSpec, o: &ControlOutcome, out: Option<
     t
 }
 
-/// A regime report in words, in degrees and seconds.
+/// A regime report in words, in degrees and seconds (the words of `heading run`).
 pub(crate) fn regime_text(r: &RegimeReport) -> String {
-    let body = match r.regime {
-        Regime::Converged { settling_time, steady_error } => format!("converged: settled within the band at {settling_time:.2} s, steady error {:.3} deg", steady_error.to_degrees()),
-        Regime::SteadyOffset { settling_time, steady_error } => format!("steady offset: settled at {settling_time:.2} s, {:.3} deg off the reference", steady_error.to_degrees()),
-        Regime::LimitCycle { amplitude, period, mean, cycles } => format!("limit cycle: amplitude {:.3} deg, period {period:.3} s, mean {:.3} deg ({cycles} cycles in the window)", amplitude.to_degrees(), mean.to_degrees()),
-        Regime::Diverged { at, error, .. } => format!("diverged: at {at:.2} s the error reached {:.2} deg", error.to_degrees()),
-        Regime::NotSettled { error, spread } => format!("not settled: final error {:.3} deg, spread {:.3} deg over the window", error.to_degrees(), spread.to_degrees()),
-    };
-    format!("{body}; tail saturated {:.1} % of the ticks; peak error {:.2} deg", 100.0 * r.saturated_share, r.peak_error.to_degrees())
+    format!("{}; tail saturated {:.1} % of the ticks; peak error {:.2} deg", super::heading::run::regime_line(r), 100.0 * r.saturated_share, r.peak_error.to_degrees())
 }
