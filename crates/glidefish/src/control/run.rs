@@ -82,7 +82,9 @@ pub fn run(vehicle: &Vehicle, req: &ControlRequest) -> Result<ControlOutcome, He
             Ok(ControlOutcome::Schedule(closed_loop::run(&plant, &req.initial, &req.schedule, &mut ScheduleOnly, &mut bank, &cfg)?))
         }
         ControllerLaw::Heading(settings) => {
-            let out = fly(&plant, &req.initial, &req.schedule, settings, &req.sensors.suite, req.sensors.seed, &cfg, &req.regime)?;
+            // a scenario shorter than the regime report's window is judged over its whole length
+            let regime = RegimeSettings { window: req.regime.window.min(req.duration), ..req.regime };
+            let out = fly(&plant, &req.initial, &req.schedule, settings, &req.sensors.suite, req.sensors.seed, &cfg, &regime)?;
             Ok(ControlOutcome::Heading(Box::new(out)))
         }
     }

@@ -196,8 +196,8 @@ pub fn run(vehicle: &Vehicle, req: &HeadingRequest) -> Result<HeadingOutcome, He
 /// Fly the heading autopilot with `settings` on `plant` from `initial`: m0 and r_p1 follow
 /// `schedule` (its tail is ignored: the autopilot moves the tail), the instruments are
 /// `sensors` with noise seed `seed`, the loop runs with `cfg` (one sample per tick unless
-/// `cfg.sample_interval` says otherwise). The regime is judged over `regime`'s window, or the
-/// whole run if it is shorter. The equilibrium x_e is the steady glide at the schedule's m0 and
+/// `cfg.sample_interval` says otherwise). The regime is judged over `regime`'s window (a run
+/// shorter than it is an error, [`RegimeError::RunShorterThanWindow`]). The equilibrium x_e is the steady glide at the schedule's m0 and
 /// r_p1 at t = 0.
 #[allow(clippy::too_many_arguments)]
 pub fn fly(
@@ -231,9 +231,7 @@ pub fn fly(
     let yaw_error = unwrapped_error(&trajectory, settings.reference);
     let t: Vec<f64> = trajectory.samples.iter().map(|s| s.t).collect();
     let tail: Vec<f64> = trajectory.samples.iter().map(|s| s.commanded.tail).collect();
-    let span = t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0);
-    let judged = RegimeSettings { window: regime.window.min(span), ..*regime };
-    let regime = classify(&t, &yaw_error, &tail, settings.tail_limit, &judged)?;
+    let regime = classify(&t, &yaw_error, &tail, settings.tail_limit, regime)?;
     Ok(HeadingOutcome { trajectory, ticks: autopilot.log, yaw_error, regime, equilibrium, relative_degree })
 }
 
