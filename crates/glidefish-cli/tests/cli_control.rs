@@ -86,3 +86,18 @@ fn without_a_controller_the_schedule_is_flown_through_the_sampled_loop() {
     assert_eq!(v["controller"], "none");
     assert!(v["regime"].is_null());
 }
+
+/// The README's example scenario: Grace's heading held through a 0.05 m/s cross current on
+/// noisy instruments.
+#[test]
+fn the_example_scenario_converges() {
+    let f = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/scenarios/heading-cross-current.toml");
+    let o = run(&["control", "run", f, "--format", "json", "-q"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    println!("{}", serde_json::to_string_pretty(&v["regime"]).unwrap());
+    assert_eq!(v["regime"]["regime"], "converged");
+    // carried east by the current: 120 s × 0.05 m/s = 6 m, plus the start's turn
+    let y = v["final"]["y_m"].as_f64().unwrap();
+    assert!(y > 6.0, "y = {y} m");
+}
