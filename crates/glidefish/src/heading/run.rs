@@ -169,7 +169,8 @@ impl Autopilot for Recording {
 pub fn glide_equilibrium(model: &Model, m0: f64, r_p1: f64, reference: f64) -> Result<(Glide, [f64; 9]), EquilibriumError> {
     let g = glide::solve(model, Controls::new(m0, r_p1, 0.0), None, &NewtonOptions::default())?;
     let (sa, ca) = g.alpha.sin_cos();
-    Ok((g.clone(), [0.0, g.theta, reference, g.speed * ca, 0.0, g.speed * sa, 0.0, 0.0, 0.0]))
+    let x_e = [0.0, g.theta, reference, g.speed * ca, 0.0, g.speed * sa, 0.0, 0.0, 0.0];
+    Ok((g, x_e))
 }
 
 /// Run one heading experiment on `vehicle`.

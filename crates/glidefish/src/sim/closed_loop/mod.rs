@@ -252,11 +252,20 @@ pub fn run(
         }
         // integrate [t, t_next], stopping at the actuators' kinks
         // and where a current's time series has a row (its ∂v_c/∂t jumps)
-        let mut stops: Vec<f64> = seg.holds.iter().filter_map(|h| h.kink(t_next - seg.t_hold)).map(|dt| seg.t_hold + dt).filter(|&s| s > t && s < t_next).collect();
-        stops.extend(plant.current.time_knots_in(t, t_next));
-        stops.sort_by(|p, q| p.total_cmp(q));
-        stops.push(t_next);
-        for &t_stop in &stops {
+        let kinks = seg.holds.iter().filter_map(|h| h.kink(t_next - seg.t_hold)).map(|dt| seg.t_hold + dt).filter(|&s| s > t && s < t_next);
+        let knots = plant.current.time_knots_in(t, t_next);
+        let mut stops: Vec<f64> = Vec::new();
+        let stops: &[f64] = if knots.is_empty() && kinks.clone().next().is_none() {
+            // the usual period: no allocation on this path
+            std::slice::from_ref(&t_next)
+        } else {
+            stops.extend(kinks);
+            stops.extend(knots);
+            stops.sort_by(|p, q| p.total_cmp(q));
+            stops.push(t_next);
+            &stops
+        };
+        for &t_stop in stops {
             let f = |tt: f64, yy: &X| -> X {
                 let xa: [f64; 13] = (*yy).into();
                 X::from(plant.plant_field(tt, &xa, seg.acting(tt), seg.moment))
