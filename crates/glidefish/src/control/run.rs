@@ -5,13 +5,13 @@
 use glidefish_control::{Autopilot, Commands, Readings};
 
 use crate::heading::regime::RegimeSettings;
-use crate::heading::run::{fly, HeadingOutcome, HeadingRunError};
+use crate::heading::run::{fly, plant, HeadingOutcome, HeadingRunError};
 use crate::sim::closed_loop::{self, ControllerLaw, ControllerSpec, LoopConfig, LoopRun};
 use crate::sim::current::Current;
 use crate::sim::disturbance::Disturbance;
 use crate::sim::dopri::DopriOptions;
 use crate::sim::sensors::{SensorBank, SensorSetup};
-use crate::sim::{ControlSchedule, InitialState, Simulator, StopRules, Trajectory};
+use crate::sim::{ControlSchedule, InitialState, StopRules, Trajectory};
 use crate::vehicle::Vehicle;
 
 /// Everything a closed-loop run needs (SI).
@@ -63,11 +63,7 @@ impl Autopilot for ScheduleOnly {
 
 /// Fly `req` on `vehicle`.
 pub fn run(vehicle: &Vehicle, req: &ControlRequest) -> Result<ControlOutcome, HeadingRunError> {
-    let mut vehicle = vehicle.clone();
-    if let Some(lag) = req.controller.servo_lag {
-        vehicle.actuators.tail.time_constant = lag;
-    }
-    let plant = Simulator::new(&vehicle).in_current(req.current.clone()).with_disturbance(req.disturbance);
+    let plant = plant(vehicle, req.controller.servo_lag, &req.current, req.disturbance);
     let cfg = LoopConfig {
         duration: req.duration,
         period: req.controller.period,

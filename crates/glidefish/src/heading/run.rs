@@ -184,14 +184,20 @@ pub fn run(vehicle: &Vehicle, req: &HeadingRequest) -> Result<HeadingOutcome, He
     if !(req.duration > 0.0 && req.duration <= 1e6) {
         return bad("duration", req.duration, "more than 0 and at most 1e6 s");
     }
-    let mut vehicle = vehicle.clone();
-    if let Some(lag) = req.servo_lag {
-        vehicle.actuators.tail.time_constant = lag;
-    }
-    let plant = Simulator::new(&vehicle).in_current(req.current.clone()).with_disturbance(req.disturbance);
+    let plant = plant(vehicle, req.servo_lag, &req.current, req.disturbance);
     let schedule = ControlSchedule::constant(Controls::new(req.m0, req.r_p1, 0.0));
     let cfg = LoopConfig { duration: req.duration, period: req.period, record_ticks: false, ..Default::default() };
     fly(&plant, &req.initial, &schedule, req.settings, &req.sensors, req.seed, &cfg, &req.regime)
+}
+
+/// The plant of a closed-loop run: `vehicle` (its tail servo's lag replaced by `servo_lag` if
+/// given) in `current`, with `disturbance`.
+pub fn plant(vehicle: &Vehicle, servo_lag: Option<f64>, current: &Current, disturbance: Disturbance) -> Simulator {
+    let mut vehicle = vehicle.clone();
+    if let Some(lag) = servo_lag {
+        vehicle.actuators.tail.time_constant = lag;
+    }
+    Simulator::new(&vehicle).in_current(current.clone()).with_disturbance(disturbance)
 }
 
 /// Fly the heading autopilot with `settings` on `plant` from `initial`: m0 and r_p1 follow
