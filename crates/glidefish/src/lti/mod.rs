@@ -12,6 +12,8 @@
 //! - [`controllability_rank`], [`observability_rank`] (Kalman rank tests by SVD),
 //!   [`is_stabilisable`], [`is_detectable`], [`uncontrollable_modes`] (PBH tests).
 //! - [`expm`]: the matrix exponential (scaling and squaring, Padé [13/13]).
+//! - [`StateSpace`]: a continuous-time system (A, B, C, D), checked at construction, with its
+//!   poles, frequency response and DC gain; the type the rest of the toolkit works on.
 //!
 //! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
 //! Errors are one enum, [`LtiError`].
@@ -22,6 +24,7 @@ mod error;
 mod expm;
 mod lyapunov;
 pub mod problem;
+mod statespace;
 mod structure;
 #[cfg(test)]
 pub(crate) mod test_systems;
@@ -30,6 +33,7 @@ pub use care::{care, care_filter, care_filter_with_params, care_with_params, Car
 pub use error::LtiError;
 pub use expm::expm;
 pub use lyapunov::{lyapunov, sylvester};
+pub use statespace::StateSpace;
 pub use structure::{
     controllability_matrix, controllability_rank, is_controllable, is_detectable, is_observable, is_stabilisable,
     observability_matrix, observability_rank, uncontrollable_modes, KalmanRank, PBH_TOLERANCE,
