@@ -9,6 +9,7 @@ pub mod lines;
 pub mod output;
 #[cfg(feature = "parquet")]
 pub mod parquet;
+pub mod path3d;
 pub mod plot;
 pub mod record;
 pub mod regime_map;
