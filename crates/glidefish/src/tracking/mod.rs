@@ -4,5 +4,7 @@
 //!   outputs (φ, θ, v1) or chosen ones.
 //! - [`weights`]: the error weight W_e(s) (8.43)–(8.44) and the control weight W_u, as
 //!   printed (§8.4) or a conventional low-pass design, and the generalised plant (8.45)–(8.48).
+//! - [`controller`]: a designed controller with its operating point, and its JSON file.
+pub mod controller;
 pub mod plant;
 pub mod weights;

@@ -313,6 +313,35 @@ mod tests {
     }
 
     #[test]
+    fn the_low_pass_weight_follows_the_plant_and_the_actuators() {
+        use crate::dynamics::{Controls, Model};
+        use crate::tracking::plant::{spiral_plant, Coordinates, DEFAULT_OUTPUTS};
+        let v = crate::vehicle::builtin::load("grace").unwrap();
+        let model = Model::new(&v);
+        let s = crate::equilibrium::spiral::solve(&model, Controls::new(0.030, 0.006, 45f64.to_radians()), None, &Default::default()).unwrap();
+        let plant = spiral_plant(&model, &s, &DEFAULT_OUTPUTS, Coordinates::BodyVelocity).unwrap();
+        let w = low_pass(&plant, &v.actuators, &LowPassOptions::default()).unwrap();
+        let lp = w.low_pass.clone().unwrap();
+        // ω_b = 4 × the slowest pole (−0.0932 1/s at this spiral)
+        let slowest = plant.system.poles().unwrap().iter().map(|z| z.norm()).fold(f64::INFINITY, f64::min);
+        assert!((lp.bandwidth - 4.0 * slowest).abs() < 1e-12 && (slowest - 0.0932).abs() < 1e-3, "{slowest}");
+        // grace: r_p1 ±2 cm, m0 ±100 g, tail ±60°
+        assert_eq!(lp.actuator_half_ranges, [0.02, 0.1, 60f64.to_radians()]);
+        assert!((w.control[(0, 0)] - 50.0).abs() < 1e-12 && (w.control[(1, 1)] - 10.0).abs() < 1e-12);
+        for (i, r) in [5f64.to_radians(), 5f64.to_radians(), 0.05].into_iter().enumerate() {
+            let at = |om: f64| w.error.frequency_response(om)[(i, i)].norm() * r;
+            assert!((at(0.0) - 1e3).abs() < 1e-9, "DC gain 1/A");
+            assert!((at(1e9) - 0.5).abs() < 1e-6, "high-frequency gain 1/M");
+            // |W_e(jω_b)| ≈ 1 (exactly √((1 + 1/M²)/(1 + A²)))
+            assert!((at(lp.bandwidth) - (1.25f64 / (1.0 + 1e-6)).sqrt()).abs() < 1e-9, "{}", at(lp.bandwidth));
+        }
+        assert!(matches!(
+            low_pass(&plant, &v.actuators, &LowPassOptions { peak: 0.5, ..Default::default() }),
+            Err(WeightError::InvalidOption { name: "peak M", .. })
+        ));
+    }
+
+    #[test]
     fn mismatched_weights_are_named() {
         let g = random_plant(4, 3, 2, 3);
         let e = generalised_plant(&g, &printed()).unwrap_err();
