@@ -4,7 +4,9 @@
 //!   outputs (φ, θ, v1) or chosen ones.
 //! - [`weights`]: the error weight W_e(s) (8.43)–(8.44) and the control weight W_u, as
 //!   printed (§8.4) or a conventional low-pass design, and the generalised plant (8.45)–(8.48).
+//! - [`analysis`]: the linear loop of the plant and a controller: poles, sensitivity, bandwidth.
 //! - [`controller`]: a designed controller with its operating point, and its JSON file.
+pub mod analysis;
 pub mod controller;
 pub mod plant;
 pub mod weights;
