@@ -9,6 +9,8 @@ pub mod lines;
 pub mod output;
 #[cfg(feature = "parquet")]
 pub mod parquet;
+// called by `track run` (the 2-DOF tracking runs, Fig 8.12)
+#[allow(dead_code)]
 pub mod path3d;
 pub mod plot;
 pub mod record;
