@@ -50,12 +50,66 @@ pub enum LtiError {
     /// A Sylvester/Lyapunov equation is singular: λᵢ(A) + λⱼ(B) ≈ 0 for some eigenvalues.
     #[error("the Sylvester equation AX + XB = C is (nearly) singular: A and −B have a common eigenvalue (pivot {pivot:.3e} relative to {scale:.3e})")]
     SingularSylvester { pivot: f64, scale: f64 },
+
+    // --- the LTI toolkit of Chapter 8 (interconnections, Gramians, norms, balanced truncation)
+    /// Two systems whose sizes do not fit the interconnection asked for (series, parallel,
+    /// feedback, LFT), or a partition of a system's inputs/outputs that does not exist.
+    #[error("{operation}: {detail}")]
+    IncompatibleSystems {
+        /// `series`, `parallel`, `append`, `feedback`, `lft`.
+        operation: &'static str,
+        /// What does not fit, with the sizes.
+        detail: String,
+    },
+    /// An algebraic loop without a solution: the feedback or LFT interconnection is not well
+    /// posed because `matrix` (I ± D₁D₂) is singular.
+    #[error("{operation} is not well posed: {matrix} is singular (σ_min/σ_max = {rcond:.3e} ≤ {tolerance:.1e})")]
+    IllPosed {
+        operation: &'static str,
+        /// The matrix that must be invertible, e.g. `I + D_g D_k`.
+        matrix: &'static str,
+        /// Its reciprocal condition number σ_min/σ_max (2-norm).
+        rcond: f64,
+        tolerance: f64,
+    },
+    /// A quantity that exists only for a stable system (Gramians, the H∞ and H2 norms, Hankel
+    /// singular values) asked of a system with a pole in the closed right half plane; `pole`
+    /// is the one with the largest real part.
+    #[error("{quantity} needs a stable system (all poles with negative real part), but A has the pole {} (infinite norm)", fmt_pole(.pole))]
+    Unstable {
+        /// `controllability Gramian`, `H∞ norm`, …
+        quantity: &'static str,
+        pole: nalgebra::Complex<f64>,
+    },
+    /// The H2 norm of a system with a non-zero feedthrough D is infinite.
+    #[error("the H2 norm is infinite: D is not zero (largest |entry| {largest:.3e} at row {row}, column {col})")]
+    H2Infinite { largest: f64, row: usize, col: usize },
+    /// A reduced order that is impossible for this system; `why` says which orders are allowed.
+    #[error("order {order} is not possible: {why}")]
+    OrderOutOfRange { order: usize, why: String },
+    /// A pole on (or within rounding of) the imaginary axis, where a method needs the poles
+    /// split into stable and antistable ones (balanced truncation of an unstable system).
+    #[error("{what}: A has the pole {} on the imaginary axis (|Re| ≤ {tolerance:.1e}·‖A‖), so it is neither stable nor antistable", fmt_pole(.pole))]
+    PoleOnImaginaryAxis { what: &'static str, pole: nalgebra::Complex<f64>, tolerance: f64 },
+}
+
+/// A pole for messages: `-0.5` or `-0.5±2i` style, 6 significant digits.
+fn fmt_pole(z: &nalgebra::Complex<f64>) -> String {
+    if z.im == 0.0 {
+        format!("{:.6}", z.re)
+    } else {
+        format!("{:.6}{:+.6}i", z.re, z.im)
+    }
 }
 
 impl LtiError {
     /// Whether the error is about the input matrices (shape, emptiness, a non-finite entry,
     /// symmetry, definiteness: exit code 2 in the CLI) rather than a failed computation (no
     /// stabilising solution, no convergence, a singular Sylvester equation: exit code 1).
+    /// Of the toolkit's errors, systems that cannot be interconnected, an ill-posed loop and an
+    /// impossible reduced order are input errors; an unstable system (no Gramian, an infinite
+    /// norm), an infinite H2 norm and a pole on the imaginary axis are failed computations
+    /// (no solution exists).
     pub fn is_input_error(&self) -> bool {
         matches!(
             self,
@@ -64,6 +118,9 @@ impl LtiError {
                 | LtiError::NonFinite { .. }
                 | LtiError::NotSymmetric { .. }
                 | LtiError::NotPositiveDefinite { .. }
+                | LtiError::IncompatibleSystems { .. }
+                | LtiError::IllPosed { .. }
+                | LtiError::OrderOutOfRange { .. }
         )
     }
 }

@@ -14,6 +14,11 @@
 //! - [`expm`]: the matrix exponential (scaling and squaring, Padé [13/13]).
 //! - [`StateSpace`]: a continuous-time system (A, B, C, D), checked at construction, with its
 //!   poles, frequency response and DC gain; the type the rest of the toolkit works on.
+//! - [`interconnect`]: [`series`], [`parallel`], [`append`], [`feedback`] (negative by default,
+//!   well-posedness checked) and the lower LFT [`lft`] (the closed loop of H∞ synthesis).
+//! - [`gramian`]: [`controllability_gramian`], [`observability_gramian`] (Lyapunov equations).
+//! - [`norms`]: [`hinf_norm`] (Hamiltonian level-set iteration of Boyd–Balakrishnan /
+//!   Bruinsma–Steinbuch: value, peak frequency, bounds) and [`h2_norm`].
 //!
 //! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
 //! Errors are one enum, [`LtiError`].
@@ -22,7 +27,10 @@ mod care;
 mod check;
 mod error;
 mod expm;
+pub mod gramian;
+pub mod interconnect;
 mod lyapunov;
+pub mod norms;
 pub mod problem;
 mod statespace;
 mod structure;
@@ -33,6 +41,9 @@ pub use care::{care, care_filter, care_filter_with_params, care_with_params, Car
 pub use error::LtiError;
 pub use expm::expm;
 pub use lyapunov::{lyapunov, sylvester};
+pub use gramian::{controllability_gramian, observability_gramian};
+pub use interconnect::{append, feedback, lft, parallel, series, FeedbackSign};
+pub use norms::{h2_norm, hinf_norm, hinf_norm_with_tolerance, HinfNorm};
 pub use statespace::StateSpace;
 pub use structure::{
     controllability_matrix, controllability_rank, is_controllable, is_detectable, is_observable, is_stabilisable,

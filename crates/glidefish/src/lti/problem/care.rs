@@ -22,7 +22,8 @@
 use nalgebra::DMatrix;
 use serde_json::{Map, Value};
 
-use super::{care, care_filter, CareSolution, LtiError};
+use super::{kind, matrix, ProblemError};
+use crate::lti::{care, care_filter, CareSolution, LtiError};
 
 /// Which Riccati equation a problem poses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,7 +60,7 @@ impl CareMode {
     }
 
     /// What this form needs, for messages.
-    fn form(self) -> &'static str {
+    pub(super) fn form(self) -> &'static str {
         match self {
             CareMode::Control => "the control form needs \"A\", \"B\", \"Q\", \"R\" (and optionally \"S\")",
             CareMode::Filter => "the filter form (\"mode\": \"filter\") needs \"A\", \"C\", \"Q\", \"R\"",
@@ -80,72 +81,11 @@ pub struct CareProblem {
     pub s: Option<DMatrix<f64>>,
 }
 
-/// How a matrix is written, for messages.
-const FORM: &str = "write a matrix as an array of rows, e.g. [[1, 0], [0, 1]]; a row vector as [[1, 2, 3]], a column as [[1], [2], [3]]";
-
-/// Why a JSON text is not a Riccati problem. Each is the user's input (exit code 2 in the CLI).
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ProblemError {
-    /// The text is not JSON.
-    #[error("not valid JSON: {0}")]
-    Json(#[from] serde_json::Error),
-    /// The JSON is not an object.
-    #[error("expected a JSON object with the matrices, got {found}")]
-    NotAnObject { found: &'static str },
-    /// `"mode"` is neither `"control"` nor `"filter"`; `value` is its JSON text.
-    #[error("\"mode\" is {value}; allowed: \"control\" (default) or \"filter\"")]
-    Mode { value: String },
-    /// A key that the form does not have.
-    #[error("unknown key \"{key}\": {}{}", .mode.form(), unknown_hint(*.mode, .key))]
-    UnknownKey { key: String, mode: CareMode },
-    /// A key that the form needs is absent.
-    #[error("\"{key}\" is missing: {}", .mode.form())]
-    Missing { key: &'static str, mode: CareMode },
-    /// The value is neither an array nor a number.
-    #[error("\"{key}\" is {found}, not a matrix: {FORM}")]
-    NotAMatrix { key: &'static str, found: &'static str },
-    /// A flat array of numbers where an array of rows is needed.
-    #[error("\"{key}\" is a flat array of {len} numbers, not an array of rows: {FORM}")]
-    FlatArray { key: &'static str, len: usize },
-    /// A row that is not an array (rows count from 1).
-    #[error("\"{key}\": row {row} is {found}, not an array of numbers: {FORM}")]
-    RowNotArray { key: &'static str, row: usize, found: &'static str },
-    /// An entry that is not a number; `value` is its JSON text.
-    #[error("\"{key}\": the entry at row {row}, column {column} is {found} ({value}), not a number")]
-    EntryNotNumber { key: &'static str, row: usize, column: usize, found: &'static str, value: String },
-    /// Rows of different lengths.
-    #[error("\"{key}\" is not rectangular: row {row} has {len} entries but row 1 has {first}")]
-    NotRectangular { key: &'static str, row: usize, len: usize, first: usize },
-    /// A number that does not fit in an f64 (`1e400`); `text` is as written.
-    #[error("\"{key}\": the entry at row {row}, column {column} ({text}) is not a finite number")]
-    NonFinite { key: &'static str, row: usize, column: usize, text: String },
-}
-
-fn unknown_hint(mode: CareMode, key: &str) -> &'static str {
+pub(super) fn unknown_hint(mode: CareMode, key: &str) -> &'static str {
     match (mode, key) {
         (CareMode::Control, "C") => "; for the filter form set \"mode\": \"filter\"",
         (CareMode::Filter, "B" | "S") => "; the filter form has no input matrix or cross term",
         _ => "",
-    }
-}
-
-impl ProblemError {
-    /// The key the error is about (`"mode"` for a bad mode), if any.
-    pub fn key(&self) -> Option<&str> {
-        use ProblemError as E;
-        match self {
-            E::Json(_) | E::NotAnObject { .. } => None,
-            E::Mode { .. } => Some("mode"),
-            E::UnknownKey { key, .. } => Some(key),
-            E::Missing { key, .. }
-            | E::NotAMatrix { key, .. }
-            | E::FlatArray { key, .. }
-            | E::RowNotArray { key, .. }
-            | E::EntryNotNumber { key, .. }
-            | E::NotRectangular { key, .. }
-            | E::NonFinite { key, .. } => Some(key),
-        }
     }
 }
 
@@ -194,62 +134,10 @@ impl CareProblem {
     }
 }
 
-/// Short description of a JSON value's type for messages.
-fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
-}
-
-/// The matrix `v` under `key`: a rectangular array of rows of finite numbers, or a number.
-fn matrix(v: &Value, key: &'static str) -> Result<DMatrix<f64>, ProblemError> {
-    use ProblemError as E;
-    if let Value::Number(x) = v {
-        return Ok(DMatrix::from_element(1, 1, number(x, key, 1, 1)?));
-    }
-    let rows = v.as_array().ok_or(E::NotAMatrix { key, found: kind(v) })?;
-    let mut data: Vec<Vec<f64>> = Vec::with_capacity(rows.len());
-    for (i, row) in rows.iter().enumerate() {
-        let entries = match row {
-            Value::Array(r) => r,
-            Value::Number(_) => return Err(E::FlatArray { key, len: rows.len() }),
-            other => return Err(E::RowNotArray { key, row: i + 1, found: kind(other) }),
-        };
-        let mut out = Vec::with_capacity(entries.len());
-        for (j, e) in entries.iter().enumerate() {
-            match e {
-                Value::Number(x) => out.push(number(x, key, i + 1, j + 1)?),
-                other => {
-                    return Err(E::EntryNotNumber { key, row: i + 1, column: j + 1, found: kind(other), value: other.to_string() })
-                }
-            }
-        }
-        if let Some(first) = data.first() {
-            if out.len() != first.len() {
-                return Err(E::NotRectangular { key, row: i + 1, len: out.len(), first: first.len() });
-            }
-        }
-        data.push(out);
-    }
-    let ncols = data.first().map_or(0, Vec::len);
-    Ok(DMatrix::from_fn(data.len(), ncols, |i, j| data[i][j]))
-}
-
-fn number(x: &serde_json::Number, key: &'static str, row: usize, column: usize) -> Result<f64, ProblemError> {
-    match x.as_f64() {
-        Some(v) if v.is_finite() => Ok(v),
-        _ => Err(ProblemError::NonFinite { key, row, column, text: x.to_string() }),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DMatrix;
 
     fn m(text: &str) -> Result<DMatrix<f64>, ProblemError> {
         matrix(&serde_json::from_str(text).unwrap(), "A")
