@@ -19,10 +19,14 @@
 //! - [`gramian`]: [`controllability_gramian`], [`observability_gramian`] (Lyapunov equations).
 //! - [`norms`]: [`hinf_norm`] (Hamiltonian level-set iteration of Boyd–Balakrishnan /
 //!   Bruinsma–Steinbuch: value, peak frequency, bounds) and [`h2_norm`].
+//! - [`balred`]: [`hankel_singular_values`] and [`balanced_truncation`] (square-root method,
+//!   a-priori bound 2Σσᵢ; unstable modes kept whole).
+//! - [`problem`]: the JSON inputs of the `glidefish lti` commands.
 //!
 //! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
 //! Errors are one enum, [`LtiError`].
 
+pub mod balred;
 mod care;
 mod check;
 mod error;
@@ -37,11 +41,12 @@ mod structure;
 #[cfg(test)]
 pub(crate) mod test_systems;
 
+pub use balred::{balanced_truncation, hankel_singular_values, BalancedTruncation};
 pub use care::{care, care_filter, care_filter_with_params, care_with_params, CareParams, CareSolution, Residual};
 pub use error::LtiError;
 pub use expm::expm;
 pub use lyapunov::{lyapunov, sylvester};
-pub use gramian::{controllability_gramian, observability_gramian};
+pub use gramian::{controllability_factor, controllability_gramian, observability_factor, observability_gramian};
 pub use interconnect::{append, feedback, lft, parallel, series, FeedbackSign};
 pub use norms::{h2_norm, hinf_norm, hinf_norm_with_tolerance, HinfNorm};
 pub use statespace::StateSpace;
