@@ -50,12 +50,32 @@ pub enum LtiError {
     /// A Sylvester/Lyapunov equation is singular: λᵢ(A) + λⱼ(B) ≈ 0 for some eigenvalues.
     #[error("the Sylvester equation AX + XB = C is (nearly) singular: A and −B have a common eigenvalue (pivot {pivot:.3e} relative to {scale:.3e})")]
     SingularSylvester { pivot: f64, scale: f64 },
+    /// A size parameter is out of its range (H∞ synthesis: the number of measurements or
+    /// controls does not leave at least one exogenous input and one performance output).
+    #[error("{name} = {value} is out of range: {allowed}")]
+    OutOfRange {
+        /// The parameter (`n_meas`, `n_con`).
+        name: &'static str,
+        value: usize,
+        /// The allowed range and why, e.g. `the plant has 3 outputs, so 1 ≤ n_meas ≤ 2`.
+        allowed: String,
+    },
+    /// The generalised plant violates an assumption of the H∞ output-feedback synthesis
+    /// (Glover–Doyle); [`HinfAssumption`](super::HinfAssumption) names it and carries the evidence.
+    #[error("the plant violates the H∞ synthesis assumption {0}")]
+    HinfAssumption(super::HinfAssumption),
+    /// No H∞ controller achieves γ: at a fixed γ, or at the largest γ the γ-iteration
+    /// tried (then for no smaller γ either); `reason` says which condition failed.
+    #[error("no H∞ controller achieves γ = {gamma:.6e}: {reason}")]
+    NoHinfController { gamma: f64, reason: String },
 }
 
 impl LtiError {
     /// Whether the error is about the input matrices (shape, emptiness, a non-finite entry,
-    /// symmetry, definiteness: exit code 2 in the CLI) rather than a failed computation (no
-    /// stabilising solution, no convergence, a singular Sylvester equation: exit code 1).
+    /// symmetry, definiteness, a size parameter out of range, a generalised plant that
+    /// violates an H∞ synthesis assumption: exit code 2 in the CLI) rather than a failed
+    /// computation (no stabilising solution, no convergence, a singular Sylvester equation,
+    /// no H∞ controller found: exit code 1).
     pub fn is_input_error(&self) -> bool {
         matches!(
             self,
@@ -64,6 +84,8 @@ impl LtiError {
                 | LtiError::NonFinite { .. }
                 | LtiError::NotSymmetric { .. }
                 | LtiError::NotPositiveDefinite { .. }
+                | LtiError::OutOfRange { .. }
+                | LtiError::HinfAssumption(_)
         )
     }
 }

@@ -14,6 +14,9 @@
 //! - [`expm`]: the matrix exponential (scaling and squaring, Padé [13/13]).
 //! - [`StateSpace`]: a continuous-time system (A, B, C, D), checked at construction, with its
 //!   poles, frequency response and DC gain; the type the rest of the toolkit works on.
+//! - [`hinfsyn`]: H∞ sub-optimal output-feedback synthesis (Glover–Doyle two-Riccati
+//!   formulas, general D₁₁ and D₂₂, γ-iteration from a computed bracket, assumptions checked
+//!   and named); see `hinfsyn/mod.rs` and `docs/lti.md`.
 //!
 //! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
 //! Errors are one enum, [`LtiError`].
@@ -22,6 +25,7 @@ mod care;
 mod check;
 mod error;
 mod expm;
+pub mod hinfsyn;
 mod lyapunov;
 pub mod problem;
 mod statespace;
@@ -32,6 +36,7 @@ pub(crate) mod test_systems;
 pub use care::{care, care_filter, care_filter_with_params, care_with_params, CareParams, CareSolution, Residual};
 pub use error::LtiError;
 pub use expm::expm;
+pub use hinfsyn::{hinfsyn, GammaBracket, GammaStep, HinfAssumption, HinfOptions, HinfSynthesis};
 pub use lyapunov::{lyapunov, sylvester};
 pub use statespace::StateSpace;
 pub use structure::{
