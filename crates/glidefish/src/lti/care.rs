@@ -401,7 +401,7 @@ const GRAPH_SVD_MAX_ITERATIONS: usize = 10_000;
 
 /// Solve [W₁₂; W₂₂ + I] P = −[W₁₁ + I; W₂₁] in least squares (SVD), refusing a rank-deficient
 /// left-hand side (the stable invariant subspace is then not the graph of any P).
-pub(super) fn graph_solution(w: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>, LtiError> {
+fn graph_solution(w: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>, LtiError> {
     let mut lhs = DMatrix::<f64>::zeros(2 * n, n);
     let mut rhs = DMatrix::<f64>::zeros(2 * n, n);
     lhs.view_mut((0, 0), (n, n)).copy_from(&w.view((0, n), (n, n)));
