@@ -91,6 +91,24 @@ pub enum LtiError {
     /// split into stable and antistable ones (balanced truncation of an unstable system).
     #[error("{what}: A has the pole {} on the imaginary axis (|Re| ≤ {tolerance:.1e}·‖A‖), so it is neither stable nor antistable", fmt_pole(.pole))]
     PoleOnImaginaryAxis { what: &'static str, pole: nalgebra::Complex<f64>, tolerance: f64 },
+    /// A size parameter is out of its range (H∞ synthesis: the number of measurements or
+    /// controls does not leave at least one exogenous input and one performance output).
+    #[error("{name} = {value} is out of range: {allowed}")]
+    OutOfRange {
+        /// The parameter (`n_meas`, `n_con`).
+        name: &'static str,
+        value: usize,
+        /// The allowed range and why, e.g. `the plant has 3 outputs, so 1 ≤ n_meas ≤ 2`.
+        allowed: String,
+    },
+    /// The generalised plant violates an assumption of the H∞ output-feedback synthesis
+    /// (Glover–Doyle); [`HinfAssumption`](super::HinfAssumption) names it and carries the evidence.
+    #[error("the plant violates the H∞ synthesis assumption {0}")]
+    HinfAssumption(super::HinfAssumption),
+    /// No H∞ controller achieves γ: at a fixed γ, or at the largest γ the γ-iteration
+    /// tried (then for no smaller γ either); `reason` says which condition failed.
+    #[error("no H∞ controller achieves γ = {gamma:.6e}: {reason}")]
+    NoHinfController { gamma: f64, reason: String },
 }
 
 /// A pole for messages: `-0.5` or `-0.5±2i` style, 6 significant digits.
@@ -104,8 +122,10 @@ fn fmt_pole(z: &nalgebra::Complex<f64>) -> String {
 
 impl LtiError {
     /// Whether the error is about the input matrices (shape, emptiness, a non-finite entry,
-    /// symmetry, definiteness: exit code 2 in the CLI) rather than a failed computation (no
-    /// stabilising solution, no convergence, a singular Sylvester equation: exit code 1).
+    /// symmetry, definiteness, a size parameter out of range, a generalised plant that
+    /// violates an H∞ synthesis assumption: exit code 2 in the CLI) rather than a failed
+    /// computation (no stabilising solution, no convergence, a singular Sylvester equation,
+    /// no H∞ controller found: exit code 1).
     /// Of the toolkit's errors, systems that cannot be interconnected, an ill-posed loop and an
     /// impossible reduced order are input errors; an unstable system (no Gramian, an infinite
     /// norm), an infinite H2 norm and a pole on the imaginary axis are failed computations
@@ -121,6 +141,8 @@ impl LtiError {
                 | LtiError::IncompatibleSystems { .. }
                 | LtiError::IllPosed { .. }
                 | LtiError::OrderOutOfRange { .. }
+                | LtiError::OutOfRange { .. }
+                | LtiError::HinfAssumption(_)
         )
     }
 }

@@ -22,6 +22,9 @@
 //! - [`balred`]: [`hankel_singular_values`] and [`balanced_truncation`] (square-root method,
 //!   a-priori bound 2Σσᵢ; unstable modes kept whole).
 //! - [`problem`]: the JSON inputs of the `glidefish lti` commands.
+//! - [`hinfsyn`]: H∞ sub-optimal output-feedback synthesis (Glover–Doyle two-Riccati
+//!   formulas, general D₁₁ and D₂₂, γ-iteration from a computed bracket, assumptions checked
+//!   and named); see `hinfsyn/mod.rs` and `docs/lti.md`.
 //!
 //! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
 //! Errors are one enum, [`LtiError`].
@@ -33,6 +36,7 @@ mod error;
 mod expm;
 pub mod gramian;
 pub mod interconnect;
+pub mod hinfsyn;
 mod lyapunov;
 pub mod norms;
 pub mod problem;
@@ -45,6 +49,7 @@ pub use balred::{balanced_truncation, hankel_singular_values, BalancedTruncation
 pub use care::{care, care_filter, care_filter_with_params, care_with_params, CareParams, CareSolution, Residual};
 pub use error::LtiError;
 pub use expm::expm;
+pub use hinfsyn::{hinfsyn, GammaBracket, GammaStep, HinfAssumption, HinfOptions, HinfSynthesis};
 pub use lyapunov::{lyapunov, sylvester};
 pub use gramian::{controllability_factor, controllability_gramian, observability_factor, observability_gramian};
 pub use interconnect::{append, feedback, lft, parallel, series, FeedbackSign};
