@@ -19,16 +19,24 @@
 //! - [`gramian`]: [`controllability_gramian`], [`observability_gramian`] (Lyapunov equations).
 //! - [`norms`]: [`hinf_norm`] (Hamiltonian level-set iteration of Boyd–Balakrishnan /
 //!   Bruinsma–Steinbuch: value, peak frequency, bounds) and [`h2_norm`].
+//! - [`balred`]: [`hankel_singular_values`] and [`balanced_truncation`] (square-root method,
+//!   a-priori bound 2Σσᵢ; unstable modes kept whole).
+//! - [`problem`]: the JSON inputs of the `glidefish lti` commands.
+//! - [`hinfsyn`]: H∞ sub-optimal output-feedback synthesis (Glover–Doyle two-Riccati
+//!   formulas, general D₁₁ and D₂₂, γ-iteration from a computed bracket, assumptions checked
+//!   and named); see `hinfsyn/mod.rs` and `docs/lti.md`.
 //!
 //! Matrices are `nalgebra::DMatrix<f64>`: these solvers run at design time, not in inner loops.
 //! Errors are one enum, [`LtiError`].
 
+pub mod balred;
 mod care;
 mod check;
 mod error;
 mod expm;
 pub mod gramian;
 pub mod interconnect;
+pub mod hinfsyn;
 mod lyapunov;
 pub mod norms;
 pub mod problem;
@@ -37,11 +45,13 @@ mod structure;
 #[cfg(test)]
 pub(crate) mod test_systems;
 
+pub use balred::{balanced_truncation, hankel_singular_values, BalancedTruncation};
 pub use care::{care, care_filter, care_filter_with_params, care_with_params, CareParams, CareSolution, Residual};
 pub use error::LtiError;
 pub use expm::expm;
+pub use hinfsyn::{hinfsyn, GammaBracket, GammaStep, HinfAssumption, HinfOptions, HinfSynthesis};
 pub use lyapunov::{lyapunov, sylvester};
-pub use gramian::{controllability_gramian, observability_gramian};
+pub use gramian::{controllability_factor, controllability_gramian, observability_factor, observability_gramian};
 pub use interconnect::{append, feedback, lft, parallel, series, FeedbackSign};
 pub use norms::{h2_norm, hinf_norm, hinf_norm_with_tolerance, HinfNorm};
 pub use statespace::StateSpace;
