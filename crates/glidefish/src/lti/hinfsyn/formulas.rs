@@ -170,8 +170,10 @@ fn x_part(p: &Plant, st: &Stacked, g2: f64, bound: f64, verify: bool) -> Result<
     for i in 0..p1 {
         mid[(i, i)] += 1.0;
     }
+    // the size of C₁ᵀ(I − D₁•R⁻¹D₁•ᵀ)C₁ before its two terms cancel (see `riccati::residual`)
+    let qx_scale = p.c1.norm().powi(2) * (1.0 + (&mid - DMatrix::<f64>::identity(p1, p1)).norm());
     let qx = sym(&(p.c1.transpose() * mid * &p.c1));
-    let x = stabilising_solution(&ax, &gx, &qx, verify).map_err(Infeasible::X)?;
+    let x = stabilising_solution(&ax, &gx, &qx, qx_scale, verify).map_err(Infeasible::X)?;
     semidefinite_factor(&x).map_err(Infeasible::XIndefinite)?;
     let f = -(rinv_d1t_c1 + &rinv_bt * &x);
     Ok((x, f))
@@ -195,8 +197,10 @@ fn y_part(p: &Plant, st: &Stacked, g2: f64, bound: f64, verify: bool) -> Result<
     for i in 0..m1 {
         mid[(i, i)] += 1.0;
     }
+    // the size of B₁(I − D•₁ᵀR̃⁻¹D•₁)B₁ᵀ before its two terms cancel (see `riccati::residual`)
+    let qy_scale = p.b1.norm().powi(2) * (1.0 + (&mid - DMatrix::<f64>::identity(m1, m1)).norm());
     let qy = sym(&(&p.b1 * mid * p.b1.transpose()));
-    let y = stabilising_solution(&ay, &gy, &qy, verify).map_err(Infeasible::Y)?;
+    let y = stabilising_solution(&ay, &gy, &qy, qy_scale, verify).map_err(Infeasible::Y)?;
     let ly = semidefinite_factor(&y).map_err(Infeasible::YIndefinite)?;
     // L = −(R̃⁻¹(D•1B1ᵀ + CY))ᵀ (R̃ symmetric)
     let l = -(rtinv_d1 * p.b1.transpose() + rtinv_c * &y).transpose();

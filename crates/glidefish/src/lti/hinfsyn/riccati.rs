@@ -160,12 +160,16 @@ fn sign(h: &DMatrix<f64>) -> Result<DMatrix<f64>, RiccatiFailure> {
     )))
 }
 
-/// The residual AᵀX + XA − XGX + Q and its size relative to the sum of the terms' norms.
-fn residual(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, x: &DMatrix<f64>) -> (DMatrix<f64>, f64) {
+/// The residual AᵀX + XA − XGX + Q and its size relative to the sum of the terms' norms,
+/// with Q's norm taken as at least `q_scale`: the size of the products Q was formed from
+/// before they cancelled. When Q cancels to rounding (the Y∞ equation of a plant whose
+/// exogenous input is measured exactly, D₂₁ square, as in the Chapter 8 tracking plant: the
+/// solution is X = 0), ‖Q‖ alone would make rounding look like an O(1) relative residual.
+fn residual(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, q_scale: f64, x: &DMatrix<f64>) -> (DMatrix<f64>, f64) {
     let xa = x * a;
     let quad = x * g * x;
     let res = xa.transpose() + &xa - &quad + q;
-    let denom = 2.0 * xa.norm() + quad.norm() + q.norm();
+    let denom = 2.0 * xa.norm() + quad.norm() + q.norm().max(q_scale);
     let rel = if denom > 0.0 { res.norm() / denom } else { res.norm() };
     (symmetrise(&res), rel)
 }
@@ -203,7 +207,7 @@ fn graph(w: &DMatrix<f64>, n: usize) -> Result<DMatrix<f64>, RiccatiFailure> {
 /// 1e-12 and check that A − GX is Hurwitz (by its eigenvalues); without, the sign
 /// iteration's convergence stands for stability (the γ-iteration's quick test; the final
 /// γ is verified).
-pub(crate) fn stabilising_solution(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, verify: bool) -> Result<DMatrix<f64>, RiccatiFailure> {
+pub(crate) fn stabilising_solution(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>, q_scale: f64, verify: bool) -> Result<DMatrix<f64>, RiccatiFailure> {
     let n = a.nrows();
     let mut h = DMatrix::<f64>::zeros(2 * n, 2 * n);
     h.view_mut((0, 0), (n, n)).copy_from(a);
@@ -215,7 +219,7 @@ pub(crate) fn stabilising_solution(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatr
     }
     let w = sign(&h)?;
     let mut x = symmetrise(&graph(&w, n)?);
-    let (mut res, mut rel) = residual(a, g, q, &x);
+    let (mut res, mut rel) = residual(a, g, q, q_scale, &x);
     if verify {
         for _ in 0..MAX_NEWTON_STEPS {
             if rel <= 1e-13 {
@@ -224,7 +228,7 @@ pub(crate) fn stabilising_solution(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatr
             let acl = a - g * &x;
             let Ok(delta) = lyapunov_unchecked(&acl, &res) else { break };
             let xn = symmetrise(&(&x + delta));
-            let (rn, reln) = residual(a, g, q, &xn);
+            let (rn, reln) = residual(a, g, q, q_scale, &xn);
             if !(reln < rel) {
                 break;
             }
@@ -270,13 +274,13 @@ mod tests {
     fn scalar_equation_with_negative_quadratic_term() {
         // 2aX − gX² + q = 0 with g < 0: the stabilising root has a − gX < 0.
         for &(a, g, q) in &[(-2.0, -0.5, 1.0), (-1.0, 0.3, 2.0), (1.0, 1.0, 0.0), (-3.0, -1.0, 0.5)] {
-            let x = stabilising_solution(&dmatrix![a], &dmatrix![g], &dmatrix![q], true).unwrap()[(0, 0)];
+            let x = stabilising_solution(&dmatrix![a], &dmatrix![g], &dmatrix![q], 0.0, true).unwrap()[(0, 0)];
             assert!((2.0 * a * x - g * x * x + q).abs() < 1e-13, "a={a} g={g}: x={x}");
             assert!(a - g * x < 0.0);
         }
         // a > 0 with g < 0: a − gX = a + |g|X > 0 for X ≥ 0, and the other root is not
         // stabilising either (the discriminant a² + gq < 0 gives a Hamiltonian on the axis).
-        assert!(stabilising_solution(&dmatrix![0.5], &dmatrix![-1.0], &dmatrix![1.0], true).is_err());
+        assert!(stabilising_solution(&dmatrix![0.5], &dmatrix![-1.0], &dmatrix![1.0], 0.0, true).is_err());
     }
 
     #[test]
@@ -286,9 +290,10 @@ mod tests {
         let b2 = dmatrix![0.0, 1.0; 1.0, 0.0; 0.0, 0.3];
         let g = &b2 * b2.transpose() - &b1 * b1.transpose() * 0.25; // γ = 2
         let q = DMatrix::<f64>::identity(3, 3);
-        let x = stabilising_solution(&a, &g, &q, true).unwrap();
-        let (_, rel) = residual(&a, &g, &q, &x);
+        let x = stabilising_solution(&a, &g, &q, 0.0, true).unwrap();
+        let (_, rel) = residual(&a, &g, &q, 0.0, &x);
         assert!(rel < 1e-14, "{rel:e}");
         assert!(eigenvalues(&(&a - &g * &x)).unwrap().iter().all(|z| z.re < 0.0));
     }
+
 }
