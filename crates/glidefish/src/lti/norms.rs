@@ -37,7 +37,7 @@ use super::{LtiError, StateSpace};
 
 /// Default relative gap between the returned lower and upper bounds of the H∞ norm:
 /// upper = (1 + 2·tol)·lower.
-pub const HINF_TOLERANCE: f64 = 1e-10;
+pub const HINF_TOLERANCE: f64 = 1e-12;
 
 /// An eigenvalue λ of the Hamiltonian H(γ) counts as imaginary when
 /// |Re λ| ≤ `IMAGINARY_AXIS_TOLERANCE`·‖H(γ)‖_F.
@@ -82,6 +82,76 @@ fn sigma_max(g: &DMatrix<Complex<f64>>) -> f64 {
     g.clone().singular_values().max()
 }
 
+/// G(jω) at many frequencies in O(n²(m + p)) each: A = Q H Qᵀ (Hessenberg) once, then
+/// (jωI − H) X = QᵀB by Gaussian elimination with partial pivoting that keeps the Hessenberg
+/// structure, G = (CQ) X + D.
+struct Evaluator {
+    h: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+}
+
+impl Evaluator {
+    fn new(sys: &StateSpace) -> Evaluator {
+        let hess = sys.a().clone().hessenberg();
+        let (q, h) = hess.unpack();
+        Evaluator { b: q.transpose() * sys.b(), c: sys.c() * &q, h, d: sys.d().clone() }
+    }
+
+    /// σ̄(G(jω)); non-finite at a pole on the imaginary axis.
+    fn sigma_max(&self, omega: f64) -> f64 {
+        let n = self.h.nrows();
+        let m = self.b.ncols();
+        let mut a = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            let v = Complex::new(-self.h[(i, j)], 0.0);
+            if i == j {
+                v + Complex::new(0.0, omega)
+            } else if i > j + 1 {
+                Complex::new(0.0, 0.0)
+            } else {
+                v
+            }
+        });
+        let mut x = self.b.map(|v| Complex::new(v, 0.0));
+        for k in 0..n.saturating_sub(1) {
+            if a[(k + 1, k)].norm() > a[(k, k)].norm() {
+                a.swap_rows(k, k + 1);
+                x.swap_rows(k, k + 1);
+            }
+            let piv = a[(k, k)];
+            let sub = a[(k + 1, k)];
+            if sub.norm() == 0.0 {
+                continue;
+            }
+            let l = sub / piv;
+            for j in k..n {
+                let t = a[(k, j)];
+                a[(k + 1, j)] -= l * t;
+            }
+            for j in 0..m {
+                let t = x[(k, j)];
+                x[(k + 1, j)] -= l * t;
+            }
+        }
+        for i in (0..n).rev() {
+            let piv = a[(i, i)];
+            for j in 0..m {
+                let mut v = x[(i, j)];
+                for k in (i + 1)..n {
+                    v -= a[(i, k)] * x[(k, j)];
+                }
+                x[(i, j)] = v / piv;
+            }
+        }
+        let g = self.c.map(|v| Complex::new(v, 0.0)) * x + self.d.map(|v| Complex::new(v, 0.0));
+        if g.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+            return f64::NAN;
+        }
+        sigma_max(&g)
+    }
+}
+
 fn sigma_max_real(m: &DMatrix<f64>) -> f64 {
     if m.is_empty() {
         return 0.0;
@@ -116,8 +186,9 @@ pub fn hinf_norm_with_tolerance(sys: &StateSpace, tol: f64) -> Result<HinfNorm, 
     // 1. lower bound from a few frequencies
     let mut best = d_norm;
     let mut peak: Option<f64> = None;
+    let eval = Evaluator::new(sys);
     let consider = |w: f64, best: &mut f64, peak: &mut Option<f64>| {
-        let s = max_singular_value(sys, w);
+        let s = eval.sigma_max(w);
         if s.is_finite() && s > *best {
             *best = s;
             *peak = Some(w);
@@ -307,7 +378,10 @@ mod tests {
                     assert!(rel.abs() <= 1e-6, "n = {n}, D: {with_d}, light: {light}: {} vs sweep {s} ({rel:e})", h.value);
                     assert!(h.upper >= h.lower && h.upper <= h.lower * (1.0 + 3.0 * HINF_TOLERANCE));
                     if let Some(w) = h.peak_frequency {
-                        assert!((max_singular_value(&sys, w) - h.value).abs() <= 1e-14 * h.value);
+                        // attained at the peak frequency (two evaluations of G(jω) differ by
+                        // rounding times the conditioning of jωI − A near a resonance: ~1e-11
+                        // relative on the lightly damped systems with peaks of 1e4)
+                        assert!((max_singular_value(&sys, w) - h.value).abs() <= 1e-9 * h.value, "n = {n}, D: {with_d}, light: {light}: {} at ω = {w} vs {}", max_singular_value(&sys, w), h.value);
                     }
                     worst = worst.max(rel.abs());
                     count += 1;
@@ -315,6 +389,19 @@ mod tests {
             }
         }
         eprintln!("H∞ norm vs dense sweep on {count} random systems: worst relative difference {worst:.2e}");
+    }
+
+    #[test]
+    fn the_hessenberg_evaluator_agrees_with_the_frequency_response() {
+        let mut rng = Rng::new(303);
+        for &(n, p, m) in &[(1, 1, 1), (2, 2, 1), (7, 3, 2), (25, 2, 3)] {
+            let sys = random_system(&mut rng, n, p, m, true, n > 2);
+            let ev = Evaluator::new(&sys);
+            for w in [0.0, 0.01, 0.5, 2.999, 3.0, 17.0, 1e4] {
+                let (x, y) = (ev.sigma_max(w), max_singular_value(&sys, w));
+                assert!((x - y).abs() <= 1e-11 * y, "n = {n}, ω = {w}: {x} vs {y}");
+            }
+        }
     }
 
     #[test]

@@ -1,5 +1,12 @@
-//! `glidefish lti care FILE.json`: the continuous algebraic Riccati equation from a JSON file
-//! (or stdin), solved by `glidefish::lti::care` / `care_filter`, printed as JSON or a table.
+//! `glidefish lti …`: the LTI toolkit on JSON files (or stdin), printed as JSON or a table.
+//!
+//! - `lti care FILE.json` (this file): the continuous algebraic Riccati equation, solved by
+//!   `glidefish::lti::care` / `care_filter`;
+//! - `lti lyap` ([`lyap`]), `lti hinfnorm` ([`hinfnorm`]), `lti balred` ([`balred`]): the Lyapunov
+//!   equation, the H∞/H2 norms and balanced truncation of a system `{"A", "B", "C", "D"}`.
+//!
+//! The helpers here ([`read_input`], [`lti_error`], [`rows`], [`table_matrix`]) are shared by the
+//! child modules.
 
 use std::fmt::Write;
 
@@ -11,6 +18,10 @@ use nalgebra::DMatrix;
 use crate::error::{CliError, CliResult};
 use crate::render::json::{self, Layout};
 use crate::render::record::error_json;
+
+mod balred;
+mod hinfnorm;
+mod lyap;
 
 #[derive(Debug, Subcommand)]
 pub enum LtiCmd {
@@ -28,6 +39,69 @@ pub enum LtiCmd {
     /// 1×1 matrix. Exit code 1 if there is no stabilising solution (the message says why),
     /// 2 for malformed or mis-sized matrices (the message names the key and the shapes).
     Care(CareArgs),
+    /// Solve the Lyapunov equation A'X + XA + Q = 0 given as JSON {"A", "Q"} (Q symmetric).
+    ///
+    /// The control form, as `glidefish::lti::lyapunov`; for AX + XA' + Q = 0 give A'.
+    /// Bartels–Stewart on the real Schur form of A. Prints X and the relative residual
+    /// ‖A'X + XA + Q‖_F / (‖A'X‖_F + ‖XA‖_F + ‖Q‖_F). Exit code 1 when the equation is singular
+    /// (two eigenvalues of A with λᵢ + λⱼ = 0), 2 for bad input (the message names the key).
+    Lyap(LyapArgs),
+    /// The H∞ norm (and H2 norm) of a stable system given as JSON {"A", "B", "C", "D"}.
+    ///
+    /// "D" is optional (zero when absent). Hamiltonian level-set iteration (Boyd–Balakrishnan,
+    /// Bruinsma–Steinbuch) to a relative gap of 2e-12 between the bounds; prints the norm, the
+    /// peak frequency in rad/s (null when the supremum is approached as ω → ∞), both bounds, the
+    /// iterations, the H2 norm (null when D ≠ 0: it is infinite) and the poles. Exit code 1 for
+    /// an unstable system (the norm is infinite; the message names the pole), 2 for bad input.
+    Hinfnorm(HinfnormArgs),
+    /// Balanced truncation of a system given as JSON {"A", "B", "C", "D", "order"}.
+    ///
+    /// "D" is optional (zero when absent); "order" is the reduced number of states. Square-root
+    /// method with Hammarling's Gramian factors; prints the Hankel singular values, the
+    /// a-priori bound 2Σ_{i>r}σᵢ on ‖G − G_r‖∞ and the reduced (balanced) A, B, C, D. Unstable
+    /// modes are kept whole (the Hankel singular values are then those of the stable part), so
+    /// "order" must be at least their number. Exit code 2 for an impossible order or bad input
+    /// (the message says which orders are possible), 1 for a pole on the imaginary axis.
+    Balred(BalredArgs),
+}
+
+/// The arguments of `lti lyap`.
+#[derive(Debug, Args)]
+pub struct LyapArgs {
+    /// JSON file with "A" and "Q", or `-` for standard input.
+    pub file: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: MatrixFormat,
+}
+
+/// The arguments of `lti hinfnorm`.
+#[derive(Debug, Args)]
+pub struct HinfnormArgs {
+    /// JSON file with "A", "B", "C" and optionally "D", or `-` for standard input.
+    pub file: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: MatrixFormat,
+}
+
+/// The arguments of `lti balred`.
+#[derive(Debug, Args)]
+pub struct BalredArgs {
+    /// JSON file with "A", "B", "C", "order" and optionally "D", or `-` for standard input.
+    pub file: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: MatrixFormat,
+}
+
+/// Output of `lti lyap`, `lti hinfnorm`, `lti balred`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MatrixFormat {
+    /// One JSON object, one key per line.
+    Json,
+    /// Matrices and numbers laid out for people.
+    Table,
 }
 
 #[derive(Debug, Args)]
@@ -49,15 +123,35 @@ pub enum CareFormat {
 }
 
 pub fn run(c: LtiCmd) -> CliResult {
-    match c {
-        LtiCmd::Care(a) => {
-            let out = care(&a).inspect_err(|e| {
-                if a.format == CareFormat::Json {
-                    let kind = if e.exit_code() == 2 { "bad_input" } else { "solve_failed" };
-                    let _ = crate::render::output::write_stdout(error_json(kind, &e.to_string()).as_bytes());
-                }
-            })?;
-            crate::render::output::write_stdout(out.as_bytes())
+    let (json, out) = match c {
+        LtiCmd::Care(a) => (a.format == CareFormat::Json, care(&a)),
+        LtiCmd::Lyap(a) => (a.format == MatrixFormat::Json, lyap::run(&a)),
+        LtiCmd::Hinfnorm(a) => (a.format == MatrixFormat::Json, hinfnorm::run(&a)),
+        LtiCmd::Balred(a) => (a.format == MatrixFormat::Json, balred::run(&a)),
+    };
+    let out = out.inspect_err(|e| {
+        if json {
+            let kind = if e.exit_code() == 2 { "bad_input" } else { "solve_failed" };
+            let _ = crate::render::output::write_stdout(error_json(kind, &e.to_string()).as_bytes());
+        }
+    })?;
+    crate::render::output::write_stdout(out.as_bytes())
+}
+
+/// Eigenvalues as `[re, im]` pairs, for JSON.
+fn pairs(zs: &[nalgebra::Complex<f64>]) -> Vec<[f64; 2]> {
+    zs.iter().map(|z| [z.re, z.im]).collect()
+}
+
+/// Eigenvalues for a table, one a line: `re` or `re ± im i`.
+fn table_eigenvalues(out: &mut String, zs: &[nalgebra::Complex<f64>]) {
+    let fixed = moderate(zs.iter().flat_map(|z| [&z.re, &z.im]));
+    for z in zs {
+        if z.im == 0.0 {
+            let _ = writeln!(out, "    {}", cell(z.re, fixed));
+        } else {
+            let sign = if z.im < 0.0 { '-' } else { '+' };
+            let _ = writeln!(out, "    {} {sign} {}i", cell(z.re, fixed), cell(z.im.abs(), fixed));
         }
     }
 }
@@ -130,7 +224,7 @@ fn to_json(pb: &CareProblem, sol: &CareSolution) -> String {
         H: h,
         residual: sol.residual.relative,
         residual_frobenius: sol.residual.frobenius,
-        eig_closed: sol.eig_closed.iter().map(|z| [z.re, z.im]).collect(),
+        eig_closed: pairs(&sol.eig_closed),
         sign_iterations: sol.sign_iterations,
         newton_steps: sol.newton_steps,
     };
@@ -188,15 +282,7 @@ fn to_table(pb: &CareProblem, sol: &CareSolution) -> String {
         CareMode::Filter => "A − HC",
     };
     let _ = writeln!(s, "\neigenvalues of {closed}:");
-    let fixed = moderate(sol.eig_closed.iter().flat_map(|z| [&z.re, &z.im]));
-    for z in &sol.eig_closed {
-        if z.im == 0.0 {
-            let _ = writeln!(s, "    {}", cell(z.re, fixed));
-        } else {
-            let sign = if z.im < 0.0 { '-' } else { '+' };
-            let _ = writeln!(s, "    {} {sign} {}i", cell(z.re, fixed), cell(z.im.abs(), fixed));
-        }
-    }
+    table_eigenvalues(&mut s, &sol.eig_closed);
     let _ = writeln!(s, "\nrelative residual    {:.3e}", sol.residual.relative);
     let _ = writeln!(s, "residual ‖·‖_F       {:.3e}", sol.residual.frobenius);
     let _ = writeln!(s, "iterations           {} sign-function, {} Newton–Kleinman", sol.sign_iterations, sol.newton_steps);
