@@ -290,8 +290,12 @@ mod tests {
                 assert_eq!(bt.unstable_states, 0);
                 assert!(bt.reduced.is_stable().unwrap());
                 let err = hinf_norm(&difference(&g, &bt.reduced)).unwrap().value;
-                // ‖G − G_r‖∞ ≤ 2 Σ_{i>r} σᵢ; and ≥ σ_{r+1} (the Hankel-norm lower bound)
-                assert!(err <= bt.error_bound * (1.0 + 1e-9), "n = {n}, r = {r}: {err} > bound {}", bt.error_bound);
+                // ‖G − G_r‖∞ ≤ 2 Σ_{i>r} σᵢ; and ≥ σ_{r+1} (the Hankel-norm lower bound). At
+                // r = n − 1 the bound is attained (equality), and both sides carry an absolute
+                // rounding error of order ε·σ₁ (the computed σᵢ and ‖G − G_r‖∞ alike): hence the
+                // 1e-12·σ₁ term (measured excess at n = 8, r = 7: 8.2e-16 absolute).
+                let slack = 1e-9 * bt.error_bound + 1e-12 * bt.hankel_singular_values[0];
+                assert!(err <= bt.error_bound + slack, "n = {n}, r = {r}: {err} > bound {}", bt.error_bound);
                 assert!(err >= bt.hankel_singular_values[r] * (1.0 - 1e-6), "n = {n}, r = {r}: {err} < σ_(r+1)");
                 tightest = tightest.min(bt.error_bound / err);
             }
