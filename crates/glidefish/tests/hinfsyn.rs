@@ -124,11 +124,14 @@ fn slicot_example_optimal_gamma() {
     // SB10AD (through python-control 0.10.2 / slycot 0.7.1 `hinfsyn`) on the same plant
     // gives γ = 10.184256361981983.
     let syn = hinfsyn(&slicot_example(), 2, 2, &HinfOptions::default()).unwrap();
-    let rel = (syn.gamma - 10.184256361981983).abs() / 10.184256361981983;
-    assert!(rel < 2e-4, "γ = {} ({} iterations)", syn.gamma, syn.iterations);
+    // the smallest feasible γ found is within the tolerance 1e-4 of the optimum; the
+    // controller is built 1e-3 above it (HinfOptions::backoff)
+    let rel = (syn.bracket.upper - 10.184256361981983).abs() / 10.184256361981983;
+    assert!(rel < 2e-4, "γ = {} ({} iterations)", syn.bracket.upper, syn.iterations);
+    assert!((syn.gamma / syn.bracket.upper - 1.001).abs() < 1e-12);
     let norm = syn.closed_loop_norm.unwrap();
     assert!(norm <= syn.gamma * (1.0 + 1e-6), "‖T_zw‖∞ = {norm} above γ = {}", syn.gamma);
-    assert!(syn.bracket.lower < syn.gamma && syn.gamma - syn.bracket.lower <= 1e-4 * syn.gamma);
+    assert!(syn.bracket.lower < syn.bracket.upper && syn.bracket.upper - syn.bracket.lower <= 1e-4 * syn.bracket.upper);
     assert!(syn.bracket.feedthrough_bound <= syn.bracket.lower);
     let sweep = sweep_norm(&syn.closed_loop);
     assert!(sweep <= norm * (1.0 + 1e-8) && sweep >= norm * (1.0 - 1e-6), "sweep {sweep} vs BBBS {norm}");
@@ -151,7 +154,9 @@ fn scalar_problem_has_the_closed_form_optimum() {
         .unwrap();
         let syn = hinfsyn(&p, 1, 1, &HinfOptions::default()).unwrap();
         let exact = a + (a * a + 2.0f64).sqrt();
-        assert!(syn.gamma >= exact * (1.0 - 1e-9) && syn.gamma <= exact * (1.0 + 1.01e-4), "a = {a}: γ = {} vs {exact}", syn.gamma);
+        let g = syn.bracket.upper;
+        assert!(g >= exact * (1.0 - 1e-9) && g <= exact * (1.0 + 1.01e-4), "a = {a}: γ = {g} vs {exact}");
+        assert!(syn.bracket.lower <= exact * (1.0 + 1e-9), "a = {a}: the lower end {} is above the optimum", syn.bracket.lower);
         assert!(syn.closed_loop_norm.unwrap() <= syn.gamma);
         assert!(syn.iterations <= 14, "a = {a}: {} iterations", syn.iterations);
     }

@@ -24,7 +24,10 @@
 //!    - else the geometric mean √(γ_lo γ_hi) (bisection; γ_hi/10 while γ_lo = 0, down to
 //!      10⁻¹²·start, below which γ ≈ 0 is reported as is).
 //!
-//! The controller is built at γ_hi, the smallest feasible γ found.
+//! The controller is built at (1 + backoff)·γ_hi, γ_hi the smallest feasible γ found: the
+//! central controller degrades as γ → γ_opt (Z∞ = (I − γ⁻²Y∞X∞)⁻¹ blows up and a controller
+//! pole runs off to −∞), and on hard plants (‖X∞‖ ~ 1e7) its computed closed-loop norm then
+//! exceeds γ by ~1%; at a backoff of 1e-3 it is within 1e-3 of γ (measured, docs/lti.md).
 
 use super::formulas::{feedthrough_bound, test_gamma, Feasible, Infeasible};
 use super::normalise::Plant;
@@ -32,7 +35,10 @@ use super::GammaStep;
 use super::super::LtiError;
 
 pub(crate) struct Iteration {
+    /// The solutions at the controller's γ.
     pub best: Feasible,
+    /// The smallest feasible γ found.
+    pub smallest: f64,
     /// Largest γ known infeasible (or the feedthrough bound).
     pub lower: f64,
     pub feedthrough_bound: f64,
@@ -68,12 +74,12 @@ pub(crate) fn fixed(p: &Plant, gamma: f64) -> Result<Iteration, LtiError> {
     let mut steps = Vec::new();
     record(&mut steps, &mut false, gamma, &r);
     match r {
-        Ok(best) => Ok(Iteration { best, lower: bound, feedthrough_bound: bound, steps }),
+        Ok(best) => Ok(Iteration { smallest: best.gamma, best, lower: bound, feedthrough_bound: bound, steps }),
         Err(e) => Err(LtiError::NoHinfController { gamma, reason: e.to_string() }),
     }
 }
 
-pub(crate) fn iterate(p: &Plant, tol: f64, max_iterations: usize) -> Result<Iteration, LtiError> {
+pub(crate) fn iterate(p: &Plant, tol: f64, backoff: f64, max_iterations: usize) -> Result<Iteration, LtiError> {
     let bound = feedthrough_bound(p);
     let mut steps = Vec::new();
     let mut y_first = false;
@@ -158,12 +164,13 @@ pub(crate) fn iterate(p: &Plant, tol: f64, max_iterations: usize) -> Result<Iter
             }
         }
     }
-    // the controller's γ, verified (Newton-refined solutions, stability by eigenvalues); if
-    // that fails, go up by tol steps (rounding at the feasibility boundary)
-    let mut g = hi.gamma;
+    // the controller's γ = (1 + backoff)·γ_hi, verified (Newton-refined solutions, stability
+    // by eigenvalues); if that fails, go up by tol steps (rounding at the boundary)
+    let smallest = hi.gamma;
+    let mut g = hi.gamma * (1.0 + backoff);
     for _ in 0..8 {
         match test_gamma(p, g, bound, y_first, true) {
-            Ok(best) => return Ok(Iteration { best, lower: lo.gamma, feedthrough_bound: bound, steps }),
+            Ok(best) => return Ok(Iteration { best, smallest, lower: lo.gamma, feedthrough_bound: bound, steps }),
             Err(e) => {
                 record(&mut steps, &mut y_first, g, &Err(e));
                 lo = Lower { gamma: g, rho: None, untested_bound: false };

@@ -42,6 +42,10 @@ pub struct HinfOptions {
     /// tolerance·γ_hi (default 1e-4): the returned γ is within that relative distance of the
     /// optimum (to the accuracy of the feasibility tests).
     pub tolerance: f64,
+    /// The controller is built at γ = (1 + backoff)·γ_hi, γ_hi the smallest feasible γ found
+    /// (default 1e-3): the central controller is ill-conditioned right at the optimum (see
+    /// `gamma.rs`); 0 builds it at γ_hi.
+    pub backoff: f64,
     /// At most this many γ values are tested (default 100).
     pub max_iterations: usize,
     /// Compute ‖F_l(P, K)‖∞ of the result (default true); off, `closed_loop_norm` is `None`
@@ -51,7 +55,7 @@ pub struct HinfOptions {
 
 impl Default for HinfOptions {
     fn default() -> Self {
-        HinfOptions { tolerance: 1e-4, max_iterations: 100, closed_loop_norm: true }
+        HinfOptions { tolerance: 1e-4, backoff: 1e-3, max_iterations: 100, closed_loop_norm: true }
     }
 }
 
@@ -74,7 +78,7 @@ pub struct GammaStep {
 pub struct GammaBracket {
     /// The largest γ found infeasible (or the feedthrough bound, or 0).
     pub lower: f64,
-    /// The smallest γ found feasible: the γ of the controller.
+    /// The smallest γ found feasible (the controller's γ is (1 + backoff)× this).
     pub upper: f64,
     /// max(σ̄[D₁₁₁₁ D₁₁₁₂], σ̄[D₁₁₁₁ᵀ D₁₁₂₁ᵀ]) of the normalised plant: no controller gets
     /// below it.
@@ -88,7 +92,8 @@ pub struct HinfSynthesis {
     /// The central controller u = Ky (n states, n_meas inputs, n_con outputs).
     #[cfg_attr(feature = "serde", serde(serialize_with = "serial::system"))]
     pub controller: StateSpace,
-    /// The γ at which the controller was built (‖F_l(P, K)‖∞ < γ).
+    /// The γ at which the controller was built (‖F_l(P, K)‖∞ < γ): (1 + backoff)× the
+    /// smallest feasible γ found, which is within `tolerance` of the optimum.
     pub gamma: f64,
     /// F_l(P, K): from w to z, 2n states.
     #[cfg_attr(feature = "serde", serde(serialize_with = "serial::system"))]
@@ -112,8 +117,9 @@ pub struct HinfSynthesis {
     pub spectral_radius: f64,
 }
 
-/// H∞ sub-optimal output-feedback synthesis (module text): the central controller at the
-/// smallest γ found to relative tolerance `options.tolerance`.
+/// H∞ sub-optimal output-feedback synthesis (module text): the central controller at
+/// (1 + `options.backoff`)× the smallest feasible γ, found to relative tolerance
+/// `options.tolerance`.
 ///
 /// ```
 /// use nalgebra::dmatrix;
@@ -126,7 +132,8 @@ pub struct HinfSynthesis {
 ///     dmatrix![0.0, 0.0, 0.0; 0.0, 0.0, 1.0; 0.0, 1.0, 0.0],
 /// ).unwrap();
 /// let syn = hinfsyn(&p, 1, 1, &HinfOptions::default()).unwrap();
-/// assert!((syn.gamma / (1.0 + 3f64.sqrt()) - 1.0).abs() < 2e-4);
+/// assert!((syn.bracket.upper / (1.0 + 3f64.sqrt()) - 1.0).abs() < 1e-4);
+/// assert!((syn.gamma / syn.bracket.upper - 1.001).abs() < 1e-12);
 /// assert!(syn.closed_loop_norm.unwrap() < syn.gamma);
 /// ```
 pub fn hinfsyn(plant: &StateSpace, n_meas: usize, n_con: usize, options: &HinfOptions) -> Result<HinfSynthesis, LtiError> {
@@ -172,13 +179,13 @@ fn synthesise(plant: &StateSpace, n_meas: usize, n_con: usize, options: &HinfOpt
             allowed: format!("the plant has {m} inputs, so 1 ≤ n_con ≤ {} (at least one exogenous input must remain)", m.saturating_sub(1)),
         });
     }
-    if !(options.tolerance > 0.0 && options.tolerance < 1.0) {
+    if !(options.tolerance > 0.0 && options.tolerance < 1.0) || !(options.backoff >= 0.0 && options.backoff < 1.0) {
         return Err(LtiError::NotConverged {
-            what: "γ-iteration (the tolerance must lie in (0, 1))",
+            what: "γ-iteration (the tolerance must lie in (0, 1) and the backoff in [0, 1))",
             iterations: 0,
             measure: "tolerance",
             residual: options.tolerance,
-            tolerance: options.tolerance,
+            tolerance: options.backoff,
         });
     }
     let orig = Plant::split(plant.a(), plant.b(), plant.c(), plant.d(), n_meas, n_con);
@@ -189,7 +196,7 @@ fn synthesise(plant: &StateSpace, n_meas: usize, n_con: usize, options: &HinfOpt
 
     let it = match fixed {
         Some(g) => gamma::fixed(&nz.plant, g)?,
-        None => gamma::iterate(&nz.plant, options.tolerance, options.max_iterations.max(2))?,
+        None => gamma::iterate(&nz.plant, options.tolerance, options.backoff, options.max_iterations.max(2))?,
     };
     let [ak, bk, ck, dk] = formulas::central_controller(&nz.plant, &it.best).ok_or_else(|| LtiError::NotConverged {
         what: "central controller formulas (I − γ⁻²Y∞X∞ numerically singular)",
@@ -235,14 +242,14 @@ fn synthesise(plant: &StateSpace, n_meas: usize, n_con: usize, options: &HinfOpt
         });
     }
     let closed_loop_norm = if options.closed_loop_norm { Some(closed_loop::hinf_norm(&closed_loop, 1e-8)?.0) } else { None };
-    let Iteration { best, lower, feedthrough_bound, steps } = it;
+    let Iteration { best, smallest, lower, feedthrough_bound, steps } = it;
     Ok(HinfSynthesis {
         controller,
         gamma: best.gamma,
         closed_loop,
         closed_loop_norm,
         closed_loop_poles,
-        bracket: GammaBracket { lower, upper: best.gamma, feedthrough_bound },
+        bracket: GammaBracket { lower, upper: smallest, feedthrough_bound },
         iterations: steps.len(),
         steps,
         x_inf: best.x,

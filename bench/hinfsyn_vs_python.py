@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Side-by-side: one H-infinity synthesis with glidefish and with python-control's hinfsyn.
+
+Runs the Rust example `hinfsyn_timing` (seeded random generalised plants with n = 12 and
+n = 20 states, 3 disturbances, 2 controls, 3 performance outputs, 2 measurements, D11 and
+D22 nonzero; it prints the plants, its gamma and its median time per synthesis as JSON), then
+calls python-control's `hinfsyn` (SLICOT SB10AD through slycot, as shipped: gamma = 1e100,
+job 3) on the same plants, checks that both gammas agree to 1e-2 relative and prints the
+times and their ratio.
+
+    python3 bench/hinfsyn_vs_python.py [--repeats 3] [--rust-repeats 50]
+
+glidefish's time is without the closed-loop H-infinity norm (python-control's hinfsyn does
+not compute it either); the time with it is printed too. Skips (exit 0) without numpy,
+control or slycot.
+"""
+import argparse, json, os, subprocess, sys, time
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--rust-repeats", type=int, default=50)
+    args = ap.parse_args()
+    try:
+        import numpy as np
+        import control, slycot
+    except ImportError as e:
+        print(f"skipped: {e}; pip install numpy control slycot")
+        return 0
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out = subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "glidefish", "--example", "hinfsyn_timing", "--",
+                          str(args.rust_repeats)], cwd=root, check=True, capture_output=True, text=True).stdout
+    rows = json.loads(out)
+    print(f"python-control {control.__version__}, slycot {slycot.__version__}; medians of {args.repeats} (python) "
+          f"and {args.rust_repeats} (glidefish) runs")
+    print(f"{'n':>3} {'gamma glidefish':>16} {'gamma slycot':>16} {'rel':>8} {'glidefish':>11} {'(+norm)':>10} {'python-control':>15} {'ratio':>8}")
+    ok = True
+    for r in rows:
+        P = control.ss(*(np.array(r[k], dtype=float) for k in ("A", "B", "C", "D")))
+        times, gam = [], None
+        for _ in range(args.repeats):
+            t = time.perf_counter()
+            K, CL, gam, rcond = control.hinfsyn(P, r["nmeas"], r["ncon"])
+            times.append(time.perf_counter() - t)
+        tp = sorted(times)[len(times) // 2]
+        rel = abs(r["gamma"] - gam) / gam
+        ok &= rel <= 1e-2
+        print(f"{r['n']:>3} {r['gamma']:>16.8g} {gam:>16.8g} {rel:>8.1e} {r['seconds']*1e3:>9.3f}ms {r['seconds_with_norm']*1e3:>8.3f}ms "
+              f"{tp*1e3:>13.1f}ms {tp / r['seconds']:>7.0f}x")
+    if not ok:
+        print("gamma disagreement above 1e-2")
+        return 1
+    return 0
+
+if __name__ == "__main__":
+    sys.exit(main())
