@@ -10,6 +10,10 @@ times and their ratio.
 
     python3 bench/hinfsyn_vs_python.py [--repeats 3] [--rust-repeats 50]
 
+On these plants SB10AD's search from gamma = 1e100 (bisection, then scanning) is what
+costs python-control its time (83 s at n = 12 in one run on a loaded 2-core machine);
+python-control's own report of 0.19 s (n = 12) and 0.76 s (n = 20) is for other plants.
+
 glidefish's time is without the closed-loop H-infinity norm (python-control's hinfsyn does
 not compute it either); the time with it is printed too. Skips (exit 0) without numpy,
 control or slycot.
