@@ -17,10 +17,10 @@
 //!    coupling condition ρ(X∞Y∞) < γ²) and builds the central controller (ZDG Thm 17.13).
 //! 4. D₂₂ ≠ 0: the controller K₀ of the plant with D₂₂ = 0 becomes K = K₀(I + D₂₂K₀)⁻¹
 //!    (loop shifting, Safonov–Limebeer–Chiang 1989).
-//! 5. `closed_loop`: F_l(P, K) of the original plant, its poles and its H∞ norm.
+//! 5. The closed loop F_l(P, K) of the original plant (`lti::interconnect::lft`), its poles and
+//!    its H∞ norm (`lti::norms`).
 
 mod assumptions;
-mod closed_loop;
 mod formulas;
 mod gamma;
 mod normalise;
@@ -224,13 +224,8 @@ fn synthesise(plant: &StateSpace, n_meas: usize, n_con: usize, options: &HinfOpt
     let bk_s = &bk - &bk * d22 * &dk_s;
     let controller = StateSpace::new(ak_s, &bk_s * &nz.t_y, &nz.t_u * ck_s, &nz.t_u * dk_s * &nz.t_y)?;
 
-    let closed_loop = closed_loop::lft(&orig, &controller).ok_or_else(|| LtiError::NotConverged {
-        what: "closed loop (I − D22 D_k singular)",
-        iterations: it.steps.len(),
-        measure: "determinant",
-        residual: 0.0,
-        tolerance: f64::EPSILON,
-    })?;
+    // F_l(P, K); an ill-posed loop (I − D₂₂D_k singular) is `LtiError::IllPosed`
+    let closed_loop = super::interconnect::lft(plant, &controller, n_meas, n_con)?;
     let closed_loop_poles = closed_loop.poles()?;
     if let Some(z) = closed_loop_poles.iter().find(|z| !(z.re < 0.0)) {
         return Err(LtiError::NotConverged {
@@ -241,7 +236,7 @@ fn synthesise(plant: &StateSpace, n_meas: usize, n_con: usize, options: &HinfOpt
             tolerance: 0.0,
         });
     }
-    let closed_loop_norm = if options.closed_loop_norm { Some(closed_loop::hinf_norm(&closed_loop, 1e-8)?.0) } else { None };
+    let closed_loop_norm = if options.closed_loop_norm { Some(super::norms::hinf_norm_with_tolerance(&closed_loop, 1e-8)?.value) } else { None };
     let Iteration { best, smallest, lower, feedthrough_bound, steps } = it;
     Ok(HinfSynthesis {
         controller,
