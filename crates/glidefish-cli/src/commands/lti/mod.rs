@@ -3,7 +3,8 @@
 //! - `lti care FILE.json` (this file): the continuous algebraic Riccati equation, solved by
 //!   `glidefish::lti::care` / `care_filter`;
 //! - `lti lyap` ([`lyap`]), `lti hinfnorm` ([`hinfnorm`]), `lti balred` ([`balred`]): the Lyapunov
-//!   equation, the H∞/H2 norms and balanced truncation of a system `{"A", "B", "C", "D"}`.
+//!   equation, the H∞/H2 norms and balanced truncation of a system `{"A", "B", "C", "D"}`;
+//! - `lti hinfsyn` ([`hinfsyn`]): H∞ output-feedback synthesis of a generalised plant.
 //!
 //! The helpers here ([`read_input`], [`lti_error`], [`rows`], [`table_matrix`]) are shared by the
 //! child modules.
@@ -21,6 +22,7 @@ use crate::render::record::error_json;
 
 mod balred;
 mod hinfnorm;
+mod hinfsyn;
 mod lyap;
 
 #[derive(Debug, Subcommand)]
@@ -63,6 +65,40 @@ pub enum LtiCmd {
     /// "order" must be at least their number. Exit code 2 for an impossible order or bad input
     /// (the message says which orders are possible), 1 for a pole on the imaginary axis.
     Balred(BalredArgs),
+    /// H∞ output-feedback synthesis of a generalised plant given as JSON
+    /// {"A", "B", "C", "D", "nmeas", "ncon"}.
+    ///
+    /// The last "nmeas" outputs are the measurements y, the last "ncon" inputs the controls u
+    /// (python-control's convention); "D" is optional. Glover–Doyle two-Riccati formulas for
+    /// general D11 and D22, γ-iteration from a computed bracket to --tolerance, the controller
+    /// built --backoff above the smallest feasible γ (or at --gamma). Prints γ, the bracket,
+    /// every tested γ, the closed-loop norm and poles, the central controller (A, B, C, D)
+    /// and X∞, Y∞. Exit code 2 for bad input or a plant that violates an assumption (named:
+    /// D12 full column rank, D21 full row rank, stabilisable, detectable, the two jω-axis rank
+    /// conditions, with the frequency), 1 when no controller achieves the γ asked for.
+    ///
+    /// Example: glidefish lti hinfsyn examples/lti/hinfsyn-example.json --format table
+    Hinfsyn(HinfsynArgs),
+}
+
+/// The arguments of `lti hinfsyn`.
+#[derive(Debug, Args)]
+pub struct HinfsynArgs {
+    /// JSON file with "A", "B", "C", "nmeas", "ncon" and optionally "D", or `-` for standard input.
+    pub file: String,
+    /// Relative width of the final γ bracket, e.g. 1e-4.
+    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
+    pub tolerance: f64,
+    /// Build the controller this much (relative) above the smallest feasible γ, e.g. 1e-3; 0 builds
+    /// it at that γ (ill-conditioned near the optimum).
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub backoff: f64,
+    /// Synthesise at this γ instead of iterating, e.g. 15 (exit 1 if it is not achievable).
+    #[arg(long, allow_hyphen_values = true)]
+    pub gamma: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: MatrixFormat,
 }
 
 /// The arguments of `lti lyap`.
@@ -128,6 +164,7 @@ pub fn run(c: LtiCmd) -> CliResult {
         LtiCmd::Lyap(a) => (a.format == MatrixFormat::Json, lyap::run(&a)),
         LtiCmd::Hinfnorm(a) => (a.format == MatrixFormat::Json, hinfnorm::run(&a)),
         LtiCmd::Balred(a) => (a.format == MatrixFormat::Json, balred::run(&a)),
+        LtiCmd::Hinfsyn(a) => (a.format == MatrixFormat::Json, hinfsyn::run(&a)),
     };
     let out = out.inspect_err(|e| {
         if json {
