@@ -29,12 +29,20 @@ use crate::lti::{LtiError, StateSpace};
 pub const DEFAULT_ORDER: usize = 7;
 
 /// Options of [`design`].
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct DesignOptions {
     /// The order of the reduced controller; `None`: [`DEFAULT_ORDER`].
     pub order: Option<usize>,
-    /// The synthesis options (γ tolerance, …).
+    /// The synthesis options (γ tolerance, …). By default the synthesis does not compute the
+    /// closed-loop norm itself: [`design`] computes ‖T_zw‖∞ of both loops (full and reduced)
+    /// the same way, by `lti::lft` and `lti::hinf_norm`.
     pub hinf: HinfOptions,
+}
+
+impl Default for DesignOptions {
+    fn default() -> Self {
+        DesignOptions { order: None, hinf: HinfOptions { closed_loop_norm: false, ..HinfOptions::default() } }
+    }
 }
 
 /// Why a design failed.
