@@ -6,7 +6,7 @@ use glidefish::dynamics::{Controls, Model};
 use glidefish::lti::StateSpace;
 use glidefish::tracking::design::{design, DesignError, DesignOptions};
 use glidefish::tracking::plant::{spiral_plant, Coordinates, SpiralPlant, DEFAULT_OUTPUTS};
-use glidefish::tracking::weights;
+use glidefish::tracking::weights::{self, LowPassOptions};
 use nalgebra::DMatrix;
 
 fn grace() -> (glidefish::Vehicle, SpiralPlant) {
@@ -34,6 +34,24 @@ fn random_plant(seed: u64) -> StateSpace {
 }
 
 #[test]
+fn the_printed_weights_give_the_feedthrough_bound_0_1() {
+    let (_, plant) = grace();
+    let d = design(plant, weights::printed(), &DesignOptions::default()).unwrap();
+    let g = d.synthesis.gamma;
+    eprintln!("printed: γ = {g}, bracket {:?}, full ‖T_zw‖∞ = {:?}, reduced {:?}", d.synthesis.bracket, d.full.closed_loop_norm, d.reduced.closed_loop_norm);
+    assert!((d.feedthrough_bound - 0.1).abs() < 1e-15);
+    assert!(g >= 0.1 && g <= 0.1 * (1.0 + 1e-3), "γ = {g}");
+    assert_eq!(d.full.controller.states(), 11, "8 plant states + 3 weight states");
+    assert_eq!(d.reduced.controller.states(), 7);
+    assert_eq!(d.hankel_singular_values.len(), 11);
+    assert!(d.full.report.stable && d.reduced.report.stable);
+    let full = d.full.closed_loop_norm.unwrap();
+    assert!(full <= g * (1.0 + 1e-2), "‖T_zw‖∞ = {full} > γ = {g}");
+    let reduced = d.reduced.closed_loop_norm.unwrap();
+    assert!(reduced <= g * (1.0 + 1e-2), "reduced ‖T_zw‖∞ = {reduced}");
+}
+
+#[test]
 fn the_printed_weights_give_0_1_for_a_random_plant_too() {
     let g = random_plant(7);
     assert!(g.is_stable().unwrap());
@@ -41,6 +59,25 @@ fn the_printed_weights_give_0_1_for_a_random_plant_too() {
     let s = glidefish::lti::hinfsyn(&gp, 3, 3, &Default::default()).unwrap();
     eprintln!("random plant: γ = {}", s.gamma);
     assert!(s.gamma >= 0.1 && s.gamma <= 0.1 * (1.0 + 1e-3), "γ = {}", s.gamma);
+}
+
+#[test]
+fn the_low_pass_weights_give_a_meaningful_gamma() {
+    let (v, plant) = grace();
+    let w = weights::low_pass(&plant, &v.actuators, &LowPassOptions::default()).unwrap();
+    let wb = w.low_pass.as_ref().unwrap().bandwidth;
+    let d = design(plant, w, &DesignOptions::default()).unwrap();
+    let g = d.synthesis.gamma;
+    eprintln!(
+        "low-pass: ω_b = {wb}, γ = {g}, full loop {:?}, reduced loop {:?}, HSV {:?}",
+        d.full.report, d.reduced.report, d.hankel_singular_values
+    );
+    // python-control/slycot hinfsyn on the same generalised plant: γ = 0.76762
+    assert!((g - 0.76762).abs() < 1e-2 * 0.76762, "γ = {g}");
+    assert!((d.feedthrough_bound - 0.5).abs() < 1e-12, "1/M");
+    assert!(d.full.report.stable);
+    let bw = d.full.report.sensitivity_bandwidth.unwrap();
+    assert!(bw > 0.1 * wb, "bandwidth {bw} vs ω_b {wb}");
 }
 
 #[test]

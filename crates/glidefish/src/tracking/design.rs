@@ -83,8 +83,10 @@ impl DesignError {
 pub struct DesignedController {
     pub controller: StateSpace,
     /// ‖T_zw‖∞ of the weighted loop (lower LFT of the generalised plant with it); `None`
-    /// when that loop is unstable (the norm is infinite).
+    /// when that loop is unstable (the norm is infinite) or the norm could not be computed,
+    /// and then [`DesignedController::closed_loop_norm_note`] says which.
     pub closed_loop_norm: Option<f64>,
+    pub closed_loop_norm_note: Option<String>,
     /// The loop with the linear plant.
     pub report: LoopReport,
 }
@@ -106,12 +108,16 @@ pub struct TrackingDesign {
     pub reduced: DesignedController,
 }
 
-fn closed_loop_norm(generalised: &StateSpace, k: &StateSpace, p: usize) -> Result<Option<f64>, LtiError> {
-    let cl = lft(generalised, k, p, 3)?;
-    if !cl.is_stable()? {
-        return Ok(None);
+/// ‖T_zw‖∞ of the weighted loop, or why there is none: the loop is unstable, or the
+/// eigenvalue or norm computation failed on it (the LtiError's text). The loop with the plant
+/// ([`loop_report`]) is reported either way.
+fn closed_loop_norm(generalised: &StateSpace, k: &StateSpace, p: usize) -> Result<f64, String> {
+    let cl = lft(generalised, k, p, 3).map_err(|e| e.to_string())?;
+    match cl.is_stable() {
+        Ok(true) => hinf_norm(&cl).map(|n| n.value).map_err(|e| format!("the H∞ norm of the weighted loop could not be computed: {e}")),
+        Ok(false) => Err("the weighted loop is unstable".into()),
+        Err(e) => Err(format!("the poles of the weighted loop could not be computed: {e}")),
     }
-    Ok(Some(hinf_norm(&cl)?.value))
 }
 
 /// Design the H∞ tracking feedback for `plant` with `weights`, and reduce it.
@@ -130,9 +136,11 @@ pub fn design(plant: SpiralPlant, weights: Weights, opts: &DesignOptions) -> Res
     let bt = balanced_truncation(&k, order).map_err(|source| DesignError::Reduction { order, full: k.states(), source })?;
     let loop_of = |which: &'static str, k: &StateSpace| -> Result<DesignedController, DesignError> {
         let err = |source| DesignError::Loop { which, source };
+        let norm = closed_loop_norm(&generalised, k, p);
         Ok(DesignedController {
             controller: k.clone(),
-            closed_loop_norm: closed_loop_norm(&generalised, k, p).map_err(err)?,
+            closed_loop_norm: norm.as_ref().ok().copied(),
+            closed_loop_norm_note: norm.err(),
             report: loop_report(&plant.system, k).map_err(err)?,
         })
     };
@@ -190,10 +198,12 @@ impl TrackingDesign {
             feedthrough_bound: self.feedthrough_bound,
             full_order: self.full.controller.states(),
             full_closed_loop_norm: self.full.closed_loop_norm,
+            full_closed_loop_norm_note: self.full.closed_loop_norm_note.clone(),
             hankel_singular_values: self.hankel_singular_values.clone(),
             reduced_order: self.reduced.controller.states(),
             error_bound: self.error_bound,
             reduced_closed_loop_norm: self.reduced.closed_loop_norm,
+            reduced_closed_loop_norm_note: self.reduced.closed_loop_norm_note.clone(),
             full_loop: self.full.report.clone(),
             reduced_loop: self.reduced.report.clone(),
             full_controller: mats(&self.full.controller),
@@ -237,10 +247,14 @@ pub struct DesignReport {
     pub feedthrough_bound: f64,
     pub full_order: usize,
     pub full_closed_loop_norm: Option<f64>,
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub full_closed_loop_norm_note: Option<String>,
     pub hankel_singular_values: Vec<f64>,
     pub reduced_order: usize,
     pub error_bound: f64,
     pub reduced_closed_loop_norm: Option<f64>,
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub reduced_closed_loop_norm_note: Option<String>,
     pub full_loop: LoopReport,
     pub reduced_loop: LoopReport,
     pub full_controller: ControllerMatrices,

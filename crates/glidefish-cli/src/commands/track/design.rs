@@ -186,8 +186,12 @@ fn matrix(s: &mut String, name: &str, m: &[Vec<f64>]) {
     }
 }
 
-fn norm(x: Option<f64>) -> String {
-    x.map_or("unstable loop".to_string(), |v| format!("{v:.6}"))
+fn norm(x: Option<f64>, note: &Option<String>) -> String {
+    match (x, note) {
+        (Some(v), _) => format!("{v:.6}"),
+        (None, Some(n)) => format!("none ({n})"),
+        (None, None) => "none".to_string(),
+    }
 }
 
 fn table(r: &DesignReport) -> String {
@@ -235,12 +239,12 @@ fn table(r: &DesignReport) -> String {
     );
     let _ = writeln!(s, "Hankel singular values of the full controller: {}", r.hankel_singular_values.iter().map(|x| format!("{x:.4e}")).collect::<Vec<_>>().join(", "));
     let _ = writeln!(s, "balanced truncation to order {}: error bound 2Σσ_i = {:.4e}", r.reduced_order, r.error_bound);
-    for (name, l, n) in [("full", &r.full_loop, r.full_closed_loop_norm), ("reduced", &r.reduced_loop, r.reduced_closed_loop_norm)] {
+    for (name, l, n, note) in [("full", &r.full_loop, r.full_closed_loop_norm, &r.full_closed_loop_norm_note), ("reduced", &r.reduced_loop, r.reduced_closed_loop_norm, &r.reduced_closed_loop_norm_note)] {
         let _ = writeln!(
             s,
             "{name} controller (order {}): ‖T_zw‖∞ = {}; loop with the plant {}; σ̄(S(0)) = {:.4e}, peak σ̄(S) = {:.4} at {:.4} rad/s, sensitivity bandwidth {}",
             l.order,
-            norm(n),
+            norm(n, note),
             if l.stable { "stable" } else { "UNSTABLE" },
             l.dc_sensitivity,
             l.sensitivity_peak,

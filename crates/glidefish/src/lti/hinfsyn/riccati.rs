@@ -213,6 +213,13 @@ pub(crate) fn stabilising_solution(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatr
     if h.iter().any(|v| !v.is_finite()) {
         return Err(RiccatiFailure::Hamiltonian("the Hamiltonian matrix has a non-finite entry".into()));
     }
+    // Q = 0 with A Hurwitz: X = 0 solves the equation and A − G·0 = A is Hurwitz, so X = 0 is
+    // the stabilising solution (the filter equation of a plant with D21 square and
+    // invertible, e.g. the tracking error η = r − y of Chapter 8). The sign iteration would
+    // return rounding noise for it, whose relative residual is a ratio of rounding errors.
+    if q.iter().all(|v| *v == 0.0) && eigenvalues(a).is_ok_and(|ev| ev.iter().all(|z| z.re < 0.0)) {
+        return Ok(DMatrix::zeros(n, n));
+    }
     let w = sign(&h)?;
     let mut x = symmetrise(&graph(&w, n)?);
     let (mut res, mut rel) = residual(a, g, q, &x);
