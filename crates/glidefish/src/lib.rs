@@ -51,6 +51,7 @@ pub mod scaling;
 pub mod sim;
 pub mod stability;
 pub mod study;
+pub mod tracking;
 pub mod units;
 pub mod vehicle;
 
