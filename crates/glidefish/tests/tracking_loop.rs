@@ -2,16 +2,13 @@
 //! the constant reference of §8.4 and on the sinusoidal-speed reference, measured numbers
 //! printed (run with `--nocapture`) and pinned with stated tolerances.
 
-use glidefish::dynamics::Controls;
-use glidefish::equilibrium::spiral;
-use glidefish::equilibrium::NewtonOptions;
 use glidefish::lti::StateSpace;
+use glidefish::tracking::dc_inverse::dc_inverse_pi;
 use glidefish::tracking::laws::PiGains;
 use glidefish::tracking::metrics::Metrics;
 use glidefish::tracking::reference::Reference;
 use glidefish::tracking::run::{run, Law, TrackOutcome, TrackRequest};
 use glidefish::vehicle::builtin;
-use nalgebra::DMatrix;
 
 fn grace() -> glidefish::Vehicle {
     builtin::load("grace").unwrap()
@@ -46,33 +43,9 @@ fn describe(name: &str, m: &Metrics) -> String {
     )
 }
 
-/// y = (φ, θ, v1) of the steady spiral at u = (r_p1, m0, δ).
-fn outputs(u: [f64; 3], guess: Option<[f64; 6]>) -> ([f64; 3], [f64; 6]) {
-    let model = glidefish::dynamics::Model::new(&grace());
-    let s = spiral::solve(&model, Controls::new(u[1], u[0], u[2]), guess, &NewtonOptions::default()).unwrap();
-    let (_, v, _) = spiral::ansatz(&s.state());
-    ([s.phi, s.theta, v[0]], s.state())
-}
-
-/// A 2-DOF test controller of our own: integral action through the inverse of the spiral's
-/// DC gain G0 = ∂y/∂u (central differences of the steady spiral), K(s) = (k_i/s + k_p)·G0⁻¹.
 fn dc_inverse_controller(u0: [f64; 3], ki: f64, kp: f64) -> StateSpace {
-    let (_, x0) = outputs(u0, None);
-    let h = [1e-4, 1e-4, 1e-3];
-    let mut g = DMatrix::zeros(3, 3);
-    for j in 0..3 {
-        let mut up = u0;
-        let mut dn = u0;
-        up[j] += h[j];
-        dn[j] -= h[j];
-        let (yp, _) = outputs(up, Some(x0));
-        let (yn, _) = outputs(dn, Some(x0));
-        for i in 0..3 {
-            g[(i, j)] = (yp[i] - yn[i]) / (2.0 * h[j]);
-        }
-    }
-    let gi = g.try_inverse().unwrap();
-    StateSpace::new(DMatrix::zeros(3, 3), DMatrix::identity(3, 3) * ki, gi.clone(), gi * kp).unwrap()
+    let model = glidefish::dynamics::Model::new(&grace());
+    dc_inverse_pi(&model, &u0, kp, ki).unwrap()
 }
 
 #[test]
