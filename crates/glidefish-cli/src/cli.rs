@@ -56,6 +56,9 @@ pub enum Command {
     /// Chapter 7: sliding-mode heading control on Grace (one run with its regime report; the regime map over ε, tail limit, k1, k2).
     #[command(subcommand)]
     Heading(crate::commands::heading::HeadingCmd),
+    /// Chapter 8: three-dimensional curve tracking by curvature, torsion and speed (feedforward, PI, 2-DOF).
+    #[command(subcommand)]
+    Track(crate::commands::track::TrackCmd),
     /// Map Newton's convergence region for a steady spiral over initial guesses (§5.2.2, Fig. 5.1).
     NewtonRegion(crate::commands::ensemble::NewtonRegionArgs),
     /// Map the basin of attraction of a steady spiral with convergence times (§5.2.4, Figs 5.2–5.3).

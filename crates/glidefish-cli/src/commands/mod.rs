@@ -17,6 +17,7 @@ pub mod scenario;
 pub mod simulate;
 pub mod spiral;
 pub mod steady;
+pub mod track;
 pub mod sweep;
 pub mod vehicle;
 
@@ -48,6 +49,7 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Basin(a) => ensemble::run_basin(a),
         Command::Sagittal(cmd) => sagittal::run(cmd),
         Command::Heading(cmd) => heading::run(cmd),
+        Command::Track(cmd) => track::run(cmd),
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
         Command::Control(cmd) => control::run(cmd),
