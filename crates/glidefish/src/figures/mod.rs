@@ -11,7 +11,8 @@
 //! - [`ensemble`] (Figs 5.1–5.3), [`sweep`] (Figs 5.5–5.6, 8.1–8.3), [`sagittal`]
 //!   (Figs 6.2–6.6), [`scaling`] (Figs 4.1–4.2: the scaling study of Table 4.2, computed
 //!   from the table's rows and a scaling law, [`FigureSpec::compute_with`]), [`heading`]
-//!   (Figs 7.1–7.7: the sliding-mode heading runs of §7.3 on Grace).
+//!   (Figs 7.1–7.7: the sliding-mode heading runs of §7.3 on Grace), [`tracking`]
+//!   (Figs 8.10–8.14: curve tracking of §8.4 on Grace).
 
 pub mod args;
 pub mod ensemble;
@@ -19,6 +20,7 @@ pub mod heading;
 pub mod sagittal;
 pub mod scaling;
 pub mod sweep;
+pub mod tracking;
 
 use std::path::Path;
 
@@ -68,6 +70,8 @@ pub enum Kind {
     Sagittal,
     /// Chapter 7 heading runs on Grace (`heading run`).
     Heading,
+    /// Chapter 8 tracking runs on Grace (`track run`).
+    Tracking,
 }
 
 /// One figure of the dissertation.
@@ -100,6 +104,8 @@ pub const FIGURES: &[FigureSpec] = &[
     FigureSpec { id: "8.1", title: "Fig. 8.1", stems: &["fig_8_1_kappa_tau_V_vs_tail"], kind: Kind::Sweep },
     FigureSpec { id: "8.2", title: "Fig. 8.2", stems: &["fig_8_2_kappa_tau_V_vs_m0"], kind: Kind::Sweep },
     FigureSpec { id: "8.3", title: "Fig. 8.3", stems: &["fig_8_3_kappa_tau_V_vs_rp1"], kind: Kind::Sweep },
+    FigureSpec { id: "8.10-8.11", title: "Figs 8.10–8.11", stems: &["fig_8_10_8_11_tracking_spiral"], kind: Kind::Tracking },
+    FigureSpec { id: "8.13-8.14", title: "Figs 8.13–8.14", stems: &["fig_8_13_8_14_tracking_speed_sinusoid"], kind: Kind::Tracking },
 ];
 
 /// The figure with this id.
@@ -148,6 +154,8 @@ pub enum FigureData {
     Sagittal(Box<crate::sagittal::study::run::RunStudy>),
     /// Figs 7.1–7.7.
     Heading(Box<heading::HeadingFigure>),
+    /// Figs 8.10–8.14.
+    Tracking(Box<tracking::TrackingFigure>),
 }
 
 /// A computed figure: its data, and the caption and notes of the index (the caption's
@@ -189,6 +197,9 @@ pub enum FigureError {
     /// A heading run of Figs 7.1–7.7 failed.
     #[error(transparent)]
     Heading(Box<crate::heading::run::HeadingRunError>),
+    /// A tracking run of Figs 8.10–8.14 failed.
+    #[error(transparent)]
+    Tracking(Box<crate::tracking::run::TrackRunError>),
 }
 
 /// Where the command text puts the figure's files, and how to name the reference tables.
@@ -217,7 +228,7 @@ impl FigureSpec {
             Kind::Sweep => sweep::Recipe::of(self.id, c.resolution).argv(&csv, &svg),
             Kind::Sagittal => sagittal::Recipe::of(self.id).argv(&csv, &svg),
             // several runs in one figure: the figure's own command
-            Kind::Heading => return format!("glidefish reproduce figures --out {} --only {}", c.dir.display(), self.id),
+            Kind::Heading | Kind::Tracking => return format!("glidefish reproduce figures --out {} --only {}", c.dir.display(), self.id),
         };
         format!("glidefish {}", argv.join(" "))
     }
@@ -243,6 +254,7 @@ impl FigureSpec {
             Kind::Sweep => sweep::compute(self.id, resolution),
             Kind::Sagittal => sagittal::compute(self.id),
             Kind::Heading => heading::compute(self.id),
+            Kind::Tracking => tracking::compute(self.id),
         }
     }
 }

@@ -24,6 +24,7 @@ use crate::sim::sensors::{SensorBank, SensorError, SensorSuite};
 use crate::sim::{ControlSchedule, InitialState, SimError, Simulator, Trajectory};
 use crate::vehicle::Vehicle;
 
+use super::dc_inverse::DcInverseError;
 use super::discrete::DiscreteController;
 use super::feedforward::{self, FeedforwardError, FeedforwardPoint};
 use super::laws::{LawState, PiGains, TrackTick, TrackingAutopilot};
@@ -124,6 +125,19 @@ pub enum TrackRunError {
     Sensors(#[from] SensorError),
     #[error(transparent)]
     Simulation(#[from] SimError),
+    #[error("the 2-DOF feedback: {0}")]
+    Feedback(#[from] DcInverseError),
+}
+
+/// The DC-inverse feedback ([`super::dc_inverse`], default gains) about the feedforward's
+/// spiral of `reference` at t = 0 on `vehicle`.
+pub fn dc_inverse_feedback(vehicle: &Vehicle, reference: &Reference) -> Result<StateSpace, TrackRunError> {
+    reference.validate()?;
+    let model = Model::new(vehicle);
+    let plant = Simulator::new(vehicle);
+    let plan = feedforward::plan(&model, reference, 1.0, 0, &plant.actuators)?;
+    let (kp, ki) = super::dc_inverse::DEFAULT_GAINS;
+    Ok(super::dc_inverse::dc_inverse_pi(&model, &plan[0].controls, kp, ki)?)
 }
 
 /// Run one tracking experiment on `vehicle`.

@@ -203,6 +203,10 @@ fn figure(r: &Request, spec: &'static FigureSpec) -> CliResult<Entry> {
             heading_files(&f, &pc, &ps)?;
             (vec![svg, csv], caption)
         }
+        FigureData::Tracking(f) => {
+            tracking_files(&f, &pc, &ps)?;
+            (vec![svg, csv], caption)
+        }
     };
     Ok(Entry { spec, files, command, caption, notes, seconds: 0.0 })
 }
@@ -304,6 +308,14 @@ fn heading_files(f: &HeadingFigure, csv: &Path, svg: &Path) -> CliResult {
     hf::draw(svg, &f.title, &charts).map_err(CliError::failed)
 }
 
+/// Figs 8.10–8.14: every run's ticks (the columns of `track run --out`) and the figure.
+fn tracking_files(f: &glidefish::figures::tracking::TrackingFigure, csv: &Path, svg: &Path) -> CliResult {
+    use crate::commands::track::run as tr;
+    let runs: Vec<(String, &glidefish::tracking::run::TrackOutcome)> = f.runs.iter().map(|(l, o)| (l.clone(), o)).collect();
+    write_atomic(csv, tr::ticks_csv(&runs).as_bytes())?;
+    tr::figure(svg, &f.title, f.duration, &runs).map_err(CliError::failed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -334,7 +346,7 @@ mod tests {
                     (Kind::Basin, Command::Basin(a)) => a.plot.as_deref() == Some(Path::new("out/figs").join(format!("{}.svg", spec.stems[0])).as_path()),
                     (Kind::Sweep, Command::Sweep(crate::commands::sweep::SweepCmd::Spiral(a))) => a.output.format == Format::Csv,
                     (Kind::Sagittal, Command::Sagittal(crate::commands::sagittal::SagittalCmd::Run(_))) => true,
-                    (Kind::Heading, Command::Reproduce(a)) => a.only == [spec.id],
+                    (Kind::Heading | Kind::Tracking, Command::Reproduce(a)) => a.only == [spec.id],
                     _ => false,
                 };
                 assert!(ok, "{}: `{text}` is not the figure's command", spec.id);

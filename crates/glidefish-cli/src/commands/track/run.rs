@@ -8,8 +8,6 @@ use std::fmt::Write;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use glidefish::dynamics::Model;
-use glidefish::tracking::dc_inverse::{self, dc_inverse_pi, DcInverseError};
 use glidefish::tracking::feedforward::FeedforwardError;
 use glidefish::tracking::laws::PiGains;
 use glidefish::tracking::metrics::{ChannelMetrics, Metrics};
@@ -177,15 +175,7 @@ struct Runs {
 
 fn laws(a: &RunArgs, vehicle: &Vehicle, req: &TrackRequest) -> CliResult<Vec<Law>> {
     let pi = Law::Pi(PiGains { with_feedforward: !a.pi_alone, ..PiGains::printed() });
-    let two_dof = || -> CliResult<Law> {
-        // the feedback about the feedforward's spiral at t = 0
-        let model = Model::new(vehicle);
-        let plant = glidefish::sim::Simulator::new(vehicle);
-        let plan = glidefish::tracking::feedforward::plan(&model, &req.reference, req.period, 0, &plant.actuators).map_err(|e| map_run(e.into()))?;
-        let (kp, ki) = dc_inverse::DEFAULT_GAINS;
-        let k = dc_inverse_pi(&model, &plan[0].controls, kp, ki).map_err(|e: DcInverseError| CliError::failed(format!("the 2-DOF feedback: {e}")))?;
-        Ok(Law::TwoDof(k))
-    };
+    let two_dof = || -> CliResult<Law> { Ok(Law::TwoDof(lib::dc_inverse_feedback(vehicle, &req.reference).map_err(map_run)?)) };
     Ok(match a.law {
         LawArg::TwoDof => vec![two_dof()?],
         LawArg::Feedforward => vec![Law::Feedforward],
@@ -230,11 +220,17 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
         runs.push((name, lib::run(&vehicle, &r).map_err(map_run)?));
     }
     let all = Runs { reference: req.reference, duration: req.duration, period: req.period, runs, feedback };
+    let labelled: Vec<(String, &TrackOutcome)> = all.runs.iter().map(|(n, o)| (n.to_string(), o)).collect();
     if let Some(path) = &a.out {
-        write_atomic(path, ticks_csv(&all).as_bytes())?;
+        write_atomic(path, ticks_csv(&labelled).as_bytes())?;
     }
     if let Some(path) = &a.plot {
-        figure(path, &all).map_err(CliError::failed)?;
+        let r = &all.reference;
+        let mut title = format!("curve tracking (§8.4): κ = {} 1/m, τ = {} 1/m, V = {} m/s", r.curvature, r.torsion, r.speed);
+        if let Some(v) = r.variation {
+            title += &format!("; {} ± {}, period {} s", v.channel.name(), v.amplitude, v.period);
+        }
+        figure(path, &title, all.duration, &labelled).map_err(CliError::failed)?;
     }
     Ok(match a.format {
         Format::Table => table(&all),
@@ -370,10 +366,11 @@ pub const TICK_COLUMNS: [&str; 24] = [
     "v1_m_s", "u_ff_r_p1_m", "u_ff_m0_kg", "u_ff_tail_rad", "u_r_p1_m", "u_m0_kg", "u_tail_rad", "x_m", "y_m", "z_m", "saturated",
 ];
 
-fn ticks_csv(all: &Runs) -> String {
+/// Every tick of `runs` (label, outcome), one row per run and tick (long format).
+pub fn ticks_csv(runs: &[(String, &TrackOutcome)]) -> String {
     let mut s = TICK_COLUMNS.join(",");
     s.push('\n');
-    for (law, o) in &all.runs {
+    for (law, o) in runs {
         for (k, smp) in o.ticks.iter().zip(&o.trajectory.samples) {
             let p = &smp.state;
             let _ = writeln!(
@@ -408,11 +405,12 @@ fn ticks_csv(all: &Runs) -> String {
     s
 }
 
-/// κ, τ, V against the reference and r_p1 (cm), m0 (g), δ (deg), one curve per law.
-fn figure(path: &std::path::Path, all: &Runs) -> Result<(), String> {
+/// κ, τ, V against the reference and r_p1 (cm), m0 (g), δ (deg), one curve per run
+/// (label, outcome), over [0, `duration`].
+pub fn figure(path: &std::path::Path, title: &str, duration: f64, runs: &[(String, &TrackOutcome)]) -> Result<(), String> {
     let panel = |label: &str, f: &dyn Fn(&glidefish::tracking::laws::TrackTick) -> f64, reference: Option<&dyn Fn(&glidefish::tracking::laws::TrackTick) -> f64>| {
-        let mut series: Vec<Series> = all.runs.iter().map(|(law, o)| Series { label: (*law).to_string(), points: o.ticks.iter().map(|k| (k.t, f(k))).collect() }).collect();
-        if let (Some(r), Some((_, o))) = (reference, all.runs.first()) {
+        let mut series: Vec<Series> = runs.iter().map(|(law, o)| Series { label: law.clone(), points: o.ticks.iter().map(|k| (k.t, f(k))).collect() }).collect();
+        if let (Some(r), Some((_, o))) = (reference, runs.first()) {
             series.push(Series { label: "reference".into(), points: o.ticks.iter().map(|k| (k.t, r(k))).collect() });
         }
         Panel { y_label: label.into(), series }
@@ -425,6 +423,5 @@ fn figure(path: &std::path::Path, all: &Runs) -> Result<(), String> {
         panel("m0 (g)", &|k| k.u[1] * 1e3, None),
         panel("tail δ (deg)", &|k| k.u[2].to_degrees(), None),
     ];
-    let title = format!("curve tracking (§8.4): {}", reference_line(&all.reference));
-    lines::stacked(path, &title, "t (s)", Look::TimeHistory { t_end: all.duration }, &panels)
+    lines::stacked(path, title, "t (s)", Look::TimeHistory { t_end: duration }, &panels)
 }
