@@ -104,31 +104,33 @@ fn instantaneous_geometry_against_frenet_serret() {
     let pos: Vec<[f64; 3]> = s.iter().map(|x| [x.state[0], x.state[1], x.state[2]]).collect();
     let fs = path_frenet_serret(&pos, 0.1);
     let mut worst_steady: f64 = 0.0;
-    let mut worst_transient = (0.0f64, 0.0f64, 0.0f64);
-    let mut mean_transient = (0.0f64, 0.0f64);
+    // in the transient, differences relative to the reference's κ, τ (the FS τ passes through 0):
+    // [max κ, max τ, mean κ, mean τ] over 0–10 s and 10–40 s
+    let mut tr = [[0.0f64; 4]; 2];
+    let mut count = [0usize; 2];
     for (i, smp) in s.iter().enumerate() {
         let Some((k, t)) = fs[i] else { continue };
         let g = from_state(&smp.state);
-        let dk = (g.curvature - k).abs() / k;
-        let dt = (g.torsion - t).abs() / t.abs();
         if smp.t > 250.0 && smp.t < 299.0 {
-            worst_steady = worst_steady.max(dk).max(dt);
+            worst_steady = worst_steady.max((g.curvature - k).abs() / k).max((g.torsion - t).abs() / t.abs());
         }
-        // in the transient, differences relative to the reference's κ, τ (FS τ passes through 0)
+        let w = if smp.t < 10.0 { 0 } else if smp.t < 40.0 { 1 } else { continue };
         let (rk, rt) = ((g.curvature - k).abs() / 0.95, (g.torsion - t).abs() / 0.73);
-        if smp.t < 40.0 && rk.max(rt) > worst_transient.0.max(worst_transient.1) {
-            worst_transient = (rk, rt, smp.t);
-        }
-        if smp.t < 40.0 {
-            mean_transient.0 += rk / 400.0;
-            mean_transient.1 += rt / 400.0;
-        }
+        tr[w][0] = tr[w][0].max(rk);
+        tr[w][1] = tr[w][1].max(rt);
+        tr[w][2] += rk;
+        tr[w][3] += rt;
+        count[w] += 1;
     }
     println!("steady spiral (250–299 s): largest relative difference instantaneous vs Frenet–Serret {worst_steady:.2e}");
-    println!("transient (0–40 s): largest difference / reference κ {:.3}, τ {:.3} at t = {:.1} s; mean κ {:.3}, τ {:.3}", worst_transient.0, worst_transient.1, worst_transient.2, mean_transient.0, mean_transient.1);
+    for (w, name) in [(0, "0–10 s"), (1, "10–40 s")] {
+        let n = count[w] as f64;
+        println!("transient {name}: |Δκ|/κ_ref max {:.3} mean {:.3}; |Δτ|/τ_ref max {:.3} mean {:.3}", tr[w][0], tr[w][2] / n, tr[w][1], tr[w][3] / n);
+    }
     // five-point differences at h = 0.1 s: O((ω h)²) ≈ 1e-4 in p⃛
     assert!(worst_steady < 1e-3, "{worst_steady}");
-    assert!(worst_transient.0.max(worst_transient.1) > 0.05, "{worst_transient:?}");
+    // measured: 0–10 s, FS τ up to 195× the reference (the path is nearly straight); 10–40 s, mean 5.5 % of τ, 1.0 % of κ
+    assert!(tr[0][1] > 1.0 && tr[1][3] / count[1] as f64 > 0.02, "{tr:?}");
 }
 
 #[test]
