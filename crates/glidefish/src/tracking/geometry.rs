@@ -121,6 +121,38 @@ pub fn path_frenet_serret(positions: &[[f64; 3]], h: f64) -> Vec<Option<(f64, f6
         .collect()
 }
 
+/// The reference helix of curvature κ, torsion τ, speed V (`target`) and turn (±1) placed
+/// through the position `p_end` (m, z down) at time `t_end` with horizontal course `course`
+/// (rad, from x towards y), at the times `times` (s): the path the vehicle would have flown
+/// had it been on the reference spiral all along, matched to where it ends (the tracking
+/// follows κ, τ, V, not a position, so this is one placement of the reference).
+///
+/// With n = √(κ² + τ²): the rate about the vertical ω = turn·V·n (8.11), the vertical speed
+/// ż = turn·V·τ/n (8.12), the horizontal speed V_h = V·κ/n and the radius κ/n² (8.6).
+pub fn helix_through(target: &super::reference::Target, turn: f64, p_end: [f64; 3], course: f64, t_end: f64, times: &[f64]) -> Vec<[f64; 3]> {
+    let (k, t, v) = (target.curvature, target.torsion, target.speed);
+    let n = k.hypot(t);
+    let w = turn * v * n;
+    let zdot = turn * v * t / n;
+    let rho = v * k / n / w; // V_h/ω, signed
+    let xc = p_end[0] - rho * course.sin();
+    let yc = p_end[1] + rho * course.cos();
+    times
+        .iter()
+        .map(|&ti| {
+            let chi = course + w * (ti - t_end);
+            [xc + rho * chi.sin(), yc - rho * chi.cos(), p_end[2] + zdot * (ti - t_end)]
+        })
+        .collect()
+}
+
+/// The horizontal course atan2(ẏ, ẋ) (rad) of a model state: its inertial velocity's direction.
+pub fn course(x: &State) -> f64 {
+    let r = crate::frames::rotation_from_quaternion([x[3], x[4], x[5], x[6]]);
+    let p = crate::frames::mat_vec(&r, [x[7], x[8], x[9]]);
+    p[1].atan2(p[0])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,6 +176,23 @@ mod tests {
         let d3 = [-r * w * w * w, 0.0, 0.0];
         let (k, t) = frenet_serret(d1, d2, d3).unwrap();
         assert!((k - g.curvature).abs() < 1e-12 && (t - g.torsion).abs() < 1e-12, "{k} {t} vs {g:?}");
+    }
+
+    #[test]
+    fn reference_helix_has_the_reference_geometry() {
+        let target = super::super::reference::Target { curvature: 0.95, torsion: 0.73, speed: 0.22 };
+        for turn in [1.0, -1.0] {
+            let times: Vec<f64> = (0..200).map(|i| i as f64 * 0.1).collect();
+            let p = helix_through(&target, turn, [1.0, 2.0, 3.0], 0.4, 10.0, &times);
+            // passes through p_end at t_end with the course given
+            assert!((p[100][0] - 1.0).abs() < 1e-12 && (p[100][1] - 2.0).abs() < 1e-12 && (p[100][2] - 3.0).abs() < 1e-12);
+            let course = (p[101][1] - p[99][1]).atan2(p[101][0] - p[99][0]);
+            assert!((course - 0.4).abs() < 1e-3, "{course}");
+            // τ > 0 with turn −1 ascends: the mirror image in both senses, the same handedness
+            for (k, t) in path_frenet_serret(&p, 0.1).into_iter().flatten() {
+                assert!((k - 0.95).abs() < 1e-3 && (t - 0.73).abs() < 1e-3, "{k} {t}");
+            }
+        }
     }
 
     #[test]
