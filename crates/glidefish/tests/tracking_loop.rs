@@ -153,3 +153,30 @@ fn sinusoidal_speed_three_laws() {
     // feedback on (φ, θ, v1) cuts the delay
     assert!(two.metrics.sinusoid.unwrap().delay < 0.6 * s.delay);
 }
+
+/// What a run refuses, by name: instruments without a velocity log, a controller of the
+/// wrong shape, a reference the actuators cannot reach (with the time and the reference).
+#[test]
+fn refused_requests_say_why() {
+    use glidefish::sim::sensors::SensorSuite;
+    use glidefish::tracking::feedforward::FeedforwardError;
+    use glidefish::tracking::run::TrackRunError;
+    let v = grace();
+    let mut req = TrackRequest::section_8_4(Law::Feedforward);
+    req.sensors = SensorSuite::grace();
+    assert_eq!(run(&v, &req).unwrap_err(), TrackRunError::NoVelocityReading);
+    let k = StateSpace::gain(nalgebra::DMatrix::zeros(3, 2)).unwrap();
+    let req = TrackRequest::section_8_4(Law::TwoDof(k));
+    assert!(matches!(run(&v, &req), Err(TrackRunError::ControllerShape { inputs: 2, outputs: 3 })));
+    let mut req = TrackRequest::section_8_4(Law::Feedforward);
+    req.reference = Reference { variation: Some(glidefish::tracking::reference::Variation { channel: glidefish::tracking::reference::Channel::Speed, amplitude: 0.2, period: 40.0 }), ..Reference::section_8_4() };
+    req.reference.speed = 0.25;
+    // V(t) = 0.25 + 0.2 sin(2πt/40 s) loses its spiral on the way up (measured: at t = 2.1 s,
+    // V = 0.315 m/s, Newton stalls at ‖f‖ = 1.6e-5 with φ = −53°), not at t = 0
+    match run(&v, &req) {
+        Err(TrackRunError::Feedforward(FeedforwardError::NoSpiral { t, target, .. })) => {
+            assert!(t > 0.0 && t < 10.0 && target.speed > 0.25, "{t} {target:?}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
