@@ -1,6 +1,6 @@
 //! The feedforward of curve tracking (§8.3.1): the inverse spiral mapping (8.14)–(8.37) of the
 //! reference (κ(t), τ(t), V(t)) at every controller tick, each solve warm-started from the
-//! previous tick's solution.
+//! previous tick's solution (and from `solve_inverse`'s default start if that fails).
 //!
 //! It gives the feedforward controls u_ff = (r_p1, m0, δ) and the steady outputs
 //! y* = (φ*, θ*, v1*) of the matching spiral, about which the 2-DOF feedback acts (§8.3.3).
@@ -60,8 +60,14 @@ pub fn plan(model: &Model, reference: &Reference, period: f64, n: usize, actuato
                 continue;
             }
         }
-        let inv = spiral::solve_inverse(model, target.curvature, target.torsion, target.speed, reference.turn, guess, &opts)
-            .map_err(|source| FeedforwardError::NoSpiral { t, target, source })?;
+        // warm start from the last tick; if that fails, the default start of solve_inverse
+        // (the warm start's error is the one reported when both fail)
+        let solve = |g| spiral::solve_inverse(model, target.curvature, target.torsion, target.speed, reference.turn, g, &opts);
+        let inv = match solve(guess) {
+            Ok(inv) => inv,
+            Err(source) if guess.is_some() => solve(None).map_err(|_| FeedforwardError::NoSpiral { t, target, source })?,
+            Err(source) => return Err(FeedforwardError::NoSpiral { t, target, source }),
+        };
         let s = &inv.spiral;
         let c = s.controls;
         for (i, (name, value)) in [("m0", c.m0), ("r_p1", c.r_p1), ("tail", c.tail)].into_iter().enumerate() {
