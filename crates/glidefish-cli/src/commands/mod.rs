@@ -17,8 +17,8 @@ pub mod scenario;
 pub mod simulate;
 pub mod spiral;
 pub mod steady;
-pub mod track;
 pub mod sweep;
+pub mod track;
 pub mod vehicle;
 
 use crate::cli::{Cli, Command};
