@@ -25,6 +25,9 @@ use crate::sim::{ControlSchedule, InitialState, SimError, Simulator, Trajectory}
 use crate::vehicle::Vehicle;
 
 use super::dc_inverse::DcInverseError;
+use super::design::{design, DesignError, DesignOptions};
+use super::plant::{spiral_plant, Coordinates, Output, PlantError};
+use super::weights::{self, LowPassOptions, WeightError};
 use super::discrete::DiscreteController;
 use super::feedforward::{self, FeedforwardError, FeedforwardPoint};
 use super::laws::{LawState, PiGains, TrackTick, TrackingAutopilot};
@@ -127,6 +130,56 @@ pub enum TrackRunError {
     Simulation(#[from] SimError),
     #[error("the 2-DOF feedback: {0}")]
     Feedback(#[from] DcInverseError),
+    #[error("the H∞ feedback at the reference spiral: {0}")]
+    Plant(#[from] PlantError),
+    #[error("the H∞ feedback at the reference spiral: {0}")]
+    Weights(#[from] WeightError),
+    #[error("the H∞ feedback at the reference spiral: {0}")]
+    Design(#[from] DesignError),
+}
+
+/// The feedback of a 2-DOF run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize), serde(rename_all = "kebab-case"))]
+pub enum Feedback {
+    /// The H∞ design of §8.3.3 with the printed weights, reduced to 7th order.
+    HinfPrinted,
+    /// The H∞ design with the low-pass error weight, reduced to 7th order.
+    HinfLowPass,
+    /// (k_p + k_i/s)·G0⁻¹ ([`super::dc_inverse`]).
+    DcInverse,
+}
+
+impl Feedback {
+    pub fn name(self) -> &'static str {
+        match self {
+            Feedback::HinfPrinted => "hinf-printed",
+            Feedback::HinfLowPass => "hinf-low-pass",
+            Feedback::DcInverse => "dc-inverse",
+        }
+    }
+}
+
+/// The 2-DOF feedback K (inputs e = (φ, θ, v1), outputs (r_p1, m0, δ)) designed at the
+/// steady spiral of `reference` at t = 0 (its inverse mapping) on `vehicle`: the H∞ design
+/// ([`super::design`], reduced to its default 7th order) with the printed or the low-pass
+/// weights, or the DC-inverse PI.
+pub fn feedback(vehicle: &Vehicle, reference: &Reference, which: Feedback) -> Result<StateSpace, TrackRunError> {
+    if which == Feedback::DcInverse {
+        return dc_inverse_feedback(vehicle, reference);
+    }
+    reference.validate()?;
+    let model = Model::new(vehicle);
+    let target = reference.at(0.0);
+    let inv = crate::equilibrium::spiral::solve_inverse(&model, target.curvature, target.torsion, target.speed, reference.turn, None, &crate::equilibrium::NewtonOptions::default())
+        .map_err(|source| TrackRunError::Feedforward(FeedforwardError::NoSpiral { t: 0.0, target, source }))?;
+    let plant = spiral_plant(&model, &inv.spiral, &[Output::Phi, Output::Theta, Output::V1], Coordinates::BodyVelocity)?;
+    let w = match which {
+        Feedback::HinfPrinted => weights::printed(),
+        _ => weights::low_pass(&plant, &vehicle.actuators, &LowPassOptions::default())?,
+    };
+    let d = design(plant, w, &DesignOptions::default())?;
+    Ok(d.reduced.controller)
 }
 
 /// The DC-inverse feedback ([`super::dc_inverse`], default gains) about the feedforward's

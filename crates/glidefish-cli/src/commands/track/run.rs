@@ -12,7 +12,7 @@ use glidefish::tracking::feedforward::FeedforwardError;
 use glidefish::tracking::laws::PiGains;
 use glidefish::tracking::metrics::{ChannelMetrics, Metrics};
 use glidefish::tracking::reference::{Channel, Reference, ReferenceError, Variation};
-use glidefish::tracking::run::{self as lib, Law, TrackOutcome, TrackRequest, TrackRunError};
+use glidefish::tracking::run::{self as lib, Feedback, Law, TrackOutcome, TrackRequest, TrackRunError};
 use glidefish::units::Dimension;
 use glidefish::Vehicle;
 use serde::Serialize;
@@ -43,6 +43,20 @@ pub enum LawArg {
 pub enum FeedbackArg {
     /// (k_p + k_i/s)·G0⁻¹ through the spiral's inverse DC gain (k_p = 0.5, k_i = 0.2 1/s).
     DcInverse,
+    /// The H∞ design of §8.3.3 at the reference spiral with the printed weights, reduced to 7th order (`track design`).
+    HinfPrinted,
+    /// The H∞ design with the low-pass error weight, reduced to 7th order.
+    HinfLowPass,
+}
+
+impl FeedbackArg {
+    fn lib(self) -> Feedback {
+        match self {
+            FeedbackArg::DcInverse => Feedback::DcInverse,
+            FeedbackArg::HinfPrinted => Feedback::HinfPrinted,
+            FeedbackArg::HinfLowPass => Feedback::HinfLowPass,
+        }
+    }
 }
 
 /// The turning direction.
@@ -175,7 +189,7 @@ struct Runs {
 
 fn laws(a: &RunArgs, vehicle: &Vehicle, req: &TrackRequest) -> CliResult<Vec<Law>> {
     let pi = Law::Pi(PiGains { with_feedforward: !a.pi_alone, ..PiGains::printed() });
-    let two_dof = || -> CliResult<Law> { Ok(Law::TwoDof(lib::dc_inverse_feedback(vehicle, &req.reference).map_err(map_run)?)) };
+    let two_dof = || -> CliResult<Law> { Ok(Law::TwoDof(lib::feedback(vehicle, &req.reference, a.feedback.lib()).map_err(map_run)?)) };
     Ok(match a.law {
         LawArg::TwoDof => vec![two_dof()?],
         LawArg::Feedforward => vec![Law::Feedforward],
@@ -214,7 +228,7 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
     for law in laws(&a, &vehicle, &req)? {
         let name = law.name();
         if name == "two-dof" {
-            feedback = Some("dc-inverse");
+            feedback = Some(a.feedback.lib().name());
         }
         let r = TrackRequest { law, ..req.clone() };
         runs.push((name, lib::run(&vehicle, &r).map_err(map_run)?));
@@ -257,7 +271,12 @@ fn table(all: &Runs) -> String {
     let _ = writeln!(t, "curve tracking (§8.4) on the full model: reference {}", reference_line(&all.reference));
     let _ = writeln!(t, "  run                from θ = −7.2°, v = (0.1, 0, 0.04) m/s (§8.4, OCR \"−72°\" read as −7.2°) for {} s, controller every {} ms, perfect instruments", all.duration, all.period * 1e3);
     if let Some(f) = all.feedback {
-        let _ = writeln!(t, "  2-DOF feedback     {f}: (k_p + k_i/s)·G0⁻¹, k_p = 0.5, k_i = 0.2 1/s, discretised by ZOH");
+        let what = match f {
+            "dc-inverse" => "(k_p + k_i/s)·G0⁻¹, k_p = 0.5, k_i = 0.2 1/s",
+            "hinf-printed" => "the H∞ design (printed weights), 7th order",
+            _ => "the H∞ design (low-pass weights), 7th order",
+        };
+        let _ = writeln!(t, "  2-DOF feedback     {f}: {what}, discretised by ZOH");
     }
     let ch = |name: &str, m: &ChannelMetrics, unit: &str| {
         format!(
