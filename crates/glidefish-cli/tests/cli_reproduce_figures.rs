@@ -41,6 +41,7 @@ const FILES: &[(&str, &[&str])] = &[
     ("fig_8_2_kappa_tau_V_vs_m0", &["m0_kg", "curvature_per_m", "torsion_per_m", "V_m_s"]),
     ("fig_8_3_kappa_tau_V_vs_rp1", &["r_p1_m", "curvature_per_m", "torsion_per_m", "V_m_s"]),
     ("fig_8_10_8_11_tracking_spiral", &["law", "t_s", "curvature_per_m", "torsion_per_m", "speed_m_s", "u_r_p1_m", "u_m0_kg", "u_tail_rad"]),
+    ("fig_8_12_tracking_path_3d", &["path", "t_s", "x_m", "y_m", "z_m"]),
     ("fig_8_13_8_14_tracking_speed_sinusoid", &["law", "t_s", "speed_ref_m_s", "speed_m_s", "u_m0_kg"]),
 ];
 
@@ -94,7 +95,7 @@ fn every_figure_is_written_and_indexed_and_its_claims_hold() {
     assert!(o.stdout.is_empty(), "figures print nothing on stdout");
     // one progress line per figure, with its time
     let progress: Vec<&str> = stderr.lines().filter(|l| l.starts_with('[')).collect();
-    assert_eq!(progress.len(), 18, "{stderr}");
+    assert_eq!(progress.len(), 19, "{stderr}");
     assert!(progress.iter().all(|l| l.contains(" s  ")), "{stderr}");
 
     let index = std::fs::read_to_string(d.join("README.md")).unwrap();
@@ -109,10 +110,10 @@ fn every_figure_is_written_and_indexed_and_its_claims_hold() {
             assert!(index.contains(&f), "the index does not list {f}");
         }
     }
-    for fig in ["Figs 4.1–4.2", "Fig. 5.1a", "Fig. 5.1b", "Fig. 5.2", "Fig. 5.3", "Fig. 5.5", "Fig. 5.6", "Fig. 6.2", "Figs 6.3–6.4", "Figs 6.5–6.6", "Figs 7.1–7.3", "Figs 7.4–7.6", "Fig. 7.7", "Fig. 8.1", "Fig. 8.2", "Fig. 8.3", "Figs 8.10–8.11", "Figs 8.13–8.14"] {
+    for fig in ["Figs 4.1–4.2", "Fig. 5.1a", "Fig. 5.1b", "Fig. 5.2", "Fig. 5.3", "Fig. 5.5", "Fig. 5.6", "Fig. 6.2", "Figs 6.3–6.4", "Figs 6.5–6.6", "Figs 7.1–7.3", "Figs 7.4–7.6", "Fig. 7.7", "Fig. 8.1", "Fig. 8.2", "Fig. 8.3", "Figs 8.10–8.11", "Fig. 8.12", "Figs 8.13–8.14"] {
         assert!(index.contains(&format!("## {fig} ")), "the index has no section for {fig}");
     }
-    assert_eq!(index.matches("- command: `glidefish ").count(), 18);
+    assert_eq!(index.matches("- command: `glidefish ").count(), 19);
 
     // Figs 7.1–7.3: every k1 run starts at 30° and ends within ±2° of the reference after 120 s
     let h = Csv::read(&d.join("fig_7_1_7_3_heading_k1.csv"));

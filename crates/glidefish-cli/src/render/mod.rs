@@ -10,7 +10,6 @@ pub mod output;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 // called by `track run` (the 2-DOF tracking runs, Fig 8.12)
-#[allow(dead_code)]
 pub mod path3d;
 pub mod plot;
 pub mod record;

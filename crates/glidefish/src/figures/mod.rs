@@ -105,6 +105,7 @@ pub const FIGURES: &[FigureSpec] = &[
     FigureSpec { id: "8.2", title: "Fig. 8.2", stems: &["fig_8_2_kappa_tau_V_vs_m0"], kind: Kind::Sweep },
     FigureSpec { id: "8.3", title: "Fig. 8.3", stems: &["fig_8_3_kappa_tau_V_vs_rp1"], kind: Kind::Sweep },
     FigureSpec { id: "8.10-8.11", title: "Figs 8.10–8.11", stems: &["fig_8_10_8_11_tracking_spiral"], kind: Kind::Tracking },
+    FigureSpec { id: "8.12", title: "Fig. 8.12", stems: &["fig_8_12_tracking_path_3d"], kind: Kind::Tracking },
     FigureSpec { id: "8.13-8.14", title: "Figs 8.13–8.14", stems: &["fig_8_13_8_14_tracking_speed_sinusoid"], kind: Kind::Tracking },
 ];
 

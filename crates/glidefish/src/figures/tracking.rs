@@ -3,6 +3,8 @@
 //!
 //! - Figs 8.10–8.11: curvature, torsion and speed against the constant reference (8.10) and
 //!   the three controls (8.11), for the 2-DOF loop, the feedforward alone and the PI;
+//! - Fig. 8.12: the 3-D paths of those runs against the reference helix (placed through the
+//!   end of the 2-DOF path: the loop tracks κ, τ, V, not a position);
 //! - Figs 8.13–8.14: the same with the reference speed varying as a sinusoid (κ, τ constant).
 //!
 //! What §8.4 does not print is set here and stated in every caption: the reference helix
@@ -17,10 +19,23 @@ use crate::tracking::reference::Reference;
 use crate::tracking::run::{dc_inverse_feedback, run, Law, TrackOutcome, TrackRequest, TrackRunError};
 use crate::vehicle::builtin;
 
+/// Which panels a tracking figure draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrackingPanels {
+    /// κ, τ, V and the controls against time (Figs 8.10–8.11, 8.13–8.14).
+    TimeHistories,
+    /// The 3-D paths against the reference helix (Fig. 8.12).
+    Path3d,
+}
+
 /// A computed tracking figure.
 #[derive(Debug, Clone)]
 pub struct TrackingFigure {
     pub title: String,
+    pub panels: TrackingPanels,
+    /// The reference helix placed through the end of the first run's path, at its samples'
+    /// times ([`crate::tracking::geometry::helix_through`]); empty for the time histories.
+    pub helix: Vec<[f64; 3]>,
     pub reference: Reference,
     /// (label, outcome) per law.
     pub runs: Vec<(String, TrackOutcome)>,
@@ -76,6 +91,7 @@ pub fn compute(id: &str) -> Result<Figure, FigureError> {
         })
         .collect();
     let (title, what) = match id {
+        "8.12" => ("Fig. 8.12: the tracked paths against the reference helix", "The 3-D paths of Grace (depth down) under the three laws against the reference helix κ = 0.95/m, τ = 0.73/m, V = 0.22 m/s, placed through the end of the 2-DOF path"),
         "8.13-8.14" => ("Figs 8.13–8.14: tracking a sinusoidal speed", "Curvature, torsion and speed (Fig. 8.13) and the controls (Fig. 8.14) of Grace tracking V(t) = 0.22 + 0.02·sin(2πt/60 s) m/s at κ = 0.95/m, τ = 0.73/m"),
         _ => ("Figs 8.10–8.11: tracking a steady spiral", "Curvature, torsion and speed (Fig. 8.10) and the controls (Fig. 8.11) of Grace tracking the helix κ = 0.95/m, τ = 0.73/m, V = 0.22 m/s"),
     };
@@ -85,5 +101,15 @@ pub fn compute(id: &str) -> Result<Figure, FigureError> {
         "the PI gains as printed, in SI, added to the feedforward; its r_p1 ← τ loop (K_P = 0.05 m per 1/m) swings the movable mass between its limits: `glidefish track run --law pi`".into(),
         "the 2-DOF feedback here is (0.5 + 0.2/s)·G0⁻¹ through the spiral's inverse DC gain; the H∞ design of §8.3.3 is `glidefish track design`".into(),
     ];
-    Ok(Figure { data: FigureData::Tracking(Box::new(TrackingFigure { title: title.into(), reference, runs, duration })), caption, notes })
+    let (panels, helix) = if id == "8.12" {
+        let o = &runs[0].1;
+        let last = o.trajectory.samples.last().expect("a run has samples");
+        let times: Vec<f64> = o.trajectory.samples.iter().map(|s| s.t).collect();
+        let p_end = [last.state[0], last.state[1], last.state[2]];
+        let helix = crate::tracking::geometry::helix_through(&reference.at(last.t), reference.turn, p_end, crate::tracking::geometry::course(&last.state), last.t, &times);
+        (TrackingPanels::Path3d, helix)
+    } else {
+        (TrackingPanels::TimeHistories, Vec::new())
+    };
+    Ok(Figure { data: FigureData::Tracking(Box::new(TrackingFigure { title: title.into(), panels, helix, reference, runs, duration })), caption, notes })
 }

@@ -312,8 +312,27 @@ fn heading_files(f: &HeadingFigure, csv: &Path, svg: &Path) -> CliResult {
 fn tracking_files(f: &glidefish::figures::tracking::TrackingFigure, csv: &Path, svg: &Path) -> CliResult {
     use crate::commands::track::run as tr;
     let runs: Vec<(String, &glidefish::tracking::run::TrackOutcome)> = f.runs.iter().map(|(l, o)| (l.clone(), o)).collect();
-    write_atomic(csv, tr::ticks_csv(&runs).as_bytes())?;
-    tr::figure(svg, &f.title, f.duration, &runs).map_err(CliError::failed)
+    match f.panels {
+        glidefish::figures::tracking::TrackingPanels::TimeHistories => {
+            write_atomic(csv, tr::ticks_csv(&runs).as_bytes())?;
+            tr::figure(svg, &f.title, f.duration, &runs).map_err(CliError::failed)
+        }
+        glidefish::figures::tracking::TrackingPanels::Path3d => {
+            let mut t = String::from("path,t_s,x_m,y_m,z_m\n");
+            for (label, o) in &runs {
+                for smp in &o.trajectory.samples {
+                    t += &format!("{label},{:?},{:?},{:?},{:?}\n", smp.t, smp.state[0], smp.state[1], smp.state[2]);
+                }
+            }
+            if let Some((_, o)) = runs.first() {
+                for (smp, p) in o.trajectory.samples.iter().zip(&f.helix) {
+                    t += &format!("reference helix,{:?},{:?},{:?},{:?}\n", smp.t, p[0], p[1], p[2]);
+                }
+            }
+            write_atomic(csv, t.as_bytes())?;
+            tr::path3d(svg, &f.title, &runs, &f.helix).map_err(CliError::failed)
+        }
+    }
 }
 
 #[cfg(test)]

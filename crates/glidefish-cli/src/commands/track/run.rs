@@ -115,6 +115,10 @@ pub struct RunArgs {
     /// Write a figure (.svg or .png): κ, τ, V against the reference and the three controls.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Write the 3-D paths (.svg or .png) against the reference helix placed through the end
+    /// of the first run's path (Fig. 8.12).
+    #[arg(long)]
+    pub plot3d: Option<PathBuf>,
     /// Format of the report on standard output.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
@@ -204,7 +208,7 @@ pub fn run(a: RunArgs) -> CliResult {
 
 /// The report in `--format`, after writing `--out` and `--plot`.
 pub fn execute(a: RunArgs) -> CliResult<String> {
-    if let Some(p) = &a.plot {
+    for p in [&a.plot, &a.plot3d].into_iter().flatten() {
         crate::render::check_figure_path(p)?;
     }
     if let Some(p) = &a.out {
@@ -245,6 +249,12 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
             title += &format!("; {} ± {}, period {} s", v.channel.name(), v.amplitude, v.period);
         }
         figure(path, &title, all.duration, &labelled).map_err(CliError::failed)?;
+    }
+    if let (Some(path), Some((_, o))) = (&a.plot3d, all.runs.first()) {
+        let last = o.trajectory.samples.last().ok_or_else(|| CliError::failed("the run has no samples"))?;
+        let times: Vec<f64> = o.trajectory.samples.iter().map(|s| s.t).collect();
+        let helix = glidefish::tracking::geometry::helix_through(&all.reference.at(last.t), all.reference.turn, [last.state[0], last.state[1], last.state[2]], glidefish::tracking::geometry::course(&last.state), last.t, &times);
+        path3d(path, "curve tracking (§8.4): the paths against the reference helix", &labelled, &helix).map_err(CliError::failed)?;
     }
     Ok(match a.format {
         Format::Table => table(&all),
@@ -443,4 +453,12 @@ pub fn figure(path: &std::path::Path, title: &str, duration: f64, runs: &[(Strin
         panel("tail δ (deg)", &|k| k.u[2].to_degrees(), None),
     ];
     lines::stacked(path, title, "t (s)", Look::TimeHistory { t_end: duration }, &panels)
+}
+
+/// The 3-D paths of `runs` and the reference `helix` (dashed), depth down (Fig. 8.12).
+pub fn path3d(path: &std::path::Path, title: &str, runs: &[(String, &TrackOutcome)], helix: &[[f64; 3]]) -> Result<(), String> {
+    use crate::render::path3d::{path_figure, PathSeries};
+    let mut series: Vec<PathSeries> = runs.iter().map(|(l, o)| PathSeries { label: l.clone(), points: o.trajectory.samples.iter().map(|s| [s.state[0], s.state[1], s.state[2]]).collect(), dashed: false }).collect();
+    series.push(PathSeries { label: "reference helix".into(), points: helix.to_vec(), dashed: true });
+    path_figure(path, title, &series)
 }
