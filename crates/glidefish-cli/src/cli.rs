@@ -56,7 +56,7 @@ pub enum Command {
     /// Chapter 7: sliding-mode heading control on Grace (one run with its regime report; the regime map over ε, tail limit, k1, k2).
     #[command(subcommand)]
     Heading(crate::commands::heading::HeadingCmd),
-    /// Chapter 8: three-dimensional curve tracking (the H∞ design of the 2-DOF controller).
+    /// Chapter 8: three-dimensional curve tracking: the H∞ design of the 2-DOF controller, and tracking runs (feedforward, PI, 2-DOF).
     #[command(subcommand)]
     Track(crate::commands::track::TrackCmd),
     /// Map Newton's convergence region for a steady spiral over initial guesses (§5.2.2, Fig. 5.1).

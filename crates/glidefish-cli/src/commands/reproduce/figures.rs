@@ -203,6 +203,10 @@ fn figure(r: &Request, spec: &'static FigureSpec) -> CliResult<Entry> {
             heading_files(&f, &pc, &ps)?;
             (vec![svg, csv], caption)
         }
+        FigureData::Tracking(f) => {
+            tracking_files(&f, &pc, &ps)?;
+            (vec![svg, csv], caption)
+        }
     };
     Ok(Entry { spec, files, command, caption, notes, seconds: 0.0 })
 }
@@ -304,6 +308,33 @@ fn heading_files(f: &HeadingFigure, csv: &Path, svg: &Path) -> CliResult {
     hf::draw(svg, &f.title, &charts).map_err(CliError::failed)
 }
 
+/// Figs 8.10–8.14: every run's ticks (the columns of `track run --out`) and the figure.
+fn tracking_files(f: &glidefish::figures::tracking::TrackingFigure, csv: &Path, svg: &Path) -> CliResult {
+    use crate::commands::track::run as tr;
+    let runs: Vec<(String, &glidefish::tracking::run::TrackOutcome)> = f.runs.iter().map(|(l, o)| (l.clone(), o)).collect();
+    match f.panels {
+        glidefish::figures::tracking::TrackingPanels::TimeHistories => {
+            write_atomic(csv, tr::ticks_csv(&runs).as_bytes())?;
+            tr::figure(svg, &f.title, f.duration, &runs).map_err(CliError::failed)
+        }
+        glidefish::figures::tracking::TrackingPanels::Path3d => {
+            let mut t = String::from("path,t_s,x_m,y_m,z_m\n");
+            for (label, o) in &runs {
+                for smp in &o.trajectory.samples {
+                    t += &format!("{label},{:?},{:?},{:?},{:?}\n", smp.t, smp.state[0], smp.state[1], smp.state[2]);
+                }
+            }
+            if let Some((_, o)) = runs.first() {
+                for (smp, p) in o.trajectory.samples.iter().zip(&f.helix) {
+                    t += &format!("reference helix,{:?},{:?},{:?},{:?}\n", smp.t, p[0], p[1], p[2]);
+                }
+            }
+            write_atomic(csv, t.as_bytes())?;
+            tr::path3d(svg, &f.title, &runs, &f.helix).map_err(CliError::failed)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -334,7 +365,7 @@ mod tests {
                     (Kind::Basin, Command::Basin(a)) => a.plot.as_deref() == Some(Path::new("out/figs").join(format!("{}.svg", spec.stems[0])).as_path()),
                     (Kind::Sweep, Command::Sweep(crate::commands::sweep::SweepCmd::Spiral(a))) => a.output.format == Format::Csv,
                     (Kind::Sagittal, Command::Sagittal(crate::commands::sagittal::SagittalCmd::Run(_))) => true,
-                    (Kind::Heading, Command::Reproduce(a)) => a.only == [spec.id],
+                    (Kind::Heading | Kind::Tracking, Command::Reproduce(a)) => a.only == [spec.id],
                     _ => false,
                 };
                 assert!(ok, "{}: `{text}` is not the figure's command", spec.id);
