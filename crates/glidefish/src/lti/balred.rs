@@ -133,7 +133,9 @@ fn truncate_stable(sys: &StateSpace, order: usize, unstable: usize) -> Result<(S
 /// let bt = balanced_truncation(&g, 1).unwrap();
 /// let neg = glidefish::lti::StateSpace::new(bt.reduced.a().clone(), bt.reduced.b().clone(), -bt.reduced.c(), -bt.reduced.d()).unwrap();
 /// let err = hinf_norm(&parallel(&g, &neg).unwrap()).unwrap().value;
-/// assert!(err <= bt.error_bound);
+/// // truncating one state of two attains the bound 2σ₂ (an equality for r = n − 1),
+/// // so the computed error may exceed it by rounding
+/// assert!(err <= bt.error_bound * (1.0 + 1e-12) && err >= 0.5 * bt.error_bound);
 /// ```
 pub fn balanced_truncation(sys: &StateSpace, order: usize) -> Result<BalancedTruncation, LtiError> {
     let n = sys.states();
