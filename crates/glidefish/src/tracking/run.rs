@@ -146,6 +146,9 @@ pub enum Feedback {
     HinfPrinted,
     /// The H∞ design with the low-pass error weight, reduced to 7th order.
     HinfLowPass,
+    /// The H∞ design with the low-pass error weight, not reduced (11th order: its 7th-order
+    /// reduction loses the loop's sensitivity, docs/tracking.md).
+    HinfLowPassFull,
     /// (k_p + k_i/s)·G0⁻¹ ([`super::dc_inverse`]).
     DcInverse,
 }
@@ -155,6 +158,7 @@ impl Feedback {
         match self {
             Feedback::HinfPrinted => "hinf-printed",
             Feedback::HinfLowPass => "hinf-low-pass",
+            Feedback::HinfLowPassFull => "hinf-low-pass-full",
             Feedback::DcInverse => "dc-inverse",
         }
     }
@@ -179,7 +183,7 @@ pub fn feedback(vehicle: &Vehicle, reference: &Reference, which: Feedback) -> Re
         _ => weights::low_pass(&plant, &vehicle.actuators, &LowPassOptions::default())?,
     };
     let d = design(plant, w, &DesignOptions::default())?;
-    Ok(d.reduced.controller)
+    Ok(if which == Feedback::HinfLowPassFull { d.full.controller } else { d.reduced.controller })
 }
 
 /// The DC-inverse feedback ([`super::dc_inverse`], default gains) about the feedforward's

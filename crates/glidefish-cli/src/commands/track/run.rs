@@ -47,6 +47,8 @@ pub enum FeedbackArg {
     HinfPrinted,
     /// The H∞ design with the low-pass error weight, reduced to 7th order.
     HinfLowPass,
+    /// The H∞ design with the low-pass error weight, full order (11 states, not reduced).
+    HinfLowPassFull,
 }
 
 impl FeedbackArg {
@@ -55,6 +57,7 @@ impl FeedbackArg {
             FeedbackArg::DcInverse => Feedback::DcInverse,
             FeedbackArg::HinfPrinted => Feedback::HinfPrinted,
             FeedbackArg::HinfLowPass => Feedback::HinfLowPass,
+            FeedbackArg::HinfLowPassFull => Feedback::HinfLowPassFull,
         }
     }
 }
@@ -284,6 +287,7 @@ fn table(all: &Runs) -> String {
         let what = match f {
             "dc-inverse" => "(k_p + k_i/s)·G0⁻¹, k_p = 0.5, k_i = 0.2 1/s",
             "hinf-printed" => "the H∞ design (printed weights), 7th order",
+            "hinf-low-pass-full" => "the H∞ design (low-pass weights), full order (not reduced)",
             _ => "the H∞ design (low-pass weights), 7th order",
         };
         let _ = writeln!(t, "  2-DOF feedback     {f}: {what}, discretised by ZOH");
