@@ -56,9 +56,12 @@ fn the_printed_weights_give_0_1_for_a_random_plant_too() {
     let g = random_plant(7);
     assert!(g.is_stable().unwrap());
     let gp = weights::generalised_plant(&g, &weights::printed()).unwrap();
-    let s = glidefish::lti::hinfsyn(&gp, 3, 3, &Default::default()).unwrap();
+    let opts = glidefish::lti::HinfOptions::default();
+    let s = glidefish::lti::hinfsyn(&gp, 3, 3, &opts).unwrap();
     eprintln!("random plant: γ = {}", s.gamma);
-    assert!(s.gamma >= 0.1 && s.gamma <= 0.1 * (1.0 + 1e-3), "γ = {}", s.gamma);
+    // within the iteration's tolerance of the bound, and built `backoff` above it (docs/lti.md)
+    let most = 0.1 * (1.0 + opts.tolerance) * (1.0 + opts.backoff);
+    assert!(s.gamma >= 0.1 && s.gamma <= most, "γ = {} (at most {most})", s.gamma);
 }
 
 #[test]
