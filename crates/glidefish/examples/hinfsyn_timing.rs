@@ -7,39 +7,12 @@
 
 use std::time::Instant;
 
-use glidefish::lti::{hinfsyn, HinfOptions, StateSpace};
+use glidefish::lti::{hinfsyn, HinfOptions};
 use nalgebra::DMatrix;
 
-/// xorshift64*, the generator of the oracle test (`tests/hinfsyn_oracle.rs`).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (v >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn matrix(&mut self, r: usize, c: usize) -> DMatrix<f64> {
-        DMatrix::from_fn(r, c, |_, _| self.next())
-    }
-}
-
-/// The oracle test's random plant: A in ±1.5/√n, B, C in ±1, D in ±0.3 with identity blocks
-/// in D₁₂ and D₂₁.
-fn random_plant(rng: &mut Rng, n: usize, m1: usize, m2: usize, p1: usize, p2: usize) -> StateSpace {
-    let a = rng.matrix(n, n) * (1.5 / (n as f64).sqrt());
-    let b = rng.matrix(n, m1 + m2);
-    let c = rng.matrix(p1 + p2, n);
-    let mut d = rng.matrix(p1 + p2, m1 + m2) * 0.3;
-    for i in 0..m2 {
-        d[(p1 - 1 - i, m1 + i)] += 1.0;
-    }
-    for i in 0..p2 {
-        d[(p1 + i, m1 - 1 - i)] += 1.0;
-    }
-    StateSpace::new(a, b, c, d).unwrap()
-}
+#[path = "../tests/support/hinf_plants.rs"]
+mod hinf_plants;
+use hinf_plants::timing_plant;
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
     m.row_iter().map(|r| r.iter().copied().collect()).collect()
@@ -54,8 +27,7 @@ fn main() {
     let repeats: usize = std::env::args().nth(1).map_or(50, |a| a.parse().expect("REPEATS is a number"));
     let mut out = Vec::new();
     for (n, seed) in [(12usize, 12u64), (20, 20)] {
-        let mut rng = Rng(0x0b5e_55ed_0000_0000 + seed);
-        let p = random_plant(&mut rng, n, 3, 2, 3, 2);
+        let p = timing_plant(seed, n);
         let plain = HinfOptions { closed_loop_norm: false, ..HinfOptions::default() };
         let time = |opts: &HinfOptions| {
             median(

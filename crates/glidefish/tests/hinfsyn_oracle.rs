@@ -44,36 +44,9 @@ for p in json.load(sys.stdin):
 json.dump(out, sys.stdout)
 "#;
 
-/// xorshift64*: the seeded generator of the plants.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let v = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (v >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-    fn matrix(&mut self, r: usize, c: usize) -> DMatrix<f64> {
-        DMatrix::from_fn(r, c, |_, _| self.next())
-    }
-}
-
-/// A random plant: A with entries in ±1.5/√n (eigenvalues of order 1, some unstable), B, C
-/// in ±1, D₁₁ and D₂₂ in ±0.3, D₁₂ and D₂₁ ±0.3 plus identity blocks (full rank).
-fn random_plant(rng: &mut Rng, n: usize, m1: usize, m2: usize, p1: usize, p2: usize) -> StateSpace {
-    let a = rng.matrix(n, n) * (1.5 / (n as f64).sqrt());
-    let b = rng.matrix(n, m1 + m2);
-    let c = rng.matrix(p1 + p2, n);
-    let mut d = rng.matrix(p1 + p2, m1 + m2) * 0.3;
-    for i in 0..m2 {
-        d[(p1 - 1 - i, m1 + i)] += 1.0;
-    }
-    for i in 0..p2 {
-        d[(p1 + i, m1 - 1 - i)] += 1.0;
-    }
-    StateSpace::new(a, b, c, d).unwrap()
-}
+#[path = "support/hinf_plants.rs"]
+mod hinf_plants;
+use hinf_plants::{random_plant, Rng};
 
 fn rows(m: &DMatrix<f64>) -> serde_json::Value {
     serde_json::Value::Array(m.row_iter().map(|r| serde_json::json!(r.iter().copied().collect::<Vec<f64>>())).collect())
