@@ -43,6 +43,7 @@ pub mod files;
 pub mod heading;
 pub mod identify;
 pub mod lti;
+pub mod mission;
 pub mod model;
 pub mod numerics;
 pub mod reference;

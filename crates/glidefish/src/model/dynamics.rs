@@ -37,6 +37,7 @@ pub mod idx {
 
 /// The three controls, SI (kg, m, rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Controls<T = f64> {
     /// Excess mass m0 (kg); positive sinks.
     pub m0: T,
