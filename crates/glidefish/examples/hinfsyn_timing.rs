@@ -3,11 +3,15 @@
 //! D₂₂ ≠ 0), and print the plants, γ and the median times as JSON for
 //! `bench/hinfsyn_vs_python.py`, which times python-control's `hinfsyn` on the same plants.
 //!
-//! `cargo run --release -p glidefish --example hinfsyn_timing [-- REPEATS]`
+//! With `--stdin` it also reads plants from standard input (a JSON array of objects with "A",
+//! "B", "C", "D" (row lists), "nmeas", "ncon", and a "label") and times them the same way: the
+//! bench sends python-control's `rss` plants so that both tools are timed on both sets.
+//!
+//! `cargo run --release -p glidefish --example hinfsyn_timing [-- REPEATS [--stdin]]`
 
 use std::time::Instant;
 
-use glidefish::lti::{hinfsyn, HinfOptions};
+use glidefish::lti::{hinfsyn, HinfOptions, StateSpace};
 use nalgebra::DMatrix;
 
 #[path = "../tests/support/hinf_plants.rs"]
@@ -23,28 +27,44 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+fn matrix(v: &serde_json::Value) -> DMatrix<f64> {
+    let r: Vec<Vec<f64>> = serde_json::from_value(v.clone()).expect("a matrix is a list of rows of numbers");
+    let (nr, nc) = (r.len(), r.first().map_or(0, Vec::len));
+    DMatrix::from_fn(nr, nc, |i, j| r[i][j])
+}
+
 fn main() {
-    let repeats: usize = std::env::args().nth(1).map_or(50, |a| a.parse().expect("REPEATS is a number"));
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let repeats: usize = args.iter().find(|a| !a.starts_with("--")).map_or(50, |a| a.parse().expect("REPEATS is a number"));
+    let mut plants: Vec<(String, StateSpace, usize, usize)> =
+        [(12usize, 12u64), (20, 20)].iter().map(|&(n, seed)| (format!("glidefish seed {seed}"), timing_plant(seed, n), 2, 2)).collect();
+    if args.iter().any(|a| a == "--stdin") {
+        let input: Vec<serde_json::Value> = serde_json::from_reader(std::io::stdin()).expect("stdin holds a JSON array of plants");
+        for p in input {
+            let g = StateSpace::new(matrix(&p["A"]), matrix(&p["B"]), matrix(&p["C"]), matrix(&p["D"])).expect("consistent plant shapes");
+            let label = p["label"].as_str().unwrap_or("stdin").to_string();
+            plants.push((label, g, p["nmeas"].as_u64().unwrap() as usize, p["ncon"].as_u64().unwrap() as usize));
+        }
+    }
     let mut out = Vec::new();
-    for (n, seed) in [(12usize, 12u64), (20, 20)] {
-        let p = timing_plant(seed, n);
+    for (label, p, nmeas, ncon) in plants {
         let plain = HinfOptions { closed_loop_norm: false, ..HinfOptions::default() };
         let time = |opts: &HinfOptions| {
             median(
                 (0..repeats)
                     .map(|_| {
                         let t = Instant::now();
-                        std::hint::black_box(hinfsyn(&p, 2, 2, opts).unwrap());
+                        std::hint::black_box(hinfsyn(&p, nmeas, ncon, opts).unwrap());
                         t.elapsed().as_secs_f64()
                     })
                     .collect(),
             )
         };
-        let syn = hinfsyn(&p, 2, 2, &HinfOptions::default()).unwrap();
+        let syn = hinfsyn(&p, nmeas, ncon, &HinfOptions::default()).unwrap();
         let t_plain = time(&plain);
         let t_norm = time(&HinfOptions::default());
         out.push(serde_json::json!({
-            "n": n, "nmeas": 2, "ncon": 2,
+            "label": label, "n": p.states(), "nmeas": nmeas, "ncon": ncon,
             "A": rows(p.a()), "B": rows(p.b()), "C": rows(p.c()), "D": rows(p.d()),
             "gamma": syn.gamma, "closed_loop_norm": syn.closed_loop_norm, "iterations": syn.iterations,
             "seconds": t_plain, "seconds_with_norm": t_norm, "repeats": repeats,

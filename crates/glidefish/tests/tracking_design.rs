@@ -40,7 +40,10 @@ fn the_printed_weights_give_the_feedthrough_bound_0_1() {
     let g = d.synthesis.gamma;
     eprintln!("printed: γ = {g}, bracket {:?}, full ‖T_zw‖∞ = {:?}, reduced {:?}", d.synthesis.bracket, d.full.closed_loop_norm, d.reduced.closed_loop_norm);
     assert!((d.feedthrough_bound - 0.1).abs() < 1e-15);
-    assert!(g >= 0.1 && g <= 0.1 * (1.0 + 1e-3), "γ = {g}");
+    // within the iteration's tolerance of the bound, and built `backoff` above it (docs/lti.md)
+    let opts = DesignOptions::default().hinf;
+    let most = 0.1 * (1.0 + opts.tolerance) * (1.0 + opts.backoff);
+    assert!(g >= 0.1 && g <= most, "γ = {g} (at most {most})");
     assert_eq!(d.full.controller.states(), 11, "8 plant states + 3 weight states");
     assert_eq!(d.reduced.controller.states(), 7);
     assert_eq!(d.hankel_singular_values.len(), 11);

@@ -52,6 +52,18 @@ impl RealSchur {
 /// Real Schur decomposition via nalgebra (Francis double-shift QR), with the block structure
 /// made explicit: negligible subdiagonal entries are set to zero, and a quasi-triangular form
 /// with two adjacent non-zero subdiagonal entries (not converged) is reported as an error.
+///
+/// **Deflation.** nalgebra deflates a subdiagonal entry h once |h| ≤ ε(|t_ii| + |t_i+1,i+1|),
+/// relative to its diagonal neighbours. Where those are far smaller than the matrix (eigenvalues
+/// of 1e-4 in a matrix of norm 3e4, like the 22-state closed loop of the low-pass tracking
+/// design), rounding keeps h above that bound and the iteration never ends. Then the QR is
+/// repeated with a looser deflation tolerance (1e-14, 1e-12, 1e-10), entries below it are set
+/// to zero, and the result is accepted only if it is backward stable, as LAPACK's is (the exact
+/// Schur form of a matrix within p(n)·ε·‖M‖ of M, p a modest polynomial):
+/// ‖M − Q T Qᵀ‖_F ≤ 100·n·ε·‖M‖_F, with Q orthogonal to the same bound (an entry zeroed that
+/// mattered fails this test). On the tracking design's closed loops the accepted forms have
+/// backward errors of 2e-13 (n = 18) and below. A matrix that converges at ε is decomposed
+/// exactly as before.
 pub(crate) fn real_schur(m: &DMatrix<f64>) -> Result<RealSchur, LtiError> {
     let n = m.nrows();
     debug_assert_eq!(n, m.ncols());
@@ -60,13 +72,50 @@ pub(crate) fn real_schur(m: &DMatrix<f64>) -> Result<RealSchur, LtiError> {
     if let Some((i, v)) = m.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(LtiError::NonFinite { name: "the matrix of the Schur decomposition", row: i % n.max(1) + 1, col: i / n.max(1) + 1, value: *v });
     }
-    let schur = Schur::try_new(m.clone(), f64::EPSILON, max_iter).ok_or(LtiError::NotConverged {
+    let first = schur_at(m, f64::EPSILON, max_iter);
+    if !matches!(first, Err(LtiError::NotConverged { .. })) {
+        return first;
+    }
+    let bound = 100.0 * n as f64 * f64::EPSILON;
+    let norm = m.norm();
+    let mut worst = f64::NAN;
+    for eps in [1e-14, 1e-12, 1e-10] {
+        let Ok(s) = schur_at(m, eps, max_iter) else { continue };
+        let backward = (m - &s.q * &s.t * s.q.transpose()).norm() / norm.max(f64::MIN_POSITIVE);
+        let orthogonality = (s.q.transpose() * &s.q - DMatrix::<f64>::identity(n, n)).norm();
+        let err = backward.max(orthogonality);
+        if err <= bound {
+            return Ok(s);
+        }
+        worst = if worst.is_nan() { err } else { worst.min(err) };
+    }
+    Err(match first {
+        Err(LtiError::NotConverged { what, iterations, measure, residual, tolerance }) if worst.is_nan() => {
+            LtiError::NotConverged { what, iterations, measure, residual, tolerance }
+        }
+        _ => LtiError::NotConverged {
+            what: "real Schur decomposition (Francis QR, loosened deflation)",
+            iterations: max_iter,
+            measure: "relative backward error",
+            residual: worst,
+            tolerance: bound,
+        },
+    })
+}
+
+/// One Francis QR with deflation tolerance `eps` (relative to the diagonal neighbours), then
+/// the block structure: entries below the subdiagonal, and subdiagonal entries within `eps`,
+/// set to zero.
+fn schur_at(m: &DMatrix<f64>, eps: f64, max_iter: usize) -> Result<RealSchur, LtiError> {
+    let n = m.nrows();
+    let not_converged = |measure, residual| LtiError::NotConverged {
         what: "real Schur decomposition (Francis QR)",
         iterations: max_iter,
-        measure: "iterations",
-        residual: f64::NAN,
-        tolerance: f64::EPSILON,
-    })?;
+        measure,
+        residual,
+        tolerance: eps,
+    };
+    let schur = Schur::try_new(m.clone(), eps, max_iter).ok_or(not_converged("iterations", f64::NAN))?;
     let (q, mut t) = schur.unpack();
     for j in 0..n {
         for i in (j + 2)..n {
@@ -78,7 +127,7 @@ pub(crate) fn real_schur(m: &DMatrix<f64>) -> Result<RealSchur, LtiError> {
     while i < n {
         let two = i + 1 < n && {
             let sub = t[(i + 1, i)].abs();
-            let negligible = sub <= f64::EPSILON * (t[(i, i)].abs() + t[(i + 1, i + 1)].abs());
+            let negligible = sub <= eps * (t[(i, i)].abs() + t[(i + 1, i + 1)].abs());
             if negligible {
                 t[(i + 1, i)] = 0.0;
             }
@@ -87,14 +136,8 @@ pub(crate) fn real_schur(m: &DMatrix<f64>) -> Result<RealSchur, LtiError> {
         if two {
             if i + 2 < n && t[(i + 2, i + 1)] != 0.0 {
                 let sub2 = t[(i + 2, i + 1)].abs();
-                if sub2 > f64::EPSILON * (t[(i + 1, i + 1)].abs() + t[(i + 2, i + 2)].abs()) {
-                    return Err(LtiError::NotConverged {
-                        what: "real Schur decomposition (Francis QR)",
-                        iterations: max_iter,
-                        measure: "subdiagonal entry",
-                        residual: sub2,
-                        tolerance: f64::EPSILON,
-                    });
+                if sub2 > eps * (t[(i + 1, i + 1)].abs() + t[(i + 2, i + 2)].abs()) {
+                    return Err(not_converged("subdiagonal entry", sub2));
                 }
                 t[(i + 2, i + 1)] = 0.0;
             }

@@ -41,11 +41,9 @@ pub struct DesignOptions {
 
 impl Default for DesignOptions {
     fn default() -> Self {
-        // backoff 0: the controller at the smallest feasible γ found. With the default 1e-3
-        // the low-pass design's 22-state closed loop defeats the eigenvalue routine (nalgebra's
-        // Francis QR does not converge on it), so the synthesis fails; at the bracket's
-        // upper end it converges and the loop is checked stable.
-        DesignOptions { order: None, hinf: HinfOptions { closed_loop_norm: false, backoff: 0.0, ..HinfOptions::default() } }
+        // the synthesis's own defaults (γ tolerance 1e-4, the controller built 1e-3 above the
+        // smallest feasible γ, docs/lti.md), without its closed-loop norm
+        DesignOptions { order: None, hinf: HinfOptions { closed_loop_norm: false, ..HinfOptions::default() } }
     }
 }
 
