@@ -17,6 +17,8 @@
 //! | `rad`, `deg` (`°`) | radian, degree | 1, π/180 rad |
 //! | `N` | newton | 1 kg·m/s² |
 //! | `Hz`, `kHz` | hertz, kilohertz (a sample rate) | 1, 1e3 1/s |
+//! | `J`, `kJ`, `Wh`, `kWh` | joule, kilojoule, watt-hour, kilowatt-hour | 1, 1e3, 3600, 3.6e6 kg·m²/s² |
+//! | `W`, `mW` | watt, milliwatt | 1, 1e-3 kg·m²/s³ |
 //!
 //! Angles are a dimension of their own: `rad/s` is an angular rate, `m/s` a speed, and a
 //! coefficient "per radian" must say `1/rad`. So a value is accepted exactly when its unit
@@ -121,8 +123,23 @@ impl Dimension {
     /// rad² (the variance of an angle measurement).
     pub const ANGLE_SQUARED: Dimension = Dimension::new([0, 0, 0, 2], "squared angle", "rad^2", &["rad^2", "deg^2"]);
 
+    // --- energy and power (issue 14: missions, the vehicle's [energy] table) ---
+    /// J (battery energy, energy use). `Wh` is 3600 J.
+    pub const ENERGY: Dimension = Dimension::new([1, 2, -2, 0], "energy", "J", &["J", "kJ", "Wh"]);
+    /// W (hotel load, servo and propulsion power).
+    pub const POWER: Dimension = Dimension::new([1, 2, -3, 0], "power", "W", &["W", "mW"]);
+    /// J/kg (pump energy per mass of ballast moved; a file writes J/g).
+    pub const ENERGY_PER_MASS: Dimension = Dimension::new([0, 2, -2, 0], "energy per mass", "J/kg", &["J/kg", "J/g"]);
+    /// J/m (movable-mass actuator energy per travel; a file writes J/cm). The same powers as a
+    /// force (N).
+    pub const ENERGY_PER_LENGTH: Dimension = Dimension::new([1, 1, -2, 0], "energy per length", "J/m", &["J/m", "J/cm"]);
+    /// J/(kg·m) (the pump's pressure term: energy per mass moved per metre of depth; a file
+    /// writes J/g/m). The same powers as an acceleration.
+    pub const ENERGY_PER_MASS_DEPTH: Dimension = Dimension::new([0, 1, -2, 0], "energy per mass per depth", "J/kg/m", &["J/kg/m", "J/g/m"]);
+    // --- end of energy and power ---
+
     /// Every named dimension.
-    pub const ALL: [Dimension; 27] = [
+    pub const ALL: [Dimension; 32] = [
         Dimension::DIMENSIONLESS,
         Dimension::MASS,
         Dimension::LENGTH,
@@ -150,6 +167,12 @@ impl Dimension {
         Dimension::PER_TIME,
         Dimension::ANGLE_SQUARED,
         Dimension::FREQUENCY,
+        // energy and power (issue 14)
+        Dimension::ENERGY,
+        Dimension::POWER,
+        Dimension::ENERGY_PER_MASS,
+        Dimension::ENERGY_PER_LENGTH,
+        Dimension::ENERGY_PER_MASS_DEPTH,
     ];
 
     /// The powers of (kg, m, s, rad).
@@ -580,6 +603,13 @@ fn symbol(name: &str) -> Option<(f64, Signature)> {
         "N" => (1.0, [1, 1, -2, 0]),
         "Hz" => (1.0, [0, 0, -1, 0]),
         "kHz" => (1e3, [0, 0, -1, 0]),
+        // energy and power (issue 14)
+        "J" => (1.0, [1, 2, -2, 0]),
+        "kJ" => (1e3, [1, 2, -2, 0]),
+        "Wh" => (3600.0, [1, 2, -2, 0]),
+        "kWh" => (3.6e6, [1, 2, -2, 0]),
+        "W" => (1.0, [1, 2, -3, 0]),
+        "mW" => (1e-3, [1, 2, -3, 0]),
         _ => return None,
     })
 }
@@ -1224,6 +1254,21 @@ mod tests {
         let msg = parse_quantity("2 m/s", JERK).unwrap_err().to_string();
         assert!(msg.contains("a jerk needs one of: m/s^3"), "{msg}");
         assert_eq!(JERK.signature(), [0, 1, -3, 0]);
+    }
+
+    #[test]
+    fn energy_and_power_units() {
+        assert_eq!(parse_quantity("20 Wh", Dimension::ENERGY).unwrap(), 72_000.0);
+        assert_eq!(parse_quantity("1.5kJ", Dimension::ENERGY).unwrap(), 1500.0);
+        assert_eq!(parse_quantity("3 W*s", Dimension::ENERGY).unwrap(), 3.0);
+        assert_eq!(parse_quantity("250 mW", Dimension::POWER).unwrap(), 0.25);
+        assert!(close(parse_quantity("3 J/g", Dimension::ENERGY_PER_MASS).unwrap(), 3000.0));
+        assert!(close(parse_quantity("2 J/cm", Dimension::ENERGY_PER_LENGTH).unwrap(), 200.0));
+        assert!(close(parse_quantity("0.04 J/g/m", Dimension::ENERGY_PER_MASS_DEPTH).unwrap(), 40.0));
+        // a power is not an energy, and a bare number has no unit
+        let msg = parse_quantity("20 W", Dimension::ENERGY).unwrap_err().to_string();
+        assert!(msg.contains("an energy needs one of: J, kJ, Wh"), "{msg}");
+        assert!(matches!(parse_quantity("20", Dimension::ENERGY), Err(UnitError::MissingUnit { .. })));
     }
 
     #[test]

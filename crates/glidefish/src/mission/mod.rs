@@ -14,4 +14,5 @@
 //! plan the planner makes of it (a list of [`spec::Segment`]s, each a steady motion with its
 //! controls and predicted duration, travel and energy).
 
+pub mod plan;
 pub mod spec;

@@ -204,6 +204,46 @@ impl Vehicle {
     }
 }
 
+/// What the vehicle's consumers cost (the optional `[energy]` table of a vehicle file; SI).
+///
+/// The dissertation prints none of these numbers: the defaults ([`EnergyModel::default`])
+/// are assumed for Grace's hardware (Table 2.1) and documented in docs/vehicle-file.md.
+/// The pump term follows eq (4.12): moving ballast Δm at depth z costs
+/// `|Δm| (e_pump + e_depth z)`, where `e_depth` carries the hydrostatic work ρ g z ΔV
+/// (= g z Δm) divided by the pump's efficiency.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyModel {
+    /// Pump energy per mass of ballast moved at the surface, e_pump (J/kg).
+    pub pump: f64,
+    /// Pump energy per mass moved per metre of depth, e_depth (J/(kg·m)): the pressure term.
+    pub pump_per_depth: f64,
+    /// Movable-mass actuator energy per travel (J/m).
+    pub movable_mass: f64,
+    /// Tail-servo power while it moves (W).
+    pub servo_power: f64,
+    /// Hotel load: electronics and sensors, always on (W).
+    pub hotel_power: f64,
+    /// Surface swimming speed by tail flapping (m/s).
+    pub surface_speed: f64,
+    /// Power drawn while swimming on the surface (W), the flapping tail included.
+    pub surface_power: f64,
+}
+
+impl Default for EnergyModel {
+    /// The assumed values for Grace (docs/vehicle-file.md says how each was chosen).
+    fn default() -> Self {
+        EnergyModel {
+            pump: 3.0e3,           // 3 J/g
+            pump_per_depth: 40.0,  // 0.04 J/g/m
+            movable_mass: 200.0,   // 2 J/cm
+            servo_power: 4.0,
+            hotel_power: 1.5,
+            surface_speed: 0.15,
+            surface_power: 6.0,
+        }
+    }
+}
+
 /// A validated vehicle, SI throughout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
@@ -213,6 +253,8 @@ pub struct Vehicle {
     pub environment: Environment,
     pub hydro: Hydrodynamics,
     pub actuators: Actuators,
+    /// The energy of the consumers (the `[energy]` table; the assumed defaults when absent).
+    pub energy: EnergyModel,
     /// Every parameter as written in the file, with unit and provenance (for display).
     pub fields: Vec<FieldInfo>,
 }

@@ -109,6 +109,20 @@ pub const TAIL: Bound = bound(-std::f64::consts::PI, std::f64::consts::PI, [-std
 pub const TIME_CONSTANT: Bound = bound(0.0, 1e4, [0.0, 100.0], "s", "0 for an ideal actuator; a lag of more than 1e4 s (almost 3 h) is no actuator");
 /// The smallest non-zero actuator time constant (see [`TIME_CONSTANT`]).
 pub const TIME_CONSTANT_MIN: f64 = 1e-4;
+
+// The [energy] table (issue 14). Hard bounds exclude the absurd; the usual bands hold small
+// robots (Grace's assumed values sit well inside).
+/// Pump energy per mass moved: 0 to 1e8 J/kg (100 kJ/g); usual at most 1e5 J/kg (100 J/g).
+pub const PUMP_ENERGY: Bound = bound(0.0, 1e8, [0.0, 1e5], "J/kg", "energy is never negative; 100 kJ per gram pumped is no pump");
+/// The pressure term: 0 to 1e6 J/(kg·m); usual at most 1e3 (the hydrostatic work is g = 9.8
+/// J/(kg·m): a pump of 1 % efficiency).
+pub const PUMP_DEPTH_ENERGY: Bound = bound(0.0, 1e6, [0.0, 1e3], "J/kg/m", "energy is never negative; the hydrostatic work is 9.8 J/(kg·m) at 100 % efficiency");
+/// Movable-mass actuator energy per travel: 0 to 1e7 J/m; usual at most 1e4 J/m (100 J/cm).
+pub const MOVABLE_ENERGY: Bound = bound(0.0, 1e7, [0.0, 1e4], "J/m", "energy is never negative; 100 kJ per centimetre is no actuator");
+/// A power: 0 to 100 kW; usual at most 1 kW.
+pub const POWER: Bound = bound(0.0, 1e5, [0.0, 1e3], "W", "power is never negative; 100 kW is no small robot");
+/// The surface swimming speed: 1 mm/s to 20 m/s; usual 1 cm/s to 3 m/s.
+pub const SURFACE_SPEED: Bound = bound(1e-3, 20.0, [0.01, 3.0], "m/s", "from 1 mm/s to 20 m/s");
 /// The smallest usual non-zero actuator time constant.
 pub const TIME_CONSTANT_USUAL_MIN: f64 = 1e-3;
 
@@ -277,6 +291,13 @@ fn values(v: &Vehicle) -> Vec<(&'static str, f64, Bound)> {
         ("actuators.m0.time_constant", a.m0.time_constant, TIME_CONSTANT),
         ("actuators.rp1.time_constant", a.r_p1.time_constant, TIME_CONSTANT),
         ("actuators.tail.time_constant", a.tail.time_constant, TIME_CONSTANT),
+        ("energy.pump", v.energy.pump, PUMP_ENERGY),
+        ("energy.pump_per_depth", v.energy.pump_per_depth, PUMP_DEPTH_ENERGY),
+        ("energy.movable_mass", v.energy.movable_mass, MOVABLE_ENERGY),
+        ("energy.servo_power", v.energy.servo_power, POWER),
+        ("energy.hotel_power", v.energy.hotel_power, POWER),
+        ("energy.surface_speed", v.energy.surface_speed, SURFACE_SPEED),
+        ("energy.surface_power", v.energy.surface_power, POWER),
     ]);
     out
 }

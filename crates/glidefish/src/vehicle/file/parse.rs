@@ -10,7 +10,7 @@ use std::cell::RefCell;
 
 use super::error::{article, Location, VehicleError, VehicleWarning};
 use super::schema::*;
-use crate::vehicle::{Actuator, Actuators, Environment, Hydrodynamics, MassProperties, Vehicle};
+use crate::vehicle::{Actuator, Actuators, EnergyModel, Environment, Hydrodynamics, MassProperties, Vehicle};
 use crate::units::{self, Dimension, UnitError};
 use crate::vehicle::validate::{self, Bound, Problem, ValidationError};
 
@@ -382,6 +382,22 @@ impl<'s> Parser<'s> {
         let r_p1 = self.actuator(at, &ACTUATORS[1], &mut fields)?;
         let tail = self.actuator(at, &ACTUATORS[2], &mut fields)?;
 
+        // [energy] (optional; absent fields take the assumed defaults)
+        let energy = match find(root, "energy") {
+            None => EnergyModel::default(),
+            Some((_, v)) => match v.get_ref() {
+                DeValue::Table(t) => self.energy(t, &mut fields)?,
+                other => {
+                    return Err(VehicleError::WrongType {
+                        at: self.at(v.span()),
+                        path: "energy".into(),
+                        expected: format!("a table [energy] holding {}", keys_of(&ENERGY).join(", ")),
+                        found: type_name(other).to_string(),
+                    })
+                }
+            },
+        };
+
         fields.sort_by_key(|(start, _)| *start);
         let vehicle = Vehicle {
             name,
@@ -390,6 +406,7 @@ impl<'s> Parser<'s> {
             environment,
             hydro,
             actuators: Actuators { m0, r_p1, tail },
+            energy,
             fields: fields.iter().map(|(_, f)| f.clone()).collect(),
         };
         let mut warnings = self.warnings.take();
@@ -843,6 +860,27 @@ impl<'s> Parser<'s> {
             },
         };
         Ok((form, hydro))
+    }
+
+    /// The `[energy]` table: every field optional, defaults from [`EnergyModel::default`].
+    fn energy(&self, table: &DeTable<'_>, fields: &mut Vec<(usize, FieldInfo)>) -> Result<EnergyModel, VehicleError> {
+        self.only_keys("energy", table, &keys_of(&ENERGY))?;
+        let mut e = EnergyModel::default();
+        for spec in &ENERGY {
+            let Some(read) = self.optional(table, "energy", spec)? else { continue };
+            let slot = match spec.key {
+                "pump" => &mut e.pump,
+                "pump_per_depth" => &mut e.pump_per_depth,
+                "movable_mass" => &mut e.movable_mass,
+                "servo_power" => &mut e.servo_power,
+                "hotel_power" => &mut e.hotel_power,
+                "surface_speed" => &mut e.surface_speed,
+                _ => &mut e.surface_power,
+            };
+            *slot = read.si;
+            fields.push((read.key_start, read.info));
+        }
+        Ok(e)
     }
 
     fn actuator(

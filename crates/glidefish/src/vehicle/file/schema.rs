@@ -114,7 +114,7 @@ pub struct VehicleDocument {
 // The format: tables and fields.
 
 /// Top-level tables, in the order a file should write them.
-pub(super) const TABLES: [&str; 7] = [
+pub(super) const TABLES: [&str; 8] = [
     "vehicle",
     "environment",
     "mass",
@@ -122,13 +122,15 @@ pub(super) const TABLES: [&str; 7] = [
     "actuators.m0",
     "actuators.rp1",
     "actuators.tail",
+    "energy",
 ];
-pub(super) const ROOT_KEYS: [&str; 5] = [
+pub(super) const ROOT_KEYS: [&str; 6] = [
     "vehicle",
     "environment",
     "mass",
     "hydrodynamics",
     "actuators",
+    "energy",
 ];
 pub(super) const VEHICLE_KEYS: [&str; 3] = ["name", "description", "reference"];
 pub(super) const VALUE_KEYS: [&str; 3] = ["value", "provenance", "note"];
@@ -281,6 +283,20 @@ pub(super) const HYDRO_DERIVED: [&str; 15] = [
     "K_q3 = ½ρS·Kq3",
 ];
 
+/// The optional `[energy]` table (issue 14): what the consumers cost. Every field is optional;
+/// an absent one takes the assumed default of [`crate::vehicle::EnergyModel::default`]. The
+/// bounds are checked by [`Vehicle::validate`].
+#[rustfmt::skip]
+pub(super) const ENERGY: [Spec; 7] = [
+    spec("pump", D::ENERGY_PER_MASS, Rule::NonNegative, "pump energy per mass of ballast moved at the surface, e_pump (eq 4.12)"),
+    spec("pump_per_depth", D::ENERGY_PER_MASS_DEPTH, Rule::NonNegative, "pump energy per mass moved per metre of depth, e_depth (the pressure term of eq 4.12)"),
+    spec("movable_mass", D::ENERGY_PER_LENGTH, Rule::NonNegative, "movable-mass actuator energy per travel"),
+    spec("servo_power", D::POWER, Rule::NonNegative, "tail-servo power while it moves"),
+    spec("hotel_power", D::POWER, Rule::NonNegative, "hotel load (electronics, sensors), always on"),
+    spec("surface_speed", D::SPEED, Rule::Positive, "surface swimming speed by tail flapping"),
+    spec("surface_power", D::POWER, Rule::NonNegative, "power drawn while swimming on the surface"),
+];
+
 pub(super) struct ActuatorSpec {
     pub(super) name: &'static str,
     pub(super) min: Spec,
@@ -355,6 +371,7 @@ pub(super) fn all_known_keys() -> Vec<(&'static str, &'static str)> {
     v.extend(HYDRO_DIMENSIONLESS.iter().map(|s| ("hydrodynamics", s.key)));
     v.extend(HYDRO_DIMENSIONAL.iter().map(|s| ("hydrodynamics", s.key)));
     v.push(("hydrodynamics", "form"));
+    v.extend(ENERGY.iter().map(|s| ("energy", s.key)));
     for a in &ACTUATOR_NAMES {
         let table: &'static str = match *a {
             "m0" => "actuators.m0",
