@@ -11,6 +11,7 @@ pub mod glide;
 pub mod heading;
 pub mod identify;
 pub mod lti;
+pub mod mission;
 pub mod reproduce;
 pub mod sagittal;
 pub mod scenario;

@@ -1,0 +1,3 @@
+//! `glidefish mission ...`: missions (issue 14).
+
+pub mod plan;
