@@ -271,6 +271,7 @@ fn bad_legs_are_named() {
         (Leg::Yo { towards: None, dive_to: -1.0, climb_to: 0.0, cycles: 1, glide: GlideChoice::Auto }, "leg 1: dive_to = -1"),
         (Leg::Yo { towards: None, dive_to: 3.0, climb_to: 3.0, cycles: 1, glide: GlideChoice::Auto }, "leg 1: climb_to = 3"),
         (Leg::Yo { towards: None, dive_to: 3.0, climb_to: 0.0, cycles: 0, glide: GlideChoice::Auto }, "leg 1: cycles = 0"),
+        (Leg::Yo { towards: None, dive_to: 3.0, climb_to: 0.0, cycles: u32::MAX, glide: GlideChoice::Auto }, "leg 1: cycles = 4294967295 is not allowed: a yo has 1 to 10000 cycles"),
         (Leg::Swim { to: Target::Station(4), speed: None }, "leg 1: there is no station 5"),
         (Leg::Hold { duration: f64::NAN }, "leg 1: duration = NaN"),
     ];

@@ -100,6 +100,7 @@ fn bad_polygons_and_resolutions_are_refused() {
         (rectangle(100.0, 200.0), 20.0, -1.0, 6.0, "resolution.vertical = -1 m"),
         (rectangle(100.0, 200.0), 20.0, 0.5, 0.7, "water depth 0.7 m less the clearance"),
         (vec![Point::new(0.0, 0.0), Point::new(0.0, 10.0), Point::new(0.0, 20.0)], 5.0, 0.5, 6.0, "area: the polygon encloses no area"),
+        (rectangle(1e5, 1e5), 1.0, 0.5, 6.0, "a 1 m grid over the polygon's 100000 m × 100000 m bounding box has more than 100000 cells"),
     ];
     for (polygon, h, z, w, want) in cases {
         let req = CoverageRequest { polygon, horizontal: h, vertical: z, water_depth: w };

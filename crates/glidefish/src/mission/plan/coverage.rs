@@ -54,6 +54,8 @@ pub enum CoverageError {
     Resolution { field: &'static str, value: f64, allowed: &'static str },
     #[error("water depth {water_depth} m less the clearance {clearance} m leaves less than one layer of {vertical} m")]
     TooShallow { water_depth: f64, clearance: f64, vertical: f64 },
+    #[error("a {spacing} m grid over the polygon's {north} m × {east} m bounding box has more than {MAX_CELLS} cells: coarsen resolution.horizontal")]
+    TooManyCells { spacing: f64, north: f64, east: f64 },
     #[error("no station of the {spacing} m grid falls inside the polygon")]
     NoStation { spacing: f64 },
     #[error("{method} plan: {source}")]
@@ -61,6 +63,9 @@ pub enum CoverageError {
     #[error("{method} plan: no candidate motion could be planned; the last error: {source}")]
     NoCandidate { method: &'static str, source: PlanError },
 }
+
+/// The most grid cells a coverage plan lays out (a bound against a runaway plan).
+pub const MAX_CELLS: usize = 100_000;
 
 /// Which way the columns are sampled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -251,6 +256,12 @@ pub fn plan_coverage(base: &Mission, vehicle: &Vehicle, req: &CoverageRequest, o
     let usable = req.water_depth - opts.clearance;
     if !(usable >= req.vertical) {
         return Err(CoverageError::TooShallow { water_depth: req.water_depth, clearance: opts.clearance, vertical: req.vertical });
+    }
+    let (n0, n1) = req.polygon.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.north), b.max(p.north)));
+    let (e0, e1) = req.polygon.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.east), b.max(p.east)));
+    let cells = ((n1 - n0) / req.horizontal + 1.0) * ((e1 - e0) / req.horizontal + 1.0);
+    if !(cells <= MAX_CELLS as f64) {
+        return Err(CoverageError::TooManyCells { spacing: req.horizontal, north: n1 - n0, east: e1 - e0 });
     }
     let (points, rows) = boustrophedon(&req.polygon, req.horizontal);
     if points.is_empty() {

@@ -52,6 +52,9 @@ use crate::vehicle::{OutOfRange, Vehicle};
 pub use bins::{DepthBin, DepthBins};
 pub use fit::Violation;
 
+/// The most cycles a yo may have (a bound against a runaway plan, far above any mission).
+pub const MAX_CYCLES: u32 = 10_000;
+
 /// Choices of the planner.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanOptions {
@@ -349,8 +352,8 @@ impl Builder<'_> {
                 if !(climb_to >= 0.0 && climb_to < dive_to) {
                     return Err(PlanError::InvalidLeg { leg: i, field: "climb_to", value: climb_to, allowed: "the climb depth must be at least 0 and shallower than dive_to" });
                 }
-                if *cycles == 0 {
-                    return Err(PlanError::InvalidLeg { leg: i, field: "cycles", value: 0.0, allowed: "a yo needs at least one cycle" });
+                if *cycles == 0 || *cycles > MAX_CYCLES {
+                    return Err(PlanError::InvalidLeg { leg: i, field: "cycles", value: f64::from(*cycles), allowed: "a yo has 1 to 10000 cycles" });
                 }
                 let (heading, st) = match towards {
                     Some(t) => {
