@@ -286,7 +286,7 @@ pub fn plan_coverage(base: &Mission, vehicle: &Vehicle, req: &CoverageRequest, o
         };
         match candidate(&mut mission, vehicle, opts, req, legs, Method::Spiral, u, None) {
             Ok(c) => {
-                if best.as_ref().map_or(true, |b| c.energy_per_sample < b.energy_per_sample) {
+                if best.as_ref().is_none_or(|b| c.energy_per_sample < b.energy_per_sample) {
                     best = Some(c);
                 }
             }
@@ -316,7 +316,7 @@ pub fn plan_coverage(base: &Mission, vehicle: &Vehicle, req: &CoverageRequest, o
         };
         match candidate(&mut mission, vehicle, opts, req, legs, Method::Yo, Controls::new(0.0, 0.0, 0.0), Some((xi, speed))) {
             Ok(c) => {
-                if best.as_ref().map_or(true, |b| c.energy_per_sample < b.energy_per_sample) {
+                if best.as_ref().is_none_or(|b| c.energy_per_sample < b.energy_per_sample) {
                     best = Some(c);
                 }
             }
@@ -351,13 +351,16 @@ fn candidate(
     }
     mission.legs = legs(depth);
     let report = make_plan(mission, vehicle, opts)?;
-    let controls = match (method, report.plan.segments.iter().find_map(|s| match s.motion {
-        Motion::Glide { controls, .. } | Motion::Spiral { controls, .. } => Some(controls),
-        _ => None,
-    })) {
-        (_, Some(u)) => u,
-        (_, None) => controls,
-    };
+    // the first steady motion's controls (the descent's)
+    let controls = report
+        .plan
+        .segments
+        .iter()
+        .find_map(|s| match s.motion {
+            Motion::Glide { controls, .. } | Motion::Spiral { controls, .. } => Some(controls),
+            _ => None,
+        })
+        .unwrap_or(controls);
     let samples = layer_samples(&report.plan, req.vertical);
     let records = report.bins.iter().map(|b| b.samples()).sum();
     let energy_per_sample = report.plan.energy.total() / (samples.max(1) as f64);
