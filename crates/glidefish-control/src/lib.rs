@@ -10,6 +10,8 @@
 //!   low-pass (7.27);
 //! - [`glide`], [`pid`], [`passivity`], [`observer`]: Chapter 6's glide stabilisation;
 //! - [`heading`]: Chapter 7's sliding-mode heading control (7.16)–(7.27), [`HeadingAutopilot`];
+//! - [`mission`]: a mission's dive sequence (glides, spirals, transitions, depth-triggered
+//!   inflections), [`mission::MissionAutopilot`];
 //! - [`autopilot`]: the interface to the flight computer ([`Readings`], [`Commands`],
 //!   [`Autopilot`]);
 //! - [`real`]: the scalar [`Real`] the laws are generic over (feature `dual`: num-dual's dual
@@ -24,6 +26,7 @@ pub mod autopilot;
 pub mod filters;
 pub mod glide;
 pub mod heading;
+pub mod mission;
 pub mod observer;
 pub mod passivity;
 pub mod pid;

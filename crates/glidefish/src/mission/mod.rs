@@ -15,3 +15,5 @@
 //! controls and predicted duration, travel and energy).
 
 pub mod spec;
+pub mod execute;
+pub mod field;
