@@ -198,3 +198,43 @@ fn the_virtual_sensor_logs_rate_times_time_samples() {
     let surface = r.samples.first().unwrap();
     assert!(deepest.reading > surface.reading + 3.0, "{} vs {}", deepest.reading, surface.reading);
 }
+
+#[test]
+fn a_segment_over_its_time_cap_is_an_error() {
+    let model = Model::new(&grace());
+    let (mut down, _) = glide_segment(&model, DIVE, 0.0, Point::new(0.0, 0.0), 0.0, 8.0);
+    // planned 5 s: the cap is max(3 × 5 s, 5 s + 60 s) = 65 s; the dive needs about 110 s
+    down.duration = 5.0;
+    let e = execute(&grace(), &plan(vec![down]), &Environment::default(), &ExecuteOptions::default()).unwrap_err();
+    println!("{e}");
+    assert!(matches!(e, ExecuteError::TimeCap { at, cap, .. } if at.segment == 0 && cap == 65.0 && (at.t - 65.1).abs() < 1e-6), "{e}");
+}
+
+#[test]
+fn grace_instruments_and_a_time_series_current_run_on_mission_time() {
+    let model = Model::new(&grace());
+    let (p, _, _) = yo(&model);
+    // Grace's noisy 10 Hz instruments: the yo still ends at the surface, the dive's trigger
+    // within a tick of the true crossing of 4 m (the pressure sensor's noise aside)
+    let opts = ExecuteOptions { instruments: glidefish::sim::sensors::SensorSuite::grace(), ..Default::default() };
+    let r = execute(&grace(), &p, &Environment::default(), &opts).unwrap_or_else(|e| panic!("{e}"));
+    let still = run(&p, Current::Still);
+    println!("Grace's instruments: {:.1} s (ideal {:.1} s), dive trigger {:?}", r.duration, still.duration, r.segments[0].trigger);
+    assert!((r.duration - still.duration).abs() < 0.05 * still.duration);
+    let trig = r.segments[0].trigger.unwrap();
+    assert!((trig.depth - 4.0).abs() < 0.1, "{trig:?}");
+    // a time series that is constant is the uniform current, whatever the mission time
+    let v = [0.03, -0.02, 0.0];
+    let uniform = run(&p, Current::uniform(v).unwrap());
+    let series = run(&p, Current::series(vec![(0.0, v), (50.0, v), (1000.0, v)]).unwrap());
+    assert_eq!(uniform.duration, series.duration);
+    let d = (uniform.drift.north - series.drift.north).hypot(uniform.drift.east - series.drift.east);
+    assert!(d < 1e-6, "{d}");
+    // a series that turns on at 100 s: the dive (57 s) is in still water, the climb is not
+    let late = run(&p, Current::series(vec![(0.0, [0.0; 3]), (100.0, [0.0; 3]), (100.1, v), (1000.0, v)]).unwrap());
+    let dive = (late.segments[0].drift.north - still.segments[0].drift.north).hypot(late.segments[0].drift.east - still.segments[0].drift.east);
+    assert!(dive < 1e-9, "the dive drifted {dive} m in a current not yet on");
+    let climb = late.segments[2].drift.east - still.segments[2].drift.east;
+    println!("late current: the climb drifts {climb:.3} m east more than in still water");
+    assert!(climb < -0.5);
+}

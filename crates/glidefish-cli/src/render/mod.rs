@@ -6,6 +6,8 @@ pub mod csv;
 pub mod heatmap;
 pub mod json;
 pub mod lines;
+// the executed mission's CSV and figures (issue 14)
+pub mod mission;
 pub mod output;
 #[cfg(feature = "parquet")]
 pub mod parquet;
