@@ -143,7 +143,7 @@ fn thin<T: Copy>(p: &[T]) -> Vec<T> {
 
 /// The map view: east across, north up, equal scales; the planned track dashed, the
 /// simulated solid, the stations as labelled triangles, the samples as dots coloured by
-/// reading (the colour bar on the right).
+/// reading (the colour bar on the right, labelled `quantity`).
 pub fn map_figure(path: &Path, title: &str, plan: &Plan, run: &MissionRun, stations: &[(String, Point)], quantity: &str) -> Result<(), String> {
     render_both!(path, (1200, 1000), draw_map(title, plan, run, stations, quantity))
 }
@@ -199,7 +199,7 @@ where
     DB::ErrorType: 'static,
 {
     let mut c = ChartBuilder::on(area).margin_top(80).margin_bottom(70).margin_right(10).y_label_area_size(90).build_cartesian_2d(0.0..1.0, lo..hi).map_err(err)?;
-    c.configure_mesh().disable_x_mesh().disable_x_axis().disable_y_mesh().y_desc(super::axis_label(quantity)).label_style((FONT, 14)).axis_desc_style((FONT, 15)).draw().map_err(err)?;
+    c.configure_mesh().disable_x_mesh().disable_x_axis().disable_y_mesh().y_desc(quantity).label_style((FONT, 14)).axis_desc_style((FONT, 15)).draw().map_err(err)?;
     let n = 64;
     c.draw_series((0..n).map(|i| {
         let a = lo + (hi - lo) * i as f64 / n as f64;
@@ -264,7 +264,7 @@ where
     {
         root.fill(&WHITE).map_err(err)?;
         let mut chart = ChartBuilder::on(root).caption(title, (FONT, 24)).margin(20).x_label_area_size(50).y_label_area_size(70).build_cartesian_2d(r0..r1, d1..d0).map_err(err)?;
-        chart.configure_mesh().x_desc(super::axis_label(quantity)).y_desc("depth (m)").label_style((FONT, 15)).axis_desc_style((FONT, 17)).draw().map_err(err)?;
+        chart.configure_mesh().x_desc(quantity).y_desc("depth (m)").label_style((FONT, 15)).axis_desc_style((FONT, 17)).draw().map_err(err)?;
         for (k, g) in groups.iter().enumerate() {
             let c = PALETTE[k % PALETTE.len()];
             let label = match g {
@@ -343,7 +343,7 @@ mod tests {
         let run = execute(&v, &plan, &env, &ExecuteOptions::default()).unwrap_or_else(|e| panic!("{e}"));
         let dir = std::env::var_os("GLIDEFISH_MISSION_FIGURES").map(std::path::PathBuf::from).unwrap_or_else(|| std::env::temp_dir().join(format!("glidefish-mission-{}", std::process::id())));
         std::fs::create_dir_all(&dir).unwrap();
-        let q = "chlorophyll_ug_L";
+        let q = "chlorophyll (µg/L)";
         for ext in ["png", "svg"] {
             map_figure(&dir.join(format!("map.{ext}")), "Mission: map view", &plan, &run, &stations, q).unwrap();
             depth_figure(&dir.join(format!("depth.{ext}")), "Mission: depth against time", &plan, &run).unwrap();
@@ -355,7 +355,7 @@ mod tests {
         let csv = track_csv(&run);
         assert_eq!(csv.lines().count(), run.track.len() + 1);
         assert!(csv.starts_with("t_s,north_m,east_m,depth_m,phi_deg,theta_deg,psi_deg,speed_m_s,m0_g,r_p1_cm,tail_deg,segment\n0.0,"));
-        let s = samples_csv(&run, q);
+        let s = samples_csv(&run, "chlorophyll_ug_L");
         assert_eq!(s.lines().count(), run.samples.len() + 1);
         // the spiral's samples are at station B, the yo's at A
         let at = sample_stations(&run);

@@ -8,15 +8,15 @@
 //! **Outside the grid's box the point is clamped onto the box** (the nearest face's value)
 //! and the sample says so ([`Sample::outside`]): a track that dips a few centimetres above
 //! the surface or past the last column should still log, and the flag shows where the field
-//! was extrapolated. A missing or repeated node, or a non-finite cell, is an error naming
-//! the line.
+//! was extrapolated. A missing or repeated node, or a cell that is not a finite number, is an
+//! error naming the line.
 //!
 //! **Bloom.** c = c_b + (c_p − c_b)·exp(−r²/(2σ_h²))·exp(−(z − z_p)²/(2σ_z²)), r the
 //! horizontal distance from the bloom's centre: a patch of subsurface chlorophyll maximum.
 //! [`Bloom::wintergreen`] sets the parameters loosely after §9.2's Hydrolab profiles at
 //! Wintergreen Lake (chlorophyll 3.11 at 1.26 m, 5.69 at 2.45 m, 8.73 at 3.55 m; 2.89 at
 //! 0.97 m, 10.26 at 4.05 m): c_b = 2.5, c_p = 10.6 at z_p = 4.5 m, σ_z = 1.5 m (which gives
-//! 3.0, 5.7, 9.1, 10.2 at 1.0, 2.45, 3.55, 4.05 m at the centre); σ_h = 60 m is **assumed**
+//! 3.29, 5.68, 9.13, 10.24 at 1.26, 2.45, 3.55, 4.05 m at the centre); σ_h = 60 m is **assumed**
 //! (the dissertation maps no horizontal extent).
 
 use std::collections::HashMap;
@@ -122,8 +122,6 @@ impl Field {
 pub enum FieldError {
     #[error(transparent)]
     Data(#[from] DataFileError),
-    #[error("{origin}:{line}: {column} = {value} must be finite")]
-    NotFinite { origin: String, line: usize, column: String, value: f64 },
     #[error("{origin}:{line}: grid node (north {north} m, east {east} m, depth {depth} m) repeats line {first}")]
     Duplicate { origin: String, line: usize, first: usize, north: f64, east: f64, depth: f64 },
     #[error("{origin}: the grid is not regular: no row for node (north {north} m, east {east} m, depth {depth} m) ({rows} rows for {n_north} × {n_east} × {n_depth} nodes)")]
@@ -169,11 +167,8 @@ impl Grid {
         for r in &d.rows {
             let mut v = [0.0; 4];
             for (k, c) in cols.iter().enumerate() {
-                let x = d.num(r, c)?;
-                if !x.is_finite() {
-                    return Err(FieldError::NotFinite { origin: d.origin.clone(), line: r.line, column: c.to_string(), value: x });
-                }
-                v[k] = x;
+                // the house reader takes finite numbers only
+                v[k] = d.num(r, c)?;
             }
             rows.push((v, r.line));
         }
@@ -291,7 +286,7 @@ mod tests {
         let e = Grid::from_datafile(&d, "chl_ug_L").unwrap_err();
         assert!(e.to_string().starts_with("field.csv:21: grid node (north 20 m, east 10 m, depth 2 m) repeats line"), "{e}");
         let d = DataFile::parse("north_m,east_m,depth_m,v\n0,0,0,inf\n", "f.csv").unwrap();
-        assert!(matches!(Grid::from_datafile(&d, "v"), Err(FieldError::NotFinite { line: 2, .. })));
+        assert!(matches!(Grid::from_datafile(&d, "v"), Err(FieldError::Data(DataFileError::NotANumber { line: 2, .. }))));
         let d = DataFile::parse("north_m,east_m,v\n0,0,1\n", "f.csv").unwrap();
         assert!(matches!(Grid::from_datafile(&d, "v"), Err(FieldError::Data(DataFileError::NoColumn { .. }))));
     }

@@ -132,7 +132,7 @@ impl<'e> Flight<'e> {
     pub fn fly(&mut self, plan: &Plan, range: Range<usize>, craft: &mut Craft, track: &mut Vec<TrackPoint>, reports: &mut Vec<SegmentReport>) -> Result<(), ExecuteError> {
         let first = range.start;
         let steps = self.steps(plan, range.clone(), craft.acting);
-        let mut ap = MissionAutopilot::new(&steps, self.opts.heading).map_err(|e| ExecuteError::Autopilot(e.to_string()))?;
+        let mut ap = MissionAutopilot::new(&steps, self.opts.heading)?;
         if craft.afloat {
             // a dive from the surface: level, at the last swim's speed along the heading
             let psi = craft.heading();
@@ -140,8 +140,7 @@ impl<'e> Flight<'e> {
             craft.afloat = false;
         }
         let period = self.opts.period;
-        let cfg = LoopConfig { duration: period, period, sample_interval: None, record_ticks: false, ..Default::default() };
-        let mut cfg = cfg;
+        let mut cfg = LoopConfig { duration: period, period, sample_interval: None, record_ticks: false, ..Default::default() };
         let mut open = Open::new(first, craft);
         let mut stall = (craft.t(), craft.depth());
         let kind_of = |i: usize| SegmentKind::of(&plan.segments[i].motion);

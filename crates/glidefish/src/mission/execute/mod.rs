@@ -37,6 +37,7 @@ pub mod sensor;
 pub mod surface;
 
 use glidefish_control::heading::HeadingSettings;
+use glidefish_control::mission::MissionError;
 
 pub use report::{planned_track, Arrival, DepthBin, MissionRun, PlannedPoint, SegmentKind, SegmentReport, SensorSample, TrackPoint, Trigger, Usage};
 pub use surface::SurfaceModel;
@@ -163,8 +164,9 @@ pub enum ExecuteError {
     /// The plan or the options hold a value that cannot be flown.
     #[error("cannot execute the plan: {field} = {value}: {allowed}")]
     Invalid { field: String, value: f64, allowed: &'static str },
+    /// The mission autopilot refused a step (its index is within the dive sequence).
     #[error("cannot execute the plan: the mission autopilot refused a step: {0}")]
-    Autopilot(String),
+    Autopilot(#[from] MissionError),
     #[error(transparent)]
     Instruments(#[from] SensorError),
     #[error("{at}: the simulation failed: {source}")]

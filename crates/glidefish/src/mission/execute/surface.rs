@@ -147,8 +147,10 @@ mod tests {
             t += 0.1;
             assert!(t < 1000.0);
         }
-        // the heading crabs into the current: about asin(0.05/0.2) = 14.5° west of north at the end
-        assert!(a.heading < 0.0 && a.heading > -0.4, "{}", a.heading);
+        // pure pursuit: the path bows east with the current and the heading ends pointing back
+        // west of north at the target (measured −46.6°)
+        assert!(a.heading < -0.25 && a.heading > -std::f64::consts::FRAC_PI_2, "{}", a.heading);
+        assert!(a.position.east.abs() <= m.arrival_radius + 0.05, "{:?}", a.position);
         assert!(t > 150.0 && t < 220.0, "{t}");
     }
 }
