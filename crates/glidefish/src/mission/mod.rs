@@ -16,3 +16,5 @@
 
 pub mod plan;
 pub mod spec;
+pub mod execute;
+pub mod field;
