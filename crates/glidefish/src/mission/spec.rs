@@ -134,6 +134,15 @@ pub struct SensorSpec {
     pub depth_bin: f64,
 }
 
+/// The sampling resolution of a coverage plan: the spacing of stations (horizontal) and of
+/// sampling depths (vertical), m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Resolution {
+    pub horizontal: f64,
+    pub vertical: f64,
+}
+
 /// A mission, parsed and in local SI coordinates.
 #[derive(Debug, Clone)]
 pub struct Mission {
@@ -149,6 +158,11 @@ pub struct Mission {
     pub limits: Limits,
     pub sensor: SensorSpec,
     pub legs: Vec<Leg>,
+    /// The lake or river polygon of the coverage mode (vertices in the local frame, in file
+    /// order, not closed: the last vertex joins the first), if the file gave an `[area]`.
+    pub area: Option<Vec<Point>>,
+    /// The coverage resolution, given with the `[area]`.
+    pub resolution: Option<Resolution>,
 }
 
 /// What one segment of a plan does: a steady (or transitional) motion between two
