@@ -73,6 +73,9 @@ pub enum Command {
     /// Closed loops on the full model: a flight computer on sampled, noisy instruments (scenario `[controller]`).
     #[command(subcommand)]
     Control(crate::commands::control::ControlCmd),
+    /// Missions (Chapter 9, §10.2): sampling plans of surface swims, glides and spirals (`mission check`).
+    #[command(subcommand)]
+    Mission(crate::commands::mission::MissionCmd),
 }
 
 #[derive(Debug, Subcommand)]

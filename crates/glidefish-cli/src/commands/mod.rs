@@ -11,6 +11,7 @@ pub mod glide;
 pub mod heading;
 pub mod identify;
 pub mod lti;
+pub mod mission;
 pub mod reproduce;
 pub mod sagittal;
 pub mod scenario;
@@ -53,5 +54,6 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
         Command::Control(cmd) => control::run(cmd),
+        Command::Mission(cmd) => mission::run(cmd),
     }
 }

@@ -14,4 +14,8 @@
 //! plan the planner makes of it (a list of [`spec::Segment`]s, each a steady motion with its
 //! controls and predicted duration, travel and energy).
 
+pub mod file;
+pub mod geodesy;
+#[cfg(feature = "serde")]
+pub mod geojson;
 pub mod spec;

@@ -163,6 +163,9 @@ pub struct Mission {
     pub area: Option<Vec<Point>>,
     /// The coverage resolution, given with the `[area]`.
     pub resolution: Option<Resolution>,
+    /// The water depth over the `[area]` (m), given with it: coverage stations are sampled
+    /// down to it (less the planner's clearance).
+    pub area_water_depth: Option<f64>,
 }
 
 /// What one segment of a plan does: a steady (or transitional) motion between two

@@ -786,6 +786,23 @@ impl Reader<'_> {
     }
 }
 
+/// The `[current]` table of another file in `text` (the mission file, `mission::file`): the
+/// keys, checks and messages of a scenario's `[current]`, lines counted in `text`; every other
+/// key of `text` is ignored here. `None` when `text` has no `[current]`.
+pub(crate) fn parse_current(text: &str, origin: &str) -> Result<Option<Current>, ScenarioError> {
+    #[derive(Deserialize)]
+    struct OnlyCurrent {
+        current: Option<RawCurrent>,
+    }
+    let raw: OnlyCurrent = toml::from_str(text).map_err(|source| ScenarioError::Syntax {
+        at: At { origin: origin.to_string(), line: source.span().map(|s| line_of(text, s.start)) },
+        field: Some("current".into()),
+        source: Box::new(source),
+    })?;
+    let rd = Reader { text, origin, lines: BTreeMap::new() };
+    Ok(raw.current.as_ref().map(|c| rd.current(c)).transpose()?.flatten())
+}
+
 /// Parse scenario text; `origin` (a path, or "" for none) names it in messages. Touches no
 /// file: a vehicle path stays as written. Every value is checked against its limit (see the
 /// constants of this module); schedules against a vehicle's actuators with
