@@ -209,7 +209,7 @@ fn a_depth_beyond_the_limit_is_refused() {
 fn a_missing_unit_is_named() {
     let t = BASE.replacen("max_depth = \"5m\"", "max_depth = \"5\"", 1);
     let e = refused(&t, "limits.max_depth", &["\"5\" has no unit", "m, cm, mm"]);
-    assert!(matches!(e, MissionFileError::Quantity { source: UnitError::MissingUnit { .. }, .. }));
+    assert!(matches!(&e, MissionFileError::Quantity { source, .. } if matches!(**source, UnitError::MissingUnit { .. })));
     // a bare TOML number where a quantity is meant
     let t = BASE.replacen("water_depth = \"3m\"", "water_depth = 3", 1);
     refused(&t, "station[1].water_depth", &["has no unit"]);

@@ -2,7 +2,7 @@
 //! (`station[2].lat`), the value as written and what is allowed.
 
 use crate::sim::scenario::{At, ScenarioError};
-use crate::units::UnitError;
+use crate::units::{format_number, UnitError};
 
 /// A rejected mission file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -30,7 +30,7 @@ pub enum MissionFileError {
         at: At,
         field: String,
         #[source]
-        source: UnitError,
+        source: Box<UnitError>,
     },
     /// A value outside what is allowed (`written` as the file gives it).
     #[error("{at}: {field} = {written}: {allowed}")]
@@ -54,13 +54,13 @@ pub enum MissionFileError {
     #[error("{at}: {field}: {problem}")]
     Polygon { at: At, field: String, problem: String },
     /// A station outside the `[area]` polygon.
-    #[error("{at}: {field}: station \"{name}\" at north {north} m, east {east} m is outside the [area] polygon; stations of a coverage mission lie inside it")]
-    OutsideArea { at: At, field: String, name: String, north: String, east: String },
+    #[error("{at}: {field}: station \"{name}\" at north {} m, east {} m is outside the [area] polygon; stations of a coverage mission lie inside it", format_number(*.north), format_number(*.east))]
+    OutsideArea { at: At, field: String, name: String, north: f64, east: f64 },
     /// `[current]`, read and checked as a scenario's (its message names the line and key).
     #[error("{source}")]
     Current {
         #[source]
-        source: ScenarioError,
+        source: Box<ScenarioError>,
     },
 }
 

@@ -42,7 +42,7 @@ pub struct MissionDocument {
     pub mission: Mission,
     /// Each station's `readings` (name, value; names in alphabetical order), in the order of `mission.stations`: the
     /// field readings a file may quote (Tables 9.1–9.2), carried to the GeoJSON.
-    pub readings: Vec<Vec<(String, f64)>>,
+    pub readings: Readings,
 }
 
 const TOP_KEYS: &[&str] = &["name", "vehicle", "origin", "start", "limits", "sensor", "current", "area", "station", "leg"];
@@ -61,6 +61,9 @@ const HOLD_KEYS: &[&str] = &["kind", "duration"];
 const LEG_KINDS: &str = "\"swim\", \"yo\", \"spiral\", \"hold\"";
 
 type Value<'a> = Spanned<DeValue<'a>>;
+
+/// Each station's (name, value) readings.
+type Readings = Vec<Vec<(String, f64)>>;
 
 /// Parse mission text; `origin` (a path, or "" for none) names it in messages. Touches no
 /// file: the vehicle stays as written. Never panics.
@@ -163,9 +166,9 @@ impl Reader<'_> {
     /// as a missing unit.
     fn quantity(&self, v: &Value<'_>, field: &str, dim: Dimension) -> Result<f64, E> {
         match v.get_ref() {
-            DeValue::String(s) => parse_quantity(s, dim).map_err(|source| E::Quantity { at: self.at_v(v), field: field.to_string(), source }),
+            DeValue::String(s) => parse_quantity(s, dim).map_err(|source| E::Quantity { at: self.at_v(v), field: field.to_string(), source: Box::new(source) }),
             other => match number(other) {
-                Some((_, written)) => Err(E::Quantity { at: self.at_v(v), field: field.to_string(), source: UnitError::MissingUnit { text: written, expected: dim } }),
+                Some((_, written)) => Err(E::Quantity { at: self.at_v(v), field: field.to_string(), source: Box::new(UnitError::MissingUnit { text: written, expected: dim }) }),
                 None => Err(E::WrongType {
                     at: self.at_v(v),
                     field: field.to_string(),
@@ -210,7 +213,7 @@ impl Reader<'_> {
     /// Degrees: a bare number, or a string with an angle unit (`"42.3987deg"`).
     fn degrees(&self, v: &Value<'_>, field: &str) -> Result<f64, E> {
         match v.get_ref() {
-            DeValue::String(s) => parse_quantity(s, Dimension::ANGLE).map(f64::to_degrees).map_err(|source| E::Quantity { at: self.at_v(v), field: field.to_string(), source }),
+            DeValue::String(s) => parse_quantity(s, Dimension::ANGLE).map(f64::to_degrees).map_err(|source| E::Quantity { at: self.at_v(v), field: field.to_string(), source: Box::new(source) }),
             other => match number(other) {
                 Some((x, _)) if x.is_finite() => Ok(x),
                 Some(_) => Err(self.range(v, field, "a finite number of degrees".into())),
@@ -352,8 +355,8 @@ impl Reader<'_> {
                                 at: self.at_v(&items[i]),
                                 field: format!("station[{i}]"),
                                 name: s.name.clone(),
-                                north: format_number(s.position.north),
-                                east: format_number(s.position.east),
+                                north: s.position.north,
+                                east: s.position.east,
                             });
                         }
                     }
@@ -393,7 +396,7 @@ impl Reader<'_> {
             None => None,
             Some(v) => {
                 self.table(v, "current")?;
-                parse_current(self.text, self.origin).map_err(|source| E::Current { source })?
+                parse_current(self.text, self.origin).map_err(|source| E::Current { source: Box::new(source) })?
             }
         };
         let current = current.unwrap_or(Current::Still);
@@ -401,7 +404,7 @@ impl Reader<'_> {
         Ok(MissionDocument { mission: Mission { name, vehicle, origin, start, stations, current, limits, sensor, legs, area, resolution, area_water_depth }, readings })
     }
 
-    fn stations(&self, root: &DeTable<'_>, frame: Option<&LocalFrame>, limits: &Limits) -> Result<(Vec<Station>, Vec<Vec<(String, f64)>>), E> {
+    fn stations(&self, root: &DeTable<'_>, frame: Option<&LocalFrame>, limits: &Limits) -> Result<(Vec<Station>, Readings), E> {
         let mut stations: Vec<Station> = Vec::new();
         let mut readings = Vec::new();
         let Some(v) = get(root, "station") else {
