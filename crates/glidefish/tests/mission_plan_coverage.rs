@@ -18,6 +18,9 @@ fn base() -> Mission {
         current: Current::Still,
         limits: Limits { battery_energy: 200.0 * 3600.0, max_depth: 10.0, max_time: 48.0 * 3600.0 },
         sensor: SensorSpec { rate: 1.0, depth_bin: 0.5 },
+        area: None,
+        resolution: None,
+        area_water_depth: None,
         legs: vec![],
     }
 }

@@ -54,5 +54,6 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Identify(args) => identify::run(args),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
         Command::Control(cmd) => control::run(cmd),
+        Command::Mission(cmd) => mission::run(cmd),
     }
 }

@@ -5,7 +5,7 @@
 //!
 //! `glidefish mission run` (wired after issue 14's parts merge) calls these; until then the
 //! tests below run a hand-made plan and write the figures.
-#![cfg_attr(not(test), allow(dead_code))]
+
 
 use std::fmt::Write;
 use std::path::Path;

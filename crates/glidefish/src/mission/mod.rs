@@ -14,7 +14,12 @@
 //! plan the planner makes of it (a list of [`spec::Segment`]s, each a steady motion with its
 //! controls and predicted duration, travel and energy).
 
+pub mod file;
+pub mod geodesy;
+#[cfg(feature = "serde")]
+pub mod geojson;
 pub mod plan;
 pub mod spec;
 pub mod execute;
 pub mod field;
+pub mod compare;

@@ -10,7 +10,6 @@
 //! The mission-file reader (`glidefish::mission::file`) is another branch's; until it is
 //! merged this module holds the rendering and the run on a parsed [`Mission`], exercised by
 //! its tests, and `mission plan`'s clap entry calls [`run`] with what the reader returns.
-#![allow(dead_code)] // wired to the `mission plan` clap entry with the mission-file reader
 
 use std::fmt::Write;
 use std::path::Path;
@@ -280,6 +279,9 @@ mod tests {
             current: Current::Still,
             limits: Limits { battery_energy: battery, max_depth: 10.0, max_time: 3600.0 },
             sensor: SensorSpec { rate: 1.0, depth_bin: 0.5 },
+            area: None,
+            resolution: None,
+            area_water_depth: None,
             legs: vec![
                 Leg::Swim { to: Target::Station(0), speed: None },
                 Leg::Yo { towards: None, dive_to: 2.0, climb_to: 0.0, cycles: 1, glide: GlideChoice::Controls { m0: 0.040, r_p1: 0.005 } },
