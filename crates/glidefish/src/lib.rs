@@ -38,6 +38,7 @@ pub mod control;
 pub mod datafile;
 pub mod ensemble;
 pub mod equilibrium;
+pub mod fieldlog;
 pub mod figures;
 pub mod files;
 pub mod heading;

@@ -39,7 +39,8 @@ pub enum Output {
     Alpha,
     /// Sideslip β (rad); spirals only.
     Beta,
-    /// Vertical speed k·v with the sideslip component (m/s, positive descending); spirals.
+    /// Vertical speed k·v with the sideslip component (m/s, positive descending); spirals,
+    /// and glides (−V sin θ_g, the depth rate a field log measures).
     VerticalSpeed,
     /// Turning radius √(V² − ż²)/|ω3| (m); spirals.
     Radius,
@@ -109,7 +110,7 @@ impl Output {
     pub fn applies_to(self, kind: MotionKind) -> bool {
         match kind {
             MotionKind::Spiral => self != Output::GlideAngle,
-            MotionKind::Glide => matches!(self, Output::Theta | Output::Speed | Output::Alpha | Output::GlideAngle),
+            MotionKind::Glide => matches!(self, Output::Theta | Output::Speed | Output::Alpha | Output::GlideAngle | Output::VerticalSpeed),
         }
     }
 }

@@ -42,7 +42,9 @@ pub(super) fn spiral_outputs<T: Scalar>(x: &[T; 6]) -> [T; 11] {
 /// Outputs of a glide state (θ, V, α), in [`Output::ALL`] order (spiral-only slots 0).
 pub(super) fn glide_outputs<T: Scalar>(x: &[T; 3]) -> [T; 11] {
     let z = T::from(0.0);
-    [x[0], z, z, x[1], x[2], z, z, z, z, z, x[0] - x[2]] // θ_g = θ − α (§4.1)
+    let theta_g = x[0] - x[2]; // θ_g = θ − α (§4.1)
+    let vz = -x[1] * theta_g.sin(); // depth rate −V sin θ_g, positive descending
+    [x[0], z, z, x[1], x[2], z, vz, z, z, z, theta_g]
 }
 
 pub(super) fn out_index(o: Output) -> usize {
