@@ -67,6 +67,10 @@ pub enum Command {
     Reproduce(crate::commands::reproduce::ReproduceArgs),
     /// Fit vehicle parameters to observed steady motions (least squares).
     Identify(crate::commands::identify::IdentifyArgs),
+    /// Field logs: import a logger's CSV through a column mapping, find the steady glides and
+    /// spirals, compare them with the model and calibrate it (docs/field-log.md).
+    #[command(subcommand)]
+    Log(crate::commands::log::LogCmd),
     /// Two-parameter bifurcation picture: regions with no, one, several or only unstable spirals, bounded by fold and Hopf curves.
     #[command(subcommand)]
     Bifurcations(crate::commands::bifurcations::BifurcationsCmd),

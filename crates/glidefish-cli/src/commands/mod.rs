@@ -10,6 +10,7 @@ pub mod ensemble_run;
 pub mod glide;
 pub mod heading;
 pub mod identify;
+pub mod log;
 pub mod lti;
 pub mod reproduce;
 pub mod sagittal;
@@ -51,6 +52,7 @@ pub fn dispatch(cli: Cli) -> CliResult {
         Command::Heading(cmd) => heading::run(cmd),
         Command::Track(cmd) => track::run(cmd),
         Command::Identify(args) => identify::run(args),
+        Command::Log(cmd) => log::run(cmd),
         Command::Bifurcations(cmd) => bifurcations::run(cmd),
         Command::Control(cmd) => control::run(cmd),
     }

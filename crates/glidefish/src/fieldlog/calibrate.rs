@@ -107,3 +107,84 @@ impl Calibration {
         updates
     }
 }
+
+/// One fitted parameter of a calibration, for reports (SI units of the parameter).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct ParameterReport {
+    pub name: String,
+    pub unit: &'static str,
+    /// The vehicle's value.
+    pub vehicle: f64,
+    pub initial: f64,
+    pub value: f64,
+    /// Scaled by the reduced chi-square.
+    pub standard_error: f64,
+    /// The σ of the segments taken as the true standard deviations.
+    pub standard_error_unscaled: f64,
+}
+
+/// One residual of a calibration, for reports (SI, angles in rad).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct ResidualReport {
+    pub segment: String,
+    pub output: &'static str,
+    pub observed: f64,
+    pub predicted: f64,
+    pub sigma: f64,
+    /// (predicted − observed)/σ.
+    pub normalised: f64,
+}
+
+/// A calibration's result as a report.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct CalibrationReport {
+    pub log: String,
+    pub segments: usize,
+    pub parameters: Vec<ParameterReport>,
+    pub chi_square: f64,
+    pub initial_chi_square: f64,
+    pub degrees_of_freedom: usize,
+    pub reduced_chi_square: f64,
+    pub iterations: usize,
+    pub convergence: String,
+    pub residuals: Vec<ResidualReport>,
+}
+
+impl Calibration {
+    /// The result as a report.
+    pub fn report(&self) -> CalibrationReport {
+        let f = &self.fit;
+        CalibrationReport {
+            log: self.origin.clone(),
+            segments: self.problem.observations.len(),
+            parameters: f
+                .parameters
+                .iter()
+                .zip(&self.vehicle_values)
+                .map(|(p, v)| ParameterReport {
+                    name: p.name.clone(),
+                    unit: p.unit,
+                    vehicle: *v,
+                    initial: p.initial,
+                    value: p.value,
+                    standard_error: p.standard_error,
+                    standard_error_unscaled: p.standard_error_unscaled,
+                })
+                .collect(),
+            chi_square: f.chi_square,
+            initial_chi_square: f.initial_chi_square,
+            degrees_of_freedom: f.degrees_of_freedom,
+            reduced_chi_square: f.reduced_chi_square,
+            iterations: f.iterations,
+            convergence: f.convergence.to_string(),
+            residuals: f
+                .residuals
+                .iter()
+                .map(|r| ResidualReport { segment: r.label.clone(), output: r.output.name(), observed: r.observed, predicted: r.predicted, sigma: r.sigma, normalised: r.normalised })
+                .collect(),
+        }
+    }
+}

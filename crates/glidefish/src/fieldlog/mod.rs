@@ -19,7 +19,7 @@ pub mod import;
 pub mod mapping;
 pub mod segments;
 
-pub use calibrate::{calibrate, observations, Calibration};
+pub use calibrate::{calibrate, observations, Calibration, CalibrationReport};
 pub use compare::{compare, Compared, SegmentComparison};
 pub use import::{import, FieldLog, LogRow};
 pub use mapping::{Mapping, Quantity};
@@ -121,4 +121,48 @@ pub fn read(log_text: &str, log_origin: &str, map_text: &str, map_origin: &str) 
     let log = import(&data, &map)?;
     let segments = detect(&log, &map.detector);
     Ok((map, log, segments))
+}
+
+/// What `log import` reports: the log, its fixes, the detector's thresholds and the segments.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct ImportReport {
+    pub log: String,
+    pub mapping: String,
+    pub rows: usize,
+    pub fixes: usize,
+    #[cfg_attr(feature = "serde", serde(rename = "t_first_s"))]
+    pub t_first: f64,
+    #[cfg_attr(feature = "serde", serde(rename = "t_last_s"))]
+    pub t_last: f64,
+    pub sensor_unit: Option<String>,
+    pub detector: DetectorOptions,
+    pub segments: Vec<Segment>,
+}
+
+impl ImportReport {
+    pub fn new(map: &Mapping, log: &FieldLog, segments: &[Segment]) -> Self {
+        ImportReport {
+            log: log.origin.clone(),
+            mapping: map.origin.clone(),
+            rows: log.rows.len(),
+            fixes: log.fixes().count(),
+            t_first: log.rows.first().map_or(f64::NAN, |r| r.t),
+            t_last: log.rows.last().map_or(f64::NAN, |r| r.t),
+            sensor_unit: log.sensor_unit.clone(),
+            detector: map.detector,
+            segments: segments.to_vec(),
+        }
+    }
+}
+
+/// What `log compare` reports: the model against each segment, and the calibration if one
+/// was asked for.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct CompareReport {
+    pub log: String,
+    pub vehicle: String,
+    pub segments: Vec<SegmentComparison>,
+    pub calibration: Option<CalibrationReport>,
 }
