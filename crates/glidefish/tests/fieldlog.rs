@@ -169,3 +169,12 @@ fn bad_logs_and_mappings_are_named() {
     let e = mapping::parse(&conflict, "m.toml").unwrap_err().to_string();
     assert!(e.contains("controls[1].m0 and columns.m0 both given"), "{e}");
 }
+
+#[test]
+fn a_mapping_built_by_hand_without_a_required_column_is_an_error_not_a_panic() {
+    let mut map = mapping::parse(SMALL_MAP, "m.toml").unwrap();
+    map.columns.retain(|c| c.quantity != fieldlog::Quantity::Pitch);
+    let data = glidefish::datafile::DataFile::parse("t,z,p,r,y,la,lo\n0,0,0,0,0,,\n", "t.csv").unwrap();
+    let e = fieldlog::import(&data, &map).unwrap_err().to_string();
+    assert!(e.contains("columns.pitch is missing"), "{e}");
+}

@@ -82,8 +82,11 @@ pub fn import(data: &DataFile, map: &Mapping) -> Result<FieldLog, FieldLogError>
     let mut yaw_offset = 0.0;
     let mut last_yaw: Option<f64> = None;
     for row in &data.rows {
-        let required = |m| cell(row, m, false).map(|v| v.expect("required columns are mapped"));
-        let t = required(time)?;
+        // a required quantity the mapping lacks (a Mapping built by hand, not by parse)
+        let required = |m: Option<(&ColumnMap, usize)>, q: Quantity| {
+            cell(row, m, false)?.ok_or_else(|| FieldLogError::MapMissing { origin: map.origin.clone(), line: 1, field: format!("columns.{}", q.key()) })
+        };
+        let t = required(time, Quantity::Time)?;
         if let Some(prev) = rows.last() {
             if !(t > prev.t) {
                 return Err(FieldLogError::TimeNotIncreasing {
@@ -96,7 +99,7 @@ pub fn import(data: &DataFile, map: &Mapping) -> Result<FieldLog, FieldLogError>
                 });
             }
         }
-        let raw_yaw = required(yaw)?;
+        let raw_yaw = required(yaw, Quantity::Yaw)?;
         // unwrap: a jump of more than half a turn between rows is a wrap
         if let Some(prev) = last_yaw {
             let two_pi = std::f64::consts::TAU;
@@ -135,9 +138,9 @@ pub fn import(data: &DataFile, map: &Mapping) -> Result<FieldLog, FieldLogError>
         rows.push(LogRow {
             line: row.line,
             t,
-            depth: required(depth)?,
-            pitch: required(pitch)?,
-            roll: required(roll)?,
+            depth: required(depth, Quantity::Depth)?,
+            pitch: required(pitch, Quantity::Pitch)?,
+            roll: required(roll, Quantity::Roll)?,
             yaw: raw_yaw + yaw_offset,
             fix,
             sensor: cell(row, sensor, true)?,
