@@ -9,7 +9,7 @@ its median time per synthesis as JSON), then calls python-control's `hinfsyn` (S
 job 3) on the same plants, checks that both gammas agree to 1e-2 relative and prints the
 times and their ratio.
 
-    python3 bench/hinfsyn_vs_python.py [--repeats 3] [--rust-repeats 50]
+    python3 bench/hinfsyn_vs_python.py [--repeats 3] [--rust-repeats 50] [--sets glidefish,rss]
 
 On these plants SB10AD's search from gamma = 1e100 (bisection, then scanning) is what
 costs python-control its time (83 s at n = 12 in one run on a loaded 2-core machine);
@@ -29,6 +29,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--rust-repeats", type=int, default=50)
+    ap.add_argument("--sets", default="glidefish,rss",
+                    help="plant sets to time: glidefish (SB10AD takes minutes on these), rss, or both")
     args = ap.parse_args()
     try:
         import numpy as np
@@ -51,7 +53,8 @@ def main():
     out = subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "glidefish", "--example", "hinfsyn_timing", "--",
                           str(args.rust_repeats), "--stdin"], cwd=root, check=True, capture_output=True, text=True,
                          input=json.dumps(rss)).stdout
-    rows = json.loads(out)
+    sets = set(args.sets.split(","))
+    rows = [r for r in json.loads(out) if ("rss" in sets if r["label"].startswith("control.rss") else "glidefish" in sets)]
     print(f"python-control {control.__version__}, slycot {slycot.__version__}; medians of {args.repeats} (python) "
           f"and {args.rust_repeats} (glidefish) runs")
     print(f"{'plant':<22} {'n':>3} {'gamma glidefish':>16} {'gamma slycot':>16} {'rel':>8} {'glidefish':>11} {'(+norm)':>10} {'python-control':>15} {'ratio':>8} {'SB10AD(2g*)':>12} {'ratio':>7}")

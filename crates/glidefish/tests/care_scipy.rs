@@ -24,10 +24,8 @@
 //! < 1e-10; at least 20 of the 28 must), plain agreement ‖P_ours − P_scipy‖_F/‖P_scipy‖_F
 //! < 1e-8.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
-
 use glidefish::lti::{care, care_filter};
+use common::{from_rows, rows};
 use nalgebra::DMatrix;
 
 mod common;
@@ -61,17 +59,7 @@ for p in json.load(sys.stdin):
 json.dump(out, sys.stdout)
 "#;
 
-fn rows(m: &DMatrix<f64>) -> serde_json::Value {
-    serde_json::Value::Array(
-        m.row_iter().map(|r| serde_json::Value::Array(r.iter().map(|&x| serde_json::json!(x)).collect())).collect(),
-    )
-}
 
-fn from_rows(v: &serde_json::Value) -> DMatrix<f64> {
-    let r: Vec<Vec<f64>> =
-        v.as_array().unwrap().iter().map(|row| row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()).collect();
-    DMatrix::from_fn(r.len(), r[0].len(), |i, j| r[i][j])
-}
 
 /// Residual (Frobenius) and the scale of its terms, evaluated directly from the equation.
 /// Control form: AᵀP + PA − (PB+S)R⁻¹(BᵀP+Sᵀ) + Q; filter form: AP + PAᵀ − PCᵀR⁻¹CP + Q.
@@ -123,17 +111,7 @@ fn care_agrees_with_scipy_solve_continuous_are() {
             })
         })
         .collect();
-    let mut child = Command::new("python3")
-        .args(["-c", SCRIPT])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("python3 runs");
-    child.stdin.take().unwrap().write_all(serde_json::to_string(&input).unwrap().as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "the scipy script failed: {}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::python_json(SCRIPT, &serde_json::json!(input), "scipy");
     eprintln!("oracle: scipy {} (numpy {})", v["scipy"].as_str().unwrap(), v["numpy"].as_str().unwrap());
     assert_eq!(v["P"].as_array().unwrap().len(), problems.len());
 
@@ -142,9 +120,9 @@ fn care_agrees_with_scipy_solve_continuous_are() {
     let mut both_accurate = 0;
     for (i, (pb, po)) in problems.iter().zip(&ours).enumerate() {
         let n = pb.a.nrows();
-        let ps = from_rows(&v["P"][i]);
-        let d_s = from_rows(&v["D_scipy"][i]).norm();
-        let d_o = from_rows(&v["D_ours"][i]).norm();
+        let ps = from_rows(&v["P"][i], n, n);
+        let d_s = from_rows(&v["D_scipy"][i], n, n).norm();
+        let d_o = from_rows(&v["D_ours"][i], n, n).norm();
         let kind = match (pb.form, pb.s.is_some()) {
             (Form::Filter, _) => "filter",
             (Form::Control, true) => "control+S",

@@ -18,11 +18,8 @@
 //! Skips, with the reason printed, when python3, numpy, control or slycot is missing
 //! (`.ci/run` installs `control` and `slycot`).
 
-use std::io::Write;
-use std::process::{Command, Stdio};
-
 use glidefish::lti::{hinfsyn, HinfOptions, StateSpace};
-use nalgebra::DMatrix;
+use common::rows;
 
 mod common;
 
@@ -48,9 +45,6 @@ json.dump(out, sys.stdout)
 mod hinf_plants;
 use hinf_plants::{random_plant, Rng};
 
-fn rows(m: &DMatrix<f64>) -> serde_json::Value {
-    serde_json::Value::Array(m.row_iter().map(|r| serde_json::json!(r.iter().copied().collect::<Vec<f64>>())).collect())
-}
 
 fn system(g: &StateSpace) -> serde_json::Value {
     serde_json::json!({"A": rows(g.a()), "B": rows(g.b()), "C": rows(g.c()), "D": rows(g.d())})
@@ -87,17 +81,7 @@ fn hinfsyn_agrees_with_python_control_slycot() {
             v
         })
         .collect();
-    let mut child = Command::new("python3")
-        .args(["-c", SCRIPT])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("python3 runs");
-    child.stdin.take().unwrap().write_all(serde_json::to_string(&input).unwrap().as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "the python-control script failed: {}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::python_json(SCRIPT, &serde_json::json!(input), "python-control");
     eprintln!("oracle: python-control {} (slycot {})", v["control"].as_str().unwrap(), v["slycot"].as_str().unwrap());
     let (mut worst_gamma, mut worst_norm) = (0.0f64, 0.0f64);
     for (i, ((p, _, _), s)) in plants.iter().zip(&ours).enumerate() {

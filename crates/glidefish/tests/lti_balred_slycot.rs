@@ -19,10 +19,8 @@
 //!    ill-determined and only the a-priori bound is checked for both).
 //! 3. Both reduced models meet the bound: max over the frequencies of σ̄(G − G_r) ≤ 2Σ_{i>r}σᵢ.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
-
 use glidefish::lti::{balanced_truncation, norms::max_singular_value, parallel, StateSpace};
+use common::{from_rows, rows};
 use nalgebra::DMatrix;
 
 mod common;
@@ -52,20 +50,7 @@ for s in json.load(sys.stdin):
 json.dump(out, sys.stdout)
 "#;
 
-fn rows(m: &DMatrix<f64>) -> serde_json::Value {
-    serde_json::Value::Array(
-        m.row_iter().map(|r| serde_json::Value::Array(r.iter().map(|&x| serde_json::json!(x)).collect())).collect(),
-    )
-}
 
-fn from_rows(v: &serde_json::Value, nrows: usize, ncols: usize) -> DMatrix<f64> {
-    let r: Vec<Vec<f64>> =
-        v.as_array().unwrap().iter().map(|row| row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()).collect();
-    if nrows == 0 || ncols == 0 {
-        return DMatrix::zeros(nrows, ncols);
-    }
-    DMatrix::from_fn(nrows, ncols, |i, j| r[i][j])
-}
 
 /// The test systems: (system, order). Seed 20261218; every third has 1–2 unstable modes.
 fn systems() -> Vec<(StateSpace, usize)> {
@@ -103,17 +88,7 @@ fn balanced_truncation_agrees_with_slycot() {
         .iter()
         .map(|(g, r)| serde_json::json!({"a": rows(g.a()), "b": rows(g.b()), "c": rows(g.c()), "d": rows(g.d()), "order": r}))
         .collect();
-    let mut child = Command::new("python3")
-        .args(["-c", SCRIPT])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("python3 runs");
-    child.stdin.take().unwrap().write_all(serde_json::to_string(&input).unwrap().as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "the slycot script failed: {}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = common::python_json(SCRIPT, &serde_json::json!(input), "slycot");
     eprintln!("oracle: python-control {} with slycot {}", v["control"].as_str().unwrap(), v["slycot"].as_str().unwrap());
 
     let (mut worst_hsv, mut worst_tf) = (0.0f64, 0.0f64);

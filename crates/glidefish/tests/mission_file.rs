@@ -198,6 +198,21 @@ fn a_depth_below_the_bottom_is_refused() {
 }
 
 #[test]
+fn after_a_yo_the_vehicle_is_at_no_station() {
+    // a yo from B (water 3 m) to 2 m, then a spiral (no `at`) to 3.5 m: the yo travelled, so the
+    // spiral is no longer at B and the reader cannot hold it to B's water depth (the planner's
+    // and the run's bottom checks judge it where it happens); it was refused as below B's bottom
+    let t = BASE.replacen(
+        "[[leg]]\nkind = \"spiral\"\ndown_to = \"2.5m\"",
+        "[[leg]]\nkind = \"yo\"\ndive_to = \"2m\"\n\n[[leg]]\nkind = \"spiral\"\ndown_to = \"3.5m\"",
+        1,
+    );
+    assert!(t.contains("dive_to = \"2m\""));
+    let m = parse_str(&t, "test.toml").unwrap_or_else(|e| panic!("{e}")).mission;
+    assert_eq!(m.legs.len(), 4);
+}
+
+#[test]
 fn a_depth_beyond_the_limit_is_refused() {
     let t = BASE.replacen("max_depth = \"5m\"", "max_depth = \"2m\"", 1);
     refused(&t, "station[0].sampling_depths[1]", &["2.5m", "limits.max_depth = 2 m"]);

@@ -16,7 +16,8 @@
 //! autopilot's tail motion).
 
 use super::execute::{Arrival, MissionRun};
-use super::spec::{EnergyUse, Plan, Point};
+use super::plan::PlanReport;
+use super::spec::{EnergyUse, Point};
 use crate::vehicle::Vehicle;
 
 /// The plan beside its simulation.
@@ -24,21 +25,30 @@ use crate::vehicle::Vehicle;
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Comparison {
     /// Mission time (s): planned, simulated, and (simulated − planned)/planned.
+    #[cfg_attr(feature = "serde", serde(rename = "planned_duration_s"))]
     pub planned_duration: f64,
+    #[cfg_attr(feature = "serde", serde(rename = "simulated_duration_s"))]
     pub simulated_duration: f64,
     pub duration_error: f64,
     /// Energy by consumer (J), planned and simulated, and the relative difference of the totals.
+    #[cfg_attr(feature = "serde", serde(rename = "planned_energy_J"))]
     pub planned_energy: EnergyUse,
+    #[cfg_attr(feature = "serde", serde(rename = "simulated_energy_J"))]
     pub simulated_energy: EnergyUse,
     pub energy_error: f64,
-    /// The deepest depth planned and reached (m).
+    /// The deepest depth planned (the planner's estimate, with the sink while the actuators
+    /// reverse at an inflection) and reached (m).
+    #[cfg_attr(feature = "serde", serde(rename = "planned_deepest_m"))]
     pub planned_deepest: f64,
+    #[cfg_attr(feature = "serde", serde(rename = "deepest_m"))]
     pub deepest: f64,
     /// The horizontal distance from each station (or point) a surface swim ended at.
     pub arrivals: Vec<Arrival>,
     /// The largest arrival error (m), 0 with no arrival.
+    #[cfg_attr(feature = "serde", serde(rename = "worst_arrival_m"))]
     pub worst_arrival: f64,
     /// The simulated end position minus the plan's end position (m): the drift in the current.
+    #[cfg_attr(feature = "serde", serde(rename = "drift_m"))]
     pub drift: Point,
 }
 
@@ -61,10 +71,10 @@ pub fn run_energy(vehicle: &Vehicle, run: &MissionRun) -> EnergyUse {
 }
 
 /// Set the plan beside its simulation.
-pub fn compare(vehicle: &Vehicle, plan: &Plan, run: &MissionRun) -> Comparison {
+pub fn compare(vehicle: &Vehicle, report: &PlanReport, run: &MissionRun) -> Comparison {
+    let plan = &report.plan;
     let simulated_energy = run_energy(vehicle, run);
     let relative = |sim: f64, planned: f64| if planned != 0.0 { (sim - planned) / planned } else { 0.0 };
-    let planned_deepest = plan.segments.iter().map(|s| s.start_depth.max(s.end_depth)).fold(0.0, f64::max);
     Comparison {
         planned_duration: plan.duration,
         simulated_duration: run.duration,
@@ -72,7 +82,7 @@ pub fn compare(vehicle: &Vehicle, plan: &Plan, run: &MissionRun) -> Comparison {
         planned_energy: plan.energy,
         simulated_energy,
         energy_error: relative(simulated_energy.total(), plan.energy.total()),
-        planned_deepest,
+        planned_deepest: report.deepest,
         deepest: run.deepest,
         arrivals: run.arrivals.clone(),
         worst_arrival: run.arrivals.iter().map(|a| a.error).fold(0.0, f64::max),

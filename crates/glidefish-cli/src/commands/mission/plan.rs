@@ -146,6 +146,20 @@ fn station_name(mission: &Mission, i: Option<usize>) -> String {
     i.and_then(|i| mission.stations.get(i)).map_or("-".to_string(), |s| s.name.clone())
 }
 
+/// An energy by consumer as `mission plan` and `mission run` print it.
+pub fn energy_breakdown(e: &glidefish::mission::spec::EnergyUse) -> String {
+    format!(
+        "{:.1} J ({:.4} Wh) = pump {:.1} + movable mass {:.1} + servo {:.1} + hotel {:.1} + propulsion {:.1} J",
+        e.total(),
+        e.total() / 3600.0,
+        e.pump,
+        e.movable_mass,
+        e.servo,
+        e.hotel,
+        e.propulsion
+    )
+}
+
 /// The table of `mission plan`.
 pub fn table(mission: &Mission, r: &PlanReport) -> String {
     let mut o = String::new();
@@ -179,17 +193,7 @@ pub fn table(mission: &Mission, r: &PlanReport) -> String {
     let e = &r.plan.energy;
     let _ = writeln!(o);
     let _ = writeln!(o, "total: {:.1} s ({:.2} h), travel {:.1} m, deepest {:.2} m", r.plan.duration, r.plan.duration / 3600.0, r.plan.travel, r.deepest);
-    let _ = writeln!(
-        o,
-        "energy: {:.1} J ({:.4} Wh) = pump {:.1} + movable mass {:.1} + servo {:.1} + hotel {:.1} + propulsion {:.1} J",
-        e.total(),
-        e.total() / 3600.0,
-        e.pump,
-        e.movable_mass,
-        e.servo,
-        e.hotel,
-        e.propulsion
-    );
+    let _ = writeln!(o, "energy: {}", energy_breakdown(e));
     if !r.bins.is_empty() {
         let _ = writeln!(o);
         let _ = writeln!(o, "samples per depth bin ({} Hz, {} m bins):", mission.sensor.rate, mission.sensor.depth_bin);

@@ -18,7 +18,7 @@ use glidefish::mission::execute::{execute, Bottom, Environment, ExecuteOptions, 
 use glidefish::mission::field::{Bloom, Field, Grid};
 use glidefish::mission::geojson::{mission_geojson, SamplePoint, TrackPoint as GeoTrackPoint};
 use glidefish::mission::plan::{self as planner, PlanOptions};
-use glidefish::mission::spec::{EnergyUse, Mission, Plan, Point};
+use glidefish::mission::spec::{Mission, Plan, Point};
 use glidefish::sim::sensors::SensorSuite;
 
 use super::Format;
@@ -113,7 +113,7 @@ pub fn run(a: RunArgs) -> CliResult {
         ..ExecuteOptions::default()
     };
     let sim = execute(&vehicle, plan, &env, &opts).map_err(|e| CliError::failed(format!("{origin}: {e}")))?;
-    let cmp = compare(&vehicle, plan, &sim);
+    let cmp = compare(&vehicle, &report, &sim);
     let quantity = env.field.as_ref().map_or("value", |f| f.quantity()).to_string();
     if let Some(dir) = &a.out {
         write_outputs(dir, mission, &doc.readings, plan, &sim, &quantity)?;
@@ -148,18 +148,6 @@ fn write_outputs(dir: &Path, mission: &Mission, readings: &[Vec<(String, f64)>],
     Ok(())
 }
 
-fn energy_line(e: &EnergyUse) -> String {
-    format!(
-        "{:.1} J ({:.4} Wh) = pump {:.1} + movable mass {:.1} + servo {:.1} + hotel {:.1} + propulsion {:.1}",
-        e.total(),
-        e.total() / 3600.0,
-        e.pump,
-        e.movable_mass,
-        e.servo,
-        e.hotel,
-        e.propulsion
-    )
-}
 
 fn table(mission: &Mission, c: &Comparison, sim: &MissionRun) -> String {
     let mut o = String::new();
@@ -182,8 +170,8 @@ fn table(mission: &Mission, c: &Comparison, sim: &MissionRun) -> String {
     }
     let _ = writeln!(o);
     let _ = writeln!(o, "time: planned {:.1} s, simulated {:.1} s ({:+.2} %)", c.planned_duration, c.simulated_duration, 100.0 * c.duration_error);
-    let _ = writeln!(o, "energy planned:   {}", energy_line(&c.planned_energy));
-    let _ = writeln!(o, "energy simulated: {} ({:+.2} %)", energy_line(&c.simulated_energy), 100.0 * c.energy_error);
+    let _ = writeln!(o, "energy planned:   {}", super::plan::energy_breakdown(&c.planned_energy));
+    let _ = writeln!(o, "energy simulated: {} ({:+.2} %)", super::plan::energy_breakdown(&c.simulated_energy), 100.0 * c.energy_error);
     let _ = writeln!(o, "deepest: planned {:.2} m, reached {:.2} m", c.planned_deepest, c.deepest);
     let _ = writeln!(o, "drift at the end (simulated − planned end): north {:.2} m, east {:.2} m ({:.2} m)", c.drift.north, c.drift.east, c.drift.north.hypot(c.drift.east));
     if !c.arrivals.is_empty() {

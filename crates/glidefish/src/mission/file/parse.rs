@@ -596,9 +596,9 @@ impl Reader<'_> {
                     ((None, None), (None, Some(r))) => return Err(E::Missing { at: self.at_v(r), field: f("m0"), what: "a glide given by its controls needs m0 and r_p1".into() }),
                     ((None, None), (None, None)) => GlideChoice::Auto,
                 };
-                if towards.is_some() {
-                    *here = Whereabouts::Elsewhere;
-                }
+                // a yo travels (towards its target, or on the heading it holds): afterwards the
+                // vehicle is at no station, and a later leg's depth cannot be checked against one
+                *here = Whereabouts::Elsewhere;
                 Ok(Leg::Yo { towards, dive_to, climb_to, cycles, glide })
             }
             "spiral" => {
