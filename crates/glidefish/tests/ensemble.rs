@@ -474,3 +474,41 @@ fn maps_with_settings_out_of_bounds_are_refused_before_any_row() {
     assert!(e.to_string().contains("max_iterations"), "{e}");
     assert!(rows.rows.is_empty());
 }
+
+/// A map split into index ranges (the tasks of a distributed run) gives the whole map's rows
+/// in order, and its parts' summaries add up to the whole's counts.
+#[test]
+fn index_ranges_of_a_map_are_the_rows_of_the_whole_map() {
+    use glidefish::ensemble::component::GuessComponent;
+    use glidefish::ensemble::region_map::{self, Method, RegionMap, RegionRow};
+    let (m, u, s) = setup();
+    let map = small_map(&m, u, &s);
+    let mut whole = MemorySink::default();
+    let all = basin_map::run(&map, &mut whole, &mut NoProgress, 4).unwrap();
+    let mut parts: Vec<BasinRow> = Vec::new();
+    let mut converged = 0;
+    for (a, b) in [(0, 5), (5, 6), (6, 12), (12, 40)] {
+        let mut sink = MemorySink::default();
+        let sum = basin_map::run_range(&map, a, b, &mut sink, &mut NoProgress, 3).unwrap();
+        converged += sum.converged;
+        parts.extend(sink.rows);
+    }
+    assert_eq!(parts, whole.rows);
+    assert_eq!(converged, all.converged);
+
+    let region = RegionMap {
+        model: &m,
+        controls: u,
+        target: s.state(),
+        components: vec![GuessComponent::Phi],
+        sampling: Sampling::Grid(vec![Axis { name: "phi".into(), values: vec![-60.0 * DEG, -10.0 * DEG, 30.0 * DEG] }]),
+        methods: vec![Method::Damped],
+        max_iterations: 50,
+    };
+    let mut whole: MemorySink<RegionRow> = MemorySink::default();
+    region_map::run(&region, &mut whole, &mut NoProgress, 2).unwrap();
+    let mut parts = MemorySink::default();
+    region_map::run_range(&region, 0, 1, &mut parts, &mut NoProgress, 2).unwrap();
+    region_map::run_range(&region, 1, 3, &mut parts, &mut NoProgress, 2).unwrap();
+    assert_eq!(parts.rows, whole.rows);
+}

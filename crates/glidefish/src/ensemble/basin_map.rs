@@ -245,6 +245,20 @@ pub fn run(map: &BasinMap, sink: &mut (impl Sink<BasinRow> + ?Sized), progress: 
     Ok(tally.summary())
 }
 
+/// Map the rows `start..end` of the basin in memory into `sink`, in index order (a part of a
+/// map, e.g. one task of a distributed run; the parts of a split map are the whole map's rows,
+/// since a row is a function of its index alone); the summary of these rows.
+pub fn run_range(map: &BasinMap, start: u64, end: u64, sink: &mut (impl Sink<BasinRow> + ?Sized), progress: &mut (impl Progress + ?Sized), block: u64) -> Result<BasinSummary, RunnerError> {
+    map.spec.validate().map_err(super::SpecError::from)?;
+    let end = end.min(map.sampling.len());
+    let mut tally = BasinTally::default();
+    // progress counts rows by index, as a resumed run does: from `start` to `end`
+    progress.started(end);
+    progress.advanced(start.min(end));
+    runner::run_range(start.min(end), end, block, |i| map.row(i), &mut (&mut tally, sink), progress, None)?;
+    Ok(tally.summary())
+}
+
 /// Map the basin into the file `out` (CSV, or Parquet with the `parquet` feature) with
 /// checkpoints and resume ([`run_to_file`]), and into `sink`; the summary when complete.
 pub fn run_to(map: &BasinMap, out: &std::path::Path, fingerprint: &str, sink: &mut (impl Sink<BasinRow> + ?Sized), progress: &mut (impl Progress + ?Sized), options: &FileOptions) -> Result<Ran<BasinSummary>, RunnerError> {

@@ -245,6 +245,17 @@ pub fn run(map: &RegionMap, sink: &mut (impl Sink<RegionRow> + ?Sized), progress
     runner::run(map.sampling.len(), block, |i| map.row(i), sink, progress).map(|_| ())
 }
 
+/// Run the rows `start..end` of the map in memory into `sink`, in index order (a part of a
+/// map, e.g. one task of a distributed run).
+pub fn run_range(map: &RegionMap, start: u64, end: u64, sink: &mut (impl Sink<RegionRow> + ?Sized), progress: &mut (impl Progress + ?Sized), block: u64) -> Result<(), RunnerError> {
+    map.validate()?;
+    let end = end.min(map.sampling.len());
+    // progress counts rows by index, as a resumed run does: from `start` to `end`
+    progress.started(end);
+    progress.advanced(start.min(end));
+    runner::run_range(start.min(end), end, block, |i| map.row(i), sink, progress, None).map(|_| ())
+}
+
 /// Run the map into the file `out` (CSV, or Parquet with the `parquet` feature) with
 /// checkpoints and resume ([`run_to_file`]), and into `sink`.
 pub fn run_to(map: &RegionMap, out: &std::path::Path, fingerprint: &str, sink: &mut (impl Sink<RegionRow> + ?Sized), progress: &mut (impl Progress + ?Sized), options: &FileOptions) -> Result<Ran<()>, RunnerError> {

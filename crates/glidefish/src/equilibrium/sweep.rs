@@ -180,29 +180,58 @@ pub(crate) fn check_grid(vehicle: &Vehicle, axes: &[(Control, &[f64])]) -> Resul
 /// actuator range.
 pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], opts: &NewtonOptions) -> Result<Vec<SweepPoint<SpiralRecord>>, SweepError> {
     check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1), (Control::Tail, tail)])?;
-    let model = Model::new(vehicle);
     let order = snake_order(&[m0.len(), r_p1.len(), tail.len()]);
     let points: Vec<Controls> = order.iter().map(|i| Controls::new(m0[i[0]], r_p1[i[1]], tail[i[2]])).collect();
-    let results = spirals_parallel(&model, &points, opts);
+    spiral_list(vehicle, &points, opts)
+}
+
+/// Steady spirals at a list of controls (SI), in the list's order, each solved from its
+/// predecessor ([`spirals_parallel`]), with its stability and record, on all cores (the
+/// Python bindings' broadcast sweeps; [`spiral_grid`] on a grid). Every value must lie in
+/// the vehicle's actuator range.
+pub fn spiral_list(vehicle: &Vehicle, points: &[Controls], opts: &NewtonOptions) -> Result<Vec<SweepPoint<SpiralRecord>>, SweepError> {
+    check_points(vehicle, points.iter().map(|u| [u.m0, u.r_p1, u.tail]), &[Control::M0, Control::RP1, Control::Tail], points.len())?;
+    let model = Model::new(vehicle);
+    let results = spirals_parallel(&model, points, opts);
     Ok(points
-        .into_par_iter()
+        .par_iter()
         .zip(results.into_par_iter())
-        .map(|(controls, r)| SweepPoint { controls, outcome: r.and_then(|s| Ok(SpiralRecord::new(&vehicle.name, &s, &s.stability(&model)?, None))) })
+        .map(|(&controls, r)| SweepPoint { controls, outcome: r.and_then(|s| Ok(SpiralRecord::new(&vehicle.name, &s, &s.stability(&model)?, None))) })
         .collect())
+}
+
+/// Every control value of a list of points in the vehicle's range, and the list not too long.
+fn check_points<const K: usize>(vehicle: &Vehicle, values: impl Iterator<Item = [f64; K]>, controls: &[Control; K], len: usize) -> Result<(), SweepError> {
+    if len > MAX_POINTS {
+        return Err(SweepError::TooLarge { points: len });
+    }
+    for p in values {
+        for (c, v) in controls.iter().zip(p) {
+            vehicle.check_control(*c, v)?;
+        }
+    }
+    Ok(())
 }
 
 /// Steady glides over the Cartesian product `m0 × r_p1` (SI), in snake order, each solved
 /// from its neighbour ([`glides_parallel`]), with its stability and record, on all cores.
 pub fn glide_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], opts: &NewtonOptions) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
     check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1)])?;
-    let model = Model::new(vehicle);
     let order = snake_order(&[m0.len(), r_p1.len()]);
     let points: Vec<(f64, f64)> = order.iter().map(|i| (m0[i[0]], r_p1[i[1]])).collect();
-    let results = glides_parallel(&model, &points, opts);
+    glide_list(vehicle, &points, opts)
+}
+
+/// Steady glides at a list of (m0, r_p1) (SI), in the list's order, each solved from its
+/// predecessor ([`glides_parallel`]), with its stability and record, on all cores.
+pub fn glide_list(vehicle: &Vehicle, points: &[(f64, f64)], opts: &NewtonOptions) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
+    check_points(vehicle, points.iter().map(|&(m0, rp1)| [m0, rp1]), &[Control::M0, Control::RP1], points.len())?;
+    let model = Model::new(vehicle);
+    let results = glides_parallel(&model, points, opts);
     Ok(points
-        .into_par_iter()
+        .par_iter()
         .zip(results.into_par_iter())
-        .map(|((m0, r_p1), r)| SweepPoint { controls: Controls::new(m0, r_p1, 0.0), outcome: r.and_then(|g| Ok(GlideRecord::new(&vehicle.name, &g, &g.stability(&model)?))) })
+        .map(|(&(m0, r_p1), r)| SweepPoint { controls: Controls::new(m0, r_p1, 0.0), outcome: r.and_then(|g| Ok(GlideRecord::new(&vehicle.name, &g, &g.stability(&model)?))) })
         .collect())
 }
 
@@ -248,6 +277,25 @@ mod tests {
         assert!(matches!(spiral_grid(&v, &[], &[0.005], &tail, &opts), Err(SweepError::Empty { control: Control::M0 })));
         let msg = SweepError::TooLarge { points: 16_000_000 }.to_string();
         assert_eq!(msg, "the sweep has 16000000 points, more than the limit of 10,000,000");
+    }
+
+    /// A list sweep of the grid's snake-ordered points is the grid sweep; its ranges are checked.
+    #[test]
+    fn list_sweeps_are_the_grid_sweeps_of_the_same_points() {
+        let v = crate::vehicle::builtin::load("miniature-glider").unwrap();
+        let opts = NewtonOptions::default();
+        let tail = [30f64.to_radians(), 45f64.to_radians()];
+        let grid = spiral_grid(&v, &[0.02, 0.03], &[0.005], &tail, &opts).unwrap();
+        let points: Vec<Controls> = grid.iter().map(|p| p.controls).collect();
+        assert_eq!(spiral_list(&v, &points, &opts).unwrap(), grid);
+        let glides = glide_grid(&v, &[0.02, 0.03], &[0.004, 0.005], &opts).unwrap();
+        let gp: Vec<(f64, f64)> = glides.iter().map(|p| (p.controls.m0, p.controls.r_p1)).collect();
+        assert_eq!(glide_list(&v, &gp, &opts).unwrap(), glides);
+        match spiral_list(&v, &[Controls::new(0.02, 0.005, 80f64.to_radians())], &opts) {
+            Err(SweepError::OutOfRange(e)) => assert_eq!(e.control, Control::Tail),
+            other => panic!("expected an out-of-range tail, got {other:?}"),
+        }
+        assert!(spiral_list(&v, &[], &opts).unwrap().is_empty());
     }
 
     /// The parallel sweep is the sequential sweep chain by chain, whatever the thread count.
