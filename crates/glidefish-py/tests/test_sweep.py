@@ -46,3 +46,32 @@ def test_a_grid_sweep_is_the_library_grid_in_c_order(glider):
 def test_bad_arrays_are_value_errors_naming_the_field(glider, args, kw, needle):
     with pytest.raises(ValueError, match=needle):
         gf.sweep_spiral(glider, *args, **kw)
+
+
+def test_the_repair_step_is_the_sequential_continuation(glider):
+    # _spiral_repair solves the predecessor chain again and continues from its last solution:
+    # within one chain that is exactly what the sequential sweep does first, so every digit agrees
+    m0 = np.linspace(0.02, 0.03, 40)
+    tail = np.deg2rad(np.linspace(40, 50, 40))
+    one = gf.sweep_spiral(glider, m0, 0.005, tail)
+    rep = gf._glidefish._spiral_repair(glider, m0[:30], np.full(30, 0.005), tail[:30], m0[30:33], np.full(3, 0.005), tail[30:33])
+    for k in one:
+        if k != "error":
+            assert np.array_equal(one[k][30:33], rep[k], equal_nan=True), k
+
+
+def test_the_dask_repair_pass_fills_a_failed_chain_start(glider):
+    import glidefish.dask as gd
+
+    n = gd.CHAIN + 4
+    m0 = np.linspace(0.02, 0.03, n)
+    tail = np.deg2rad(np.linspace(40, 50, n))
+    d = gf.sweep_spiral(glider, m0, 0.005, tail)
+    want = gf._glidefish._spiral_repair(glider, m0[: gd.CHAIN], np.full(gd.CHAIN, 0.005), tail[: gd.CHAIN], m0[gd.CHAIN : gd.CHAIN + 2], np.full(2, 0.005), tail[gd.CHAIN : gd.CHAIN + 2])
+    for k in d:
+        if d[k].dtype == float and k not in ("m0_kg", "r_p1_m", "tail_rad"):
+            d[k][gd.CHAIN : gd.CHAIN + 2] = np.nan
+    d["converged"][gd.CHAIN : gd.CHAIN + 2] = False
+    gd._repair(glider, d, {})
+    assert d["converged"][gd.CHAIN : gd.CHAIN + 2].all()
+    assert np.array_equal(d["theta_deg"][gd.CHAIN : gd.CHAIN + 2], want["theta_deg"])
