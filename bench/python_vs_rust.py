@@ -2,7 +2,7 @@
 """Side by side: the Python bindings (crates/glidefish-py) against the same work in Rust.
 
     python3 bench/python_vs_rust.py [--repeats 3000] [--sweep-repeats 5] [--sim-repeats 5]
-                                    [--basin-points 100000] [--no-dask] [--cli PATH]
+                                    [--basin-points 100000] [--no-dask | --only-dask] [--cli PATH]
 
 Runs the Rust example `python_peer_timing` (in-process timings of `spiral::solve` + stability
 + record, `spiral_grid` over 10^4 points, and the README's main simulation with its rows and
@@ -82,7 +82,10 @@ def main():
     ap.add_argument("--basin-points", type=int, default=100_000, choices=[1000, 10_000, 100_000])
     ap.add_argument("--no-dask", action="store_true")
     ap.add_argument("--cli")
+    ap.add_argument("--only-dask", action="store_true", help="part 4 alone")
     args = ap.parse_args()
+    if args.only_dask:
+        return dask_part(args, cli_path(args.cli))
 
     rust = rust_timings(args)
     print(json.dumps({"rust": rust}))
@@ -122,9 +125,13 @@ def main():
         res.update({"cli_process_start_s": start, "cli_simulate_wall_s": wall, "cli_simulate_minus_start_s": wall - start, "simulate_ratio_vs_cli_minus_start": py_sim / (wall - start)})
     print(json.dumps({"python": res}))
 
-    if args.no_dask or not cli:
-        if not cli:
-            print("dask part skipped: no CLI binary (cargo build --release -p glidefish-cli)")
+    if not args.no_dask:
+        dask_part(args, cli)
+
+
+def dask_part(args, cli):
+    if not cli:
+        print("dask part skipped: no CLI binary (cargo build --release -p glidefish-cli)")
         return
     try:
         from distributed import Client, LocalCluster
