@@ -23,6 +23,12 @@ impl PyModel {
 fn args(x: &Bound<'_, PyAny>, u: &Bound<'_, PyAny>) -> PyResult<(State, Controls)> {
     let x = vector("x", x, Some(N))?;
     let u = vector("u", u, Some(3))?;
+    // the rotation of (3.1) is that of a unit quaternion: another norm is a wrong state, not a
+    // state the field can be evaluated at (1e-4 leaves room for finite-difference steps)
+    let qn = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]).sqrt();
+    if !((qn - 1.0).abs() <= 1e-4) {
+        return Err(crate::errors::bad(format!("x[3:7]: the quaternion (body → inertial, scalar first) must have unit norm (got |q| = {qn}); Model.state builds x from Euler angles")));
+    }
     Ok((State::from_column_slice(&x), Controls::new(u[0], u[1], u[2])))
 }
 

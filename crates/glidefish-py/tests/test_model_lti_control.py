@@ -21,6 +21,8 @@ def test_field_and_exact_jacobian_against_central_differences(glider):
         assert np.allclose(A[:, j], fd, atol=1e-7, rtol=1e-6), j
     with pytest.raises(ValueError, match=r"x: expected an array of shape \(13,\)"):
         m.field(x[:12], u)
+    with pytest.raises(ValueError, match=r"x\[3:7\]: the quaternion"):
+        m.field(np.zeros(13), u)
     with pytest.raises(ValueError, match=r"u: expected an array of shape \(3,\)"):
         m.jacobian(x, [0.03, 0.005])
 

@@ -493,7 +493,9 @@ fn index_ranges_of_a_map_are_the_rows_of_the_whole_map() {
         converged += sum.converged;
         parts.extend(sink.rows);
     }
-    assert_eq!(parts, whole.rows);
+    // compared as CSV text: a start that did not converge has time_s = NaN, and NaN != NaN
+    assert_eq!(parts.len(), whole.rows.len());
+    assert_eq!(csv_of(&parts, &map.components), csv_of(&whole.rows, &map.components));
     assert_eq!(converged, all.converged);
 
     let region = RegionMap {
@@ -510,5 +512,6 @@ fn index_ranges_of_a_map_are_the_rows_of_the_whole_map() {
     let mut parts = MemorySink::default();
     region_map::run_range(&region, 0, 1, &mut parts, &mut NoProgress, 2).unwrap();
     region_map::run_range(&region, 1, 3, &mut parts, &mut NoProgress, 2).unwrap();
-    assert_eq!(parts.rows, whole.rows);
+    let text = |rows: &[RegionRow]| rows.iter().map(|r| { let mut l = String::new(); r.write_csv(&mut l); l }).collect::<Vec<_>>();
+    assert_eq!(text(&parts.rows), text(&whole.rows));
 }
