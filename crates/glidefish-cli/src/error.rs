@@ -9,6 +9,9 @@ pub enum CliError {
     BadInput(String),
     /// The computation failed (solver, simulation, I/O while writing results): exit code 1.
     Failed(String),
+    /// The result was computed and printed, but it does not pass its own test (`identify`:
+    /// a fit inconsistent with the stated uncertainties): exit code 3.
+    PoorFit(String),
 }
 
 impl CliError {
@@ -22,17 +25,21 @@ impl CliError {
         match self {
             CliError::BadInput(_) => 2,
             CliError::Failed(_) => 1,
+            CliError::PoorFit(_) => 3,
         }
     }
     pub fn report(&self) {
-        eprintln!("error: {self}");
+        match self {
+            CliError::PoorFit(m) => eprintln!("poor fit: {m}"),
+            _ => eprintln!("error: {self}"),
+        }
     }
 }
 
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::BadInput(m) | CliError::Failed(m) => f.write_str(m),
+            CliError::BadInput(m) | CliError::Failed(m) | CliError::PoorFit(m) => f.write_str(m),
         }
     }
 }

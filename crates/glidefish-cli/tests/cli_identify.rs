@@ -136,10 +136,14 @@ fn table_4_1_implies_more_drag_and_no_closing_pitch_balance() {
         let rows: Vec<&serde_json::Value> =
             repro["rows"].as_array().unwrap().iter().filter(|r| r["wings"] == wings && r["flagged"] == false).collect();
         let implied = rows.iter().map(|r| f(&r["CD0_implied"])).sum::<f64>() / rows.len() as f64;
-        let v = json_ok(&glidefish(&[
+        let o = glidefish(&[
             "identify", &table, "--select", &format!("wings={wings}"), "--vehicle", vehicle, "--fit", "CD0", "--fit", "zcg_mass", "--fit",
             "CMP_alpha", "--zcg-mass", "4.2kg", "--format", "json",
-        ]));
+        ]);
+        // the pitch balance does not close: a poor fit, exit 3 after the full report
+        assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["verdict"], "poor_fit");
         assert_eq!(v["rows"], 12);
         assert_eq!(v["kind"], "glide");
         assert_eq!(v["fitted_outputs"], serde_json::json!(["V_m_s", "alpha_deg", "theta_g_deg"]));
@@ -238,10 +242,10 @@ fn write_vehicle_updates_the_fitted_field_only() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("nothing to write"), "{}", stderr(&o));
     assert!(!none.exists());
-    // an unwritable place: the fit is done, the write fails with exit 1
+    // an unwritable place: refused before the fit (issue 15), exit 2
     let o = glidefish(&["identify", &reference("table_5_2_steady_spiral.csv"), "--fit", "mw_rw3", "--write-vehicle", "/nonexistent-dir/x.toml"]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("cannot write /nonexistent-dir/x.toml"), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("/nonexistent-dir/x.toml") && stderr(&o).contains("directory /nonexistent-dir"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&d);
 }
 

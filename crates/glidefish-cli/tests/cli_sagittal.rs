@@ -183,7 +183,7 @@ fn fig_6_2_run_writes_csv_and_figure_and_metrics() {
 
 #[test]
 fn printed_kfd_run_is_flagged_unstable_and_does_not_settle() {
-    let o = run(&["sagittal", "run", "--scenario", "fig-6.2", "--duration", "30s", "--format", "json"]);
+    let o = run(&["sagittal", "run", "--scenario", "fig-6.2", "--k-fd", "29.5kg/m/rad", "--duration", "30s", "--format", "json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
     let pas = &v.as_array().unwrap()[1];

@@ -99,7 +99,8 @@ fn a_diverging_guess_is_reported_with_where_it_stopped() {
     let e = spiral::solve_from(&m, Controls::new(0.03, 0.005, 45.0 * DEG), [1.4, 3.0, -2.0, 0.01, 2.0, -1.0], &o, glidefish::equilibrium::Start::UserGuess)
         .unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("x = [") || msg.contains("at ["), "{msg}");
+    // where it stopped, every unknown named with its unit (issue 15: no bare vectors)
+    assert!(msg.contains("last iterate θ = ") && msg.contains("ω3 = ") && msg.contains(" rad/s") && !msg.contains("x = ["), "{msg}");
 }
 
 #[test]

@@ -62,17 +62,17 @@ pub struct BifurcationsSpiralArgs {
     pub grid: String,
     /// The grid cells (one row per cell: controls, spirals, stable spirals, class) to this
     /// file; `-` or absent: standard output.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
     /// The fold and Hopf curves (one row per curve point, then one per cusp /
     /// Bogdanov–Takens / zero-Hopf point) to this file.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub curves: Option<PathBuf>,
     /// Format of --out and --curves.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: FileFormat,
     /// The region map with the curves on top (.svg or .png).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub solver: SolverArgs,

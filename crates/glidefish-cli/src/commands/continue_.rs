@@ -72,11 +72,11 @@ pub struct ContinueArgs {
     pub format: Option<Format>,
     /// Write the branch to this file instead of standard output (.csv or .json; `-`:
     /// standard output).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
     /// Draw the bifurcation diagram (.svg or .png): the --y quantities against the
     /// parameter, stable parts solid, unstable dashed, special points marked.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// The quantities of the diagram, comma-separated, one panel each: theta, phi, w3, V,
     /// alpha, beta (a glide: theta, V, alpha) [default: theta,phi,V; a glide: theta,V].

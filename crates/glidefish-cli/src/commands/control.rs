@@ -44,10 +44,10 @@ pub struct ControlRunArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<String>,
     /// CSV output file (the columns of `simulate`); `-` for standard output.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::table_arg)]
     pub out: Option<PathBuf>,
     /// Figure: trajectory and time series (.svg or .png).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Print nothing but errors.
     #[arg(long, short)]

@@ -126,7 +126,7 @@ pub struct NewtonRegionArgs {
     #[arg(long, default_value_t = 50)]
     pub max_iterations: usize,
     /// Heat map of the plain-Newton outcome (and damped, side by side) (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.
     #[arg(long, value_enum, default_value = "target")]
@@ -264,7 +264,7 @@ pub struct BasinArgs {
     #[arg(long, allow_hyphen_values = true, default_value = "1e-9")]
     pub atol: String,
     /// Heat map of the convergence time (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.
     #[arg(long, value_enum, default_value = "target")]

@@ -19,7 +19,7 @@ pub struct RunArgs {
     /// character device or FIFO (/dev/null, a named pipe), or `-` for standard output, gets
     /// the CSV rows streamed straight in (no checkpoint, no --resume). One run at a time per
     /// output: a second one is refused while the first holds .NAME.lock.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::table_arg)]
     pub out: PathBuf,
     /// Continue an interrupted run of the same output.
     #[arg(long)]
@@ -87,17 +87,35 @@ fn utc(secs: u64) -> String {
     format!("{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC", rem / 3600, rem / 60 % 60, rem % 60)
 }
 
-/// The progress bar: shown on a terminal unless `--quiet`.
+/// The progress bar: shown on a terminal unless `--quiet`; it moves as points finish.
 pub struct Bar {
     bar: ProgressBar,
     what: &'static str,
     quiet: bool,
+    /// The bar's position set from the worker threads, as points finish.
+    tick: Option<Box<dyn Fn(u64) + Sync + Send>>,
 }
 
 impl Bar {
     pub fn new(what: &'static str, quiet: bool) -> Self {
-        Bar { bar: ProgressBar::hidden(), what, quiet }
+        Bar { bar: ProgressBar::hidden(), what, quiet, tick: None }
     }
+}
+
+/// The bar's style: "5,090 points/s" (whole points per second with thousands separators).
+pub fn points_style(template: &str) -> ProgressStyle {
+    ProgressStyle::with_template(template)
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .with_key("rate", |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+            let _ = w.write_str(&rate_text(s.per_sec()));
+        })
+        .progress_chars("=> ")
+}
+
+/// A rate of points per second for people: whole points with thousands separators.
+pub fn rate_text(per_sec: f64) -> String {
+    let r = if per_sec.is_finite() { per_sec.max(0.0).round() as u64 } else { 0 };
+    format!("{} points/s", glidefish::units::range::thousands(r))
 }
 
 impl Progress for Bar {
@@ -106,19 +124,27 @@ impl Progress for Bar {
             return;
         }
         let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({per_sec}, ETA {eta})")
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
-        );
+        b.set_style(points_style("{msg} [{bar:40}] {human_pos}/{human_len} ({rate}, ETA {eta})"));
         b.set_message(self.what.to_string());
+        let shared = b.clone();
+        // positions from several threads arrive out of order: the bar only moves forward
+        self.tick = Some(Box::new(move |done| {
+            if done > shared.position() {
+                shared.set_position(done);
+            }
+        }));
         self.bar = b;
     }
     fn advanced(&mut self, done: u64) {
-        self.bar.set_position(done);
+        if done > self.bar.position() {
+            self.bar.set_position(done);
+        }
     }
     fn finished(&mut self) {
         self.bar.finish_and_clear();
+    }
+    fn per_point(&self) -> Option<&(dyn Fn(u64) + Sync)> {
+        self.tick.as_deref().map(|f| f as &(dyn Fn(u64) + Sync))
     }
 }
 
@@ -166,5 +192,15 @@ pub fn report<T>(ran: Result<Ran<T>, RunnerError>, bar: Bar, a: &RunArgs, rows: 
             bar.bar.abandon();
             Err(CliError::failed(format!("stopped after {written} of {rows} rows as requested; continue with --resume")))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rates_are_whole_points_per_second() {
+        assert_eq!(super::rate_text(5_090.0848), "5,090 points/s");
+        assert_eq!(super::rate_text(0.4), "0 points/s");
+        assert_eq!(super::rate_text(f64::NAN), "0 points/s");
     }
 }

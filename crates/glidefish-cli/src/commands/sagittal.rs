@@ -52,8 +52,10 @@ pub struct ModelArgs {
     /// Control-force coefficient K_Fδ of F_s = K_Fδ u_δ V² (6.3): 29.5kg/m/rad as printed in
     /// §6.2.3, or the misplaced-decimal variant 2.95kg/m/rad ("kg/m" is accepted too, u_δ
     /// being in rad). With the printed value the full closed loop is unstable for K_C < 5.75.
-    #[arg(long = "k-fd", allow_hyphen_values = true, default_value = "29.5kg/m/rad")]
-    pub k_fd: String,
+    /// [default: 29.5kg/m/rad; `sagittal run` with a figure's --scenario: 2.95kg/m/rad, the
+    /// value that reproduces the figure]
+    #[arg(long = "k-fd", allow_hyphen_values = true)]
+    pub k_fd: Option<String>,
     /// Time constant of the first-order control-surface actuator, e.g. 10ms (0s: ideal).
     #[arg(long, allow_hyphen_values = true, default_value = "10ms")]
     pub actuator_tau: String,
@@ -67,7 +69,10 @@ pub(crate) fn parse_kfd(what: &str, text: &str) -> CliResult<f64> {
 impl ModelArgs {
     /// The K_Fδ values given (a comma-separated list is allowed where the command says so).
     fn k_fd_list(&self) -> CliResult<Vec<f64>> {
-        self.k_fd.split(',').map(|p| parse_kfd("--k-fd", p)).collect()
+        match &self.k_fd {
+            Some(text) => text.split(',').map(|p| parse_kfd("--k-fd", p)).collect(),
+            None => Ok(vec![SagittalParams::CHAPTER6.k_fd]),
+        }
     }
 
     fn base(&self) -> CliResult<SagittalParams> {
@@ -79,9 +84,17 @@ impl ModelArgs {
 
     /// One model (one K_Fδ).
     pub(crate) fn params(&self) -> CliResult<SagittalParams> {
-        let k = self.k_fd_list()?;
+        self.params_or(None)
+    }
+
+    /// One model, with K_Fδ `default` (kg/m/rad) when --k-fd is not given (else as printed).
+    pub(crate) fn params_or(&self, default: Option<f64>) -> CliResult<SagittalParams> {
+        let k = match (&self.k_fd, default) {
+            (None, Some(d)) => vec![d],
+            _ => self.k_fd_list()?,
+        };
         if k.len() != 1 {
-            return Err(CliError::bad(format!("--k-fd: give one value here (got {}: \"{}\")", k.len(), self.k_fd)));
+            return Err(CliError::bad(format!("--k-fd: give one value here (got {}: \"{}\")", k.len(), self.k_fd.as_deref().unwrap_or_default())));
         }
         Ok(self.base()?.with_k_fd(k[0]))
     }

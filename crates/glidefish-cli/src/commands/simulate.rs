@@ -1,5 +1,6 @@
 //! `glidefish simulate`: integrate the 6-DOF model and write CSV and plots.
 
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
@@ -7,7 +8,11 @@ use glidefish::dynamics::derived;
 use glidefish::sim::motion::{ClassifyOptions, LongTimeMotion, MotionClass};
 use glidefish::sim::summary::RunSummary;
 use glidefish::sim::scenario::{default_controls, At, Scenario, MAX_ATOL, MAX_DURATION, MAX_RTOL, MAX_SAMPLES, MIN_ATOL, MIN_RTOL};
-use glidefish::sim::{rate_about_vertical, ControlSchedule, Current, Disturbance, InitialState, SimConfig, Simulator, StopReason, Trajectory};
+use glidefish::files::output::OutputFile;
+use glidefish::sim::domain::{DomainMonitor, ModelDomain};
+use glidefish::sim::keep::{Decimated, Tail};
+use glidefish::sim::{rate_about_vertical, ControlSchedule, Current, Disturbance, InitialState, Sample, SimConfig, Simulator, StopReason, StreamError, Trajectory};
+use indicatif::{ProgressBar, ProgressStyle};
 use glidefish::units::Dimension;
 use glidefish::vehicle::Control;
 
@@ -70,10 +75,10 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub stop_at_surface: bool,
     /// CSV output file (every column names its unit); `-` for standard output.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::table_arg)]
     pub out: Option<PathBuf>,
     /// Figure: 3-D trajectory and time series (.svg or .png).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Print nothing but errors.
     #[arg(long, short)]
@@ -237,6 +242,92 @@ fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
     Ok(())
 }
 
+/// Samples kept at full rate for the long-time motion: the last 100,000 (10,000 s at the
+/// default 0.1 s). A longer run is classified on them (the summary says so).
+const TAIL_SAMPLES: usize = 100_000;
+
+/// Samples kept for the figure: between 50,000 and 100,000, evenly spaced over the run (a
+/// spiral of period 15 s keeps several samples per turn over 100,000 s).
+const FIGURE_SAMPLES: usize = 50_000;
+
+/// Where the samples of a run go as they are computed.
+enum Rows {
+    None,
+    Stdout(BufWriter<std::io::Stdout>),
+    /// A CSV file, through its temporary sibling (renamed into place when the run is done).
+    File(BufWriter<OutputFile>, PathBuf),
+    /// Parquet is written from the whole run at the end (`write_trajectory`).
+    Collect(Vec<Sample>, PathBuf),
+}
+
+impl Rows {
+    /// Open the output before the run, so that a path that cannot be written costs nothing.
+    fn open(out: Option<&Path>) -> CliResult<Rows> {
+        let Some(p) = out else { return Ok(Rows::None) };
+        if render::output::is_stdout(p) {
+            let mut w = BufWriter::with_capacity(1 << 16, std::io::stdout());
+            w.write_all(render::csv::trajectory_header().as_bytes()).map_err(|e| CliError::failed(format!("cannot write standard output: {e}")))?;
+            return Ok(Rows::Stdout(w));
+        }
+        if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet")) && !render::output::is_stream(p) {
+            return Ok(Rows::Collect(Vec::new(), p.to_path_buf()));
+        }
+        let f = OutputFile::create(p).map_err(render::output::output_error)?;
+        let mut w = BufWriter::with_capacity(1 << 16, f);
+        w.write_all(render::csv::trajectory_header().as_bytes()).map_err(|e| CliError::failed(format!("cannot write {}: {e}", p.display())))?;
+        Ok(Rows::File(w, p.to_path_buf()))
+    }
+
+    fn push(&mut self, s: &Sample, line: &mut String) -> CliResult {
+        let w: &mut dyn Write = match self {
+            Rows::None => return Ok(()),
+            Rows::Collect(v, _) => {
+                v.push(*s);
+                return Ok(());
+            }
+            Rows::Stdout(w) => w,
+            Rows::File(w, _) => w,
+        };
+        line.clear();
+        render::csv::push_trajectory_line(line, s);
+        w.write_all(line.as_bytes()).map_err(|e| self.error(e))
+    }
+
+    fn error(&self, e: std::io::Error) -> CliError {
+        match self {
+            Rows::File(_, p) | Rows::Collect(_, p) => CliError::failed(format!("cannot write {}: {e}", p.display())),
+            _ => CliError::failed(format!("cannot write standard output: {e}")),
+        }
+    }
+
+    /// Every row is written: flush, and put the file in place.
+    fn finish(self, stop: StopReason, stats: glidefish::sim::dopri::DopriStats) -> CliResult {
+        match self {
+            Rows::None => Ok(()),
+            Rows::Stdout(mut w) => w.flush().map_err(|e| CliError::failed(format!("cannot write standard output: {e}"))),
+            Rows::File(w, p) => {
+                let f = w.into_inner().map_err(|e| CliError::failed(format!("cannot write {}: {}", p.display(), e.error())))?;
+                f.commit().map_err(render::output::output_error)
+            }
+            Rows::Collect(samples, p) => render::write_trajectory(&Trajectory { samples, stop, stats }, &p),
+        }
+    }
+}
+
+/// The progress bar of a run: simulated seconds, on a terminal only (and not with --quiet).
+fn progress_bar(quiet: bool, duration: f64) -> Option<ProgressBar> {
+    if quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = ProgressBar::new(duration.ceil() as u64);
+    b.set_style(
+        ProgressStyle::with_template("simulating [{bar:40}] {pos}/{len} s ({elapsed} elapsed, ETA {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    Some(b)
+}
+
 pub fn run(a: SimulateArgs) -> CliResult {
     let run = resolve_run(&a)?;
     if a.format == SummaryFormat::Json && run.out.as_deref().is_some_and(|p| p.as_os_str() == "-") {
@@ -254,18 +345,41 @@ pub fn run(a: SimulateArgs) -> CliResult {
     }
     // the parser validated the current and the disturbance already (scenario [current], [disturbance])
     let sim = Simulator::new(&run.vehicle).in_current(run.current.clone()).with_disturbance(run.disturbance);
-    let traj = sim
-        .simulate(&run.init, &run.schedule, &run.config)
-        .map_err(|e| CliError::failed(format!("{}: {e}", run.vehicle.name)))?;
 
-    match &run.out {
-        Some(p) if p.as_os_str() == "-" => {
-            render::output::write_stdout(render::csv::trajectory_csv(&traj).as_bytes())?;
+    // the samples are streamed to the output as they are computed; memory holds only a
+    // decimated copy for the figure and the last samples for the summary
+    let mut rows = Rows::open(run.out.as_deref())?;
+    let bar = progress_bar(a.quiet, run.config.duration);
+    let mut monitor = DomainMonitor::new(ModelDomain::default());
+    let mut figure = run.plot.as_ref().map(|_| Decimated::new(FIGURE_SAMPLES));
+    let mut tail = Tail::new(TAIL_SAMPLES);
+    let mut line = String::with_capacity(512);
+    let mut each = |s: &Sample| -> CliResult {
+        rows.push(s, &mut line)?;
+        monitor.observe(s);
+        if let Some(f) = &mut figure {
+            f.push(s);
         }
-        Some(p) => render::write_trajectory(&traj, p)?,
-        None => {}
+        tail.push(s);
+        if let Some(b) = &bar {
+            b.set_position(s.t as u64);
+        }
+        Ok(())
+    };
+    let streamed = sim.simulate_streaming(&run.init, &run.schedule, &run.config, &mut each);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
     }
-    if let Some(p) = &run.plot {
+    let end = match streamed {
+        Ok(end) => end,
+        Err(StreamError::Sim(e)) => return Err(CliError::failed(format!("{}: {e}", run.vehicle.name))),
+        Err(StreamError::Sink(e)) => return Err(e),
+    };
+    rows.finish(end.stop, end.stats)?;
+    let whole = tail.is_whole();
+    let traj = tail.into_trajectory(end.stop, end.stats);
+
+    if let (Some(p), Some(f)) = (&run.plot, figure) {
         let title = format!(
             "{}: m0 = {:.1} g, r_p1 = {:.2} cm, tail = {:.1} deg",
             run.vehicle.name,
@@ -273,22 +387,31 @@ pub fn run(a: SimulateArgs) -> CliResult {
             run.schedule.r_p1.at(0.0) * 1e2,
             run.schedule.tail.at(0.0).to_degrees()
         );
-        render::plot::trajectory_figure(&traj, &title, p).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+        let shown = Trajectory { samples: f.into_samples(), stop: end.stop, stats: end.stats };
+        render::plot::trajectory_figure(&shown, &title, p).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+    }
+    let excursions = monitor.excursions();
+    if !a.quiet {
+        for e in &excursions {
+            eprintln!("warning: the run leaves the hydrodynamic model's domain: {e}");
+        }
     }
     let json = a.format == SummaryFormat::Json;
     if json || !a.quiet {
-        let rs = RunSummary::new(&run.vehicle.name, &sim.model, &traj, &run.schedule, &ClassifyOptions::default());
+        let mut rs = RunSummary::new(&run.vehicle.name, &sim.model, &traj, &run.schedule, &ClassifyOptions::default());
+        rs.domain_excursions = excursions;
         if json {
             render::output::write_stdout((render::json::to_string(&rs, render::json::Layout::Records) + "\n").as_bytes())?;
         }
         if !a.quiet {
-            eprint!("{}", summary(&run.vehicle.name, &traj, run.out.as_deref(), run.plot.as_deref(), &rs.motion));
+            eprint!("{}", summary(&run.vehicle.name, &traj, end.samples, whole, run.out.as_deref(), run.plot.as_deref(), &rs.motion));
         }
     }
     Ok(())
 }
 
-fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>, motion: &LongTimeMotion) -> String {
+/// The summary lines; `t` holds the run's last samples (all of them when `whole`), `samples` the run's count.
+fn summary(name: &str, t: &Trajectory, samples: u64, whole: bool, out: Option<&Path>, plot: Option<&Path>, motion: &LongTimeMotion) -> String {
     let last = t.samples.last().expect("a trajectory has at least its initial sample");
     let d = derived(&last.state);
     let why = match t.stop {
@@ -311,10 +434,12 @@ fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>, 
         d.beta.to_degrees(),
         d.yaw_rate
     );
-    s += &format!("long-time motion: {}\n", motion_text(motion, last.t));
+    let first = t.samples.first().map_or(0.0, |f| f.t);
+    let over = if whole { String::new() } else { format!(" (classified on the last {} samples, from t = {first:.1} s)", t.samples.len()) };
+    s += &format!("long-time motion: {}{over}\n", motion_text(motion, last.t - first));
     if let Some(p) = out {
         if p.as_os_str() != "-" {
-            s += &format!("wrote {} ({} samples)\n", p.display(), t.samples.len());
+            s += &format!("wrote {} ({samples} samples)\n", p.display());
         }
     }
     if let Some(p) = plot {

@@ -141,19 +141,43 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
             let t = quantity("--torsion", &need(&a.torsion, "--torsion")?, Dimension::PER_LENGTH)?;
             let v = quantity("--speed", &need(&a.speed, "--speed")?, Dimension::SPEED)?;
             let turn = if a.turn == Turn::Negative { -1.0 } else { 1.0 };
-            let inv = spiral::solve_inverse(&model, k, t, v, turn, None, &opts).map_err(map_err)?;
-            let u = inv.spiral.controls;
-            check_range(&vehicle, "m0", u.m0).map_err(|e| CliError::failed(format!("the helix needs {e}")))?;
-            check_range(&vehicle, "r_p1", u.r_p1).map_err(|e| CliError::failed(format!("the helix needs {e}")))?;
-            check_range(&vehicle, "tail", u.tail).map_err(|e| CliError::failed(format!("the helix needs {e}")))?;
-            inverse_iterations = Some(inv.inverse_newton.iterations);
-            inv.spiral
+            let why = match spiral::solve_inverse(&model, k, t, v, turn, None, &opts) {
+                Ok(inv) => match vehicle.check_controls(&inv.spiral.controls) {
+                    Ok(()) => {
+                        inverse_iterations = Some(inv.inverse_newton.iterations);
+                        return finish(&vehicle, &model, inv.spiral, inverse_iterations, a.as_printed, a.format);
+                    }
+                    Err(e) => format!("the helix needs {e}"),
+                },
+                Err(e @ glidefish::equilibrium::EquilibriumError::InvalidRequest(_)) => return Err(map_err(e)),
+                Err(e) => format!("the inverse solve from the default guess failed ({e})"),
+            };
+            // the admissible range at this speed, by continuation from the centre helix; a
+            // request it reaches is solved on the way
+            let r = glidefish::equilibrium::reach::reach(&vehicle, k, t, v, turn, &opts).map_err(map_err)?;
+            match &r.towards_request {
+                Some(ray) if ray.stop == glidefish::equilibrium::reach::Stop::Reached => ray.spiral.clone(),
+                _ => {
+                    return Err(CliError::bad(format!(
+                        "no steady spiral of {} gives κ = {} 1/m, τ = {} 1/m at V = {} m/s within its actuator ranges: {why}. What it reaches: {r}",
+                        vehicle.name,
+                        glidefish::units::format_number(k),
+                        glidefish::units::format_number(t),
+                        glidefish::units::format_number(v)
+                    )))
+                }
+            }
         }
     };
-    let st = s.stability(&model).map_err(map_err)?;
-    let printed = if a.as_printed { Some(s.stability_as_printed(&model).map_err(map_err)?) } else { None };
+    finish(&vehicle, &model, s, inverse_iterations, a.as_printed, a.format)
+}
+
+/// The spiral's record with its stability, rendered.
+fn finish(vehicle: &glidefish::Vehicle, model: &Model, s: spiral::Spiral, inverse_iterations: Option<usize>, as_printed: bool, format: Format) -> CliResult<String> {
+    let st = s.stability(model).map_err(map_err)?;
+    let printed = if as_printed { Some(s.stability_as_printed(model).map_err(map_err)?) } else { None };
     let rec = SpiralRecord { inverse_iterations, ..SpiralRecord::new(&vehicle.name, &s, &st, printed.as_ref()) };
-    Ok(render(&Record::of(&rec), a.format))
+    Ok(render(&Record::of(&rec), format))
 }
 
 /// Every spiral the branches through the controls find, and which one a simulation from the

@@ -33,10 +33,10 @@ pub struct SweepOutput {
     pub format: Format,
     /// Write the results to this file instead of standard output (`-`: standard output; a
     /// device or FIFO is written into, a symbolic link followed to its target).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
     /// Plot an output against an input (.svg or .png); one curve per value of the other inputs.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Horizontal axis of the plot: an input key (m0_kg, r_p1_m, tail_deg) [default: the input with most values].
     #[arg(long)]
@@ -334,7 +334,7 @@ fn value_of(r: &Record, key: &str) -> Option<f64> {
 #[allow(clippy::too_many_arguments)]
 fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, template: Option<Record>, failures: usize, o: &SweepOutput, default_y: &str) -> CliResult<Counts> {
     let keys: Vec<&str> = axes.iter().map(|a| a.0).collect();
-    let recs: Vec<Record> = rows
+    let mut recs: Vec<Record> = rows
         .into_par_iter()
         .map(|r| match r {
             Ok(rec) => rec,
@@ -355,6 +355,11 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
             }
         })
         .collect();
+    // rows come in the Cartesian order of the inputs (the first input outermost), whatever
+    // order the continuation solved them in; `index` is the row's place in it
+    for (k, r) in recs.iter_mut().enumerate() {
+        r.fields.insert(0, ("index".into(), "point index (Cartesian order, the first input outermost)".into(), Value::Int(k as u64)));
+    }
     let text = match o.format {
         Format::Csv => {
             let rows: Vec<String> = recs.par_iter().map(csv_row).collect();

@@ -21,16 +21,26 @@ pub fn trajectory_row(smp: &Sample) -> [f64; TRAJECTORY_WIDTH] {
 /// A trajectory as CSV text.
 pub fn trajectory_csv(t: &Trajectory) -> String {
     let mut s = String::with_capacity(t.samples.len() * 300 + 400);
-    s.push_str(&TRAJECTORY_COLUMNS.join(","));
-    s.push('\n');
+    s.push_str(&trajectory_header());
     for smp in &t.samples {
-        for (i, v) in trajectory_row(smp).iter().enumerate() {
-            if i > 0 {
-                s.push(',');
-            }
-            let _ = write!(s, "{v:?}");
-        }
-        s.push('\n');
+        push_trajectory_line(&mut s, smp);
     }
     s
+}
+
+/// The header line of a trajectory CSV (with its newline).
+pub fn trajectory_header() -> String {
+    TRAJECTORY_COLUMNS.join(",") + "\n"
+}
+
+/// One sample as a line of a trajectory CSV (with its newline), appended to `s`; the lines
+/// of a streamed run ([`trajectory_header`] first) are [`trajectory_csv`]'s.
+pub fn push_trajectory_line(s: &mut String, smp: &Sample) {
+    for (i, v) in trajectory_row(smp).iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(s, "{v:?}");
+    }
+    s.push('\n');
 }

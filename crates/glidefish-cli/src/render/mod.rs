@@ -9,6 +9,8 @@ pub mod lines;
 // the executed mission's CSV and figures (issue 14)
 pub mod mission;
 pub mod output;
+// output paths checked when the command line is parsed (extensions, writable)
+pub mod paths;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 // called by `track run` (the 2-DOF tracking runs, Fig 8.12)
@@ -36,12 +38,10 @@ pub const PALETTE: [RGBColor; 8] = [
 
 use crate::error::{CliError, CliResult};
 
-/// Check, before any work, that a figure can be written to `out` (.svg or .png, any case).
+/// Check, before any work, that a figure can be written to `out`: an extension of
+/// [`paths::FIGURE_EXTENSIONS`] (any case), and a directory that takes the file.
 pub fn check_figure_path(out: &Path) -> CliResult {
-    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("svg") | Some("png") => Ok(()),
-        _ => Err(CliError::bad(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", out.display()))),
-    }
+    paths::figure(out).map_err(|e| CliError::bad(format!("--plot {e}")))
 }
 
 /// A column name `NAME_UNIT` (`phi_deg`, `v1_m_s`, `curvature_per_m`) as its symbol and unit:
@@ -89,8 +89,14 @@ pub fn axis_label(col: &str) -> String {
 /// Check that `path` names an output format this build can write (by extension, any case):
 /// .csv always, .parquet with the `parquet` feature; a character device, FIFO or `-`
 /// (standard output) takes CSV under any name. Called before any work is done, so that a
-/// bad name costs nothing and writes nothing.
+/// bad name costs nothing and writes nothing. The directory must exist and take the file.
 pub fn check_output_path(path: &Path) -> CliResult {
+    check_output_extension(path)?;
+    paths::writable(path).map_err(CliError::bad)
+}
+
+/// The extension part of [`check_output_path`].
+fn check_output_extension(path: &Path) -> CliResult {
     let ext = path.extension().map(|e| e.to_string_lossy());
     match ext.as_deref().map(str::to_ascii_lowercase).as_deref() {
         Some("csv") => Ok(()),

@@ -113,7 +113,8 @@ fn line_spirals(model: &Model, vehicle: &Vehicle, m0: f64, r_p1: f64, tails: &[f
     out
 }
 
-/// Steady spirals over `m0 × r_p1 × tail` (SI) in snake order (m0 outermost): natural
+/// Steady spirals over `m0 × r_p1 × tail` (SI), returned in Cartesian order (m0 outermost,
+/// tail innermost; solved in snake order): natural
 /// continuation on all cores ([`sweep::spirals_parallel`]), completed line by line in the
 /// tail angle by arclength continuation and checked by simulation where in doubt (module
 /// text). Every value must lie in the vehicle's actuator range.
@@ -239,7 +240,7 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
             .map(|(_, j)| j)
             .collect();
     }
-    Ok(points
+    let solved: Vec<GridPoint> = points
         .into_par_iter()
         .zip(natural.into_par_iter())
         .zip(cands.into_par_iter().zip(chosen.into_par_iter()))
@@ -252,7 +253,8 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
             };
             GridPoint { controls, outcome, spirals: cands.len(), stable_spirals, motion, reached_by_simulation: reached }
         })
-        .collect())
+        .collect();
+    Ok(sweep::into_cartesian(&[nm, nr, nt], &order, solved))
 }
 
 /// Simulate at `u` from the dissertation's initial state and classify. A settled spiral (or

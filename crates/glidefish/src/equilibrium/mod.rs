@@ -2,6 +2,8 @@
 //! inverse problems (§4.2, §8.3.1), and the Newton solver they share.
 
 pub mod glide;
+// what the inverse spiral reaches at a speed (issue 15)
+pub mod reach;
 pub mod record;
 pub mod spiral;
 pub mod sweep;
@@ -106,15 +108,48 @@ impl std::fmt::Display for Attempt {
     }
 }
 
+/// The unknowns of each solve with their display unit: (name, unit, factor from SI).
+fn unknowns(what: Motion) -> &'static [(&'static str, &'static str, f64)] {
+    const DEG: f64 = 180.0 / std::f64::consts::PI;
+    match what {
+        // (5.7)–(5.8) in (θ, φ, ω3, V, α, β)
+        Motion::SteadySpiral => &[("θ", "°", DEG), ("φ", "°", DEG), ("ω3", " rad/s", 1.0), ("V", " m/s", 1.0), ("α", "°", DEG), ("β", "°", DEG)],
+        // (4.7)–(4.9) in (θ, V, α)
+        Motion::SteadyGlide => &[("θ", "°", DEG), ("V", " m/s", 1.0), ("α", "°", DEG)],
+        Motion::InverseGlide => &[("α", "°", DEG), ("m0", " g", 1e3), ("r_p1", " cm", 1e2)],
+        // (8.37) in (θ, φ, α, β, m0, r_p1, δ)
+        Motion::InverseSpiral => &[("θ", "°", DEG), ("φ", "°", DEG), ("α", "°", DEG), ("β", "°", DEG), ("m0", " g", 1e3), ("r_p1", " cm", 1e2), ("δ", "°", DEG)],
+    }
+}
+
+/// An iterate of `what`'s unknowns with names and units: "θ = −41.2°, φ = …".
+pub fn labelled(what: Motion, x: &[f64]) -> String {
+    let names = unknowns(what);
+    if names.len() != x.len() {
+        // not this solve's unknowns: numbered, never bare
+        return x.iter().enumerate().map(|(i, v)| format!("x{i} = {v:.6}")).collect::<Vec<_>>().join(", ");
+    }
+    names.iter().zip(x).map(|(&(n, u, f), v)| format!("{n} = {:.4}{u}", v * f)).collect::<Vec<_>>().join(", ")
+}
+
+/// "; last iterate θ = …" (nothing when no iteration ran).
+fn last_iterate(what: Motion, x: &[f64]) -> String {
+    if x.is_empty() {
+        String::new()
+    } else {
+        format!("; last iterate {}", labelled(what, x))
+    }
+}
+
 /// Why a steady motion could not be found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum EquilibriumError {
     #[error("invalid request: {0}")]
     InvalidRequest(String),
-    #[error("{what}: {source}")]
+    #[error("{what}: {source}{}", last_iterate(*what, source.last_iterate()))]
     Newton { what: Motion, source: NewtonError },
-    #[error("{what}: Newton converged to a non-physical root ({why}) at {x:?}")]
+    #[error("{what}: Newton converged to a non-physical root ({why}) at {}", labelled(*what, x))]
     NonPhysical { what: Motion, why: String, x: Vec<f64> },
     /// Every start of a multi-start solve failed; the attempts in the order they were tried.
     #[error("{what}: every start failed: {}", attempts.iter().map(Attempt::to_string).collect::<Vec<_>>().join("; "))]

@@ -42,6 +42,23 @@ pub fn snake_order(lens: &[usize]) -> Vec<Vec<usize>> {
     out
 }
 
+/// The position of an index tuple in the Cartesian (row-major) order of `lens`: the first
+/// axis outermost, the last innermost.
+pub fn cartesian_index(lens: &[usize], i: &[usize]) -> usize {
+    lens.iter().zip(i).fold(0, |k, (&n, &j)| k * n + j)
+}
+
+/// Items listed in `order` (index tuples of a product of `lens`, e.g. [`snake_order`]) put
+/// back into the Cartesian order a reader expects ([`cartesian_index`]): whatever order the
+/// continuation solved them in, row k of the output is the k-th point of the product.
+pub fn into_cartesian<T>(lens: &[usize], order: &[Vec<usize>], items: Vec<T>) -> Vec<T> {
+    let mut slots: Vec<Option<T>> = std::iter::repeat_with(|| None).take(items.len()).collect();
+    for (i, item) in order.iter().zip(items) {
+        slots[cartesian_index(lens, i)] = Some(item);
+    }
+    slots.into_iter().map(|x| x.expect("the order lists every point of the product once")).collect()
+}
+
 /// Solve spirals at each controls in order. Point i starts from point i−1's solution when
 /// that one succeeded; otherwise (and if that fails) from the full strategy of
 /// [`spiral::solve`]. Results are in the input order.
@@ -174,36 +191,41 @@ pub(crate) fn check_grid(vehicle: &Vehicle, axes: &[(Control, &[f64])]) -> Resul
     Ok(())
 }
 
-/// Steady spirals over the Cartesian product `m0 × r_p1 × tail` (SI), in snake order
-/// ([`snake_order`], m0 outermost), each solved from its neighbour ([`spirals_parallel`]),
-/// with its stability and record, on all cores. Every value must lie in the vehicle's
-/// actuator range.
+/// Steady spirals over the Cartesian product `m0 × r_p1 × tail` (SI), solved in snake order
+/// ([`snake_order`], m0 outermost), each from its neighbour ([`spirals_parallel`]), with its
+/// stability and record, on all cores; returned in Cartesian order (m0 outermost, tail
+/// innermost: [`into_cartesian`]). Every value must lie in the vehicle's actuator range.
 pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], opts: &NewtonOptions) -> Result<Vec<SweepPoint<SpiralRecord>>, SweepError> {
     check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1), (Control::Tail, tail)])?;
     let model = Model::new(vehicle);
-    let order = snake_order(&[m0.len(), r_p1.len(), tail.len()]);
+    let lens = [m0.len(), r_p1.len(), tail.len()];
+    let order = snake_order(&lens);
     let points: Vec<Controls> = order.iter().map(|i| Controls::new(m0[i[0]], r_p1[i[1]], tail[i[2]])).collect();
     let results = spirals_parallel(&model, &points, opts);
-    Ok(points
+    let solved: Vec<_> = points
         .into_par_iter()
         .zip(results.into_par_iter())
         .map(|(controls, r)| SweepPoint { controls, outcome: r.and_then(|s| Ok(SpiralRecord::new(&vehicle.name, &s, &s.stability(&model)?, None))) })
-        .collect())
+        .collect();
+    Ok(into_cartesian(&lens, &order, solved))
 }
 
-/// Steady glides over the Cartesian product `m0 × r_p1` (SI), in snake order, each solved
-/// from its neighbour ([`glides_parallel`]), with its stability and record, on all cores.
+/// Steady glides over the Cartesian product `m0 × r_p1` (SI), solved in snake order, each
+/// from its neighbour ([`glides_parallel`]), with its stability and record, on all cores;
+/// returned in Cartesian order (m0 outermost).
 pub fn glide_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], opts: &NewtonOptions) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
     check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1)])?;
     let model = Model::new(vehicle);
-    let order = snake_order(&[m0.len(), r_p1.len()]);
+    let lens = [m0.len(), r_p1.len()];
+    let order = snake_order(&lens);
     let points: Vec<(f64, f64)> = order.iter().map(|i| (m0[i[0]], r_p1[i[1]])).collect();
     let results = glides_parallel(&model, &points, opts);
-    Ok(points
+    let solved: Vec<_> = points
         .into_par_iter()
         .zip(results.into_par_iter())
         .map(|((m0, r_p1), r)| SweepPoint { controls: Controls::new(m0, r_p1, 0.0), outcome: r.and_then(|g| Ok(GlideRecord::new(&vehicle.name, &g, &g.stability(&model)?))) })
-        .collect())
+        .collect();
+    Ok(into_cartesian(&lens, &order, solved))
 }
 
 #[cfg(test)]
@@ -225,15 +247,19 @@ mod tests {
     }
 
     #[test]
-    fn grids_check_ranges_and_size_and_keep_snake_order() {
+    fn grids_check_ranges_and_size_and_come_back_in_cartesian_order() {
         let v = crate::vehicle::builtin::load("miniature-glider").unwrap();
         let opts = NewtonOptions::default();
         let tail = [30f64.to_radians(), 45f64.to_radians()];
         let rows = spiral_grid(&v, &[0.02, 0.03], &[0.005], &tail, &opts).unwrap();
         let m0: Vec<f64> = rows.iter().map(|p| p.controls.m0).collect();
         let td: Vec<f64> = rows.iter().map(|p| p.controls.tail).collect();
+        // solved in snake order (30°, 45°, then 45°, 30°), written in the product's order
         assert_eq!(m0, [0.02, 0.02, 0.03, 0.03]);
-        assert_eq!(td, [tail[0], tail[1], tail[1], tail[0]]);
+        assert_eq!(td, [tail[0], tail[1], tail[0], tail[1]]);
+        let glides = glide_grid(&v, &[0.02, 0.03], &[0.003, 0.005, 0.007], &opts).unwrap();
+        let rp: Vec<f64> = glides.iter().map(|p| p.controls.r_p1).collect();
+        assert_eq!(rp, [0.003, 0.005, 0.007, 0.003, 0.005, 0.007]);
         for p in &rows {
             let r = p.outcome.as_ref().unwrap();
             assert_eq!((r.m0_kg, r.r_p1_m), (p.controls.m0, p.controls.r_p1));

@@ -108,6 +108,30 @@ pub fn target(path: &Path) -> Result<Target, OutputError> {
     Ok(Target::File(p))
 }
 
+/// Check, before any work, that `path` can be written: what it names is an output
+/// ([`target`]), and for a regular file its directory exists and takes a new file (a
+/// temporary sibling is created and removed again, so permissions, a read-only file system
+/// and a missing directory are found now, not after a long run). A stream is only classified.
+pub fn check_writable(path: &Path) -> Result<(), OutputError> {
+    match target(path)? {
+        Target::Stream(_) => Ok(()),
+        Target::File(p) => {
+            let dir = parent_dir(&p);
+            match std::fs::metadata(dir) {
+                Ok(m) if m.is_dir() => {}
+                Ok(_) => {
+                    return Err(OutputError::Io { action: "write", path: path.to_path_buf(), source: std::io::Error::other(format!("{} is not a directory", dir.display())) })
+                }
+                Err(e) => return Err(OutputError::Io { action: "write", path: path.to_path_buf(), source: std::io::Error::new(e.kind(), format!("directory {}: {e}", dir.display())) }),
+            }
+            let probe = temp_sibling(&p, Some("probe"));
+            File::create(&probe).map_err(OutputError::io("write", path))?;
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+    }
+}
+
 /// The directory of `path` (`.` for a bare name).
 pub fn parent_dir(path: &Path) -> &Path {
     path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))

@@ -75,6 +75,7 @@ pub mod fit;
 pub mod observation;
 pub mod parameter;
 pub mod problem;
+pub mod quality;
 
 pub use fit::{fit, Convergence, Fit, FitOptions, FittedParameter, Residual};
 pub use observation::{printed_rounding, Measurement, MotionKind, Observation, Output};

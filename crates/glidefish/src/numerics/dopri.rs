@@ -68,15 +68,15 @@ pub struct DopriStats {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum DopriError {
-    #[error("the state became non-finite at t = {t} s (last finite state: {state:?})")]
+    #[error("the state became non-finite at t = {t} s (the last finite state is in the error value)")]
     NonFinite { t: f64, state: Vec<f64> },
-    #[error("step size underflow at t = {t} s (h = {h:e} s): the solution varies too fast to follow at rtol {rtol:e}, atol {atol:e}; state: {state:?}")]
+    #[error("step size underflow at t = {t} s (h = {h:e} s): the solution varies too fast to follow at rtol {rtol:e}, atol {atol:e}")]
     StepSizeUnderflow { t: f64, h: f64, rtol: f64, atol: f64, state: Vec<f64> },
-    #[error("more than {max_steps} steps before t = {t} s; state: {state:?}")]
+    #[error("more than {max_steps} steps before t = {t} s")]
     TooManySteps { t: f64, max_steps: u64, state: Vec<f64> },
     /// The step size collapsed: the last `window` steps advanced time by only `advanced`
     /// seconds, so that at that rate the remaining steps of the budget cannot reach `t_end`.
-    #[error("step size collapse at t = {t} s (h = {h:e} s): the last {window} steps advanced time by {advanced:e} s, so the {remaining} steps left of {max_steps} cannot reach t = {t_end} s; state: {state:?}")]
+    #[error("step size collapse at t = {t} s (h = {h:e} s): the last {window} steps advanced time by {advanced:e} s, so the {remaining} steps left of {max_steps} cannot reach t = {t_end} s")]
     StepSizeCollapse { t: f64, h: f64, window: u64, advanced: f64, remaining: u64, max_steps: u64, t_end: f64, state: Vec<f64> },
     #[error("invalid integrator options: {0}")]
     InvalidOptions(String),

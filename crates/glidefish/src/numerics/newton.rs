@@ -104,26 +104,28 @@ pub struct NewtonReport<const N: usize> {
     pub fell_back_to_line_search: bool,
 }
 
-/// A failed solve, with where it stopped.
+/// A failed solve, with where it stopped ([`NewtonError::last_iterate`]; not in the message, which
+/// does not know the unknowns' names: the caller that does labels them, e.g.
+/// [`crate::equilibrium::EquilibriumError`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum NewtonError {
-    #[error("Newton did not converge in {iterations} iterations: residual ‖f‖∞ = {residual_norm:.3e} at x = {x:?}")]
+    #[error("Newton did not converge in {iterations} iterations: residual ‖f‖∞ = {residual_norm:.3e}")]
     MaxIterations { iterations: usize, residual_norm: f64, x: Vec<f64> },
-    #[error("singular Jacobian at iteration {iteration} (condition ≈ {condition:.3e}) at x = {x:?}")]
+    #[error("singular Jacobian at iteration {iteration} (condition ≈ {condition:.3e})")]
     SingularJacobian { iteration: usize, condition: f64, x: Vec<f64> },
-    #[error("line search failed at iteration {iteration}: no step along the Newton direction reduces ‖f‖ (= {residual_norm:.3e}) at x = {x:?}")]
+    #[error("line search failed at iteration {iteration}: no step along the Newton direction reduces ‖f‖ (= {residual_norm:.3e})")]
     LineSearchFailed { iteration: usize, residual_norm: f64, x: Vec<f64> },
     /// The residual or its Jacobian left the finite numbers (checked before any
     /// decomposition of the Jacobian).
-    #[error("non-finite residual or Jacobian at iteration {iteration} at x = {x:?}")]
+    #[error("non-finite residual or Jacobian at iteration {iteration}")]
     NonFinite { iteration: usize, x: Vec<f64> },
-    #[error("trust region collapsed at iteration {iteration} (radius {radius:.3e}): stuck at a local minimum of ‖f‖ = {residual_norm:.3e} at x = {x:?}")]
+    #[error("trust region collapsed at iteration {iteration} (radius {radius:.3e}): stuck at a local minimum of ‖f‖ = {residual_norm:.3e}")]
     TrustRegionCollapsed { iteration: usize, radius: f64, residual_norm: f64, x: Vec<f64> },
     /// MINPACK `hybrj`'s progress test (its `info = 4`): the last steps each reduced
     /// ‖f‖² by less than a fraction of itself, so the iteration is creeping along a valley of
     /// ‖f‖ towards a minimum that is not a root.
-    #[error("no progress at iteration {iteration}: {steps} steps in a row each reduced ‖f‖² by less than {min_reduction}, stuck near a local minimum of ‖f‖ = {residual_norm:.3e} at x = {x:?}")]
+    #[error("no progress at iteration {iteration}: {steps} steps in a row each reduced ‖f‖² by less than {min_reduction}, stuck near a local minimum of ‖f‖ = {residual_norm:.3e}")]
     NoProgress { iteration: usize, steps: usize, min_reduction: f64, residual_norm: f64, x: Vec<f64> },
     /// An option lies outside its documented bound ([`NewtonOptions::validate`]).
     #[error("invalid Newton option {field} = {value:e}: allowed from {allowed}")]

@@ -8,6 +8,8 @@
 pub mod closed_loop;
 pub mod current;
 pub mod disturbance;
+pub mod domain;
+pub mod keep;
 pub mod motion;
 pub mod periodic;
 pub mod record;
@@ -350,8 +352,25 @@ impl Simulator {
     }
 
     /// Simulate from `init` under `sched`. Lagged actuators start at their (clamped)
-    /// command at t = 0.
+    /// command at t = 0. Every sample is kept: [`Simulator::simulate_streaming`] hands them
+    /// to a sink instead, in memory independent of the duration.
     pub fn simulate(&self, init: &InitialState, sched: &ControlSchedule, cfg: &SimConfig) -> Result<Trajectory, SimError> {
+        let expected = cfg.duration / cfg.sample_interval;
+        let capacity = if expected.is_finite() && expected >= 0.0 { (expected as usize).min(MAX_SAMPLES as usize) + 2 } else { 0 };
+        let mut samples = Vec::with_capacity(capacity);
+        let mut keep = |smp: &Sample| -> Result<(), std::convert::Infallible> {
+            samples.push(*smp);
+            Ok(())
+        };
+        match self.simulate_streaming(init, sched, cfg, &mut keep) {
+            Ok(end) => Ok(Trajectory { samples, stop: end.stop, stats: end.stats }),
+            Err(StreamError::Sim(e)) => Err(e),
+            Err(StreamError::Sink(never)) => match never {},
+        }
+    }
+
+    /// [`Simulator::simulate_streaming`]'s checks of the settings, before any work.
+    fn check_run(&self, init: &InitialState, cfg: &SimConfig) -> Result<(), SimError> {
         if !(cfg.duration > 0.0 && cfg.duration.is_finite()) {
             return Err(SimError::InvalidConfig(format!("duration must be positive and finite (got {} s)", cfg.duration)));
         }
@@ -366,10 +385,25 @@ impl Simulator {
                 "a random-walk disturbance is sampled at the ticks of a sampled loop; the open-loop simulator applies the constant yaw moment only".into(),
             ));
         }
-        let x0 = init.to_state();
-        if !x0.iter().all(|v| v.is_finite()) {
+        if !init.to_state().iter().all(|v| v.is_finite()) {
             return Err(SimError::InvalidConfig(format!("initial state is not finite: {:?}", init)));
         }
+        let samples_f = (cfg.duration / cfg.sample_interval).floor();
+        if !(samples_f <= MAX_SAMPLES as f64) {
+            return Err(SimError::InvalidConfig(format!(
+                "duration {} s at sample interval {} s gives {samples_f:.0e} samples; at most {MAX_SAMPLES} allowed",
+                cfg.duration, cfg.sample_interval
+            )));
+        }
+        Ok(())
+    }
+
+    /// [`Simulator::simulate`] with each sample handed to `sink` as soon as it is computed,
+    /// in time order, instead of collected: the memory does not grow with the duration. The
+    /// sink's error stops the run and comes back as [`StreamError::Sink`].
+    pub fn simulate_streaming<E>(&self, init: &InitialState, sched: &ControlSchedule, cfg: &SimConfig, sink: &mut dyn FnMut(&Sample) -> Result<(), E>) -> Result<Streamed, StreamError<E>> {
+        self.check_run(init, cfg)?;
+        let x0 = init.to_state();
         let cmd0 = self.commanded(sched, 0.0);
         let mut y0 = SimState::zeros();
         y0.fixed_rows_mut::<13>(0).copy_from(&x0);
@@ -377,7 +411,7 @@ impl Simulator {
             y0[13 + i] = cmd0[i];
         }
         let f = |t: f64, y: &SimState| self.rhs(sched, t, y);
-        let mut s = Dopri5::new(&f, 0.0, y0, cfg.integrator)?;
+        let mut s = Dopri5::new(&f, 0.0, y0, cfg.integrator).map_err(|e| StreamError::Sim(e.into()))?;
 
         // Kinks of the schedule: the integrator stops on them so that no step straddles one.
         // So are the times where a current's ∂v_c/∂t jumps.
@@ -390,16 +424,9 @@ impl Simulator {
         breaks.sort_by(|a, b| a.partial_cmp(b).unwrap());
         breaks.dedup();
 
-        let samples_f = (cfg.duration / cfg.sample_interval).floor();
-        if !(samples_f <= MAX_SAMPLES as f64) {
-            return Err(SimError::InvalidConfig(format!(
-                "duration {} s at sample interval {} s gives {samples_f:.0e} samples; at most {MAX_SAMPLES} allowed",
-                cfg.duration, cfg.sample_interval
-            )));
-        }
-        let n_samples = samples_f as usize;
-        let mut samples = Vec::with_capacity(n_samples + 2);
-        samples.push(self.sample(sched, 0.0, &y0));
+        let n_samples = (cfg.duration / cfg.sample_interval).floor() as usize;
+        let mut samples = Emitter { sink, last_t: None, count: 0 };
+        samples.push(self.sample(sched, 0.0, &y0))?;
         let mut next_sample = 1usize;
         let mut stop = StopReason::Duration;
         let z_index = idx::POS + 2;
@@ -408,7 +435,7 @@ impl Simulator {
             while s.t() < t_seg {
                 let z_old = s.y()[z_index];
                 // the step keeps the quaternion on the unit sphere (the derivative is rescaled exactly)
-                s.step_projected(&f, t_seg, &dynamics::project_quaternion)?;
+                s.step_projected(&f, t_seg, &dynamics::project_quaternion).map_err(|e| StreamError::Sim(e.into()))?;
                 let z_new = s.y()[z_index];
                 // events, located on the dense output by bisection
                 let mut event: Option<(f64, StopReason)> = None;
@@ -431,13 +458,13 @@ impl Simulator {
                         break;
                     }
                     let ys = if ts >= s.t() { *s.y() } else { s.dense(ts) };
-                    samples.push(self.sample(sched, ts, &ys));
+                    samples.push(self.sample(sched, ts, &ys))?;
                     next_sample += 1;
                 }
                 if let Some((te, reason)) = event {
-                    let last_t = samples.last().map_or(-1.0, |x| x.t);
+                    let last_t = samples.last_t.unwrap_or(-1.0);
                     if te > last_t + 1e-12 {
-                        samples.push(self.sample(sched, te, &s.dense(te)));
+                        samples.push(self.sample(sched, te, &s.dense(te)))?;
                     }
                     stop = reason;
                     break 'segments;
@@ -445,12 +472,52 @@ impl Simulator {
             }
         }
         if matches!(stop, StopReason::Duration) {
-            let last_t = samples.last().map_or(-1.0, |x| x.t);
+            let last_t = samples.last_t.unwrap_or(-1.0);
             if cfg.duration > last_t + 1e-9 * cfg.duration {
-                samples.push(self.sample(sched, cfg.duration, s.y()));
+                samples.push(self.sample(sched, cfg.duration, s.y()))?;
             }
         }
-        Ok(Trajectory { samples, stop, stats: s.stats })
+        Ok(Streamed { stop, stats: s.stats, samples: samples.count })
+    }
+}
+
+/// How a streamed simulation ([`Simulator::simulate_streaming`]) ended; its samples went to
+/// the sink.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Streamed {
+    pub stop: StopReason,
+    pub stats: DopriStats,
+    /// Samples handed to the sink.
+    pub samples: u64,
+}
+
+/// Why a streamed simulation stopped early: the simulation failed, or the sink refused a
+/// sample (its own error, e.g. a full disk).
+#[derive(Debug)]
+pub enum StreamError<E> {
+    Sim(SimError),
+    Sink(E),
+}
+
+impl<E> From<SimError> for StreamError<E> {
+    fn from(e: SimError) -> Self {
+        StreamError::Sim(e)
+    }
+}
+
+/// The samples of a streamed run on their way to the sink: the last time and the count.
+struct Emitter<'a, E> {
+    sink: &'a mut dyn FnMut(&Sample) -> Result<(), E>,
+    last_t: Option<f64>,
+    count: u64,
+}
+
+impl<E> Emitter<'_, E> {
+    fn push(&mut self, smp: Sample) -> Result<(), StreamError<E>> {
+        (self.sink)(&smp).map_err(StreamError::Sink)?;
+        self.last_t = Some(smp.t);
+        self.count += 1;
+        Ok(())
     }
 }
 

@@ -1,6 +1,7 @@
 //! What `glidefish simulate` reports about a run: how it ended, the integrator's counters,
 //! the final sample and the long-time motion.
 
+use super::domain::Excursion;
 use super::motion::{long_time_motion, ClassifyOptions, LongTimeMotion};
 use super::record::SampleRecord;
 use super::{ControlSchedule, StopReason, Trajectory};
@@ -21,6 +22,10 @@ pub struct RunSummary {
     pub last: SampleRecord,
     /// The long-time motion ([`crate::sim::motion`]).
     pub motion: LongTimeMotion,
+    /// Where the run left the hydrodynamic model's domain ([`crate::sim::domain`]); set by
+    /// the caller that watched the samples, empty otherwise (and then not serialised).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Vec::is_empty"))]
+    pub domain_excursions: Vec<Excursion>,
 }
 
 impl RunSummary {
@@ -35,6 +40,7 @@ impl RunSummary {
             stats: traj.stats,
             last: SampleRecord::new(last),
             motion: long_time_motion(model, traj, schedule, opts),
+            domain_excursions: Vec::new(),
         }
     }
 }

@@ -131,10 +131,10 @@ pub struct RunArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub yaw_moment: Option<String>,
     /// Write the trajectory with the autopilot's telemetry to this CSV file.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
     /// Write a figure (.svg or .png): yaw, tail angle, sideslip against time and the top view.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Format of the report on standard output.
     #[arg(long, value_enum, default_value = "table")]

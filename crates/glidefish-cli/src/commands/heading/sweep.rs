@@ -59,7 +59,7 @@ pub struct SweepArgs {
     /// output, the tally then on standard error), written as .NAME.partial beside it with a
     /// checkpoint after every block, renamed when complete. Without it the rows are only
     /// tallied (and drawn).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::table_arg)]
     pub out: Option<PathBuf>,
     /// Continue an interrupted run of the same --out.
     #[arg(long)]
@@ -78,7 +78,7 @@ pub struct SweepArgs {
     pub fail_at_step: Option<u64>,
     /// The regime map as a figure (.svg or .png): regimes as colours over the two --plot-axes,
     /// one panel per combination of the values of the other two.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// The two axes of each panel (horizontal, vertical): two of epsilon, tail-limit, k1, k2.
     #[arg(long, default_value = "epsilon,tail-limit")]

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 use glidefish::identify::file::{output_dimension, sigma_rule, DataSpec, Vertical};
 use glidefish::identify::request::{check_writable, identify, Identification, Request, RequestError};
+use glidefish::identify::quality::{assess, FitQuality, Verdict};
 use glidefish::identify::{FitOptions, IdentifyError, Parameter};
 use glidefish::units::{format_number, parse_quantity, Dimension};
 use glidefish::vehicle::writer::update_vehicle_source;
@@ -33,6 +34,13 @@ use crate::render::write_atomic;
 /// glides), z_cg_cm, and observed outputs theta_deg, phi_deg, w3_rad_s, V_m_s, alpha_deg,
 /// beta_deg, theta_g_deg, V_vertical_m_s, R_m. Each cell's standard deviation σ is half a unit
 /// of its last printed digit unless a sigma_COLUMN column or --sigma gives it.
+///
+/// Every converged fit gets a verdict (`verdict:` line, JSON `verdict`): consistent with
+/// the stated σ, or a poor fit when P(χ²_ν ≥ χ²) < 1e-3 or the signs of one output's
+/// residuals along the rows form too few runs (runs test z < −3).
+///
+/// Exit codes: 0 a consistent fit (or one with no degrees of freedom to test), 3 a poor fit
+/// (the report is printed in full first), 1 a fit that failed, 2 bad input.
 ///
 /// Example: glidefish identify crates/glidefish/data/dissertation/table_5_2_steady_spiral.csv --fit mw_rw3
 #[derive(Debug, Args)]
@@ -65,7 +73,7 @@ pub struct IdentifyArgs {
     #[arg(long, value_name = "MASS")]
     pub zcg_mass: Option<String>,
     /// Write the vehicle file with the fitted values (provenance "identified") to this path.
-    #[arg(long, value_name = "OUT.toml")]
+    #[arg(long, value_parser = crate::render::paths::file_arg, value_name = "OUT.toml")]
     pub write_vehicle: Option<PathBuf>,
     /// Most Levenberg–Marquardt steps.
     #[arg(long, default_value_t = 200)]
@@ -159,11 +167,23 @@ fn parse_select(flags: &[String]) -> CliResult<Vec<(String, String)>> {
         .collect()
 }
 
+/// Print the fit; a fit that does not pass [`glidefish::identify::quality::assess`] is exit 3
+/// after its report (the verdict is in the report too).
 pub fn run(a: IdentifyArgs) -> CliResult {
-    print_output(a.format, compute(a))
+    let format = a.format;
+    let (text, quality) = match compute(a) {
+        Ok(x) => x,
+        Err(e) => return print_output(format, Err(e)),
+    };
+    print_output(format, Ok(text))?;
+    if quality.verdict == Verdict::PoorFit {
+        let why: Vec<String> = quality.reasons.iter().map(ToString::to_string).collect();
+        return Err(CliError::PoorFit(format!("{} (exit code 3: the fit converged but does not explain the data within the stated σ)", why.join("; "))));
+    }
+    Ok(())
 }
 
-fn compute(a: IdentifyArgs) -> CliResult<String> {
+fn compute(a: IdentifyArgs) -> CliResult<(String, FitQuality)> {
     let vehicle = resolve(&a.vehicle)?;
     let csv = super::datafile::read(&a.data)?;
     let spec = DataSpec { outputs: a.outputs.clone(), sigma: parse_sigma(&a.sigma)?, select: parse_select(&a.select)?, vertical: a.vertical.into() };
@@ -194,7 +214,8 @@ fn compute(a: IdentifyArgs) -> CliResult<String> {
         write_atomic(out, text.as_bytes())?;
         written = Some(out.clone());
     }
-    Ok(report::render(&outcome, a.format, written.as_deref()))
+    let quality = assess(&outcome.fit);
+    Ok((report::render(&outcome, &quality, a.format, written.as_deref()), quality))
 }
 
 /// The vehicle's text and origin, after checking that every fitted parameter (but

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use glidefish::identify::request::Identification as Outcome;
+use glidefish::identify::quality::{assess, FitQuality, Verdict};
 use glidefish::identify::{Convergence, MotionKind, Output};
 use glidefish::units::{format_number, Dimension};
 use serde::Serialize;
@@ -82,11 +83,29 @@ fn unit_or_dash(u: &str) -> &str {
     }
 }
 
-pub fn render(o: &Outcome, f: Format, written: Option<&Path>) -> String {
+pub fn render(o: &Outcome, q: &FitQuality, f: Format, written: Option<&Path>) -> String {
     match f {
-        Format::Table => table(o, written),
-        Format::Json => json::to_string(&to_json(o, written), Layout::PrettyNested) + "\n",
-        Format::Csv => csv(o, written),
+        Format::Table => table(o, q, written),
+        Format::Json => json::to_string(&to_json(o, q, written), Layout::PrettyNested) + "\n",
+        Format::Csv => csv(o, q, written),
+    }
+}
+
+/// The verdict in words: "consistent with the stated σ (P(χ² ≥ …) = …)", "POOR FIT: …".
+pub fn verdict_text(q: &FitQuality) -> String {
+    match q.verdict {
+        Verdict::Consistent => format!("consistent with the stated σ (P(χ²_ν ≥ χ²) = {:.3})", q.chi_square_p_value.unwrap_or(f64::NAN)),
+        Verdict::NotAssessable => "not assessable (no degrees of freedom)".to_string(),
+        Verdict::PoorFit => format!("POOR FIT: {}", q.reasons.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")),
+    }
+}
+
+/// The verdict's code in JSON and CSV.
+fn verdict_code(v: Verdict) -> &'static str {
+    match v {
+        Verdict::Consistent => "consistent",
+        Verdict::PoorFit => "poor_fit",
+        Verdict::NotAssessable => "not_assessable",
     }
 }
 
@@ -119,7 +138,7 @@ fn aligned(lines: &[Vec<String>], right: &[bool]) -> String {
     s
 }
 
-fn table(o: &Outcome, written: Option<&Path>) -> String {
+fn table(o: &Outcome, q: &FitQuality, written: Option<&Path>) -> String {
     let fit = &o.fit;
     let ds = &o.dataset;
     let mut s = String::new();
@@ -183,6 +202,7 @@ fn table(o: &Outcome, written: Option<&Path>) -> String {
         fit.degrees_of_freedom,
         format_number(fit.reduced_chi_square)
     );
+    let _ = writeln!(s, "verdict: {}", verdict_text(q));
     let _ = writeln!(
         s,
         "s.e. = √(s²·C_ii) with C = (JᵀJ)⁻¹ of the σ-weighted residuals; \"σ as given\": √C_ii (σ taken as the true standard deviations); condition of the scaled JᵀJ {}",
@@ -319,6 +339,8 @@ struct ResidualJson {
 struct ReportJson<'a> {
     accepted_steps: usize,
     chi_square: f64,
+    /// P(χ²_ν ≥ χ²) (`glidefish::identify::quality`).
+    chi_square_p_value: Option<f64>,
     condition: f64,
     convergence: &'static str,
     convergence_reason: String,
@@ -333,19 +355,22 @@ struct ReportJson<'a> {
     kind: &'static str,
     not_fitted_columns: &'a [String],
     parameters: Vec<ParameterJson<'a>>,
+    poor_fit_reasons: Vec<String>,
     reduced_chi_square: f64,
     residuals: Vec<ResidualJson>,
     rows: usize,
     rows_in_file: usize,
     sigma: &'a [String],
     vehicle: &'a str,
+    /// consistent, poor_fit or not_assessable.
+    verdict: &'static str,
     written_vehicle: Option<String>,
     /// Only for files with a z_cg column.
     #[serde(skip_serializing_if = "Option::is_none")]
     zcg_mass_kg: Option<Option<f64>>,
 }
 
-fn to_json<'a>(o: &'a Outcome, written: Option<&Path>) -> ReportJson<'a> {
+fn to_json<'a>(o: &'a Outcome, q: &FitQuality, written: Option<&Path>) -> ReportJson<'a> {
     let fit = &o.fit;
     let ds = &o.dataset;
     let parameters = fit
@@ -405,6 +430,9 @@ fn to_json<'a>(o: &'a Outcome, written: Option<&Path>) -> ReportJson<'a> {
         sigma: &ds.sigma_sources,
         vehicle: &o.vehicle_name,
         written_vehicle: written.map(|p| p.display().to_string()),
+        verdict: verdict_code(q.verdict),
+        chi_square_p_value: q.chi_square_p_value,
+        poor_fit_reasons: q.reasons.iter().map(ToString::to_string).collect(),
         zcg_mass_kg: ds.has_zcg.then_some(fit.zcg_mass),
     }
 }
@@ -426,7 +454,7 @@ fn csv_num(x: f64) -> String {
 }
 
 /// Three sections, each `# name`, a header and rows, separated by a blank line.
-fn csv(o: &Outcome, written: Option<&Path>) -> String {
+fn csv(o: &Outcome, q: &FitQuality, written: Option<&Path>) -> String {
     let fit = &o.fit;
     let mut s = String::from("# parameters\nname,unit,vehicle_value,start,value,standard_error,standard_error_unscaled\n");
     for (p, v) in fit.parameters.iter().zip(&o.vehicle_values) {
@@ -442,10 +470,10 @@ fn csv(o: &Outcome, written: Option<&Path>) -> String {
             csv_num(p.standard_error_unscaled)
         );
     }
-    s.push_str("\n# fit\nrows,residuals,chi_square,initial_chi_square,degrees_of_freedom,reduced_chi_square,iterations,accepted_steps,equilibrium_solves,convergence,condition,written_vehicle\n");
+    s.push_str("\n# fit\nrows,residuals,chi_square,initial_chi_square,degrees_of_freedom,reduced_chi_square,iterations,accepted_steps,equilibrium_solves,convergence,condition,written_vehicle,verdict,chi_square_p_value\n");
     let _ = writeln!(
         s,
-        "{},{},{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         o.dataset.observations.len(),
         fit.residuals.len(),
         csv_num(fit.chi_square),
@@ -457,7 +485,9 @@ fn csv(o: &Outcome, written: Option<&Path>) -> String {
         fit.equilibrium_solves,
         convergence_code(fit.convergence),
         csv_num(fit.condition),
-        written.map(|p| csv_text(&p.display().to_string())).unwrap_or_default()
+        written.map(|p| csv_text(&p.display().to_string())).unwrap_or_default(),
+        verdict_code(q.verdict),
+        q.chi_square_p_value.map(csv_num).unwrap_or_default()
     );
     s.push_str("\n# residuals\nline,label,m0_kg,r_p1_m,tail_deg,z_cg_m,output,observed,predicted,residual,sigma,normalised\n");
     let spiral = o.dataset.kind == MotionKind::Spiral;
@@ -514,6 +544,7 @@ pub struct SummaryJson {
     parameters: Vec<SummaryParameterJson>,
     reduced_chi_square: f64,
     rows: usize,
+    verdict: &'static str,
 }
 
 pub fn summary(o: &Outcome, command: &str) -> Summary {
@@ -572,6 +603,8 @@ pub fn summary(o: &Outcome, command: &str) -> Summary {
         fit.iterations,
         fit.equilibrium_solves
     ));
+    let q = assess(fit);
+    lines.push(format!("verdict: {}", verdict_text(&q)));
     let json = SummaryJson {
         command: command.to_string(),
         convergence: convergence_code(fit.convergence),
@@ -583,6 +616,7 @@ pub fn summary(o: &Outcome, command: &str) -> Summary {
         parameters: params,
         reduced_chi_square: fit.reduced_chi_square,
         rows: ds.observations.len(),
+        verdict: verdict_code(q.verdict),
     };
     Summary { lines, json }
 }

@@ -31,7 +31,7 @@ pub struct CompareArgs {
     #[arg(long, value_delimiter = ',', value_name = "NAME[=START],...", allow_hyphen_values = true)]
     pub identify: Vec<String>,
     /// Write the vehicle file with the calibrated values (provenance "identified") here.
-    #[arg(long, value_name = "OUT.toml", requires = "identify")]
+    #[arg(long, value_parser = crate::render::paths::file_arg, value_name = "OUT.toml", requires = "identify")]
     pub write_vehicle: Option<PathBuf>,
     /// Most Levenberg–Marquardt steps of the calibration.
     #[arg(long, default_value_t = 200)]

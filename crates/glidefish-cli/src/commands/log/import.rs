@@ -20,7 +20,7 @@ pub struct ImportArgs {
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
     /// Also write the segments as CSV to this file (`-`: standard output).
-    #[arg(long, value_name = "FILE.csv")]
+    #[arg(long, value_parser = crate::render::paths::file_arg, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
 }
 

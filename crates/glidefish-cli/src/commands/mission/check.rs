@@ -21,7 +21,7 @@ pub struct CheckArgs {
     pub format: Format,
     /// Also write the stations, the start and the [area] as GeoJSON (RFC 7946, WGS84 [lon, lat]) to this
     /// file (`-` for standard output); the mission needs an [origin].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub geojson: Option<PathBuf>,
 }
 

@@ -117,11 +117,11 @@ pub struct RunArgs {
     /// Observer errors are summarised after this time.
     #[arg(long, allow_hyphen_values = true, default_value = "10s")]
     pub transient: String,
-    /// Write every sample of every run to this CSV file.
-    #[arg(long)]
+    /// Write every sample of every run to this CSV file (`--csv` is an old name of it).
+    #[arg(long = "out", alias = "csv", value_name = "FILE.csv", value_parser = crate::render::paths::csv_arg)]
     pub csv: Option<PathBuf>,
     /// Write a figure (.svg or .png).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Format of the metrics printed on standard output.
     #[arg(long, value_enum, default_value = "table")]
@@ -195,7 +195,8 @@ fn controllers(a: &RunArgs, preset: Preset) -> CliResult<Vec<ControllerSpec>> {
 /// The request the arguments describe.
 fn request(a: &RunArgs) -> CliResult<RunRequest> {
     let preset = a.scenario.preset();
-    let mut req = RunRequest::preset(preset, a.model.params()?);
+    // a preset named after a figure reproduces it: its K_Fδ unless --k-fd is given
+    let mut req = RunRequest::preset(preset, a.model.params_or(preset.figure_k_fd())?);
     req.controllers = controllers(a, preset)?;
     req.gains = PiGains { k_p: a.kp, k_i: per_second("--ki", &a.ki)?, u_max: quantity("--u-max", &a.u_max, Dimension::ANGLE)? };
     req.gains.validate().map_err(|e| CliError::bad(e.to_string()))?;
@@ -239,11 +240,6 @@ pub fn execute(a: RunArgs) -> CliResult<String> {
     let req = request(&a)?;
     if let Some(path) = &a.plot {
         crate::render::check_figure_path(path)?;
-    }
-    if let Some(path) = &a.csv {
-        if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
-            return Err(CliError::bad(format!("--csv {}: the file name must end in .csv", path.display())));
-        }
     }
     let st = study::run(&req).map_err(map_sagittal)?;
     for r in &st.runs {

@@ -66,7 +66,7 @@ pub struct DesignArgs {
     #[arg(long, default_value = "phi,theta,v1")]
     pub outputs: String,
     /// Write the reduced controller with its operating point to this JSON file (for `track run`).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value = "json")]

@@ -113,14 +113,14 @@ pub struct RunArgs {
     #[arg(long, allow_hyphen_values = true, default_value = "100ms")]
     pub period: String,
     /// Write every tick of every run to this CSV file.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
     /// Write a figure (.svg or .png): κ, τ, V against the reference and the three controls.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Write the 3-D paths (.svg or .png) against the reference helix placed through the end
     /// of the first run's path (Fig. 8.12).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot3d: Option<PathBuf>,
     /// Format of the report on standard output.
     #[arg(long, value_enum, default_value = "table")]

@@ -39,6 +39,13 @@ pub trait Progress {
     fn advanced(&mut self, done: u64);
     /// Every row is done. Not called when a run stops early ([`Finished::Stopped`]).
     fn finished(&mut self);
+    /// A counter the worker threads call as each point of a block finishes, with the number
+    /// of points finished in the run so far (not yet written: [`advanced`](Self::advanced)
+    /// says that), so that a bar moves point by point rather than once per block. `None`
+    /// (the default): progress per block only.
+    fn per_point(&self) -> Option<&(dyn Fn(u64) + Sync)> {
+        None
+    }
 }
 
 /// No progress reporting.
@@ -151,7 +158,17 @@ where
     }
     for range in plan::blocks(start, total, block) {
         let end = range.end;
-        let rows = super::map_range(range.clone(), &eval);
+        let rows = match progress.per_point() {
+            Some(tick) => {
+                let done = std::sync::atomic::AtomicU64::new(range.start);
+                super::map_range(range.clone(), |i| {
+                    let r = eval(i);
+                    tick(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
+                    r
+                })
+            }
+            None => super::map_range(range.clone(), &eval),
+        };
         sink.write_block(range.start, &rows)?;
         progress.advanced(end);
         if stop_after.is_some_and(|n| end >= n && end < total) {

@@ -17,6 +17,9 @@ use crate::sagittal::sampled::{self, Fed};
 use crate::sagittal::simulate::{simulate, Feedback, Run, RunSettings};
 use crate::sagittal::{pi_loop, Equilibrium, SagittalError, SagittalModel, SagittalParams};
 
+/// K_Fδ of the figure presets (kg/m/rad): [`Preset::figure_k_fd`].
+pub const FIGURE_K_FD: f64 = 2.95;
+
 /// The preset runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -45,6 +48,17 @@ impl Preset {
             Preset::Fig6566 => "fig-6.5-6.6",
             Preset::PPi => "p-pi",
             Preset::Custom => "custom",
+        }
+    }
+
+    /// K_Fδ (kg/m/rad) of a preset named after a figure, used when none is given: 2.95, the
+    /// misplaced-decimal reading of §6.2.3 under which the figures' claims hold (with the
+    /// printed 29.5 the K_C = 2 loop is not locally stable on the full model:
+    /// docs/chapter6.md). `None` for `p-pi` and `custom` (the printed value).
+    pub fn figure_k_fd(self) -> Option<f64> {
+        match self {
+            Preset::Fig62 | Preset::Fig6364 | Preset::Fig6566 => Some(FIGURE_K_FD),
+            Preset::PPi | Preset::Custom => None,
         }
     }
 
