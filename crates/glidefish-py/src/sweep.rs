@@ -1,6 +1,6 @@
 //! Sweeps of steady motions over numpy arrays, on all cores with the GIL released: a list of
 //! points (the broadcast form; `equilibrium::sweep::{spiral_list, glide_list}`) or a
-//! Cartesian grid (`spiral_grid`, `glide_grid`, rows put back from snake order into C order).
+//! Cartesian grid (`spiral_grid`, `glide_grid`: solved in snake order, returned in C order).
 //! The result is a dict of 1-D arrays; the Python layer reshapes it.
 
 use glidefish::dynamics::Controls;
@@ -134,20 +134,6 @@ fn glide_row(r: &GlideRecord) -> ([f64; 32], bool) {
     (v, r.stability.stable)
 }
 
-/// C-order position of each snake-ordered grid point.
-fn c_positions(lens: &[usize]) -> Vec<usize> {
-    sweep::snake_order(lens).iter().map(|idx| idx.iter().zip(lens).fold(0, |p, (i, n)| p * n + i)).collect()
-}
-
-fn reorder<R>(points: Vec<SweepPoint<R>>, lens: &[usize]) -> Vec<SweepPoint<R>> {
-    let pos = c_positions(lens);
-    let mut slots: Vec<Option<SweepPoint<R>>> = (0..points.len()).map(|_| None).collect();
-    for (p, pt) in pos.into_iter().zip(points) {
-        slots[p] = Some(pt);
-    }
-    slots.into_iter().flatten().collect()
-}
-
 /// Steady spirals at the points (m0[i], r_p1[i], tail[i]) (`grid=False`, SI, equal lengths) or
 /// over the grid m0 × r_p1 × tail (`grid=True`, rows in C order, m0 outermost).
 #[pyfunction]
@@ -168,9 +154,8 @@ pub fn _sweep_spiral<'py>(
     let (m0, rp1, tail) = (vector("m0", m0, None)?, vector("r_p1", r_p1, None)?, vector("tail", tail, None)?);
     let v = vehicle.vehicle();
     let points = if grid {
-        let lens = [m0.len(), rp1.len(), tail.len()];
-        let pts = py.detach(|| sweep::spiral_grid(v, &m0, &rp1, &tail, &opts)).map_err(sweep_err)?;
-        reorder(pts, &lens)
+        // the library returns the grid in C order (m0 outermost)
+        py.detach(|| sweep::spiral_grid(v, &m0, &rp1, &tail, &opts)).map_err(sweep_err)?
     } else {
         if m0.len() != rp1.len() || m0.len() != tail.len() {
             return Err(bad(format!("m0, r_p1, tail: the point lists have lengths {}, {}, {}; they must be equal", m0.len(), rp1.len(), tail.len())));
@@ -207,9 +192,7 @@ pub fn _sweep_glide<'py>(
     let (m0, rp1) = (vector("m0", m0, None)?, vector("r_p1", r_p1, None)?);
     let v = vehicle.vehicle();
     let points = if grid {
-        let lens = [m0.len(), rp1.len()];
-        let pts = py.detach(|| sweep::glide_grid(v, &m0, &rp1, &opts)).map_err(sweep_err)?;
-        reorder(pts, &lens)
+        py.detach(|| sweep::glide_grid(v, &m0, &rp1, &opts)).map_err(sweep_err)?
     } else {
         if m0.len() != rp1.len() {
             return Err(bad(format!("m0, r_p1: the point lists have lengths {}, {}; they must be equal", m0.len(), rp1.len())));
