@@ -20,10 +20,10 @@ pub fn worker_threads(requested: u16, cores: usize) -> usize {
 #[derive(Debug, Parser)]
 #[command(name = "glidefish", version, about, long_about = None)]
 pub struct Cli {
-    /// Worker threads for ensembles and sweeps, 1 to 256 [default: every core, or
-    /// RAYON_NUM_THREADS]. At most four per core are started (more would only wait for a
-    /// core). Results do not depend on it.
-    #[arg(long, global = true, value_parser = clap::value_parser!(u16).range(1..=MAX_THREADS as i64))]
+    /// Worker threads of the commands that run in parallel (sweep, newton-region, basin,
+    /// heading sweep, bifurcations, reproduce), 1 to 256, e.g. --threads 4: the same as their
+    /// own --threads; refused for the others [default: every core, or RAYON_NUM_THREADS].
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u16>,
     #[command(subcommand)]
     pub command: Command,
@@ -82,18 +82,49 @@ pub enum Command {
     Mission(crate::commands::mission::MissionCmd),
 }
 
+/// `--threads` of a command that runs in parallel (only those take it: issue 15, defect 8).
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct Threads {
+    /// Worker threads, 1 to 256, e.g. --threads 4 [default: every core, or
+    /// RAYON_NUM_THREADS]. At most four per core are started (more would only wait for a
+    /// core). Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=MAX_THREADS as i64))]
+    pub threads: Option<u16>,
+}
+
+impl Command {
+    /// The `--threads` of a command that runs in parallel (`Some(None)`: not given), `None`
+    /// for a command that does not take it.
+    pub fn threads(&self) -> Option<Option<u16>> {
+        use crate::commands::{bifurcations::BifurcationsCmd, heading::HeadingCmd, sweep::SweepCmd};
+        Some(match self {
+            Command::Sweep(SweepCmd::Spiral(a)) => a.threads.threads,
+            Command::Sweep(SweepCmd::Glide(a)) => a.threads.threads,
+            Command::NewtonRegion(a) => a.threads.threads,
+            Command::Basin(a) => a.threads.threads,
+            Command::Heading(HeadingCmd::Sweep(a)) => a.threads.threads,
+            Command::Bifurcations(BifurcationsCmd::Spiral(a)) => a.threads.threads,
+            Command::Reproduce(a) => a.threads.threads,
+            _ => return None,
+        })
+    }
+}
+
 #[derive(Debug, Subcommand)]
 pub enum VehicleCmd {
     /// List the built-in vehicles.
     List,
     /// Show a vehicle's parameters with units and provenance.
     Show {
-        /// Built-in vehicle name or path to a vehicle TOML file.
+        /// Built-in vehicle name or path to a vehicle TOML file, e.g. grace or my-glider.toml.
         vehicle: String,
     },
     /// Validate a vehicle file (exit code 2 with a message naming the field if it is wrong).
     Check {
-        /// Path to a vehicle TOML file.
+        /// Path to a vehicle TOML file, e.g. my-glider.toml.
         file: String,
     },
 }
+
+#[cfg(test)]
+mod help_texts;

@@ -110,20 +110,7 @@ fn csv_has_one_row_per_point_and_the_special_points_in_place() {
         assert!(header.contains(&k), "no column {k}: {header:?}");
     }
     let col = |k: &str| header.iter().position(|h| *h == k).unwrap();
-    // split a CSV line (quoted cells hold commas)
-    let cells = |l: &str| -> Vec<String> {
-        let (mut out, mut cur, mut q) = (Vec::new(), String::new(), false);
-        for ch in l.chars() {
-            match ch {
-                '"' => q = !q,
-                ',' if !q => out.push(std::mem::take(&mut cur)),
-                c => cur.push(c),
-            }
-        }
-        out.push(cur);
-        out
-    };
-    let rows: Vec<Vec<String>> = lines.map(cells).collect();
+    let rows: Vec<Vec<String>> = lines.map(common::csv_cells).collect();
     assert!(rows.iter().all(|r| r.len() == header.len()));
     let kinds: Vec<&str> = rows.iter().map(|r| r[col("row")].as_str()).filter(|k| *k != "point").collect();
     assert_eq!(kinds, ["LP", "LP", "H"]);

@@ -56,10 +56,10 @@ fn double_integrator_from_the_example_file() {
     let mut ims: Vec<f64> = ev
         .iter()
         .map(|z| {
-            let z = z.as_array().unwrap();
-            assert_eq!(z.len(), 2, "[re, im] pairs");
-            assert!(close(z[0].as_f64().unwrap(), -s3 / 2.0, 1e-13));
-            z[1].as_f64().unwrap()
+            let z = z.as_object().unwrap();
+            assert_eq!(z.len(), 2, "{{\"re\", \"im\"}} objects");
+            assert!(close(z["re"].as_f64().unwrap(), -s3 / 2.0, 1e-13));
+            z["im"].as_f64().unwrap()
         })
         .collect();
     ims.sort_by(f64::total_cmp);
@@ -79,8 +79,8 @@ fn cross_term_matches_the_scalar_closed_form() {
     let v = stdout_json(&o);
     assert!(close(matrix(&v["P"])[0][0], p, 1e-13));
     assert!(close(matrix(&v["K"])[0][0], k, 1e-13));
-    assert!(close(v["eig_closed"][0][0].as_f64().unwrap(), a - b * k, 1e-13));
-    assert_eq!(v["eig_closed"][0][1].as_f64().unwrap(), 0.0);
+    assert!(close(v["eig_closed"][0]["re"].as_f64().unwrap(), a - b * k, 1e-13));
+    assert_eq!(v["eig_closed"][0]["im"].as_f64().unwrap(), 0.0);
 }
 
 #[test]
@@ -98,7 +98,7 @@ fn filter_mode_matches_the_closed_form_and_reads_stdin() {
     assert_eq!(v["mode"], "filter");
     assert!(close(matrix(&v["P"])[0][0], p, 1e-13));
     assert!(close(matrix(&v["H"])[0][0], p * c / r, 1e-13));
-    assert!(close(v["eig_closed"][0][0].as_f64().unwrap(), a - p * c * c / r, 1e-13));
+    assert!(close(v["eig_closed"][0]["re"].as_f64().unwrap(), a - p * c * c / r, 1e-13));
     assert!(v.get("K").is_none());
 }
 
@@ -111,7 +111,7 @@ fn filter_mode_gain_has_one_column_per_output() {
     let h = matrix(&v["H"]);
     assert_eq!((h.len(), h[0].len()), (4, 1), "H is n×p");
     assert_eq!(v["eig_closed"].as_array().unwrap().len(), 4);
-    assert!(v["eig_closed"].as_array().unwrap().iter().all(|z| z[0].as_f64().unwrap() < 0.0));
+    assert!(v["eig_closed"].as_array().unwrap().iter().all(|z| z["re"].as_f64().unwrap() < 0.0));
     assert!(v["residual"].as_f64().unwrap() < 1e-10);
 }
 

@@ -123,8 +123,9 @@ fn table_5_2_key_numbers() {
     let rows = j["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 17);
     let flagged: Vec<(f64, f64, f64)> =
-        rows.iter().filter(|r| r["flagged"] == true).map(|r| (f(&r["m0_g"]), f(&r["r_p1_cm"]), f(&r["delta_deg"]))).collect();
-    assert_eq!(flagged, [(25.0, 0.7, 45.0)]);
+        rows.iter().filter(|r| r["flagged"] == true).map(|r| (f(&r["m0_kg"]), f(&r["r_p1_m"]), f(&r["delta_deg"]))).collect();
+    // SI keys and values in JSON and CSV, exactly the decimals (issue 15, defect 2)
+    assert_eq!(flagged, [(0.025, 0.007, 45.0)]);
     for r in rows {
         assert!(r["V_vertical_m_s"].as_f64().unwrap() < r["V_vertical_dissertation_m_s"].as_f64().unwrap(), "{r}");
         assert_eq!(r["stable"], true, "{r}");

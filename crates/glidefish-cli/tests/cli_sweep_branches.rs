@@ -12,17 +12,7 @@ fn rows(o: &std::process::Output) -> Vec<std::collections::HashMap<String, Strin
     lines
         .map(|l| {
             // the eigenvalue and motion cells may hold commas inside quotes
-            let mut cells = Vec::new();
-            let (mut cur, mut quoted) = (String::new(), false);
-            for ch in l.chars() {
-                match ch {
-                    '"' => quoted = !quoted,
-                    ',' if !quoted => cells.push(std::mem::take(&mut cur)),
-                    c => cur.push(c),
-                }
-            }
-            cells.push(cur);
-            header.iter().cloned().zip(cells).collect()
+            header.iter().cloned().zip(common::csv_cells(l)).collect()
         })
         .collect()
 }

@@ -31,7 +31,7 @@ fn the_slicot_example_reaches_its_published_optimum() {
     assert!((10.184256..=10.184256 * (1.0 + 1.1e-3)).contains(&g), "γ = {g}");
     assert!(v["closed_loop_norm"].as_f64().unwrap() < g);
     assert_eq!(v["controller"]["A"].as_array().unwrap().len(), 6);
-    assert!(v["closed_loop_poles"].as_array().unwrap().iter().all(|z| z[0].as_f64().unwrap() < 0.0));
+    assert!(v["closed_loop_poles"].as_array().unwrap().iter().all(|z| z["re"].as_f64().unwrap() < 0.0));
 }
 
 #[test]

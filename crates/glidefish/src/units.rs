@@ -37,6 +37,7 @@
 use std::f64::consts::PI;
 use std::fmt;
 
+pub mod decimal;
 pub mod range;
 
 /// Powers of the base units kg, m, s, rad.
@@ -219,6 +220,18 @@ impl Dimension {
         self.accepted().join(", ")
     }
 
+    /// The number written with each accepted unit, for a number that lacks one: `"10kg",
+    /// "10g" or "10mg"`. Every choice is listed, none guessed (issue 15, defect 3: "10 kg"
+    /// for `--m0 10`, "-80 rad" for an angle, misled).
+    fn choices(self, number: &str) -> String {
+        let all: Vec<String> = self.accepted().iter().map(|u| format!("\"{number}{u}\"")).collect();
+        match all.as_slice() {
+            [] => format!("\"{number}\""),
+            [one] => one.clone(),
+            [init @ .., last] => format!("{} or {last}", init.join(", ")),
+        }
+    }
+
     /// An example of a well-formed value, for messages.
     fn example(self, number: &str) -> String {
         let number = if number.is_empty() { "1" } else { number };
@@ -249,7 +262,7 @@ pub enum UnitError {
     #[error("\"{text}\" is not a finite number")]
     NonFinite { text: String },
     /// A dimensional quantity was written without its unit.
-    #[error("\"{text}\" has no unit; {} (e.g. \"{}\")", needs(*.expected), .expected.example(.text))]
+    #[error("\"{text}\" has no unit; {}; write it after the number: {} (no unit is assumed)", needs(*.expected), .expected.choices(.text))]
     MissingUnit { text: String, expected: Dimension },
     /// The unit contains a symbol that is not a unit.
     #[error("\"{text}\": unknown unit \"{symbol}\"; {}", needs(*.expected))]
@@ -302,6 +315,21 @@ fn ms_hint(unit: &str, expected: Dimension) -> &'static str {
 /// spellings (`·`, `²`, `³`, `⁻¹`, `°`, the minus sign `−`) are accepted. A dimensionless
 /// quantity takes no unit (or `1`). Never panics.
 pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
+    parse_in_unit(text, dim).map(|(number, factor)| number * factor)
+}
+
+/// The unit of a quantity as written (normalised: `"30 g"` → `g`, `"45°"` → `deg`) and its SI
+/// factor, if `text` is a readable quantity of dimension `dim` with a unit.
+pub fn written_unit(text: &str, dim: Dimension) -> Option<(String, f64)> {
+    let (_, factor) = parse_in_unit(text, dim).ok()?;
+    let norm = normalise(text);
+    let unit = split_number(norm.trim()).1.trim().to_string();
+    (!unit.is_empty()).then_some((unit, factor))
+}
+
+/// Read `text` as [`parse_quantity`] does, and return the number as written and the SI factor
+/// of its unit (`"15g"` → (15, 0.001)); their product is the SI value, checked finite.
+pub fn parse_in_unit(text: &str, dim: Dimension) -> Result<(f64, f64), UnitError> {
     let norm = normalise(text);
     let trimmed = norm.trim();
     if trimmed.is_empty() {
@@ -378,7 +406,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
             text: text.trim().to_string(),
         });
     }
-    Ok(value)
+    Ok((number, factor))
 }
 
 /// Write an SI value with its unit, to 6 significant digits: `format_si(0.012, Area)` is
@@ -945,6 +973,19 @@ mod tests {
         assert!(msg.contains("a mass needs one of: kg, g, mg"), "{msg}");
         let msg = parse_quantity("45", Dimension::ANGLE).unwrap_err().to_string();
         assert!(msg.contains("an angle needs one of: rad, deg"), "{msg}");
+    }
+
+    /// Issue 15, defect 3: a bare number lists every unit it could carry, without guessing
+    /// one (it said "30 kg" for a ballast mass and "-80 rad" for a roll angle).
+    #[test]
+    fn bare_number_hint_lists_the_choices_without_guessing() {
+        let msg = parse_quantity("10", Dimension::MASS).unwrap_err().to_string();
+        assert_eq!(msg, "\"10\" has no unit; a mass needs one of: kg, g, mg; write it after the number: \"10kg\", \"10g\" or \"10mg\" (no unit is assumed)");
+        let msg = parse_quantity("-80", Dimension::ANGLE).unwrap_err().to_string();
+        assert!(msg.contains("\"-80rad\" or \"-80deg\""), "{msg}");
+        assert!(!msg.contains("e.g. \"-80 rad\""), "{msg}");
+        let msg = parse_quantity("0.5", Dimension::LENGTH).unwrap_err().to_string();
+        assert!(msg.contains("\"0.5m\", \"0.5cm\" or \"0.5mm\""), "{msg}");
     }
 
     #[test]

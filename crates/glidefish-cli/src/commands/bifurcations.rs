@@ -38,6 +38,8 @@ pub enum BifurcationsCmd {
 /// --out regions.csv --curves curves.csv --plot regions.svg`.
 #[derive(Debug, Args)]
 pub struct BifurcationsSpiralArgs {
+    #[command(flatten)]
+    pub threads: crate::cli::Threads,
     /// Built-in vehicle name or path to a vehicle TOML file.
     #[arg(long, default_value = "miniature-glider")]
     pub vehicle: String,
@@ -45,7 +47,7 @@ pub struct BifurcationsSpiralArgs {
     /// `tail=5deg..60deg`.
     #[arg(long, allow_hyphen_values = true)]
     pub x: String,
-    /// Vertical axis (the control the branches are traced in), as --x.
+    /// Vertical axis (the control the branches are traced in), as --x, e.g. tail=5deg..60deg.
     #[arg(long, allow_hyphen_values = true)]
     pub y: String,
     /// The fixed movable mass, when m0 is not an axis (e.g. 15g).
@@ -65,13 +67,13 @@ pub struct BifurcationsSpiralArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// The fold and Hopf curves (one row per curve point, then one per cusp /
-    /// Bogdanov–Takens / zero-Hopf point) to this file.
+    /// Bogdanov–Takens / zero-Hopf point) to this file, e.g. curves.csv.
     #[arg(long)]
     pub curves: Option<PathBuf>,
     /// Format of --out and --curves.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: FileFormat,
-    /// The region map with the curves on top (.svg or .png).
+    /// The region map with the curves on top (.svg or .png), e.g. regions.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     #[command(flatten)]

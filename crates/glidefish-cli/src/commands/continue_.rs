@@ -75,7 +75,7 @@ pub struct ContinueArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Draw the bifurcation diagram (.svg or .png): the --y quantities against the
-    /// parameter, stable parts solid, unstable dashed, special points marked.
+    /// parameter, stable parts solid, unstable dashed, special points marked, e.g. branch.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// The quantities of the diagram, comma-separated, one panel each: theta, phi, w3, V,

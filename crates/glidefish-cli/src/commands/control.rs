@@ -35,7 +35,7 @@ pub enum ControlCmd {
 /// the file gives `sample_interval`.
 #[derive(Debug, Args)]
 pub struct ControlRunArgs {
-    /// Scenario file (TOML); see docs/scenario-file.md.
+    /// Scenario file (TOML; docs/scenario-file.md), e.g. examples/scenarios/heading-cross-current.toml.
     pub scenario: PathBuf,
     /// Built-in vehicle name or vehicle file, overriding the file's [default: grace].
     #[arg(long)]
@@ -46,7 +46,7 @@ pub struct ControlRunArgs {
     /// CSV output file (the columns of `simulate`); `-` for standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Figure: trajectory and time series (.svg or .png).
+    /// Figure: trajectory and time series (.svg or .png), e.g. loop.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Print nothing but errors.

@@ -115,6 +115,8 @@ fn heat_sink<R, F: FnMut(&R, &mut Vec<f64>) -> u64>(plot: &Option<PathBuf>, axes
 pub struct NewtonRegionArgs {
     #[command(flatten)]
     pub controls: SpiralControls,
+    #[command(flatten)]
+    pub threads: crate::cli::Threads,
     /// A component of the initial guess and its values, e.g. phi=-90deg..90deg:91 (repeat, up to 3;
     /// at most 10,000,000 values each and 1,000,000,000 grid points).
     #[arg(long, allow_hyphen_values = true)]
@@ -125,7 +127,7 @@ pub struct NewtonRegionArgs {
     /// Newton iteration limit (1 to 10000).
     #[arg(long, default_value_t = 50)]
     pub max_iterations: usize,
-    /// Heat map of the plain-Newton outcome (and damped, side by side) (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×.
+    /// Heat map of the plain-Newton outcome (and damped, side by side) (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×, e.g. map.png.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.
@@ -232,13 +234,15 @@ fn basin_summary(s: &BasinSummary, max_time: f64) -> String {
 pub struct BasinArgs {
     #[command(flatten)]
     pub controls: SpiralControls,
+    #[command(flatten)]
+    pub threads: crate::cli::Threads,
     /// A component of the initial state and its values, e.g. phi=-80deg..80deg:100 (repeat, up to 3;
     /// at most 10,000,000 values each and 1,000,000,000 grid points).
     /// Components: phi, theta, psi, v1, v2, v3, w1, w2, w3. With --random, FROM..TO:2 gives the box.
     #[arg(long, allow_hyphen_values = true)]
     pub vary: Vec<String>,
     /// Instead of the grid, this many points drawn uniformly in the box of the --vary ranges
-    /// (1 to 1,000,000,000).
+    /// (1 to 1,000,000,000), e.g. 100000.
     #[arg(long)]
     pub random: Option<u64>,
     /// Seed of the random sample.
@@ -263,7 +267,7 @@ pub struct BasinArgs {
     /// Absolute tolerance of the integrator.
     #[arg(long, allow_hyphen_values = true, default_value = "1e-9")]
     pub atol: String,
-    /// Heat map of the convergence time (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×.
+    /// Heat map of the convergence time (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×, e.g. map.png.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.

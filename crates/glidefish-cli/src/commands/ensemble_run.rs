@@ -30,11 +30,11 @@ pub struct RunArgs {
     /// Points per block (each block is computed in parallel, then written and checkpointed).
     #[arg(long, default_value_t = 2048)]
     pub block: u64,
-    /// Stop (as if interrupted) once this many rows are written; for testing resume.
+    /// Stop (as if interrupted) once this many rows are written; for testing resume, e.g. 100.
     #[arg(long, hide = true)]
     pub stop_after_rows: Option<u64>,
     /// Fail at this step of the write path (1 = the first), leaving the files as a kill
-    /// there would; for testing that every stop can be resumed or rerun.
+    /// there would; for testing that every stop can be resumed or rerun, e.g. 3.
     #[arg(long, hide = true)]
     pub fail_at_step: Option<u64>,
     /// No progress bar.

@@ -11,7 +11,7 @@ use super::args::quantity;
 use super::steady::{check_range, map_err, print_output, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
-use crate::render::record::{render, Format, Record};
+use crate::render::record::{render_typed, Format, Record, Typed};
 
 /// Solve a steady glide in the sagittal plane (§4.1–4.2): give the controls (--rp1, --m0)
 /// or, for the inverse problem, the glide angle and the speed (--glide-angle, --speed).
@@ -75,5 +75,7 @@ fn compute(a: GlideArgs) -> CliResult<String> {
         }
     };
     let st = g.stability(&model).map_err(map_err)?;
-    Ok(render(&Record::of(&GlideRecord::new(&vehicle.name, &g, &st)), a.format))
+    // the table shows the controls in the units they were typed in
+    let typed = Typed::of(&[("m0_kg", a.m0.as_deref().unwrap_or(""), Dimension::MASS), ("r_p1_m", a.rp1.as_deref().unwrap_or(""), Dimension::LENGTH)]);
+    Ok(render_typed(&Record::of(&GlideRecord::new(&vehicle.name, &g, &st)), a.format, &typed))
 }

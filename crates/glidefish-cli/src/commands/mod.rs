@@ -30,7 +30,13 @@ pub fn dispatch(cli: Cli) -> CliResult {
     // --threads, else RAYON_NUM_THREADS (which rayon would read itself), at most four per core
     let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
     let env = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.trim().parse::<u64>().ok()).filter(|&n| n > 0);
-    let requested = cli.threads.map(u64::from).or(env);
+    let own = cli.command.threads();
+    if own.is_none() && cli.threads.is_some() {
+        return Err(CliError::bad(
+            "--threads: this command runs on one thread; --threads applies to sweep, newton-region, basin, heading sweep, bifurcations and reproduce",
+        ));
+    }
+    let requested = own.flatten().or(cli.threads).map(u64::from).or(env);
     if let Some(n) = requested {
         let threads = crate::cli::worker_threads(n.min(u16::MAX as u64) as u16, cores);
         rayon::ThreadPoolBuilder::new()

@@ -42,6 +42,8 @@ use serde::Serialize;
 /// (or --plot DIR) every figure too.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
+    #[command(flatten)]
+    pub threads: crate::cli::Threads,
     /// Which table, or figures.
     #[arg(value_enum)]
     pub what: What,
@@ -49,11 +51,11 @@ pub struct ReproduceArgs {
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
     /// Directory holding copies of the reference CSVs (table_4_1_steady_glide.csv, …) to use
-    /// instead of the dissertation's tables built into glidefish.
+    /// instead of the dissertation's tables built into glidefish, e.g. my-tables/.
     #[arg(long, value_name = "DIR")]
     pub reference: Option<PathBuf>,
     /// Directory for figures: with table-4.2 Figs 4.1–4.2; with figures or all every figure,
-    /// its CSV data and the index README.md (--out and --plot are the same option).
+    /// its CSV data and the index README.md (--out and --plot are the same option), e.g. figs/.
     #[arg(long, visible_alias = "out", value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Density of the figures' maps and sweeps: quick (under a second in all), default (Fig 5.2:
@@ -266,6 +268,20 @@ struct Column {
     header: String,
     /// A difference column: summarised by max |value|.
     diff: bool,
+    /// Factor from the printed unit (the dissertation's g, cm) to the unit of `key` (SI):
+    /// CSV and JSON carry SI keys and values, the table the dissertation's
+    /// (docs/output-conventions.md).
+    si: f64,
+}
+
+impl Column {
+    /// A cell as CSV and JSON carry it: in the unit of the key.
+    fn machine(&self, c: &Cell) -> Cell {
+        match c {
+            Cell::Num(x, d) if self.si != 1.0 => Cell::Num(glidefish::units::decimal::snap(x * self.si), *d),
+            c => c.clone(),
+        }
+    }
 }
 
 /// A group of columns printed together in the table format (the id columns repeat).
@@ -318,7 +334,12 @@ impl TableBuilder {
         }
     }
     fn id(&mut self, key: &str, header: &str) -> &mut Self {
-        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: false });
+        self.id_si(key, header, 1.0)
+    }
+    /// An id column printed in the dissertation's unit, its key and machine value in SI
+    /// (`factor` from the one to the other).
+    fn id_si(&mut self, key: &str, header: &str, factor: f64) -> &mut Self {
+        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: false, si: factor });
         self.t.ids += 1;
         self.group_start = self.t.columns.len();
         self
@@ -335,11 +356,11 @@ impl TableBuilder {
         }
     }
     fn col(&mut self, key: &str, header: &str) -> &mut Self {
-        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: false });
+        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: false, si: 1.0 });
         self
     }
     fn diff(&mut self, key: &str, header: &str) -> &mut Self {
-        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: true });
+        self.t.columns.push(Column { key: key.into(), header: header.into(), diff: true, si: 1.0 });
         self
     }
     fn finish(mut self) -> Table {
@@ -532,7 +553,7 @@ impl Serialize for RowJson<'_> {
         let (t, i) = (self.0, self.1);
         let mut m = s.serialize_map(Some(t.columns.len() + 1))?;
         for (c, v) in t.columns.iter().zip(&t.rows[i]) {
-            m.serialize_entry(&c.key, &CellJson(v))?;
+            m.serialize_entry(&c.key, &CellJson(&c.machine(v)))?;
         }
         m.serialize_entry("flagged", &t.flagged[i])?;
         m.end()
@@ -603,7 +624,7 @@ fn render_table_csv(t: &Table) -> String {
     header.push("flagged");
     let _ = writeln!(s, "{}", header.join(","));
     for (r, f) in t.rows.iter().zip(&t.flagged) {
-        let mut cells: Vec<String> = r.iter().map(csv_cell).collect();
+        let mut cells: Vec<String> = r.iter().zip(&t.columns).map(|(c, col)| csv_cell(&col.machine(c))).collect();
         cells.push(f.to_string());
         let _ = writeln!(s, "{}", cells.join(","));
     }
@@ -674,7 +695,7 @@ fn table_4_1(dir: &Reference, zcg_mass: f64) -> CliResult<Table> {
     let (cd0_large, cd0_small) = (study.cd0_large, study.cd0_small);
 
     let mut b = TableBuilder::new("table-4.1", "steady glides in the sagittal plane (Table 4.1), eqs (4.7)–(4.9)");
-    b.id("wings", "wings").id("z_cg_cm", "z_cg cm").id("r_p1_cm", "r_p1 cm").id("m0_g", "m0 g");
+    b.id("wings", "wings").id_si("z_cg_m", "z_cg cm", 1e-2).id_si("r_p1_m", "r_p1 cm", 1e-2).id_si("m0_kg", "m0 g", 1e-3);
     b.group(format!(
         "A. computed with the built-in vehicles (printed §3.2.2 coefficients), m_w·r_w3 = {zcg_mass} kg × z_cg (eq 4.10)"
     ))
@@ -872,7 +893,7 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
     let opts = NewtonOptions::default();
     let v = builtin_vehicle("miniature-glider")?;
     let mut b = TableBuilder::new("table-5.2", "steady spirals of the miniature glider (Table 5.2), eqs (5.7)–(5.8)");
-    b.id("m0_g", "m0 g").id("r_p1_cm", "r_p1 cm").id("delta_deg", "δ deg");
+    b.id_si("m0_kg", "m0 g", 1e-3).id_si("r_p1_m", "r_p1 cm", 1e-2).id("delta_deg", "δ deg");
     b.group("A. states: table, computed (built-in miniature-glider, spiral::solve), difference");
     let states = [
         ("theta_deg", "θ", 2),

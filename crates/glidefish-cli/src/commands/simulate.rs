@@ -25,7 +25,7 @@ use crate::render;
 /// state, tolerances, stop rules and outputs; flags given on the command line override it.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// Scenario file (TOML); see docs/scenario-file.md.
+    /// Scenario file (TOML; docs/scenario-file.md), e.g. examples/scenarios/rp1-step.toml.
     pub scenario: Option<PathBuf>,
     /// Built-in vehicle name or vehicle file [default: miniature-glider].
     #[arg(long)]
@@ -72,7 +72,7 @@ pub struct SimulateArgs {
     /// CSV output file (every column names its unit); `-` for standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Figure: 3-D trajectory and time series (.svg or .png).
+    /// Figure: 3-D trajectory and time series (.svg or .png), e.g. run.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Print nothing but errors.

@@ -11,7 +11,7 @@ use glidefish::equilibrium::record::SpiralRecord;
 use super::steady::{check_range, map_err, print_output, SolverArgs};
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
-use crate::render::record::{render, Format, Record};
+use crate::render::record::{render_typed, Format, Record};
 
 /// Solve a steady spiral (§5.1–5.2): give the controls (--m0, --rp1, --tail), or the helix
 /// (--curvature, --torsion, --speed) for the inverse problem (§8.3.1).
@@ -48,7 +48,7 @@ pub struct SpiralArgs {
     pub turn: Turn,
     /// Initial guess for the forward solve, tried first (then the default guess, then
     /// continuation from the straight glide):
-    /// "theta=-40deg,phi=-30deg,w3=0.4rad/s,V=0.27m/s,alpha=-1deg,beta=4deg".
+    /// e.g. "theta=-40deg,phi=-30deg,w3=0.4rad/s,V=0.27m/s,alpha=-1deg,beta=4deg".
     #[arg(long, allow_hyphen_values = true)]
     pub guess: Option<String>,
     /// Also print the eigenvalues of the dissertation's recipe (5.24) (not a true Jacobian).
@@ -131,7 +131,7 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
                 if !(duration > 0.0 && duration <= glidefish::continuation::grid::MAX_DURATION) {
                     return Err(CliError::bad(format!("--settle-time {}: allowed more than 0 s and at most 1000000 s", a.settle_time)));
                 }
-                return coexisting(&vehicle, Controls::new(m0, rp1, tail), opts, duration, a.format);
+                return coexisting(&vehicle, Controls::new(m0, rp1, tail), opts, duration, a.format, &typed(&a));
             }
             spiral::solve(&model, Controls::new(m0, rp1, tail), guess, &opts).map_err(map_err)?
         }
@@ -153,12 +153,18 @@ fn compute(a: SpiralArgs) -> CliResult<String> {
     let st = s.stability(&model).map_err(map_err)?;
     let printed = if a.as_printed { Some(s.stability_as_printed(&model).map_err(map_err)?) } else { None };
     let rec = SpiralRecord { inverse_iterations, ..SpiralRecord::new(&vehicle.name, &s, &st, printed.as_ref()) };
-    Ok(render(&Record::of(&rec), a.format))
+    Ok(render_typed(&Record::of(&rec), a.format, &typed(&a)))
 }
 
 /// Every spiral the branches through the controls find, and which one a simulation from the
 /// dissertation's initial state reaches (issue 11).
-fn coexisting(vehicle: &glidefish::Vehicle, u: Controls, newton: glidefish::equilibrium::NewtonOptions, duration: f64, format: Format) -> CliResult<String> {
+/// The units the controls were typed in, for the table.
+fn typed(a: &SpiralArgs) -> crate::render::record::Typed {
+    let t = |o: &Option<String>| o.clone().unwrap_or_default();
+    crate::render::record::Typed::of(&[("m0_kg", &t(&a.m0), Dimension::MASS), ("r_p1_m", &t(&a.rp1), Dimension::LENGTH), ("tail_deg", &t(&a.tail), Dimension::ANGLE)])
+}
+
+fn coexisting(vehicle: &glidefish::Vehicle, u: Controls, newton: glidefish::equilibrium::NewtonOptions, duration: f64, format: Format, typed: &crate::render::record::Typed) -> CliResult<String> {
     use glidefish::continuation::coexisting::{check_by_simulation, spirals_at, SpiralsReport};
     use glidefish::continuation::grid::GridOptions;
     let grid = GridOptions { newton, duration, ..GridOptions::default() };
@@ -187,7 +193,7 @@ fn coexisting(vehicle: &glidefish::Vehicle, u: Controls, newton: glidefish::equi
             s
         }
         Format::Table => {
-            let mut s = render(&Record::of(&report.spiral), Format::Table);
+            let mut s = crate::render::record::render_typed(&Record::of(&report.spiral), Format::Table, typed);
             s += &format!(
                 "\nspirals at these controls: {} ({} stable), found along the branches in {}\n",
                 report.spirals.len(),

@@ -12,7 +12,7 @@ use super::steady::SolverArgs;
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
 use crate::render::json::{self, Layout};
-use crate::render::record::{csv_header, csv_row, Format, Record, Value};
+use crate::render::record::{csv_header, csv_row, Format, Record, Typed, Value};
 use rayon::prelude::*;
 
 use crate::render::lines::{stacked, Look, Panel, Series};
@@ -35,7 +35,7 @@ pub struct SweepOutput {
     /// device or FIFO is written into, a symbolic link followed to its target).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Plot an output against an input (.svg or .png); one curve per value of the other inputs.
+    /// Plot an output against an input (.svg or .png); one curve per value of the other inputs, e.g. R.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Horizontal axis of the plot: an input key (m0_kg, r_p1_m, tail_deg) [default: the input with most values].
@@ -45,6 +45,10 @@ pub struct SweepOutput {
     /// several keys, comma-separated, give charts stacked over the same horizontal axis.
     #[arg(long)]
     pub y: Option<String>,
+    /// The units the inputs were typed in: the table and the legends show them (CSV and JSON
+    /// keep the SI keys).
+    #[arg(skip)]
+    pub typed: Typed,
 }
 
 /// Steady spirals over a grid of controls: each solve continued from its neighbour, every
@@ -58,12 +62,20 @@ pub struct SweepOutput {
 /// and makes the exit code 1 once every point has been tried.
 #[derive(Debug, Args)]
 pub struct SweepSpiralArgs {
+    /// Built-in vehicle name or path to a vehicle TOML file, e.g. grace or my-glider.toml
+    /// (`glidefish vehicle list` shows the built-ins).
     #[arg(long, default_value = "miniature-glider")]
     pub vehicle: String,
+    /// Net buoyancy mass m0: one value, a list or a range (FROM..TO:STEP, or FROM..TO:COUNT
+    /// with both ends included), e.g. 30g, 10g,20g,35g, 10g..40g:5g or 10g..40g:7.
     #[arg(long, allow_hyphen_values = true)]
     pub m0: String,
+    /// Movable-mass position r_p1: one value, a list or a range (FROM..TO:STEP or
+    /// FROM..TO:COUNT), e.g. 0.5cm, 3mm,5mm,7mm or 0.3cm..0.7cm:0.1cm.
     #[arg(long, allow_hyphen_values = true)]
     pub rp1: String,
+    /// Tail angle δ: one value, a list or a range (FROM..TO:STEP or FROM..TO:COUNT), e.g.
+    /// 45deg, 30deg,45deg or 5deg..60deg:5deg.
     #[arg(long, allow_hyphen_values = true)]
     pub tail: String,
     /// Which points are checked by simulating the full model from the dissertation's initial
@@ -79,6 +91,8 @@ pub struct SweepSpiralArgs {
     pub solver: SolverArgs,
     #[command(flatten)]
     pub output: SweepOutput,
+    #[command(flatten)]
+    pub threads: crate::cli::Threads,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -91,16 +105,24 @@ pub enum SimulatePolicy {
 /// Steady glides over a grid of (m0, r_p1), each solve continued from its neighbour.
 #[derive(Debug, Args)]
 pub struct SweepGlideArgs {
+    /// Built-in vehicle name or path to a vehicle TOML file, e.g. grace or my-glider.toml
+    /// (`glidefish vehicle list` shows the built-ins).
     #[arg(long, default_value = "miniature-glider")]
     pub vehicle: String,
+    /// Net buoyancy mass m0: one value, a list or a range (FROM..TO:STEP, or FROM..TO:COUNT
+    /// with both ends included), e.g. 30g, 10g,20g,35g, 10g..40g:5g or 10g..40g:7.
     #[arg(long, allow_hyphen_values = true)]
     pub m0: String,
+    /// Movable-mass position r_p1: one value, a list or a range (FROM..TO:STEP or
+    /// FROM..TO:COUNT), e.g. 0.5cm, 3mm,5mm,7mm or 0.3cm..0.7cm:0.1cm.
     #[arg(long, allow_hyphen_values = true)]
     pub rp1: String,
     #[command(flatten)]
     pub solver: SolverArgs,
     #[command(flatten)]
     pub output: SweepOutput,
+    #[command(flatten)]
+    pub threads: crate::cli::Threads,
 }
 
 pub fn run(cmd: SweepCmd) -> CliResult {
@@ -156,7 +178,8 @@ pub struct GridCounts {
 }
 
 /// Run a spiral sweep and write its output; failed points are in the output, not an error.
-pub fn run_spiral(a: SweepSpiralArgs) -> CliResult<Counts> {
+pub fn run_spiral(mut a: SweepSpiralArgs) -> CliResult<Counts> {
+    a.output.typed = Typed::of(&[("m0_kg", &a.m0, Dimension::MASS), ("r_p1_m", &a.rp1, Dimension::LENGTH), ("tail_deg", &a.tail, Dimension::ANGLE)]);
     let vehicle = resolve(&a.vehicle)?;
     let opts = a.solver.options()?;
     let axes = [
@@ -230,7 +253,8 @@ fn write_spiral_rows(vehicle: &str, axes: &[(&str, Vec<f64>)], points: &[SpiralR
                         Some((m, _)) => format!("no steady spiral found; the simulation from the dissertation's initial state: {m} ({e})"),
                         None => e.to_string(),
                     };
-                    return Err((vec![u.m0, u.r_p1, u.tail.to_degrees()], why, found.clone()));
+                    let key = glidefish::units::decimal::snap;
+                    return Err((vec![key(u.m0), key(u.r_p1), key(u.tail.to_degrees())], why, found.clone()));
                 }
             };
             if let Some(f) = found {
@@ -244,7 +268,8 @@ fn write_spiral_rows(vehicle: &str, axes: &[(&str, Vec<f64>)], points: &[SpiralR
 }
 
 /// Run a glide sweep and write its output; failed points are in the output, not an error.
-pub fn run_glide(a: SweepGlideArgs) -> CliResult<Counts> {
+pub fn run_glide(mut a: SweepGlideArgs) -> CliResult<Counts> {
+    a.output.typed = Typed::of(&[("m0_kg", &a.m0, Dimension::MASS), ("r_p1_m", &a.rp1, Dimension::LENGTH)]);
     let vehicle = resolve(&a.vehicle)?;
     let opts = a.solver.options()?;
     let axes = [("m0_kg", values("--m0", &a.m0, Dimension::MASS)?), ("r_p1_m", values("--rp1", &a.rp1, Dimension::LENGTH)?)];
@@ -253,7 +278,7 @@ pub fn run_glide(a: SweepGlideArgs) -> CliResult<Counts> {
         .par_iter()
         .map(|p| match &p.outcome {
             Ok(r) => Ok(solved_row(Record::of(r))),
-            Err(e) => Err((vec![p.controls.m0, p.controls.r_p1], e.to_string(), None)),
+            Err(e) => Err((vec![glidefish::units::decimal::snap(p.controls.m0), glidefish::units::decimal::snap(p.controls.r_p1)], e.to_string(), None)),
         })
         .collect();
     let (template, failures) = template_and_failures(&recs);
@@ -361,7 +386,7 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
             csv_header(&recs[0]) + "\n" + &rows.join("\n") + "\n"
         }
         Format::Json => json::to_string(&recs, Layout::Records) + "\n",
-        Format::Table => table(&recs, kind),
+        Format::Table => table(&recs, kind, &o.typed),
     };
     match &o.out {
         Some(p) => crate::render::write_atomic(p, text.as_bytes())?,
@@ -381,7 +406,7 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
                     template.as_ref().map(|t| t.fields.iter().filter(|f| matches!(f.2, Value::Num(_))).map(|f| f.0.as_str()).collect::<Vec<_>>().join(", ")).unwrap_or_default()
                 )));
             }
-            panels.push(Panel { y_label: y.clone(), series: series_against(&recs, &keys, xi, y) });
+            panels.push(Panel { y_label: y.clone(), series: series_against(&recs, &keys, xi, y, &o.typed) });
         }
         let names: Vec<String> = ys.iter().map(|y| crate::render::split_unit(y).0).collect();
         let title = format!("{vehicle}: steady {kind}s, {} against {}", names.join(", "), crate::render::split_unit(&x).0);
@@ -392,7 +417,7 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
 
 /// The points (x = input `keys[xi]`, y = output `y`) as one series per combination of the
 /// other inputs, sorted by x.
-fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str) -> Vec<Series> {
+fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str, typed: &Typed) -> Vec<Series> {
     let mut series: Vec<Series> = Vec::new();
     for r in recs {
         let label: Vec<String> = keys
@@ -401,7 +426,10 @@ fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str) -> Vec<Ser
             .filter(|(i, _)| *i != xi)
             .map(|(_, k)| {
                 let (name, unit) = crate::render::split_unit(k);
-                format!("{name} = {} {unit}", super::steady::round(value_of(r, k).unwrap_or(f64::NAN))).trim_end().to_string()
+                let x = value_of(r, k).unwrap_or(f64::NAN);
+                // in the unit the input was typed in: "m0 = 10 g"
+                let (x, unit) = typed.show(k, x).map_or((x, unit), |(y, u)| (y, u.to_string()));
+                format!("{name} = {} {unit}", super::steady::round(x)).trim_end().to_string()
             })
             .collect();
         let label = label.join(", ");
@@ -417,7 +445,7 @@ fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str) -> Vec<Ser
     series
 }
 
-fn table(recs: &[Record], kind: &str) -> String {
+fn table(recs: &[Record], kind: &str, typed: &Typed) -> String {
     let cols: &[&str] = if kind == "spiral" {
         &["m0_kg", "r_p1_m", "tail_deg", "theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg", "V_vertical_m_s", "R_m", "curvature_per_m", "torsion_per_m", "stable", "spirals", "stable_spirals"]
     } else {
@@ -425,13 +453,18 @@ fn table(recs: &[Record], kind: &str) -> String {
     };
     let mut s = String::new();
     for c in cols {
-        s += &format!("{c:>16}");
+        // an input in the unit it was typed in: m0_g for --m0 10g..40g:5g
+        let head = match typed.show(c, 1.0) {
+            Some((_, unit)) => format!("{}_{}", crate::render::split_unit(c).0, unit.replace('/', "_")),
+            None => c.to_string(),
+        };
+        s += &format!("{head:>16}");
     }
     s += if kind == "spiral" { "  error / simulated motion\n" } else { "  error\n" };
     for r in recs {
         for c in cols {
             let cell = match r.fields.iter().find(|f| f.0 == *c).map(|f| &f.2) {
-                Some(Value::Num(x)) => format!("{x:.6}"),
+                Some(Value::Num(x)) => format!("{:.6}", typed.show(c, *x).map_or(*x, |(y, _)| y)),
                 Some(Value::Bool(b)) => if *b { "yes" } else { "no" }.into(),
                 Some(Value::Int(n)) => n.to_string(),
                 _ => String::new(),

@@ -20,10 +20,11 @@ use super::PALETTE;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
-/// The track as CSV: one row per controller tick, display units.
+/// The track as CSV: one row per controller tick; SI keys, angles in degrees
+/// (docs/output-conventions.md).
 pub fn track_csv(run: &MissionRun) -> String {
     let mut s = String::with_capacity(run.track.len() * 120 + 200);
-    s.push_str("t_s,north_m,east_m,depth_m,phi_deg,theta_deg,psi_deg,speed_m_s,m0_g,r_p1_cm,tail_deg,segment\n");
+    s.push_str("t_s,north_m,east_m,depth_m,phi_deg,theta_deg,psi_deg,speed_m_s,m0_kg,r_p1_m,tail_deg,segment\n");
     for p in &run.track {
         let _ = writeln!(
             s,
@@ -36,9 +37,9 @@ pub fn track_csv(run: &MissionRun) -> String {
             p.theta * DEG,
             p.psi * DEG,
             p.speed,
-            p.m0 * 1e3,
-            p.r_p1 * 1e2,
-            p.tail * DEG,
+            glidefish::units::decimal::snap(p.m0),
+            glidefish::units::decimal::snap(p.r_p1),
+            glidefish::units::decimal::snap(p.tail * DEG),
             p.segment
         );
     }
@@ -354,7 +355,7 @@ mod tests {
         }
         let csv = track_csv(&run);
         assert_eq!(csv.lines().count(), run.track.len() + 1);
-        assert!(csv.starts_with("t_s,north_m,east_m,depth_m,phi_deg,theta_deg,psi_deg,speed_m_s,m0_g,r_p1_cm,tail_deg,segment\n0.0,"));
+        assert!(csv.starts_with("t_s,north_m,east_m,depth_m,phi_deg,theta_deg,psi_deg,speed_m_s,m0_kg,r_p1_m,tail_deg,segment\n0.0,"));
         let s = samples_csv(&run, "chlorophyll_ug_L");
         assert_eq!(s.lines().count(), run.samples.len() + 1);
         // the spiral's samples are at station B, the yo's at A

@@ -112,6 +112,13 @@ impl Record {
     }
 }
 
+/// Eigenvalues in one CSV cell (1/s): `re` for a real one, `re+imi` otherwise, each number
+/// exact (shortest round trip), joined by ", " (docs/output-conventions.md).
+fn eigen_csv(ev: &[Complex<f64>]) -> String {
+    ev.iter().map(|z| if z.im == 0.0 { format!("{:?}", z.re) } else { format!("{:?}{:+?}i", z.re, z.im) }).collect::<Vec<_>>().join(", ")
+}
+
+/// Eigenvalues for people: five decimals.
 fn eigen_text(ev: &[Complex<f64>]) -> String {
     ev.iter()
         .map(|z| if z.im.abs() < 1e-12 { format!("{:.5}", z.re) } else { format!("{:.5}{:+.5}i", z.re, z.im) })
@@ -168,7 +175,7 @@ fn csv_cell(v: &Value) -> String {
                 t.clone()
             }
         }
-        Value::Eigen(ev) => format!("\"{}\"", eigen_text(ev)),
+        Value::Eigen(ev) => format!("\"{}\"", eigen_csv(ev)),
         Value::Missing => String::new(),
     }
 }
@@ -207,6 +214,56 @@ pub fn to_table(r: &Record) -> String {
     s
 }
 
+/// The units the user typed the inputs in, by key (issue 15, defect 2): human output (tables,
+/// legends) shows `m0 (g) 25` for `--m0 25g`, where CSV and JSON keep the SI key `m0_kg`
+/// (docs/output-conventions.md).
+#[derive(Debug, Clone, Default)]
+pub struct Typed {
+    /// (key, unit as typed, its SI factor)
+    units: Vec<(String, String, f64)>,
+}
+
+impl Typed {
+    /// The units of `(key, text as typed, dimension)`; a text without a readable unit keeps
+    /// the key's own unit.
+    pub fn of(inputs: &[(&str, &str, glidefish::units::Dimension)]) -> Typed {
+        let units = inputs
+            .iter()
+            .filter_map(|(key, text, dim)| glidefish::units::range::unit_of(text, *dim).map(|(u, f)| (key.to_string(), u, f)))
+            .collect();
+        Typed { units }
+    }
+    /// `x` (in the key's unit: SI, or degrees for a `_deg` key) in the typed unit, and that
+    /// unit, if the user typed one for `key`.
+    pub fn show(&self, key: &str, x: f64) -> Option<(f64, &str)> {
+        let (_, unit, factor) = self.units.iter().find(|(k, _, _)| k == key)?;
+        let si = if key.ends_with("_deg") { x.to_radians() } else { x };
+        Some((glidefish::units::decimal::snap(si / factor), unit.as_str()))
+    }
+    /// The record with the typed inputs in their typed units, labelled so: `m0 (g)`.
+    pub fn apply(&self, r: &Record) -> Record {
+        let mut out = r.clone();
+        for (key, label, v) in &mut out.fields {
+            if let Value::Num(x) = v {
+                if let Some((y, unit)) = self.show(key, *x) {
+                    let name = label.split(" (").next().unwrap_or(label).to_string();
+                    *label = format!("{name} ({unit})");
+                    *v = Value::Num(y);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Render one record, the table in the units the user typed.
+pub fn render_typed(r: &Record, f: Format, typed: &Typed) -> String {
+    match f {
+        Format::Table => to_table(&typed.apply(r)),
+        f => render(r, f),
+    }
+}
+
 /// Render one record.
 pub fn render(r: &Record, f: Format) -> String {
     match f {
@@ -242,11 +299,22 @@ mod tests {
         assert_eq!(csv_row(&r), format!("{x:?},{:?},0,false,,\"\"", -0.19173749395094614));
     }
 
+    /// Eigenvalues in CSV are exact: every digit of both parts, a real one without "+0i".
+    #[test]
+    fn eigenvalues_in_csv_are_exact() {
+        let (re, im) = (-0.12345678901234567, 2.0 / 3.0);
+        let cell = eigen_csv(&[Complex::new(re, -im), Complex::new(-3.0, 0.0)]);
+        assert_eq!(cell, format!("{re:?}-{im:?}i, -3.0"));
+        let first = cell.split(", ").next().unwrap();
+        let (a, b) = first.trim_end_matches('i').split_at(first[1..].find('-').unwrap() + 1);
+        assert_eq!((a.parse::<f64>().unwrap(), b.parse::<f64>().unwrap()), (re, -im));
+    }
+
     #[test]
     fn keys_keep_their_order_and_absent_values_are_missing() {
         let r = Record::of_row(&Row { z_first: 3.0, missing: None, n: 7, ok: true, name: "a,b", ev: vec![serde_json::json!({"re": -1.0, "im": 0.5})] });
         assert_eq!(csv_header(&r), "z_first,missing,n,ok,name,ev");
-        assert_eq!(csv_row(&r), "3.0,,7,true,\"a,b\",\"-1.00000+0.50000i\"");
+        assert_eq!(csv_row(&r), "3.0,,7,true,\"a,b\",\"-1.0+0.5i\"");
         assert!(to_table(&r).lines().any(|l| l.starts_with("missing") && l.ends_with("none")));
         assert_eq!(to_json(&r), "{\"z_first\": 3.0, \"missing\": null, \"n\": 7, \"ok\": true, \"name\": \"a,b\", \"ev\": [{\"re\": -1.0, \"im\": 0.5}]}");
     }

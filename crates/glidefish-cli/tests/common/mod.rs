@@ -25,6 +25,20 @@ pub fn json_ok(o: &Output) -> serde_json::Value {
     json(o)
 }
 
+/// The cells of one CSV line; quoted cells (eigenvalues, messages) may hold commas.
+pub fn csv_cells(line: &str) -> Vec<String> {
+    let (mut cells, mut cur, mut quoted) = (Vec::new(), String::new(), false);
+    for ch in line.chars() {
+        match ch {
+            '"' => quoted = !quoted,
+            ',' if !quoted => cells.push(std::mem::take(&mut cur)),
+            c => cur.push(c),
+        }
+    }
+    cells.push(cur);
+    cells
+}
+
 /// A fresh, empty directory for this test binary, process and `name`.
 pub fn tmpdir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("glidefish-{}-{}-{name}", env!("CARGO_CRATE_NAME"), std::process::id()));

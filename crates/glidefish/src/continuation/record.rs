@@ -7,6 +7,7 @@ use super::family::Parameter;
 use crate::dynamics::Controls;
 use crate::equilibrium::record::{Eigenvalue, Labelled};
 use crate::equilibrium::spiral;
+use crate::units::decimal::snap;
 use crate::vehicle::Control;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -123,9 +124,10 @@ fn motion_fields(b: &Branch, motion: BranchMotion, fixed: &Controls, p: f64, x: 
     let vz = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
     let radius = (s[2] != 0.0).then(|| (s[3] * s[3] - vz * vz).max(0.0).sqrt() / s[2].abs());
     MotionFields {
-        m0_kg: u.m0,
-        r_p1_m: u.r_p1,
-        tail_deg: u.tail * DEG,
+        // the controls as the decimals they were given as (units::decimal)
+        m0_kg: snap(u.m0),
+        r_p1_m: snap(u.r_p1),
+        tail_deg: snap(u.tail * DEG),
         parameter_value: p * b.parameter.display_unit().1,
         theta_deg: s[0] * DEG,
         phi_deg: s[1] * DEG,

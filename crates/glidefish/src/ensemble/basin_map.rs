@@ -148,7 +148,8 @@ impl BasinMap<'_> {
             start: Values::at(&self.components, &p),
             converged: (o.ending == Ending::Converged) as u8,
             ending: o.ending.code(),
-            time_s: o.time,
+            // a multiple of the check interval, as the decimal it is (units::decimal)
+            time_s: crate::units::decimal::snap(o.time),
             final_phi_deg: f[0] / DEG,
             final_theta_deg: f[1] / DEG,
             final_v1_m_s: f[2],

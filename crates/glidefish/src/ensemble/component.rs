@@ -126,7 +126,8 @@ pub struct Values<C: Component>(pub Vec<(C, f64)>);
 impl<C: Component> Values<C> {
     /// The components `cs` at the point `p` (SI, in the same order), in display units.
     pub fn at(cs: &[C], p: &[f64]) -> Self {
-        Values(cs.iter().zip(p).map(|(c, x)| (*c, x * c.display_factor())).collect())
+        // key columns: the decimals the grid was given in, without conversion noise
+        Values(cs.iter().zip(p).map(|(c, x)| (*c, crate::units::decimal::snap(x * c.display_factor()))).collect())
     }
 }
 

@@ -11,6 +11,7 @@ use super::glide::Glide;
 use super::spiral::Spiral;
 use super::NewtonReport;
 use crate::stability::Stability;
+use crate::units::decimal::snap;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
@@ -31,6 +32,13 @@ impl Eigenvalue {
     pub fn list(ev: &[Complex<f64>]) -> Vec<Eigenvalue> {
         ev.iter().map(|z| Eigenvalue { re: z.re, im: z.im }).collect()
     }
+}
+
+/// `[re, im]` pairs serialized as `{"re", "im"}` objects: the one JSON form of eigenvalues
+/// and poles in every output (docs/output-conventions.md).
+#[cfg(feature = "serde")]
+pub fn pairs_as_objects<S: serde::Serializer>(v: &[[f64; 2]], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(v.iter().map(|z| Eigenvalue { re: z[0], im: z[1] }))
 }
 
 /// The stability fields of a steady-motion record.
@@ -113,9 +121,10 @@ impl SpiralRecord {
     pub fn new(vehicle: &str, s: &Spiral, st: &Stability, as_printed: Option<&Stability>) -> Self {
         SpiralRecord {
             vehicle: vehicle.to_string(),
-            m0_kg: s.controls.m0,
-            r_p1_m: s.controls.r_p1,
-            tail_deg: s.controls.tail * DEG,
+            // the controls are the key columns: the decimals they were given as (units::decimal)
+            m0_kg: snap(s.controls.m0),
+            r_p1_m: snap(s.controls.r_p1),
+            tail_deg: snap(s.controls.tail * DEG),
             theta_deg: s.theta * DEG,
             phi_deg: s.phi * DEG,
             w3_rad_s: s.w3,
@@ -194,8 +203,8 @@ impl GlideRecord {
     pub fn new(vehicle: &str, g: &Glide, st: &Stability) -> Self {
         GlideRecord {
             vehicle: vehicle.to_string(),
-            m0_kg: g.m0,
-            r_p1_m: g.r_p1,
+            m0_kg: snap(g.m0),
+            r_p1_m: snap(g.r_p1),
             speed_m_s: g.speed,
             alpha_deg: g.alpha * DEG,
             theta_deg: g.theta * DEG,

@@ -3,6 +3,7 @@
 
 use super::{Sample, Trajectory};
 use crate::dynamics::derived;
+use crate::units::decimal::snap;
 
 /// Number of columns of a trajectory table.
 pub const WIDTH: usize = 29;
@@ -57,7 +58,8 @@ impl SampleRecord {
         let x = &smp.state;
         let d = derived(x);
         SampleRecord {
-            t_s: smp.t,
+            // key columns: the decimals they were meant to be (units::decimal)
+            t_s: snap(smp.t),
             x_m: x[0],
             y_m: x[1],
             z_m: x[2],
@@ -76,12 +78,12 @@ impl SampleRecord {
             glide_angle_deg: d.glide_angle.to_degrees(),
             depth_rate_m_s: d.depth_rate,
             yaw_rate_rad_s: d.yaw_rate,
-            m0_kg: smp.controls.m0,
-            r_p1_m: smp.controls.r_p1,
-            tail_deg: smp.controls.tail.to_degrees(),
-            m0_cmd_kg: smp.commanded.m0,
-            r_p1_cmd_m: smp.commanded.r_p1,
-            tail_cmd_deg: smp.commanded.tail.to_degrees(),
+            m0_kg: snap(smp.controls.m0),
+            r_p1_m: snap(smp.controls.r_p1),
+            tail_deg: snap(smp.controls.tail.to_degrees()),
+            m0_cmd_kg: snap(smp.commanded.m0),
+            r_p1_cmd_m: snap(smp.commanded.r_p1),
+            tail_cmd_deg: snap(smp.commanded.tail.to_degrees()),
             q0: x[3],
             q1: x[4],
             q2: x[5],

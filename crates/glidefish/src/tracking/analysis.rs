@@ -19,7 +19,9 @@ pub const BANDWIDTH_LEVEL: f64 = std::f64::consts::FRAC_1_SQRT_2;
 pub struct LoopReport {
     /// The controller's order.
     pub order: usize,
-    /// The poles of the loop (plant and controller states), as `[re, im]` (1/s), by real part.
+    /// The poles of the loop (plant and controller states), as `[re, im]` (1/s), by real part;
+    /// `{"re", "im"}` objects in JSON.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::equilibrium::record::pairs_as_objects"))]
     pub poles: Vec<[f64; 2]>,
     /// All poles in the open left half plane.
     pub stable: bool,

@@ -239,6 +239,7 @@ pub struct DesignReport {
     pub speed_m_s: f64,
     pub outputs: Vec<String>,
     pub nominal_outputs: Vec<f64>,
+    #[cfg_attr(feature = "serde", serde(serialize_with = "crate::equilibrium::record::pairs_as_objects"))]
     pub plant_poles: Vec<[f64; 2]>,
     pub weights: WeightKind,
     pub low_pass: Option<LowPassChoice>,

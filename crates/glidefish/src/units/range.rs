@@ -16,7 +16,8 @@
 //! assert_eq!(e.to_string(), "range 10g..40g step 1e-30g gives 3e31 points; at most 10,000,000 allowed");
 //! ```
 
-use super::{parse_quantity, Dimension, UnitError};
+use super::decimal::{decimals, round_to, snap};
+use super::{parse_in_unit, Dimension, UnitError};
 
 /// The most points of one range (and of one list).
 pub const MAX_POINTS: u64 = 10_000_000;
@@ -94,16 +95,25 @@ pub fn thousands(n: u64) -> String {
 }
 
 /// The values (SI) of a list or range of quantities of dimension `dim` (module text).
+///
+/// A range is expanded in the unit of its FROM value, as the decimals the user means: point
+/// i of `FROM..TO:STEP` is FROM + i·STEP rounded to the decimals of FROM and STEP, a point of
+/// `FROM..TO:COUNT` is FROM + i·(TO − FROM)/(COUNT − 1) to 15 significant digits
+/// ([`super::decimal`]); then it is converted to SI exactly as the single value written with
+/// that number would be (`30deg..50deg:10deg` gives the SI values of `30deg`, `40deg`, `50deg`).
 pub fn values(text: &str, dim: Dimension) -> Result<Vec<f64>, RangeError> {
     let text = text.trim();
-    let q = |part: Part, t: &str| parse_quantity(t, dim).map_err(|source| RangeError::Quantity { part, source });
+    let q = |part: Part, t: &str| parse_in_unit(t, dim).map_err(|source| RangeError::Quantity { part, source });
     if let Some((range, step)) = text.split_once(':') {
         let (a_text, b_text) = range.split_once("..").ok_or_else(|| RangeError::NotARange { text: text.to_string() })?;
-        let (a, b) = (q(Part::Value, a_text)?, q(Part::Value, b_text)?);
+        let ((a_n, unit), (b_n, b_unit)) = (q(Part::Value, a_text)?, q(Part::Value, b_text)?);
+        let (a, b) = (a_n * unit, b_n * b_unit);
+        // the ends in FROM's unit
+        let b_u = if b_unit == unit { b_n } else { snap(b / unit) };
         let (a_text, b_text) = (a_text.trim(), b_text.trim());
         let step = step.trim();
         let span = b - a;
-        if !span.is_finite() {
+        if !span.is_finite() || !(b_u - a_n).is_finite() {
             return Err(RangeError::SpanOverflow { from: a_text.into(), to: b_text.into() });
         }
         if let Ok(n) = step.parse::<u64>() {
@@ -119,9 +129,20 @@ pub fn values(text: &str, dim: Dimension) -> Result<Vec<f64>, RangeError> {
             if span.abs() / (n - 1) as f64 <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
                 return Err(RangeError::StepBelowResolution { from: a_text.into(), to: b_text.into(), step: format!("{:e} (SI) for {n} points", span.abs() / (n - 1) as f64) });
             }
-            return Ok((0..n).map(|i| a + span * i as f64 / (n - 1) as f64).collect());
+            let span_u = b_u - a_n;
+            return Ok((0..n)
+                .map(|i| {
+                    let x = match i {
+                        0 => a_n,
+                        i if i == n - 1 => b_u,
+                        i => snap(a_n + span_u * i as f64 / (n - 1) as f64),
+                    };
+                    x * unit
+                })
+                .collect());
         }
-        let h = q(Part::Step, step)?;
+        let (h_n, h_unit) = q(Part::Step, step)?;
+        let h = h_n * h_unit;
         if !(h > 0.0) {
             return Err(RangeError::StepNotPositive { step: step.to_string() });
         }
@@ -134,8 +155,20 @@ pub fn values(text: &str, dim: Dimension) -> Result<Vec<f64>, RangeError> {
         if n > 1 && h <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
             return Err(RangeError::StepBelowResolution { from: a_text.into(), to: b_text.into(), step: step.into() });
         }
-        let s = if b >= a { h } else { -h };
-        return Ok((0..n).map(|i| a + s * i as f64).collect());
+        // FROM + i·STEP in FROM's unit, to the decimals of FROM and STEP
+        let h_u = if h_unit == unit { h_n } else { snap(h / unit) };
+        let s = if b_u >= a_n { h_u } else { -h_u };
+        let places = decimals(a_n).zip(decimals(h_u)).map(|(x, y)| x.max(y));
+        return Ok((0..n)
+            .map(|i| {
+                let x = a_n + s * i as f64;
+                let x = match places {
+                    Some(d) => round_to(x, d),
+                    None => snap(x),
+                };
+                x * unit
+            })
+            .collect());
     }
     if text.contains("..") {
         return Err(RangeError::NoStep { text: text.to_string() });
@@ -144,7 +177,14 @@ pub fn values(text: &str, dim: Dimension) -> Result<Vec<f64>, RangeError> {
     if items.len() as u64 > MAX_POINTS {
         return Err(RangeError::TooManyValues { count: items.len() as u64 });
     }
-    items.into_iter().map(|p| q(Part::Value, p)).collect()
+    items.into_iter().map(|p| q(Part::Value, p).map(|(x, unit)| x * unit)).collect()
+}
+
+/// The unit a value list or range is written in (that of its first value) and its SI factor:
+/// `"10g..40g:5g"` → ("g", 0.001). Human output shows the quantity in it.
+pub fn unit_of(text: &str, dim: Dimension) -> Option<(String, f64)> {
+    let first = text.split(':').next()?.split("..").next()?.split(',').next()?;
+    super::written_unit(first, dim)
 }
 
 /// The number of points of the Cartesian product of axes with `lens` points each, if it is
@@ -177,7 +217,8 @@ mod tests {
         assert_eq!(v.len(), 91);
         assert!((v[45]).abs() < 1e-15);
         assert_eq!(values("10g,20g", Dimension::MASS).unwrap().len(), 2);
-        assert_eq!(values("40g..10g:10g", Dimension::MASS).unwrap(), (0..4).map(|i| 0.04 - 0.01 * i as f64).collect::<Vec<_>>());
+        let si = |t: &str| super::super::parse_quantity(t, Dimension::MASS).unwrap();
+        assert_eq!(values("40g..10g:10g", Dimension::MASS).unwrap(), ["40g", "30g", "20g", "10g"].map(si));
         assert_eq!(values("10g..10g:5g", Dimension::MASS).unwrap(), vec![0.01]);
         assert!(values("10..40:5", Dimension::MASS).is_err());
         assert!(matches!(values("10g..40g", Dimension::MASS), Err(RangeError::NoStep { .. })));
@@ -205,6 +246,39 @@ mod tests {
         let e = values("0g..0g:3055082", Dimension::MASS).unwrap_err();
         assert!(matches!(e, RangeError::EqualEnds { count: 3_055_082, .. }), "{e}");
         assert!(matches!(values("1g..1.0000000000000002g:1000", Dimension::MASS), Err(RangeError::StepBelowResolution { .. })));
+    }
+
+    /// Issue 15, defect 1: a range point is the SI value of the decimal the user means
+    /// (FROM + i·STEP in the user's unit), exactly as that single value would be read, and it
+    /// converts back to the decimal (exact equality: the point of the defect).
+    #[test]
+    fn range_points_are_the_decimals_the_user_means() {
+        use super::super::{decimal::snap, parse_quantity};
+        let deg = 180.0 / std::f64::consts::PI;
+        let v = values("0deg..90deg:2.5deg", Dimension::ANGLE).unwrap();
+        assert_eq!(v.len(), 37);
+        for (i, x) in v.iter().enumerate() {
+            let text = format!("{}deg", 2.5 * i as f64);
+            assert_eq!(*x, parse_quantity(&text, Dimension::ANGLE).unwrap(), "{text}");
+            assert_eq!(snap(x * deg), 2.5 * i as f64, "{text}");
+        }
+        // 0.1 s steps: 0.3, not 0.30000000000000004
+        let t = values("0s..2s:0.1s", Dimension::TIME).unwrap();
+        assert_eq!(t[3], 0.3);
+        assert_eq!(t[17], 1.7);
+        // a negative start and a step in another unit: the points are in FROM's unit
+        let p = values("-80deg..80deg:5deg", Dimension::ANGLE).unwrap();
+        assert_eq!(snap(p[10] * deg), -30.0);
+        let m = values("1kg..1.5kg:100g", Dimension::MASS).unwrap();
+        assert_eq!(m, vec![1.0, 1.1, 1.2, 1.3, 1.4, 1.5]);
+        // a count: 30, 35, …, 60 deg
+        let c = values("30deg..60deg:7", Dimension::ANGLE).unwrap();
+        for (i, x) in c.iter().enumerate() {
+            assert_eq!(*x, parse_quantity(&format!("{}deg", 30 + 5 * i), Dimension::ANGLE).unwrap());
+        }
+        // grams to kilograms: the kg value snaps to the decimal
+        let g = values("10g..40g:5g", Dimension::MASS).unwrap();
+        assert_eq!(g.iter().map(|x| snap(*x)).collect::<Vec<_>>(), vec![0.01, 0.015, 0.02, 0.025, 0.03, 0.035, 0.04]);
     }
 
     #[test]

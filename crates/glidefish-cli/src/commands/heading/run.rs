@@ -130,10 +130,10 @@ pub struct RunArgs {
     /// A constant yaw moment about the body 3-axis, e.g. 1e-4N*m.
     #[arg(long, allow_hyphen_values = true)]
     pub yaw_moment: Option<String>,
-    /// Write the trajectory with the autopilot's telemetry to this CSV file.
+    /// Write the trajectory with the autopilot's telemetry to this CSV file, e.g. heading.csv.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write a figure (.svg or .png): yaw, tail angle, sideslip against time and the top view.
+    /// Write a figure (.svg or .png): yaw, tail angle, sideslip against time and the top view, e.g. heading.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Format of the report on standard output.

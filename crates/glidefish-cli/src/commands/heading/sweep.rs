@@ -32,6 +32,8 @@ use crate::render::record::Format;
 /// where a number does not apply) go to --out.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
+    #[command(flatten)]
+    pub threads: crate::cli::Threads,
     /// Built-in vehicle name or vehicle file.
     #[arg(long, default_value = "grace")]
     pub vehicle: String,
@@ -70,14 +72,14 @@ pub struct SweepArgs {
     /// Runs per block (each block is computed in parallel, then written and checkpointed).
     #[arg(long, default_value_t = 2048)]
     pub block: u64,
-    /// Stop (as if interrupted) once this many rows are written; for testing resume.
+    /// Stop (as if interrupted) once this many rows are written; for testing resume, e.g. 100.
     #[arg(long, hide = true)]
     pub stop_after_rows: Option<u64>,
-    /// Fail at this step of the write path (1 = the first); for testing.
+    /// Fail at this step of the write path (1 = the first); for testing, e.g. 3.
     #[arg(long, hide = true)]
     pub fail_at_step: Option<u64>,
     /// The regime map as a figure (.svg or .png): regimes as colours over the two --plot-axes,
-    /// one panel per combination of the values of the other two.
+    /// one panel per combination of the values of the other two, e.g. regimes.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// The two axes of each panel (horizontal, vertical): two of epsilon, tail-limit, k1, k2.

@@ -37,7 +37,7 @@ use crate::render::write_atomic;
 /// Example: glidefish identify crates/glidefish/data/dissertation/table_5_2_steady_spiral.csv --fit mw_rw3
 #[derive(Debug, Args)]
 pub struct IdentifyArgs {
-    /// Observations (CSV).
+    /// Observations (CSV), e.g. crates/glidefish/data/dissertation/table_5_2_steady_spiral.csv.
     pub data: PathBuf,
     /// A parameter to fit, optionally with its starting value: mw_rw3, CD0, KD0, CMP_alpha,
     /// Kq2, g, J1, m1, zcg_mass, ... (repeat for several; `--fit mw_rw3=0.005kg*m`).
@@ -47,7 +47,7 @@ pub struct IdentifyArgs {
     #[arg(long, default_value = "miniature-glider")]
     pub vehicle: String,
     /// The outputs to fit, by column quantity (default: every state column present — theta,
-    /// phi, w3, V, alpha, beta, theta_g — not the derived V_vertical and R).
+    /// phi, w3, V, alpha, beta, theta_g — not the derived V_vertical and R), e.g. theta,V.
     #[arg(long, value_delimiter = ',', value_name = "NAME,...")]
     pub outputs: Vec<String>,
     /// σ of every cell of an output, with its unit: `--sigma theta=0.1deg` (repeatable).
@@ -64,7 +64,7 @@ pub struct IdentifyArgs {
     /// e.g. 4.2kg; the starting value when zcg_mass is fitted.
     #[arg(long, value_name = "MASS")]
     pub zcg_mass: Option<String>,
-    /// Write the vehicle file with the fitted values (provenance "identified") to this path.
+    /// Write the vehicle file with the fitted values (provenance "identified") to this path, e.g. my-glider.toml.
     #[arg(long, value_name = "OUT.toml")]
     pub write_vehicle: Option<PathBuf>,
     /// Most Levenberg–Marquardt steps.

@@ -30,7 +30,7 @@ pub struct CompareArgs {
     /// `--identify CD0,mw_rw3=0.02kg*m` (the names of `glidefish identify --fit`).
     #[arg(long, value_delimiter = ',', value_name = "NAME[=START],...", allow_hyphen_values = true)]
     pub identify: Vec<String>,
-    /// Write the vehicle file with the calibrated values (provenance "identified") here.
+    /// Write the vehicle file with the calibrated values (provenance "identified") here, e.g. calibrated.toml.
     #[arg(long, value_name = "OUT.toml", requires = "identify")]
     pub write_vehicle: Option<PathBuf>,
     /// Most Levenberg–Marquardt steps of the calibration.

@@ -43,8 +43,8 @@ fn compute(a: &ImportArgs) -> CliResult<String> {
 
 /// The CSV columns of a segment.
 const COLUMNS: [&str; 21] = [
-    "segment", "kind", "t_start_s", "t_end_s", "samples", "m0_g", "r_p1_mm", "tail_deg", "pitch_deg", "pitch_std_deg", "roll_deg", "roll_std_deg", "depth_rate_m_s", "depth_rate_std_m_s", "yaw_rate_deg_s",
-    "yaw_rate_std_deg_s", "depth_start_m", "depth_end_m", "fix_from_s", "fix_to_s", "horizontal_speed_m_s",
+    "segment", "kind", "t_start_s", "t_end_s", "samples", "m0_kg", "r_p1_m", "tail_deg", "pitch_deg", "pitch_std_deg", "roll_deg", "roll_std_deg", "depth_rate_m_s", "depth_rate_std_m_s", "yaw_rate_rad_s",
+    "yaw_rate_std_rad_s", "depth_start_m", "depth_end_m", "fix_from_s", "fix_to_s", "horizontal_speed_m_s",
 ];
 
 fn csv(segments: &[Segment]) -> String {
@@ -57,17 +57,18 @@ fn csv(segments: &[Segment]) -> String {
             format!("{}", s.t_start),
             format!("{}", s.t_end),
             s.samples.to_string(),
-            format!("{}", s.m0 * 1e3),
-            format!("{}", s.r_p1 * 1e3),
-            format!("{}", s.tail.to_degrees()),
+            // SI keys (docs/output-conventions.md); the table shows g and mm
+            format!("{}", glidefish::units::decimal::snap(s.m0)),
+            format!("{}", glidefish::units::decimal::snap(s.r_p1)),
+            format!("{}", glidefish::units::decimal::snap(s.tail.to_degrees())),
             fixed(s.pitch.mean.to_degrees(), 4),
             fixed(s.pitch.std.to_degrees(), 4),
             fixed(s.roll.mean.to_degrees(), 4),
             fixed(s.roll.std.to_degrees(), 4),
             fixed(s.depth_rate.mean, 6),
             fixed(s.depth_rate.std, 6),
-            fixed(s.yaw_rate.mean.to_degrees(), 5),
-            fixed(s.yaw_rate.std.to_degrees(), 5),
+            fixed(s.yaw_rate.mean, 7),
+            fixed(s.yaw_rate.std, 7),
             fixed(s.depth_start, 3),
             fixed(s.depth_end, 3),
             f.map_or(String::new(), |f| format!("{}", f.t_from)),

@@ -29,9 +29,10 @@ pub enum LogCmd {
 /// The log and its mapping, the arguments both commands share.
 #[derive(Debug, Args)]
 pub struct LogFiles {
-    /// The log (CSV: time, depth, pitch, roll, yaw, GPS fixes, sensor, controls).
+    /// The log (CSV: time, depth, pitch, roll, yaw, GPS fixes, sensor, controls), e.g.
+    /// examples/logs/synthetic-grace-drag.csv.
     pub log: PathBuf,
-    /// The column mapping (TOML; docs/field-log.md).
+    /// The column mapping (TOML; docs/field-log.md), e.g. examples/logs/synthetic-grace.toml.
     #[arg(long = "map", value_name = "MAP.toml")]
     pub map: PathBuf,
 }

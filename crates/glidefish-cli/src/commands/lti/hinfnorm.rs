@@ -34,13 +34,13 @@ pub(super) fn run(a: &HinfnormArgs) -> CliResult<String> {
 }
 
 /// The JSON of `lti hinfnorm`, one key per line: the library's [`HinfNorm`] keys, then the H2
-/// norm (`null`: infinite, D ≠ 0) and the poles as `[re, im]` pairs.
+/// norm (`null`: infinite, D ≠ 0) and the poles as `{"re", "im"}` objects.
 #[derive(serde::Serialize)]
 struct HinfJson<'a> {
     #[serde(flatten)]
     norm: &'a HinfNorm,
     h2_norm: Option<f64>,
-    poles: Vec<[f64; 2]>,
+    poles: Vec<glidefish::equilibrium::record::Eigenvalue>,
 }
 
 fn to_json(norm: &HinfNorm, h2: Option<f64>, poles: &[Complex<f64>]) -> String {

@@ -12,6 +12,7 @@
 use std::fmt::Write;
 
 use clap::{Args, Subcommand, ValueEnum};
+use glidefish::equilibrium::record::Eigenvalue;
 use glidefish::lti::problem::{CareMode, CareProblem};
 use glidefish::lti::{CareSolution, LtiError};
 use nalgebra::DMatrix;
@@ -31,7 +32,7 @@ pub enum LtiCmd {
     ///
     /// Control form (default): {"A", "B", "Q", "R"} and optionally "S" (the n×m cross term)
     /// for A'P + PA − (PB+S)R⁻¹(B'P+S') + Q = 0; prints P, K = R⁻¹(B'P+S'), the relative
-    /// residual and the eigenvalues of A − BK as [re, im] pairs.
+    /// residual and the eigenvalues of A − BK as {"re", "im"} objects (1/s).
     ///
     /// Filter form ("mode": "filter", eq 6.36): {"A", "C", "Q", "R"} for
     /// AP + PA' − PC'R⁻¹CP + Q = 0; prints P, H = PC'R⁻¹ (eq 6.37), the residual and the
@@ -152,7 +153,9 @@ pub struct CareArgs {
 /// Output of `lti care`: its result is a set of matrices, so there is no CSV form.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum CareFormat {
-    /// One JSON object: mode, P, K or H, residual, residual_frobenius, eig_closed, iterations.
+    /// One JSON object: mode, P, K or H, residual, residual_frobenius, eig_closed (1/s, as
+    /// {"re", "im"}), sign_iterations (of the matrix sign function) and newton_steps
+    /// (Newton–Kleinman refinement steps).
     Json,
     /// Matrices and numbers laid out for people.
     Table,
@@ -175,9 +178,10 @@ pub fn run(c: LtiCmd) -> CliResult {
     crate::render::output::write_stdout(out.as_bytes())
 }
 
-/// Eigenvalues as `[re, im]` pairs, for JSON.
-fn pairs(zs: &[nalgebra::Complex<f64>]) -> Vec<[f64; 2]> {
-    zs.iter().map(|z| [z.re, z.im]).collect()
+/// Eigenvalues for JSON as `{"re", "im"}` objects (1/s), as every JSON output writes them
+/// (docs/output-conventions.md).
+fn pairs(zs: &[nalgebra::Complex<f64>]) -> Vec<Eigenvalue> {
+    Eigenvalue::list(zs)
 }
 
 /// Eigenvalues for a table, one a line: `re` or `re ± im i`.
@@ -232,7 +236,7 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 /// The JSON of `lti care`: one key per line, in a fixed order; the gain is `K` (control) or
-/// `H` (filter); eigenvalues as `[re, im]` pairs in 1/s.
+/// `H` (filter); eigenvalues as `{"re", "im"}` objects in 1/s.
 #[derive(serde::Serialize)]
 #[allow(non_snake_case)]
 struct CareJson {
@@ -244,7 +248,7 @@ struct CareJson {
     H: Option<Vec<Vec<f64>>>,
     residual: f64,
     residual_frobenius: f64,
-    eig_closed: Vec<[f64; 2]>,
+    eig_closed: Vec<Eigenvalue>,
     sign_iterations: usize,
     newton_steps: usize,
 }

@@ -14,7 +14,7 @@ use crate::render::json::{self, Layout};
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The mission file (TOML).
+    /// The mission file (TOML), e.g. examples/missions/wintergreen-lake.toml.
     pub file: PathBuf,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]

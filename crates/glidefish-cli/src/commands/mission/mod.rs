@@ -48,12 +48,12 @@ pub enum MissionCmd {
 
 #[derive(Debug, clap::Args)]
 pub struct PlanArgs {
-    /// The mission file (TOML).
+    /// The mission file (TOML), e.g. examples/missions/wintergreen-lake.toml.
     pub file: std::path::PathBuf,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: plan::PlanFormat,
-    /// Write plan.csv to this folder (created if missing).
+    /// Write plan.csv to this folder (created if missing), e.g. plan/.
     #[arg(long)]
     pub out: Option<std::path::PathBuf>,
 }

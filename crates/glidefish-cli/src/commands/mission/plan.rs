@@ -104,7 +104,7 @@ fn travel(s: &Segment) -> f64 {
     s.start.distance(&s.end)
 }
 
-const CSV_HEADER: &str = "segment,leg,motion,m0_g,r_p1_cm,tail_deg,heading_deg,start_north_m,start_east_m,start_depth_m,end_north_m,end_east_m,end_depth_m,duration_s,travel_m,pump_J,movable_mass_J,servo_J,hotel_J,propulsion_J,energy_J";
+const CSV_HEADER: &str = "segment,leg,motion,m0_kg,r_p1_m,tail_deg,heading_deg,start_north_m,start_east_m,start_depth_m,end_north_m,end_east_m,end_depth_m,duration_s,travel_m,pump_J,movable_mass_J,servo_J,hotel_J,propulsion_J,energy_J";
 
 /// plan.csv: one row per segment (a transition's controls are those it moves to).
 pub fn csv(report: &PlanReport) -> String {
@@ -119,9 +119,10 @@ pub fn csv(report: &PlanReport) -> String {
             "{},{},{kind},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             k + 1,
             s.leg + 1,
-            f(u.map(|u| u[0])),
-            f(u.map(|u| u[1])),
-            f(u.map(|u| u[2])),
+            // SI keys (docs/output-conventions.md); the table shows g and cm
+            f(u.map(|u| glidefish::units::decimal::snap(u[0] * 1e-3))),
+            f(u.map(|u| glidefish::units::decimal::snap(u[1] * 1e-2))),
+            f(u.map(|u| glidefish::units::decimal::snap(u[2]))),
             f(heading),
             s.start.north,
             s.start.east,

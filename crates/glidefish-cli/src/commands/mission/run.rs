@@ -37,13 +37,13 @@ pub enum InstrumentsArg {
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// The mission file (TOML, docs/mission-file.md).
+    /// The mission file (TOML, docs/mission-file.md), e.g. examples/missions/wintergreen-lake.toml.
     pub file: PathBuf,
     /// Output format of the report.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
     /// Write track.csv, samples.csv, mission.geojson (with an [origin]) and the figures map.png,
-    /// depth.png, profile.png to this folder (created if missing).
+    /// depth.png, profile.png to this folder (created if missing), e.g. wintergreen/.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// The scalar field the virtual sensor reads: a CSV grid with columns north_m, east_m,

@@ -268,7 +268,7 @@ fn basin_files(f: &BasinFigure, csv: &Path, svg: &Path) -> CliResult {
 }
 
 fn sweep_files(f: &SweepFigure, csv: &Path, svg: &Path) -> CliResult {
-    let o = SweepOutput { format: Format::Csv, out: Some(csv.to_path_buf()), plot: Some(svg.to_path_buf()), x: Some(f.x.to_string()), y: Some(f.ys.join(",")) };
+    let o = SweepOutput { format: Format::Csv, out: Some(csv.to_path_buf()), plot: Some(svg.to_path_buf()), x: Some(f.x.to_string()), y: Some(f.ys.join(",")), typed: Default::default() };
     crate::commands::sweep::write_spiral(&f.vehicle, &f.axes, &f.points, &o).map(|_| ())
 }
 

@@ -117,10 +117,10 @@ pub struct RunArgs {
     /// Observer errors are summarised after this time.
     #[arg(long, allow_hyphen_values = true, default_value = "10s")]
     pub transient: String,
-    /// Write every sample of every run to this CSV file.
+    /// Write every sample of every run to this CSV file, e.g. fig62.csv.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Write a figure (.svg or .png).
+    /// Write a figure (.svg or .png), e.g. fig62.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Format of the metrics printed on standard output.

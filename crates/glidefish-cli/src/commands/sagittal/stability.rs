@@ -39,7 +39,7 @@ pub struct StabilityArgs {
     #[arg(long, allow_hyphen_values = true, default_value = "0.1kg/m/rad..300kg/m/rad")]
     pub kfd_range: String,
     /// Also analyse the P law u_δ = −K_p(θ_g − θ_ge) at these K_p (rad/rad), comma-separated,
-    /// and search its K_p boundary over 0.01..100.
+    /// and search its K_p boundary over 0.01..100, e.g. 0.5,2.
     #[arg(long, allow_hyphen_values = true)]
     pub kp: Option<String>,
     /// Also analyse the PI law u_δ = −K_p e − K_i∫e dt (e = θ_g − θ_ge; the integrator is a

@@ -112,14 +112,14 @@ pub struct RunArgs {
     /// Controller period.
     #[arg(long, allow_hyphen_values = true, default_value = "100ms")]
     pub period: String,
-    /// Write every tick of every run to this CSV file.
+    /// Write every tick of every run to this CSV file, e.g. track.csv.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write a figure (.svg or .png): κ, τ, V against the reference and the three controls.
+    /// Write a figure (.svg or .png): κ, τ, V against the reference and the three controls, e.g. track.svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Write the 3-D paths (.svg or .png) against the reference helix placed through the end
-    /// of the first run's path (Fig. 8.12).
+    /// of the first run's path (Fig. 8.12), e.g. paths.svg.
     #[arg(long)]
     pub plot3d: Option<PathBuf>,
     /// Format of the report on standard output.

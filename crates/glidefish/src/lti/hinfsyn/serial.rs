@@ -1,5 +1,5 @@
 //! Serde helpers of the synthesis result: matrices as row-major nested arrays, systems as
-//! {"A", "B", "C", "D"}, complex numbers as [re, im] pairs.
+//! {"A", "B", "C", "D"}, complex numbers as {"re", "im"} objects.
 
 use nalgebra::{Complex, DMatrix};
 use serde::ser::{SerializeMap, SerializeSeq};
@@ -29,10 +29,12 @@ pub fn system<S: Serializer>(g: &StateSpace, s: S) -> Result<S::Ok, S::Error> {
     map.end()
 }
 
+/// Complex numbers (eigenvalues, poles) as `{"re", "im"}` objects, the one JSON form of
+/// every output (docs/output-conventions.md).
 pub fn complex_pairs<S: Serializer>(v: &[Complex<f64>], s: S) -> Result<S::Ok, S::Error> {
     let mut seq = s.serialize_seq(Some(v.len()))?;
     for z in v {
-        seq.serialize_element(&[z.re, z.im])?;
+        seq.serialize_element(&crate::equilibrium::record::Eigenvalue { re: z.re, im: z.im })?;
     }
     seq.end()
 }
