@@ -117,10 +117,10 @@ pub struct RunArgs {
     /// Observer errors are summarised after this time.
     #[arg(long, allow_hyphen_values = true, default_value = "10s")]
     pub transient: String,
-    /// Write every sample of every run to this CSV file (`--csv` is an old name of it).
+    /// Write every sample of every run to this CSV file, e.g. fig62.csv (`--csv` is an old name of it).
     #[arg(long = "out", alias = "csv", value_name = "FILE.csv", value_parser = crate::render::paths::csv_arg)]
     pub csv: Option<PathBuf>,
-    /// Write a figure (.svg or .png).
+    /// Write a figure (.svg or .png), e.g. fig62.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Format of the metrics printed on standard output.
