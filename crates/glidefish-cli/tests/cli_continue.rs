@@ -254,7 +254,7 @@ fn bad_input_is_exit_2_naming_the_field_and_writes_nothing() {
         (vec!["--vary", "tail=5deg..60deg", "--max-points", "1"], vec!["--max-points", "1", "2 to 1,000,000"]),
         (vec!["--vary", "tail=5deg..60deg", "--out", "b.txt"], vec!["--out", "\".txt\"", ".csv, .json"]),
         (vec!["--vary", "tail=5deg..60deg", "--out", o_s, "--format", "json"], vec!["--format json", "b.csv"]),
-        (vec!["--vary", "tail=5deg..60deg", "--plot", "b.pdf"], vec!["--plot", ".svg, .png"]),
+        (vec!["--vary", "tail=5deg..60deg", "--plot", "b.jpg"], vec!["--plot", ".svg, .png, .pdf"]),
         (vec!["--vary", "tail=5deg..60deg", "--guess", "theta=1"], vec!["--guess theta"]),
         (vec!["--vary", "tail=5deg..60deg", "--vehicle", "no-such-glider"], vec!["no-such-glider", "built-in vehicles"]),
     ];

@@ -160,7 +160,7 @@ fn a_plot_that_cannot_be_drawn_is_refused_before_the_run() {
     let d = tmpdir("badplot");
     let out = d.join("b.csv");
     for (extra, needle) in [
-        (vec!["--plot", "x.pdf"], "unsupported figure format"),
+        (vec!["--plot", "x.jpg"], "unsupported figure format"),
         (vec!["--random", "10", "--plot", "x.png"], "heat maps need a grid"),
     ] {
         let o = basin(&out, &extra, "1");

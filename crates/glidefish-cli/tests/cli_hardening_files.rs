@@ -146,7 +146,7 @@ const SCENARIO_CASES: &[(&str, &str, &str, usize, &[&str])] = &[
     ("schedule-outside-actuator-range", "duration = \"5s\"\n[controls]\nm0 = [[\"0s\", \"30g\"],\n      [\"2s\", \"80g\"]]\n", "controls.m0[1]", 4, &["m0 = 80g is outside the actuator range", "[-50g, 50g]"]),
     ("constant-outside-actuator-range", "duration = \"5s\"\n[controls]\n\ntail = \"90deg\"\n", "controls.tail", 4, &["tail = 90deg is outside the actuator range"]),
     ("output-extension", "duration = \"5s\"\n[output]\ncsv = \"run.txt\"\n", "output.csv", 3, &["\"run.txt\"", ".csv, .parquet"]),
-    ("plot-extension", "duration = \"5s\"\n[output]\nplot = \"run.pdf\"\n", "output.plot", 3, &["\"run.pdf\"", ".svg, .png"]),
+    ("plot-extension", "duration = \"5s\"\n[output]\nplot = \"run.jpg\"\n", "output.plot", 3, &["\"run.jpg\"", ".svg, .png, .pdf"]),
     ("vehicle-name", "duration = \"5s\"\nvehicle = \"no-such-glider\"\n", "vehicle", 2, &["\"no-such-glider\"", "built-in vehicles: miniature-glider"]),
     // accepted and ignored
     ("depth-limit-zero", "duration = \"5s\"\n[stop]\ndepth_limit = \"0m\"\n", "stop.depth_limit", 3, &["\"0m\"", "deeper than the starting depth 0 m"]),
@@ -192,7 +192,7 @@ fn bad_simulate_flags_exit_2() {
         (&["simulate", "--rtol", "1e-300", "--duration", "1s"][..], "--rtol 1e-300: must lie in [1e-14, 1]"),
         (&["simulate", "--atol", "10", "--duration", "1s"][..], "--atol 10: must lie in [1e-20, 1]"),
         (&["simulate", "--depth-limit", "0m", "--duration", "1s"][..], "--depth-limit 0m: must be deeper than the starting depth 0 m"),
-        (&["simulate", "--plot", "run.pdf", "--duration", "1s"][..], "--plot run.pdf: unknown figure extension"),
+        (&["simulate", "--plot", "run.jpg", "--duration", "1s"][..], "--plot run.jpg: unsupported figure format"),
     ] {
         let o = run(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));

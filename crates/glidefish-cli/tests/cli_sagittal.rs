@@ -331,7 +331,7 @@ fn bad_input_exits_2_with_a_message() {
         &["sagittal", "run", "--sample-period", "0s"],
         &["sagittal", "run", "--settle-band", "-2%"],
         &["sagittal", "run", "--v0", "0m/s"],
-        &["sagittal", "run", "--plot", "x.pdf"],
+        &["sagittal", "run", "--plot", "x.jpg"],
         &["sagittal", "run", "--observer-r", "0.1"],
         &["sagittal", "stability", "--sample-period", "0s"],
         &["sagittal", "stability", "--sample-period", "20"],

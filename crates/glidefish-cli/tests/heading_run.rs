@@ -114,7 +114,7 @@ fn bad_flags_exit_2_naming_the_flag() {
         (vec!["--yaw-moment", "1N"], "--yaw-moment"),
         (vec!["--law", "pid"], "--law"),
         (vec!["--psi0", "400deg"], "--psi0"),
-        (vec!["--plot", "x.pdf"], "--plot"),
+        (vec!["--plot", "x.jpg"], "--plot"),
         (vec!["--out", "x.txt"], "--out"),
     ] {
         let mut a = vec!["heading", "run"];

@@ -145,7 +145,7 @@ fn run_scenario(a: ControlRunArgs) -> CliResult {
                 h.tail_limit.to_degrees()
             ),
         };
-        render::plot::trajectory_figure(traj, &title, p).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+        render::plot::trajectory_figure(traj, &title, p, &render::plot::Layout::default()).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
     let summary = ControlSummary::new(&vehicle.name, &req, &outcome);
     if a.format == Format::Json {

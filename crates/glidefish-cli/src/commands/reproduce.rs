@@ -1008,14 +1008,10 @@ pub(crate) fn scaling_figures(dir: &Path, f: &ScalingFigure) -> CliResult<Vec<St
 }
 
 fn chart_svg(title: &str, y_label: &str, log_y: bool, points: &[(f64, f64)], curves: &[(String, Vec<(f64, f64)>)]) -> CliResult<String> {
-    use plotters::prelude::*;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 620)).into_drawing_area();
-        draw_chart(&root, title, y_label, log_y, points, curves).map_err(|e| CliError::failed(format!("cannot draw {title}: {e}")))?;
-        root.present().map_err(|e| CliError::failed(format!("cannot draw {title}: {e}")))?;
-    }
-    Ok(svg)
+    // single column, 0.7 of its width high, in the figure style (render::style)
+    let st = crate::render::lines::style();
+    let size = (st.width_u(), st.uu(0.7 * st.width_pt()));
+    crate::render::canvas::svg_string(size, crate::render::style::UNITS_PER_PT, |root| draw_chart(root, &st, title, y_label, log_y, points, curves)).map_err(|e| CliError::failed(format!("cannot draw {title}: {e}")))
 }
 
 /// A tick label: six decimals at most, no trailing zeros.
@@ -1026,6 +1022,7 @@ fn tidy(v: f64) -> String {
 /// One figure: the dissertation's points and the computed curves against the scale (log x).
 fn draw_chart<DB: plotters::prelude::DrawingBackend>(
     root: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    st: &crate::render::style::Style,
     title: &str,
     y_label: &str,
     log_y: bool,
@@ -1035,7 +1032,9 @@ fn draw_chart<DB: plotters::prelude::DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    use crate::render::style::Text as Role;
     use plotters::prelude::*;
+    let (key, line, dot) = (st.u(10.0), st.line(), st.u(2.5));
     const BLUE: RGBColor = RGBColor(0, 114, 178);
     const VERMILION: RGBColor = RGBColor(213, 94, 0);
     const GREEN: RGBColor = RGBColor(0, 158, 115);
@@ -1053,7 +1052,7 @@ where
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let x_range = (0.2f64..10.0f64).log_scale().with_key_points(vec![0.25, 0.5, 1.0, 2.0, 4.0, 8.0]);
     let mut builder = ChartBuilder::on(root);
-    builder.caption(title, ("sans-serif", 22)).margin(16).x_label_area_size(48).y_label_area_size(72);
+    builder.caption(title, st.font(Role::Title)).margin(st.u(6.0)).margin_right(st.u(10.0)).x_label_area_size(st.u(22.0)).y_label_area_size(st.u(36.0));
     // The two y axes (log, linear) are different coordinate types: one body for both.
     macro_rules! body {
         ($chart:expr) => {{
@@ -1062,36 +1061,38 @@ where
                 .configure_mesh()
                 .x_desc("scale (length ratio to the 1:1 model, log axis)")
                 .y_desc(y_label)
-                .label_style(("sans-serif", 14))
-                .axis_desc_style(("sans-serif", 16))
+                .label_style(st.font(Role::Tick))
+                .axis_desc_style(st.font(Role::Axis))
                 .x_label_formatter(&|x| tidy(*x))
                 .y_label_formatter(&|y| tidy(*y))
                 .light_line_style(WHITE)
-                .bold_line_style(BLACK.mix(0.12))
+                .set_all_tick_mark_size(st.u(2.0))
+                .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
+                .bold_line_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
                 .draw()
                 .map_err(|x| e(&x))?;
             for (i, (label, pts)) in curves.iter().enumerate() {
                 let col = colours[i % colours.len()];
                 let pts: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.1.is_finite()).collect();
                 if i == 0 {
-                    chart.draw_series(LineSeries::new(pts, col.stroke_width(2))).map_err(|x| e(&x))?
+                    chart.draw_series(LineSeries::new(pts, col.stroke_width(st.line()))).map_err(|x| e(&x))?
                 } else {
-                    chart.draw_series(DashedLineSeries::new(pts, 8, 5, col.stroke_width(2))).map_err(|x| e(&x))?
+                    chart.draw_series(DashedLineSeries::new(pts, st.uu(3.0), st.uu(1.8), col.stroke_width(st.line()))).map_err(|x| e(&x))?
                 }
                 .label(label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], col.stroke_width(2)));
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + key, y)], col.stroke_width(line)));
             }
             chart
-                .draw_series(points.iter().filter(|p| p.1.is_finite()).map(|&p| Circle::new(p, 6, VERMILION.filled())))
+                .draw_series(points.iter().filter(|p| p.1.is_finite()).map(|&p| Circle::new(p, dot, VERMILION.filled())))
                 .map_err(|x| e(&x))?
                 .label("dissertation (Table 4.2)")
-                .legend(|(x, y)| Circle::new((x + 12, y), 6, VERMILION.filled()));
+                .legend(move |(x, y)| Circle::new((x + key / 2, y), dot, VERMILION.filled()));
             chart
                 .configure_series_labels()
                 .position(if log_y { SeriesLabelPosition::UpperRight } else { SeriesLabelPosition::UpperLeft })
                 .background_style(WHITE.mix(0.9))
                 .border_style(BLACK.mix(0.3))
-                .label_font(("sans-serif", 14))
+                .label_font(st.font(Role::Tick))
                 .draw()
                 .map_err(|x| e(&x))?;
         }};

@@ -72,9 +72,17 @@ pub struct SimulateArgs {
     /// CSV output file (every column names its unit); `-` for standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Figure: 3-D trajectory and time series (.svg or .png).
+    /// Figure: 3-D trajectory and time series (.svg, .png or .pdf), e.g. run.pdf.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Width of the figure: 3.5in (single column), 7in (double column, the default), or any
+    /// width with its unit (17.8cm, 504pt). Text stays 7–9 pt at any width.
+    #[arg(long, value_name = "WIDTH")]
+    pub figure_width: Option<String>,
+    /// The figure's panels, comma-separated, e.g. 3d,depth (one panel: 3d): 3d, depth, speed,
+    /// attitude, incidence, rates, ballast, tail; or all (the dashboard, the default).
+    #[arg(long, value_name = "LIST")]
+    pub panels: Option<String>,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -200,10 +208,7 @@ fn resolve_run(a: &SimulateArgs) -> CliResult<Run> {
     // the scenario's plot name was checked with its line by the parser; a flag's here,
     // before any work is done
     if let Some(p) = &a.plot {
-        let ok = p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("svg") || e.eq_ignore_ascii_case("png"));
-        if !ok {
-            return Err(CliError::bad(format!("--plot {}: unknown figure extension; accepted: .svg, .png", p.display())));
-        }
+        render::check_figure_path(p)?;
     }
     Ok(Run {
         vehicle,
@@ -237,7 +242,22 @@ fn check_ranges(v: &glidefish::Vehicle, s: &ControlSchedule) -> CliResult {
     Ok(())
 }
 
+/// The figure's layout from `--figure-width` and `--panels` (bad input: exit 2).
+pub fn figure_layout(width: Option<&str>, panels: Option<&str>) -> CliResult<render::plot::Layout> {
+    let mut layout = render::plot::Layout::default();
+    if let Some(w) = width {
+        let inches = render::style::parse_width(w).map_err(CliError::bad)?;
+        layout.style = render::style::Style::new(inches);
+        render::style::choose_width(inches);
+    }
+    if let Some(p) = panels {
+        layout.panels = render::plot::PanelId::parse_list(p).map_err(CliError::bad)?;
+    }
+    Ok(layout)
+}
+
 pub fn run(a: SimulateArgs) -> CliResult {
+    let layout = figure_layout(a.figure_width.as_deref(), a.panels.as_deref())?;
     let run = resolve_run(&a)?;
     if a.format == SummaryFormat::Json && run.out.as_deref().is_some_and(|p| p.as_os_str() == "-") {
         return Err(CliError::bad("--format json prints the summary on standard output: write the CSV to a file (--out FILE), not to `-`"));
@@ -266,14 +286,8 @@ pub fn run(a: SimulateArgs) -> CliResult {
         None => {}
     }
     if let Some(p) = &run.plot {
-        let title = format!(
-            "{}: m0 = {:.1} g, r_p1 = {:.2} cm, tail = {:.1} deg",
-            run.vehicle.name,
-            run.schedule.m0.at(0.0) * 1e3,
-            run.schedule.r_p1.at(0.0) * 1e2,
-            run.schedule.tail.at(0.0).to_degrees()
-        );
-        render::plot::trajectory_figure(&traj, &title, p).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+        let title = format!("{}: {}", run.vehicle.name, render::title::controls(&run.schedule));
+        render::plot::trajectory_figure(&traj, &title, p, &layout).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
     let json = a.format == SummaryFormat::Json;
     if json || !a.quiet {

@@ -16,7 +16,40 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::plot::{axis_decimals, draw_err, padded, text_style, thin_px, tick_label, Pen, Px, C_TEXT, MIN_PX, TOL_PX};
+use super::plot::{axis_decimals, draw_err, padded, thin_px, tick_label};
+
+// This diagram is still laid out in pixels of 1/96 in (written through
+// [`super::canvas::write_px`]); its sizes below are in those pixels.
+
+/// A drawing position.
+type Px = (i32, i32);
+/// Minimum spacing of drawn polyline points, and the largest deviation a dropped point may
+/// have from the drawn line (px).
+const MIN_PX: f64 = 2.0;
+const TOL_PX: f64 = 0.6;
+const C_TEXT: RGBColor = super::style::INK;
+
+fn text_style(size: u32, color: RGBColor) -> TextStyle<'static> {
+    let mut style = TextStyle::from((super::plot::FONT, size).into_font());
+    style.color = color.to_backend_color();
+    style
+}
+
+/// Stroke the polyline `px` (drawing units of `root`, the whole figure).
+fn stroke<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, px: &[Px], color: RGBColor, width: u32, dashed: bool) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    if px.len() < 2 {
+        return Ok(());
+    }
+    let style = color.stroke_width(width);
+    if dashed {
+        root.draw(&plotters::element::DashedPathElement::new(px.to_vec(), 9, 5, style)).map_err(draw_err)
+    } else {
+        root.draw(&PathElement::new(px.to_vec(), style)).map_err(draw_err)
+    }
+}
 
 /// What a diagram shows.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,7 +154,7 @@ fn size(panels: usize) -> (u32, u32) {
 
 /// Draw `d` into `path` (.svg or .png, any case).
 pub fn diagram(path: &Path, d: &Diagram) -> Result<(), String> {
-    super::plot::ensure_font()?;
+    super::canvas::Format::of(path)?;
     if d.y_labels.is_empty() {
         return Err("a bifurcation diagram needs at least one quantity to plot".into());
     }
@@ -133,21 +166,7 @@ pub fn diagram(path: &Path, d: &Diagram) -> Result<(), String> {
     if !d.branches.iter().flat_map(|b| &b.segments).flat_map(|s| &s.points).any(|p| p.x.is_finite() && p.y.iter().any(|y| y.is_finite())) {
         return Err("nothing to plot: the branches have no finite point".into());
     }
-    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
-    let dims = size(n);
-    match ext.as_str() {
-        "svg" => super::render_atomic(path, |tmp| {
-            let root = SVGBackend::new(tmp, dims).into_drawing_area();
-            draw_all(&root, d, Pen::Vector)?;
-            root.present().map_err(draw_err)
-        }),
-        "png" => super::render_atomic(path, |tmp| {
-            let root = BitMapBackend::new(tmp, dims).into_drawing_area();
-            draw_all(&root, d, Pen::Raster)?;
-            root.present().map_err(draw_err)
-        }),
-        _ => Err(format!("cannot write figure {}: unsupported format '.{ext}' (accepted: .svg, .png)", path.display())),
-    }
+    super::canvas::write_px(path, size(n), |root| draw_all(root, d))
 }
 
 /// The colour of branch `i`.
@@ -155,7 +174,7 @@ fn colour(i: usize) -> RGBColor {
     super::PALETTE[i % super::PALETTE.len()]
 }
 
-fn draw_all<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Diagram, pen: Pen) -> Result<(), String>
+fn draw_all<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Diagram) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -172,7 +191,7 @@ where
     let areas = body.split_evenly((n, 1));
     let zoom = zoom_window(d, &xr);
     for (k, area) in areas.iter().enumerate() {
-        draw_panel(root, area, d, k, xr.clone(), zoom.clone(), k + 1 == n, pen)?;
+        draw_panel(root, area, d, k, xr.clone(), zoom.clone(), k + 1 == n)?;
     }
     Ok(())
 }
@@ -223,7 +242,6 @@ fn draw_panel<DB: DrawingBackend>(
     xr: Range<f64>,
     zoom: Option<Range<f64>>,
     bottom: bool,
-    pen: Pen,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -271,7 +289,7 @@ where
                 if px.len() == 1 {
                     root.draw(&Circle::new(px[0], 2, colour(i).filled())).map_err(draw_err)?;
                 }
-                pen.stroke(root, &px, colour(i), 2, !s.stable)?;
+                stroke(root, &px, colour(i), 2, !s.stable)?;
             }
         }
     }
@@ -288,7 +306,7 @@ where
         .collect();
     taken.extend(marks.iter().map(|m| Rect { x0: m.0 .0 - MARKER_R, y0: m.0 .1 - MARKER_R, x1: m.0 .0 + MARKER_R + 1, y1: m.0 .1 + MARKER_R + 1 }));
     if let Some(zx) = zoom {
-        if let Some(inset) = draw_inset(root, d, k, zx, &coord, &plot_rect, &covered, &taken, pen)? {
+        if let Some(inset) = draw_inset(root, d, k, zx, &coord, &plot_rect, &covered, &taken)? {
             taken.push(inset);
         }
     }
@@ -406,7 +424,6 @@ fn draw_inset<DB: DrawingBackend>(
     plot: &Rect,
     covered: &[Px],
     taken: &[Rect],
-    pen: Pen,
 ) -> Result<Option<Rect>, String>
 where
     DB::ErrorType: 'static,
@@ -484,7 +501,7 @@ where
     for (i, stable, run) in &runs {
         for part in clipped_runs(run, &zx, &zy) {
             let px: Vec<Px> = thin_px(&part, to_px, MIN_PX, TOL_PX).iter().map(to_px).collect();
-            pen.stroke(root, &px, colour(*i), 2, !stable)?;
+            stroke(root, &px, colour(*i), 2, !stable)?;
         }
     }
     for (i, b) in d.branches.iter().enumerate() {
@@ -759,8 +776,10 @@ mod tests {
         diagram(&path, &made_up(1)).expect("png renders");
         let bytes = std::fs::read(&path).expect("png readable");
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        // laid out in 1/96 in, rendered at 300 dpi
         let (w, h) = size(1);
-        assert_eq!(&bytes[16..24], [w.to_be_bytes(), h.to_be_bytes()].concat().as_slice());
+        let px = |v: u32| (v as f64 * super::super::canvas::PNG_DPI / 96.0).ceil() as u32;
+        assert_eq!(&bytes[16..24], [px(w).to_be_bytes(), px(h).to_be_bytes()].concat().as_slice());
         let _ = std::fs::remove_file(&path);
     }
 
@@ -773,7 +792,7 @@ mod tests {
         assert!(diagram(&tmp("x.svg"), &d).is_err());
         let d = Diagram { title: String::new(), x_label: "x".into(), y_labels: vec!["y".into()], branches: vec![Branch { label: String::new(), segments: vec![Segment { stable: true, points: vec![p(f64::NAN, &[1.0])] }], special: vec![] }] };
         assert!(diagram(&tmp("x.svg"), &d).unwrap_err().contains("no finite point"));
-        assert!(diagram(&tmp("x.pdf"), &made_up(1)).unwrap_err().contains(".pdf"));
+        assert!(diagram(&tmp("x.jpg"), &made_up(1)).unwrap_err().contains(".jpg"));
         assert!(!tmp("x.svg").exists());
         // a single point and NaN gaps still render
         let d = Diagram {

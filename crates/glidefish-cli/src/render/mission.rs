@@ -15,7 +15,7 @@ use glidefish::mission::spec::{Plan, Point};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plot::{ensure_font, FONT};
+use super::plot::FONT;
 use super::PALETTE;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -73,30 +73,11 @@ fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-fn format_of(path: &Path) -> Result<bool, String> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("svg") => Ok(true),
-        Some("png") => Ok(false),
-        _ => Err(format!("cannot write figure {}: unsupported format (accepted: .svg, .png)", path.display())),
-    }
-}
-
-/// Render with `$draw(&root, args…)` into an SVG or a PNG, by `$path`'s extension.
+/// Render with `$draw(&root, args…)` into the format `$path`'s extension names (laid out in
+/// pixels of 1/96 in, [`super::canvas::write_px`]).
 macro_rules! render_both {
     ($path:expr, $size:expr, $draw:ident ( $($arg:expr),* )) => {{
-        ensure_font()?;
-        let svg = format_of($path)?;
-        super::render_atomic($path, |tmp| {
-            if svg {
-                let root = SVGBackend::new(tmp, $size).into_drawing_area();
-                $draw(&root, $($arg),*)?;
-                root.present().map_err(err)
-            } else {
-                let root = BitMapBackend::new(tmp, $size).into_drawing_area();
-                $draw(&root, $($arg),*)?;
-                root.present().map_err(err)
-            }
-        })
+        super::canvas::write_px($path, $size, |root| $draw(root, $($arg),*))
     }};
 }
 

@@ -1,6 +1,8 @@
 //! Rendering of results: CSV, tables, plots, and safe file writing.
 
 pub mod bifurcation;
+// every figure's file: SVG drawn in quarter points, PNG by resvg, PDF by svg2pdf
+pub mod canvas;
 pub mod collect;
 pub mod csv;
 pub mod heatmap;
@@ -16,32 +18,21 @@ pub mod path3d;
 pub mod plot;
 pub mod record;
 pub mod regime_map;
+// sizes, fonts, line widths and colours of every figure
+pub mod style;
+// titles from a run's controls (schedules included)
+pub mod title;
 
 use std::path::Path;
 
 pub use output::{render_atomic, write_atomic};
-use plotters::style::RGBColor;
-
-/// Line colours of every chart: the Okabe–Ito colour-blind-safe set, with grey last.
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-    RGBColor(150, 150, 150),
-];
+pub use style::PALETTE;
 
 use crate::error::{CliError, CliResult};
 
-/// Check, before any work, that a figure can be written to `out` (.svg or .png, any case).
+/// Check, before any work, that a figure can be written to `out` (.svg, .png or .pdf, any case).
 pub fn check_figure_path(out: &Path) -> CliResult {
-    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("svg") | Some("png") => Ok(()),
-        _ => Err(CliError::bad(format!("--plot {}: unsupported figure format (accepted: .svg, .png)", out.display()))),
-    }
+    canvas::Format::of(out).map(|_| ()).map_err(|_| CliError::bad(format!("--plot {}: unsupported figure format (accepted: {})", out.display(), canvas::FORMATS)))
 }
 
 /// A column name `NAME_UNIT` (`phi_deg`, `v1_m_s`, `curvature_per_m`) as its symbol and unit:

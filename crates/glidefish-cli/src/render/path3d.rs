@@ -1,5 +1,6 @@
-//! Three-dimensional paths in one box (Fig. 8.12: the tracked path against the reference
-//! helix), SVG or PNG, written atomically ([`super::render_atomic`]).
+//! Three-dimensional paths in a box: Fig. 8.12 (the tracked path against the reference
+//! helix) and the 3-D view of a trajectory (`simulate --plot`, [`super::plot`]); SVG, PNG or
+//! PDF through [`super::canvas`], sized by [`super::style`].
 //!
 //! Each series is a labelled list of inertial positions (x, y, z) in metres with z down
 //! (depth), drawn with plotters' 3-D coordinates (`build_cartesian_3d`) so that depth
@@ -9,14 +10,14 @@
 use std::ops::Range;
 use std::path::Path;
 
-use plotters::coord::Shift;
+use plotters::coord::ranged3d::Cartesian3d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::plot::{axis_decimals, draw_err, ensure_font, padded, text_style, thin_px, tick_label, Pen, C_TEXT, MIN_PX, TOL_PX};
-
-const WIDTH: u32 = 1200;
-const HEIGHT: u32 = 1000;
+use super::canvas::Area;
+use super::plot::{axis_decimals, draw_err, padded, stroke, thin_px, tick_label};
+use super::style::{SeriesColours, Style, Text as Role};
 
 /// One path: a legend label, its points (x, y, z) in m with z the depth, and its look.
 #[derive(Debug, Clone)]
@@ -27,10 +28,10 @@ pub struct PathSeries {
     pub dashed: bool,
 }
 
-fn extent(series: &[PathSeries], k: usize) -> Option<(f64, f64)> {
+fn extent<'a>(points: impl Iterator<Item = &'a [f64; 3]>, k: usize) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for p in series.iter().flat_map(|s| &s.points) {
+    for p in points {
         if p.iter().all(|v| v.is_finite()) {
             lo = lo.min(p[k]);
             hi = hi.max(p[k]);
@@ -39,66 +40,45 @@ fn extent(series: &[PathSeries], k: usize) -> Option<(f64, f64)> {
     (lo <= hi).then_some((lo, hi))
 }
 
-/// Draw `series` into `path` (.svg or .png) under `title`. Non-finite points are skipped.
-pub fn path_figure(path: &Path, title: &str, series: &[PathSeries]) -> Result<(), String> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
-    if ext != "svg" && ext != "png" {
-        return Err(format!("cannot write figure {}: unsupported format '.{ext}' (accepted: .svg, .png)", path.display()));
-    }
-    if !series.iter().any(|s| s.points.iter().any(|p| p.iter().all(|v| v.is_finite()))) {
-        return Err(format!("cannot plot {}: no finite points", path.display()));
-    }
-    ensure_font()?;
-    super::render_atomic(path, |tmp| {
-        if ext == "svg" {
-            let root = SVGBackend::new(tmp, (WIDTH, HEIGHT)).into_drawing_area();
-            draw(&root, title, series, Pen::Vector)?;
-            root.present().map_err(|e| e.to_string())
-        } else {
-            let root = BitMapBackend::new(tmp, (WIDTH, HEIGHT)).into_drawing_area();
-            draw(&root, title, series, Pen::Raster)?;
-            root.present().map_err(|e| e.to_string())
-        }
-    })
+/// The box's coordinates: (x, −z, y) to drawing units.
+pub type Coord3 = Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>;
+
+/// A 3-D box drawn in `area`: its coordinates (plotted as (x, −z, y)) and the floor's −z.
+pub struct Box3 {
+    pub coord: Coord3,
+    pub floor: f64,
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, series: &[PathSeries], pen: Pen) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    root.fill(&WHITE).map_err(draw_err)?;
-    let (top, rest) = root.split_vertically(48);
-    top.draw(&Text::new(title.to_string(), (20, 12), text_style(22, C_TEXT))).map_err(draw_err)?;
-    let (legend_area, plot_area) = rest.split_vertically(52 + 22 * series.len() as u32);
-    // legend: one line per series
-    for (i, s) in series.iter().enumerate() {
-        let c = super::PALETTE[i % super::PALETTE.len()];
-        let y = 8 + 22 * i as i32;
-        let key = vec![(24, y + 8), (60, y + 8)];
-        if s.dashed {
-            legend_area.draw(&plotters::element::DashedPathElement::new(key, 7, 4, c.stroke_width(2))).map_err(draw_err)?;
-        } else {
-            legend_area.draw(&PathElement::new(key, c.stroke_width(2))).map_err(draw_err)?;
-        }
-        legend_area.draw(&Text::new(s.label.clone(), (70, y), text_style(15, C_TEXT))).map_err(draw_err)?;
-    }
-    if let Some(first) = series.first() {
-        let y = 8 + 22 * series.len() as i32;
-        legend_area.draw(&Circle::new((42, y + 8), 6, super::PALETTE[0].filled())).map_err(draw_err)?;
-        legend_area.draw(&Text::new(format!("start of {}", first.label), (70, y), text_style(15, C_TEXT))).map_err(draw_err)?;
+impl Box3 {
+    /// The drawing position of the inertial point `p` (x, y, z down).
+    pub fn at(&self, p: [f64; 3]) -> (i32, i32) {
+        self.coord.translate(&(p[0], -p[2], p[1]))
     }
 
-    // Equal scale on x and y; depth with its own. The plotted vertical is −z (depth down).
-    let hx = padded(extent(series, 0));
-    let hy = padded(extent(series, 1));
+    /// Stroke the finite points of `pts` onto `root`.
+    pub fn stroke(&self, root: &Area, st: &Style, pts: &[[f64; 3]], colour: RGBColor, width: u32, dashed: bool) -> Result<(), String> {
+        let pts: Vec<[f64; 3]> = pts.iter().copied().filter(|p| p.iter().all(|v| v.is_finite())).collect();
+        let kept = thin_px(&pts, |q| self.at(*q), st.u(0.5) as f64, st.u(0.15) as f64);
+        let px: Vec<(i32, i32)> = kept.iter().map(|q| self.at(*q)).collect();
+        stroke(root, st, &px, colour, width, dashed)
+    }
+}
+
+/// Draw the axes of a box holding every point of `points` into `area` (titles placed on
+/// `root`, the whole figure): x and y on one scale, depth on its own, downward.
+pub fn draw_box<'p>(root: &Area, area: &Area, st: &Style, points: impl Iterator<Item = &'p [f64; 3]> + Clone) -> Result<Box3, String> {
+    let hx = padded(extent(points.clone(), 0));
+    let hy = padded(extent(points.clone(), 1));
     let half = 0.5 * (hx.end - hx.start).max(hy.end - hy.start);
     let (cx, cy) = (0.5 * (hx.start + hx.end), 0.5 * (hy.start + hy.end));
     let xr = (cx - half)..(cx + half);
     let yr = (cy - half)..(cy + half);
-    let zr = padded(extent(series, 2));
+    let zr = padded(extent(points, 2));
+    // the plotted vertical is −z, so depth increases downward
     let vr: Range<f64> = (-zr.end)..(-zr.start);
 
-    let mut chart = ChartBuilder::on(&plot_area).build_cartesian_3d(xr.clone(), vr.clone(), yr.clone()).map_err(draw_err)?;
+    let mut chart = ChartBuilder::on(area).build_cartesian_3d(xr.clone(), vr.clone(), yr.clone()).map_err(draw_err)?;
+    // box proportions: the true vertical/horizontal aspect, kept within [0.7, 1.5]
     let aspect = ((zr.end - zr.start) / (2.0 * half)).clamp(0.7, 1.5);
     let projection = |mut pb: plotters::coord::ranged3d::ProjectionMatrixBuilder| {
         pb.yaw = 0.65;
@@ -107,8 +87,8 @@ where
         pb.into_matrix()
     };
     // fit the projected box into the area with room for the tick labels and axis titles
-    let (pw, ph) = plot_area.dim_in_pixel();
-    let (avail_w, avail_h) = ((pw as f64 - 2.0 * 95.0).max(50.0), (ph as f64 - 2.0 * 65.0).max(50.0));
+    let (pw, ph) = area.dim_in_pixel();
+    let (avail_w, avail_h) = ((pw as f64 - 2.0 * st.u(27.0) as f64).max(50.0), (ph as f64 - 2.0 * st.u(15.0) as f64).max(50.0));
     let mut side = 100.0;
     for _ in 0..2 {
         chart.set_3d_pixel_range((side as i32, (side * aspect) as i32, side as i32));
@@ -125,43 +105,31 @@ where
         }
         side *= (avail_w / (x1 - x0).max(1) as f64).min(avail_h / (y1 - y0).max(1) as f64);
     }
-    const N_H: usize = 6;
-    const N_V: usize = 7;
+    const N_H: usize = 5;
+    const N_V: usize = 6;
     let (dx, dv, dy) = (axis_decimals(&xr, N_H), axis_decimals(&vr, N_V), axis_decimals(&yr, N_H));
     let fx = move |v: &f64| tick_label(*v, dx);
     let fv = move |v: &f64| tick_label(-*v, dv);
     let fy = move |v: &f64| tick_label(*v, dy);
     chart
         .configure_axes()
-        .label_style(text_style(13, C_TEXT))
-        .tick_size(5)
+        .label_style(st.font(Role::Tick))
+        .tick_size(st.u(2.0))
         .x_labels(N_H)
         .y_labels(N_V)
         .z_labels(N_H)
         .max_light_lines(1)
-        .bold_grid_style(BLACK.mix(0.12))
+        .bold_grid_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
         .axis_panel_style(RGBColor(245, 247, 250).filled())
         .x_formatter(&fx)
         .y_formatter(&fv)
         .z_formatter(&fy)
         .draw()
         .map_err(draw_err)?;
-
     let coord = chart.as_coord_spec().clone();
-    for (i, s) in series.iter().enumerate() {
-        let c = super::PALETTE[i % super::PALETTE.len()];
-        let pts: Vec<(f64, f64, f64)> = s.points.iter().filter(|p| p.iter().all(|v| v.is_finite())).map(|p| (p[0], -p[2], p[1])).collect();
-        let pts = thin_px(&pts, |q| coord.translate(q), MIN_PX, TOL_PX);
-        let px: Vec<(i32, i32)> = pts.iter().map(|q| coord.translate(q)).collect();
-        pen.stroke(root, &px, c, 2, s.dashed)?;
-        if i == 0 {
-            if let Some(p) = pts.first() {
-                chart.draw_series(std::iter::once(Circle::new(*p, 6, c.filled()))).map_err(draw_err)?;
-            }
-        }
-    }
 
-    // axis titles with units, next to the edges that carry the tick labels
+    // axis titles with units: plotters draws no 3-D axis descriptions, so place them at the
+    // middle of the edge that carries the tick labels, pushed outward past the labels
     let centre = coord.translate(&(0.5 * (xr.start + xr.end), 0.5 * (vr.start + vr.end), 0.5 * (yr.start + yr.end)));
     type P3 = (f64, f64, f64);
     let titles: [(&str, P3, P3); 3] = [
@@ -178,11 +146,55 @@ where
         if nrm.0 * (mid.0 - centre.0 as f64) + nrm.1 * (mid.1 - centre.1 as f64) < 0.0 {
             nrm = (-nrm.0, -nrm.1);
         }
-        let pos = ((mid.0 + nrm.0 * 48.0) as i32, (mid.1 + nrm.1 * 48.0) as i32);
         let vertical = dir.1.abs() > 2.0 * dir.0.abs();
-        let style = text_style(15, C_TEXT).pos(Pos::new(HPos::Center, VPos::Center));
+        let off = st.u(if vertical { 20.0 } else { 17.0 }) as f64;
+        let pos = ((mid.0 + nrm.0 * off) as i32, (mid.1 + nrm.1 * off) as i32);
+        let style = st.font(Role::Axis).pos(Pos::new(HPos::Center, VPos::Center));
         let style = if vertical { style.transform(FontTransform::Rotate270) } else { style };
         root.draw(&Text::new(text.to_string(), pos, style)).map_err(draw_err)?;
+    }
+    let floor = vr.start;
+    Ok(Box3 { coord, floor })
+}
+
+/// Draw `series` into `path` (.svg, .png or .pdf) under `title`. Non-finite points are skipped.
+pub fn path_figure(path: &Path, title: &str, series: &[PathSeries]) -> Result<(), String> {
+    super::canvas::Format::of(path)?;
+    if !series.iter().any(|s| s.points.iter().any(|p| p.iter().all(|v| v.is_finite()))) {
+        return Err(format!("cannot plot {}: no finite points", path.display()));
+    }
+    let st = Style::single_column();
+    let legend_h = st.uu(6.0 + 10.0 * (series.len() + 1) as f64);
+    let title_u = st.uu(super::plot::title_strip_pt(&st, title, st.width_pt()));
+    let size = (st.width_u(), st.uu(st.width_pt() * 0.9) + legend_h + title_u);
+    super::canvas::write(path, size, |root| draw(root, &st, title, title_u, series, legend_h))
+}
+
+fn draw(root: &Area, st: &Style, title: &str, title_u: u32, series: &[PathSeries], legend_h: u32) -> Result<(), String> {
+    let (top, rest) = root.split_vertically(title_u);
+    super::plot::draw_title(&top, st, title)?;
+    let (legend_area, plot_area) = rest.split_vertically(legend_h);
+    let mut colours = SeriesColours::default();
+    let cols: Vec<RGBColor> = series.iter().map(|s| colours.get(&s.label)).collect();
+    // legend: one line per series, then the start marker
+    for (i, s) in series.iter().enumerate() {
+        let y = st.u(4.0 + 10.0 * i as f64);
+        super::plot::legend_key(&legend_area, st, (st.u(10.0), y), cols[i], if s.dashed { super::plot::Marker::Dashed } else { super::plot::Marker::Line })?;
+        legend_area.draw(&Text::new(s.label.clone(), (st.u(28.0), y + st.u(4.0)), st.font(Role::Tick).pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)?;
+    }
+    if let Some(first) = series.first() {
+        let y = st.u(4.0 + 10.0 * series.len() as f64);
+        super::plot::legend_key(&legend_area, st, (st.u(10.0), y), cols[0], super::plot::Marker::Circle)?;
+        legend_area.draw(&Text::new(format!("start of {}", first.label), (st.u(28.0), y + st.u(4.0)), st.font(Role::Tick).pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)?;
+    }
+    let b = draw_box(root, &plot_area, st, series.iter().flat_map(|s| s.points.iter()))?;
+    for (i, s) in series.iter().enumerate() {
+        b.stroke(root, st, &s.points, cols[i], st.line(), s.dashed)?;
+        if i == 0 {
+            if let Some(p) = s.points.iter().find(|p| p.iter().all(|v| v.is_finite())) {
+                root.draw(&Circle::new(b.at(*p), st.u(2.5), cols[0].filled())).map_err(draw_err)?;
+            }
+        }
     }
     Ok(())
 }
@@ -240,6 +252,8 @@ mod tests {
     fn refuses_other_formats_and_empty_data() {
         let e = path_figure(Path::new("/tmp/x.jpg"), "t", &helix_and_path()).unwrap_err();
         assert!(e.contains("unsupported format '.jpg'"), "{e}");
+        assert!(path_figure(&tmp("p.pdf"), "t", &helix_and_path()).is_ok());
+        let _ = std::fs::remove_file(tmp("p.pdf"));
         let empty = vec![PathSeries { label: "none".into(), points: vec![[f64::NAN, 0.0, 0.0]], dashed: false }];
         assert!(path_figure(&tmp("e.png"), "t", &empty).unwrap_err().contains("no finite points"));
     }

@@ -1,7 +1,9 @@
-//! Trajectory figures: a 3-D view of the path next to a grid of time histories.
+//! Trajectory figures: a 3-D view of the path next to a grid of time histories (the
+//! dashboard), or any of its panels alone (`--panels 3d,depth`).
 //!
-//! One call, [`trajectory_figure`], writes one file; the format follows the extension
-//! (`.svg` or `.png`). Text uses the DejaVu Sans font embedded in the binary, so a figure
+//! One call, [`trajectory_figure`], writes one file in the format its extension names
+//! (`.svg`, `.png`, `.pdf`, through [`super::canvas`]), sized and styled by
+//! [`super::style`]. Text uses the DejaVu Sans font embedded in the binary, so a figure
 //! renders the same on a machine without any system fonts.
 
 use std::ops::Range;
@@ -12,88 +14,112 @@ use glidefish::dynamics;
 use glidefish::sim::Trajectory;
 use plotters::coord::ranged1d::BoldPoints;
 use plotters::coord::types::RangedCoordf64;
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 
-/// Figure size in pixels (also the SVG viewport).
-const WIDTH: u32 = 1600;
-const HEIGHT: u32 = 1000;
-/// Height of the title strip.
-const TITLE_H: u32 = 48;
-/// Width of the 3-D view on the left.
-const LEFT_W: u32 = 610;
+use super::canvas::Area;
+use super::style::{Style, Text as Role, GREY, MIN_FONT_PT, PALETTE};
+
 /// Font family name the embedded font is registered under.
 pub(crate) const FONT: &str = "sans-serif";
 /// Longest series drawn; longer trajectories are thinned evenly (first and last kept).
 const MAX_POINTS: usize = 4000;
 
-/// Accepted file extensions.
-const FORMATS: &str = ".svg, .png";
+const C_BLUE: RGBColor = PALETTE[0];
+const C_VERMILION: RGBColor = PALETTE[1];
+const C_GREEN: RGBColor = PALETTE[2];
+const C_PURPLE: RGBColor = PALETTE[3];
+const C_ORANGE: RGBColor = PALETTE[4];
 
-// Colour-blind-safe palette (Okabe–Ito).
-const C_BLUE: RGBColor = RGBColor(0, 114, 178);
-const C_ORANGE: RGBColor = RGBColor(230, 159, 0);
-const C_GREEN: RGBColor = RGBColor(0, 158, 115);
-const C_VERMILION: RGBColor = RGBColor(213, 94, 0);
-const C_PURPLE: RGBColor = RGBColor(204, 121, 167);
-const C_GREY: RGBColor = RGBColor(150, 150, 150);
-pub(crate) const C_TEXT: RGBColor = RGBColor(30, 30, 30);
+/// One panel of the trajectory figure, as `--panels` names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanelId {
+    /// The 3-D path with its ground track.
+    ThreeD,
+    Depth,
+    Speed,
+    /// φ, θ and ψ (right axis).
+    Attitude,
+    /// α and β.
+    Incidence,
+    /// ω₁, ω₂, ω₃.
+    Rates,
+    /// m₀ (g) and r_p1 (cm, right axis).
+    Ballast,
+    /// The tail angle δ.
+    Tail,
+}
 
-/// Render `traj` as a figure titled `title` into `path` (`.svg` or `.png`).
+impl PanelId {
+    /// Every panel, in the dashboard's order.
+    pub const ALL: [PanelId; 8] = [PanelId::ThreeD, PanelId::Depth, PanelId::Speed, PanelId::Attitude, PanelId::Incidence, PanelId::Rates, PanelId::Ballast, PanelId::Tail];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PanelId::ThreeD => "3d",
+            PanelId::Depth => "depth",
+            PanelId::Speed => "speed",
+            PanelId::Attitude => "attitude",
+            PanelId::Incidence => "incidence",
+            PanelId::Rates => "rates",
+            PanelId::Ballast => "ballast",
+            PanelId::Tail => "tail",
+        }
+    }
+
+    /// The panels a comma-separated list names (`3d,depth`), in its order; `all` is the dashboard.
+    pub fn parse_list(s: &str) -> Result<Vec<PanelId>, String> {
+        let names = || PanelId::ALL.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ");
+        if s.trim() == "all" {
+            return Ok(PanelId::ALL.to_vec());
+        }
+        let mut out = Vec::new();
+        for part in s.split(',').map(str::trim) {
+            let p = PanelId::ALL.iter().copied().find(|p| p.name() == part).ok_or_else(|| format!("--panels {s}: unknown panel {part:?}; choose from {} (comma-separated), or all", names()))?;
+            if !out.contains(&p) {
+                out.push(p);
+            }
+        }
+        if out.is_empty() {
+            return Err(format!("--panels {s:?}: name at least one panel: {}", names()));
+        }
+        Ok(out)
+    }
+}
+
+/// How a trajectory figure is laid out: its style (width) and panels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    pub style: Style,
+    pub panels: Vec<PanelId>,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Layout { style: Style::default(), panels: PanelId::ALL.to_vec() }
+    }
+}
+
+/// Render `traj` as a figure titled `title` into `path` (`.svg`, `.png` or `.pdf`).
 ///
-/// Left: the 3-D path (x, y, depth z in m; depth increases downward), start and end marked,
-/// with its ground track on the floor of the box. Right: time histories on a shared time
-/// axis — depth, speed, Euler angles (ψ unwrapped), angle of attack and sideslip, body
-/// rates, and the acting controls (m0 in g, δ in deg, r_p1 in cm on a second axis).
-pub fn trajectory_figure(traj: &Trajectory, title: &str, path: &Path) -> Result<(), String> {
-    let format = Format::from_path(path)?;
+/// The 3-D path (x, y, depth z in m; depth increases downward), start and end marked, with
+/// its ground track on the floor of the box; time histories on a shared time axis — depth,
+/// speed, Euler angles (ψ unwrapped), angle of attack and sideslip, body rates, m₀ (g) with
+/// r_p1 (cm) on a second axis, and the tail angle δ (deg) — as `layout` picks them.
+pub fn trajectory_figure(traj: &Trajectory, title: &str, path: &Path, layout: &Layout) -> Result<(), String> {
+    super::canvas::Format::of(path)?;
     if traj.samples.is_empty() {
         return Err(format!("cannot plot {}: the trajectory has no samples", path.display()));
     }
-    ensure_font()?;
+    if layout.panels.is_empty() {
+        return Err("no panels to draw".into());
+    }
     let data = Data::from_trajectory(traj);
-    super::render_atomic(path, |tmp| render(&data, title, tmp, format))
-}
-
-fn render(data: &Data, title: &str, file: &Path, format: Format) -> Result<(), String> {
-    match format {
-        Format::Svg => {
-            let root = SVGBackend::new(file, (WIDTH, HEIGHT)).into_drawing_area();
-            draw_figure(&root, data, title, Pen::Vector)?;
-            root.present().map_err(|e| e.to_string())
-        }
-        Format::Png => {
-            let root = BitMapBackend::new(file, (WIDTH, HEIGHT)).into_drawing_area();
-            draw_figure(&root, data, title, Pen::Raster)?;
-            root.present().map_err(|e| e.to_string())
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Format {
-    Svg,
-    Png,
-}
-
-impl Format {
-    fn from_path(path: &Path) -> Result<Self, String> {
-        let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
-        match ext.as_deref() {
-            Some("svg") => Ok(Format::Svg),
-            Some("png") => Ok(Format::Png),
-            Some(other) => Err(format!(
-                "cannot write figure {}: unsupported format '.{other}' (accepted: {FORMATS})",
-                path.display()
-            )),
-            None => Err(format!(
-                "cannot write figure {}: no file extension to choose the format from (accepted: {FORMATS})",
-                path.display()
-            )),
-        }
-    }
+    let mut plan = Plan::new(layout);
+    let title_u = layout.style.uu(title_strip_pt(&layout.style, title, layout.style.width_pt()));
+    plan.size.1 += title_u;
+    super::canvas::write(path, plan.size, |root| draw_figure(root, &data, title, title_u, &plan))
 }
 
 /// Register the embedded DejaVu Sans under [`FONT`] (once per process).
@@ -265,14 +291,6 @@ pub(crate) fn thin_px<P: Copy>(pts: &[P], px: impl Fn(&P) -> (i32, i32), min_px:
     kept.into_iter().zip(keep).filter(|(_, k)| *k).map(|((p, _), _)| p).collect()
 }
 
-/// A backend pixel position.
-pub(crate) type Px = (i32, i32);
-
-/// Minimum pixel spacing of drawn polyline points, and the largest deviation (px) a
-/// dropped point may have from the drawn line.
-pub(crate) const MIN_PX: f64 = 2.0;
-pub(crate) const TOL_PX: f64 = 0.6;
-
 /// The finite extent of some series, or `None`.
 fn extent<'a>(series: impl IntoIterator<Item = &'a [f64]>) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
@@ -352,204 +370,153 @@ pub(crate) fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKi
     e.to_string()
 }
 
-pub(crate) fn text_style(size: u32, color: RGBColor) -> TextStyle<'static> {
-    let mut style = TextStyle::from((FONT, size).into_font());
-    style.color = color.to_backend_color();
-    style
-}
-
-fn draw_figure<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Data, title: &str, pen: Pen) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    root.fill(&WHITE).map_err(draw_err)?;
-    let (head, body) = root.split_vertically(TITLE_H);
-    head.draw(&Text::new(
-        title.to_string(),
-        (WIDTH as i32 / 2, TITLE_H as i32 / 2 + 2),
-        text_style(24, C_TEXT).pos(Pos::new(HPos::Center, VPos::Center)),
-    ))
-    .map_err(draw_err)?;
-    let (left, right) = body.split_horizontally(LEFT_W);
-    draw_3d(root, &left, d, pen)?;
-    draw_time_panels(root, &right.margin(0, 8, 4, 12), d, pen)
-}
-
-/// How series lines are stroked.
-///
-/// plotters fills a polygon for a raster line wider than one pixel, and its edges come
-/// out notched on slanted lines; its one-pixel lines are anti-aliased and clean. So on a
-/// bitmap a thick line is drawn as one-pixel lines side by side; SVG gets real strokes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Pen {
-    Vector,
-    Raster,
-}
-
-impl Pen {
-    /// Stroke the polyline `px` (backend pixels; `root` must be the whole figure).
-    pub(crate) fn stroke<DB: DrawingBackend>(self, root: &DrawingArea<DB, Shift>, px: &[(i32, i32)], color: RGBColor, width: u32, dashed: bool) -> Result<(), String>
-    where
-        DB::ErrorType: 'static,
-    {
-        if px.len() < 2 {
-            return Ok(());
-        }
-        let passes: Vec<((i32, i32), u32)> = match (self, width) {
-            (Pen::Vector, w) => vec![((0, 0), w)],
-            (Pen::Raster, 0 | 1) => vec![((0, 0), 1)],
-            (Pen::Raster, _) => vec![((0, 0), 1), ((1, 0), 1), ((0, 1), 1)],
-        };
-        for ((ox, oy), w) in passes {
-            let pts: Vec<(i32, i32)> = px.iter().map(|&(x, y)| (x + ox, y + oy)).collect();
-            let style = color.stroke_width(w);
-            if dashed {
-                root.draw(&plotters::element::DashedPathElement::new(pts, 9, 5, style)).map_err(draw_err)?;
-            } else {
-                root.draw(&PathElement::new(pts, style)).map_err(draw_err)?;
-            }
-        }
-        Ok(())
+/// The lines of `title` set in a strip `room_pt` wide: one line in the title font, or smaller
+/// (down to [`MIN_FONT_PT`]); a title too long even then breaks after its commas (or between
+/// words) onto more lines. Returns the font size (pt) and the lines.
+pub(crate) fn title_lines(st: &Style, title: &str, room_pt: f64) -> (f64, Vec<String>) {
+    let room = st.u(room_pt - 8.0);
+    let width = |pt: f64, t: &str| st.font_pt(pt).font.box_size(t).map(|(w, _)| w as i32).unwrap_or(0);
+    let mut pt = Role::Title.pt();
+    while pt > MIN_FONT_PT && width(pt, title) > room {
+        pt -= 0.5;
     }
+    if width(pt, title) <= room {
+        return (pt, vec![title.to_string()]);
+    }
+    // greedy: as many comma-separated parts a line as fit, or words where a part is too long
+    let parts: Vec<&str> = title.split_inclusive(", ").flat_map(|p| if width(pt, p.trim_end()) > room { p.split_inclusive(' ').collect::<Vec<_>>() } else { vec![p] }).collect();
+    let mut lines: Vec<String> = Vec::new();
+    for part in parts {
+        match lines.last_mut() {
+            Some(l) if width(pt, &format!("{l}{part}").trim_end()) <= room => l.push_str(part),
+            _ => lines.push(part.to_string()),
+        }
+    }
+    (pt, lines.into_iter().map(|l| l.trim_end().trim_end_matches(',').to_string()).collect())
+}
+
+/// The height (pt) of the strip [`draw_title`] needs for `title` at `room_pt` wide.
+pub(crate) fn title_strip_pt(st: &Style, title: &str, room_pt: f64) -> f64 {
+    let (pt, lines) = title_lines(st, title, room_pt);
+    7.0 + 1.25 * pt * lines.len() as f64
+}
+
+/// A title centred in `area` (as [`title_lines`] sets it).
+pub(crate) fn draw_title(area: &Area, st: &Style, title: &str) -> Result<(), String> {
+    draw_title_in(area, st, title, Role::Title)
+}
+
+/// A title in `role`'s font (or smaller, to fit), centred in `area`.
+pub(crate) fn draw_title_in(area: &Area, st: &Style, title: &str, role: Role) -> Result<(), String> {
+    let (w, h) = area.dim_in_pixel();
+    let (mut pt, lines) = title_lines(st, title, w as f64 / super::style::UNITS_PER_PT);
+    pt = pt.min(role.pt());
+    let line_h = st.u(1.25 * pt);
+    let top = h as i32 / 2 - line_h * (lines.len() as i32 - 1) / 2;
+    for (k, line) in lines.into_iter().enumerate() {
+        area.draw(&Text::new(line, (w as i32 / 2, top + k as i32 * line_h), st.font_pt(pt).pos(Pos::new(HPos::Center, VPos::Center)))).map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// Stroke the polyline `px` (drawing units of `root`, the whole figure).
+pub(crate) fn stroke(root: &Area, st: &Style, px: &[(i32, i32)], color: RGBColor, width: u32, dashed: bool) -> Result<(), String> {
+    if px.len() < 2 {
+        return Ok(());
+    }
+    let style = color.stroke_width(width);
+    if dashed {
+        root.draw(&plotters::element::DashedPathElement::new(px.to_vec(), st.uu(3.0), st.uu(1.8), style)).map_err(draw_err)?;
+    } else {
+        root.draw(&PathElement::new(px.to_vec(), style)).map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// The figure's layout in drawing units.
+struct Plan {
+    style: Style,
+    size: (u32, u32),
+    three_d: bool,
+    times: Vec<PanelId>,
+    /// Width of the 3-D view (when there are time panels beside it).
+    left_w: u32,
+    cols: usize,
+    row_h: u32,
+}
+
+/// Height of the time axis under the bottom panels.
+const X_AXIS_PT: f64 = 20.0;
+
+impl Plan {
+    fn new(layout: &Layout) -> Plan {
+        let st = layout.style;
+        let w = st.width_pt();
+        let three_d = layout.panels.contains(&PanelId::ThreeD);
+        let times: Vec<PanelId> = layout.panels.iter().copied().filter(|p| *p != PanelId::ThreeD).collect();
+        let n = times.len();
+        let left_w = if times.is_empty() { w } else if three_d { 0.38 * w } else { 0.0 };
+        let right_w = w - left_w;
+        // two columns where each is still 1.7 in wide
+        let cols = if n > 3 && right_w >= 2.0 * 1.7 * 72.0 { 2 } else { 1 };
+        let rows = n.div_ceil(cols.max(1));
+        let col_w = right_w / cols as f64;
+        let row_h = if n == 0 { 0.0 } else { (0.42 * col_w).clamp(70.0, 150.0) };
+        let body = if n == 0 { 0.85 * w } else { (rows as f64 * row_h + X_AXIS_PT).max(if three_d { 1.1 * left_w } else { 0.0 }) };
+        Plan { style: st, size: (st.width_u(), st.uu(body)), three_d, times, left_w: st.uu(left_w), cols, row_h: st.uu(row_h) }
+    }
+}
+
+fn draw_figure(root: &Area, d: &Data, title: &str, title_u: u32, plan: &Plan) -> Result<(), String> {
+    let st = &plan.style;
+    let (head, body) = root.split_vertically(title_u);
+    draw_title(&head, st, title)?;
+    let mut tag = 0;
+    let (left, right) = body.split_horizontally(plan.left_w);
+    if plan.three_d {
+        draw_3d(root, &left, st, d, &next_tag(&mut tag))?;
+    }
+    if !plan.times.is_empty() {
+        draw_time_panels(&right.margin(0, st.u(4.0), st.u(2.0), st.u(4.0)), st, d, plan, &mut tag)?;
+    }
+    Ok(())
+}
+
+fn next_tag(k: &mut usize) -> String {
+    let t = format!("({})", (b'a' + (*k % 26) as u8) as char);
+    *k += 1;
+    t
 }
 
 // ---------------------------------------------------------------------------------------
 // 3-D view
 
-fn draw_3d<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, area: &DrawingArea<DB, Shift>, d: &Data, pen: Pen) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    // Legend strip on top, the box below.
-    let (legend_area, plot_area) = area.split_vertically(58);
-    legend_area
-        .draw(&Text::new("(a)", (14, 8), text_style(16, C_TEXT)))
-        .map_err(draw_err)?;
+fn draw_3d(root: &Area, area: &Area, st: &Style, d: &Data, tag: &str) -> Result<(), String> {
+    // legend strip on top, the box below
+    let (legend_area, plot_area) = area.split_vertically(st.u(22.0));
+    legend_area.draw(&Text::new(tag.to_string(), (st.u(4.0), st.u(2.0)), st.font(Role::Panel))).map_err(draw_err)?;
     let entries = [
         LegendEntry::line("path", C_BLUE),
-        LegendEntry::line("ground track (floor projection)", C_GREY),
+        LegendEntry::line("ground track", GREY),
         LegendEntry::marker("start", C_GREEN, Marker::Circle),
         LegendEntry::marker("end", C_VERMILION, Marker::Triangle),
     ];
-    draw_legend_row(&legend_area, (52, 8), &entries[..2])?;
-    draw_legend_row(&legend_area, (52, 30), &entries[2..])?;
+    let x0 = st.u(20.0);
+    draw_legend_wrapped(&legend_area, st, (x0, st.u(1.0)), legend_area.dim_in_pixel().0 as i32 - st.u(2.0), &entries)?;
 
-    // Equal scale on x and y; depth with its own scale.
-    let hx = padded(extent([&d.x[..]]));
-    let hy = padded(extent([&d.y[..]]));
-    let half = 0.5 * (hx.end - hx.start).max(hy.end - hy.start);
-    let (cx, cy) = (0.5 * (hx.start + hx.end), 0.5 * (hy.start + hy.end));
-    let xr = (cx - half)..(cx + half);
-    let yr = (cy - half)..(cy + half);
-    let zr = padded(extent([&d.z[..]]));
-    // Plotted vertical coordinate is −z, so depth increases downward.
-    let vr = (-zr.end)..(-zr.start);
-
-    let mut chart = ChartBuilder::on(&plot_area)
-        .build_cartesian_3d(xr.clone(), vr.clone(), yr.clone())
-        .map_err(draw_err)?;
-
-    // Box proportions: true vertical/horizontal aspect, kept within [0.7, 1.5]; then
-    // scaled so that the projected box leaves room for tick labels and axis titles.
-    let aspect = ((zr.end - zr.start) / (2.0 * half)).clamp(0.7, 1.5);
-    let projection = |mut pb: plotters::coord::ranged3d::ProjectionMatrixBuilder| {
-        pb.yaw = 0.65;
-        pb.pitch = 0.35;
-        pb.scale = 1.0;
-        pb.into_matrix()
-    };
-    let (pw, ph) = plot_area.dim_in_pixel();
-    let (avail_w, avail_h) = ((pw as f64 - 2.0 * 85.0).max(50.0), (ph as f64 - 2.0 * 60.0).max(50.0));
-    let mut side = 100.0;
-    for _ in 0..2 {
-        chart.set_3d_pixel_range((side as i32, (side * aspect) as i32, side as i32));
-        chart.with_projection(projection);
-        let coord = chart.as_coord_spec();
-        let (mut x0, mut x1, mut y0, mut y1) = (i32::MAX, i32::MIN, i32::MAX, i32::MIN);
-        for &a in &[xr.start, xr.end] {
-            for &b in &[vr.start, vr.end] {
-                for &c in &[yr.start, yr.end] {
-                    let (px, py) = coord.translate(&(a, b, c));
-                    (x0, x1, y0, y1) = (x0.min(px), x1.max(px), y0.min(py), y1.max(py));
-                }
-            }
-        }
-        let fit = (avail_w / (x1 - x0).max(1) as f64).min(avail_h / (y1 - y0).max(1) as f64);
-        side *= fit;
+    let pts: Vec<[f64; 3]> = (0..d.t.len()).map(|i| [d.x[i], d.y[i], d.z[i]]).collect();
+    let b = super::path3d::draw_box(root, &plot_area, st, pts.iter())?;
+    let floor_z = -b.floor;
+    let ground: Vec<[f64; 3]> = pts.iter().map(|p| [p[0], p[1], floor_z]).collect();
+    b.stroke(root, st, &ground, GREY, st.uu(0.8), false)?;
+    b.stroke(root, st, &pts, C_BLUE, st.line(), false)?;
+    // drop lines from start and end to the floor help read the depth
+    let (start, end) = (pts[0], pts[pts.len() - 1]);
+    for p in [start, end] {
+        stroke(root, st, &[b.at(p), b.at([p[0], p[1], floor_z])], GREY, st.uu(0.6), false)?;
     }
-
-    const N_H: usize = 6;
-    const N_V: usize = 7;
-    let (dx, dv, dy) = (axis_decimals(&xr, N_H), axis_decimals(&vr, N_V), axis_decimals(&yr, N_H));
-    let fx = move |v: &f64| tick_label(*v, dx);
-    let fv = move |v: &f64| tick_label(-*v, dv);
-    let fy = move |v: &f64| tick_label(*v, dy);
-    chart
-        .configure_axes()
-        .label_style(text_style(12, C_TEXT))
-        .tick_size(5)
-        .x_labels(N_H)
-        .y_labels(N_V)
-        .z_labels(N_H)
-        .max_light_lines(1)
-        .bold_grid_style(BLACK.mix(0.12))
-        .axis_panel_style(RGBColor(245, 247, 250).filled())
-        .x_formatter(&fx)
-        .y_formatter(&fv)
-        .z_formatter(&fy)
-        .draw()
-        .map_err(draw_err)?;
-
-    let floor = vr.start;
-    let pts: Vec<(f64, f64, f64)> = (0..d.t.len()).map(|i| (d.x[i], -d.z[i], d.y[i])).collect();
-    let coord = chart.as_coord_spec().clone();
-    let ground: Vec<(f64, f64, f64)> = pts.iter().map(|p| (p.0, floor, p.2)).collect();
-    let ground = thin_px(&ground, |q| coord.translate(q), MIN_PX, TOL_PX);
-    let path = thin_px(&pts, |q| coord.translate(q), MIN_PX, TOL_PX);
-    let to_px = |v: Vec<(f64, f64, f64)>| -> Vec<(i32, i32)> { v.iter().map(|q| coord.translate(q)).collect() };
-    pen.stroke(root, &to_px(ground), C_GREY, 1, false)?;
-    pen.stroke(root, &to_px(path), C_BLUE, 2, false)?;
-    // Drop lines from start and end to the floor help read the depth.
-    for p in [pts[0], pts[pts.len() - 1]] {
-        chart
-            .draw_series(LineSeries::new([p, (p.0, floor, p.2)], C_GREY.mix(0.8).stroke_width(1)))
-            .map_err(draw_err)?;
-    }
-    let start = pts[0];
-    let end = pts[pts.len() - 1];
-    chart
-        .draw_series(std::iter::once(Circle::new(start, 6, C_GREEN.filled())))
-        .map_err(draw_err)?;
-    chart
-        .draw_series(std::iter::once(TriangleMarker::new(end, 8, C_VERMILION.filled())))
-        .map_err(draw_err)?;
-
-    // Axis titles. plotters draws no 3-D axis descriptions, so place them next to the tick
-    // labels: at the middle of the edge that carries them, pushed outward.
-    let coord = chart.as_coord_spec();
-    let centre = coord.translate(&(0.5 * (xr.start + xr.end), 0.5 * (vr.start + vr.end), 0.5 * (yr.start + yr.end)));
-    type P3 = (f64, f64, f64);
-    let titles: [(&str, P3, P3); 3] = [
-        ("x (m)", (xr.start, vr.start, yr.end), (xr.end, vr.start, yr.end)),
-        ("y (m)", (xr.end, vr.start, yr.start), (xr.end, vr.start, yr.end)),
-        ("depth z (m)", (xr.start, vr.start, yr.end), (xr.start, vr.end, yr.end)),
-    ];
-    for (text, a, b) in titles {
-        let (pa, pb) = (coord.translate(&a), coord.translate(&b));
-        let mid = ((pa.0 + pb.0) as f64 / 2.0, (pa.1 + pb.1) as f64 / 2.0);
-        let dir = ((pb.0 - pa.0) as f64, (pb.1 - pa.1) as f64);
-        let len = (dir.0 * dir.0 + dir.1 * dir.1).sqrt().max(1.0);
-        let mut nrm = (-dir.1 / len, dir.0 / len);
-        if nrm.0 * (mid.0 - centre.0 as f64) + nrm.1 * (mid.1 - centre.1 as f64) < 0.0 {
-            nrm = (-nrm.0, -nrm.1);
-        }
-        let off = 44.0;
-        let pos = ((mid.0 + nrm.0 * off) as i32, (mid.1 + nrm.1 * off) as i32);
-        let vertical = dir.1.abs() > 2.0 * dir.0.abs();
-        let style = text_style(14, C_TEXT).pos(Pos::new(HPos::Center, VPos::Center));
-        let style = if vertical { style.transform(FontTransform::Rotate270) } else { style };
-        root.draw(&Text::new(text.to_string(), pos, style)).map_err(draw_err)?;
-    }
+    root.draw(&Circle::new(b.at(start), st.u(2.5), C_GREEN.filled())).map_err(draw_err)?;
+    root.draw(&TriangleMarker::new(b.at(end), st.u(3.2), C_VERMILION.filled())).map_err(draw_err)?;
     Ok(())
 }
 
@@ -576,7 +543,8 @@ impl<'a> Line<'a> {
 
 /// One time-history panel.
 struct Panel<'a> {
-    tag: &'static str,
+    /// What it shows, after its tag when it has one line (several lines: a legend instead).
+    name: &'static str,
     y_desc: String,
     /// Right-hand axis description (only if some line is secondary).
     y2_desc: Option<String>,
@@ -585,98 +553,82 @@ struct Panel<'a> {
     lines: Vec<Line<'a>>,
 }
 
-fn draw_time_panels<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, area: &DrawingArea<DB, Shift>, d: &Data, pen: Pen) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let panels = [
-        Panel { tag: "(b)", y_desc: "depth z (m)".into(), y2_desc: None, downward: true, lines: vec![Line::left("depth z (m)", C_BLUE, &d.z)] },
-        Panel { tag: "(c)", y_desc: "speed V (m/s)".into(), y2_desc: None, downward: false, lines: vec![Line::left("speed V (m/s)", C_BLUE, &d.speed)] },
-        Panel {
-            tag: "(d)",
+fn time_panel(id: PanelId, d: &Data) -> Panel<'_> {
+    let one = |name: &'static str, y: &str, c: RGBColor, v| Panel { name, y_desc: y.into(), y2_desc: None, downward: false, lines: vec![Line::left(y, c, v)] };
+    match id {
+        PanelId::ThreeD => unreachable!("the 3-D view is not a time panel"),
+        PanelId::Depth => Panel { downward: true, ..one("depth", "depth z (m)", C_BLUE, &d.z) },
+        PanelId::Speed => one("speed", "V (m/s)", C_BLUE, &d.speed),
+        PanelId::Attitude => Panel {
+            name: "attitude",
             y_desc: "φ, θ (deg)".into(),
             y2_desc: Some("ψ (deg)".into()),
             downward: false,
-            lines: vec![
-                Line::left("roll φ (deg)", C_BLUE, &d.phi),
-                Line::left("pitch θ (deg)", C_VERMILION, &d.theta),
-                Line::right("yaw ψ, unwrapped (deg, right)", C_GREEN, &d.psi),
-            ],
+            lines: vec![Line::left("roll φ", C_BLUE, &d.phi), Line::left("pitch θ", C_VERMILION, &d.theta), Line::right("yaw ψ (right)", C_GREEN, &d.psi)],
         },
-        Panel {
-            tag: "(e)",
-            y_desc: "angle (deg)".into(),
+        PanelId::Incidence => Panel {
+            name: "incidence",
+            y_desc: "α, β (deg)".into(),
             y2_desc: None,
             downward: false,
-            lines: vec![
-                Line::left("angle of attack α (deg)", C_BLUE, &d.alpha),
-                Line::left("sideslip β (deg)", C_VERMILION, &d.beta),
-            ],
+            lines: vec![Line::left("attack α", C_BLUE, &d.alpha), Line::left("sideslip β", C_VERMILION, &d.beta)],
         },
-        Panel {
-            tag: "(f)",
-            y_desc: "body rate (rad/s)".into(),
+        PanelId::Rates => Panel {
+            name: "body rates",
+            y_desc: "ω (rad/s)".into(),
             y2_desc: None,
             downward: false,
-            lines: vec![
-                Line::left("ω₁ (rad/s)", C_BLUE, &d.w[0]),
-                Line::left("ω₂ (rad/s)", C_VERMILION, &d.w[1]),
-                Line::left("ω₃ (rad/s)", C_GREEN, &d.w[2]),
-            ],
+            lines: vec![Line::left("ω₁", C_BLUE, &d.w[0]), Line::left("ω₂", C_VERMILION, &d.w[1]), Line::left("ω₃", C_GREEN, &d.w[2])],
         },
-        Panel {
-            tag: "(g)",
-            y_desc: "m₀ (g), δ (deg)".into(),
+        PanelId::Ballast => Panel {
+            name: "ballast",
+            y_desc: "m₀ (g)".into(),
             y2_desc: Some("r_p1 (cm)".into()),
             downward: false,
-            lines: vec![
-                Line::left("m₀ (g)", C_BLUE, &d.m0_g),
-                Line::left("tail δ (deg)", C_ORANGE, &d.tail_deg),
-                Line::right("r_p1 (cm, right)", C_PURPLE, &d.rp1_cm),
-            ],
+            lines: vec![Line::left("m₀", C_ORANGE, &d.m0_g), Line::right("r_p1 (right)", C_PURPLE, &d.rp1_cm)],
         },
-    ];
+        PanelId::Tail => one("tail angle", "δ (deg)", C_GREEN, &d.tail_deg),
+    }
+}
 
-    let (w, h) = area.dim_in_pixel();
-    let x_axis_h: u32 = 46;
-    let row_h = (h.saturating_sub(x_axis_h) / 3).max(1) as i32;
-    let cells = area.split_by_breakpoints([(w / 2) as i32], [row_h, 2 * row_h]);
+fn draw_time_panels(area: &Area, st: &Style, d: &Data, plan: &Plan, tag: &mut usize) -> Result<(), String> {
+    let (w, _) = area.dim_in_pixel();
+    let n = plan.times.len();
+    let rows = n.div_ceil(plan.cols);
+    let col_w = w / plan.cols as u32;
     let t_range = time_range(&d.t);
-    for (k, (cell, panel)) in cells.iter().zip(panels.iter()).enumerate() {
-        let bottom = k >= 4;
+    for (k, id) in plan.times.iter().enumerate() {
+        let (r, c) = (k / plan.cols, k % plan.cols);
+        // the last panel of each column carries the time axis
+        let bottom = r == rows - 1 || (r == rows - 2 && k + plan.cols >= n);
+        let h = plan.row_h + if bottom { st.uu(X_AXIS_PT) } else { 0 };
+        let x0 = c as i32 * col_w as i32;
+        let y0 = r as i32 * plan.row_h as i32;
+        let cell = area.clone().shrink((x0, y0), (col_w, h));
         // a gutter between the columns keeps a right-hand axis title off its neighbour
-        let cell = if k % 2 == 0 { cell.margin(0, 0, 0, 14) } else { cell.margin(0, 0, 14, 0) };
-        draw_panel(root, &cell, &d.t, t_range.clone(), panel, bottom, pen)?;
+        let cell = if plan.cols > 1 && c == 0 { cell.margin(0, 0, 0, st.u(6.0)) } else if plan.cols > 1 { cell.margin(0, 0, st.u(6.0), 0) } else { cell };
+        draw_panel(&cell, st, &d.t, t_range.clone(), &time_panel(*id, d), bottom, &next_tag(tag))?;
     }
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn draw_panel<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    area: &DrawingArea<DB, Shift>,
-    t: &[f64],
-    t_range: Range<f64>,
-    p: &Panel<'_>,
-    bottom: bool,
-    pen: Pen,
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    const Y_AREA: u32 = 66;
-    const X_LABELS: usize = 8;
-    const Y_LABELS: usize = 6;
-    const Y2_AREA: u32 = 62;
-    let (head, body) = area.split_vertically(40);
-    head.draw(&Text::new(p.tag, (Y_AREA as i32 - 40, 14), text_style(16, C_TEXT))).map_err(draw_err)?;
+fn draw_panel(area: &Area, st: &Style, t: &[f64], t_range: Range<f64>, p: &Panel<'_>, bottom: bool, tag: &str) -> Result<(), String> {
+    const X_LABELS: usize = 6;
+    const Y_LABELS: usize = 5;
+    let y_area = st.uu(34.0);
+    let y2_area = if p.y2_desc.is_some() { st.uu(32.0) } else { st.uu(4.0) };
     let entries: Vec<LegendEntry> = p
         .lines
         .iter()
         .map(|l| if l.secondary { LegendEntry::marker(&l.label, l.color, Marker::Dashed) } else { LegendEntry::line(&l.label, l.color) })
         .collect();
+    let legend_x = (st.u(18.0), area.dim_in_pixel().0 as i32 - st.u(2.0));
+    let rows = if p.lines.len() > 1 { legend_rows(st, &entries, legend_x.0, legend_x.1) } else { 1 };
+    let (head, body) = area.split_vertically(st.u(2.0 + ROW_PT * rows as f64));
+    let tag = if p.lines.len() == 1 { format!("{tag} {}", p.name) } else { tag.to_string() };
+    head.draw(&Text::new(tag, (st.u(2.0), st.u(1.5)), st.font(Role::Panel))).map_err(draw_err)?;
     if p.lines.len() > 1 {
-        draw_legend_wrapped(&head, (Y_AREA as i32, 4), area.dim_in_pixel().0 as i32 - 20, &entries)?;
+        draw_legend_wrapped(&head, st, (legend_x.0, st.u(1.0)), legend_x.1, &entries)?;
     }
 
     let sign = if p.downward { -1.0 } else { 1.0 };
@@ -694,12 +646,12 @@ where
     let (dt, dy, dy2) = (axis_decimals(&t_range, X_LABELS), axis_decimals(&yr, Y_LABELS), axis_decimals(&y2r, Y_LABELS));
 
     let mut chart = ChartBuilder::on(&body)
-        .margin_top(2)
-        .margin_bottom(if bottom { 0 } else { 6 })
-        .margin_right(4)
-        .x_label_area_size(if bottom { 46 } else { 0 })
-        .y_label_area_size(Y_AREA)
-        .right_y_label_area_size(Y2_AREA)
+        .margin_top(st.u(1.0))
+        .margin_bottom(if bottom { 0 } else { st.u(3.0) })
+        .margin_right(st.u(2.0))
+        .x_label_area_size(if bottom { st.u(X_AXIS_PT) } else { 0 })
+        .y_label_area_size(y_area)
+        .right_y_label_area_size(y2_area)
         .build_cartesian_2d(t_range.clone(), yr.clone())
         .map_err(draw_err)?
         .set_secondary_coord(t_range.clone(), y2r.clone());
@@ -712,11 +664,13 @@ where
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(X_LABELS)
             .y_labels(Y_LABELS)
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.12))
-            .axis_style(BLACK.mix(0.7))
-            .label_style(text_style(12, C_TEXT))
-            .axis_desc_style(text_style(14, C_TEXT))
+            .max_light_lines(1)
+            .light_line_style(BLACK.mix(0.04).stroke_width(st.uu(0.3)))
+            .bold_line_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
+            .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
+            .set_all_tick_mark_size(st.u(2.0))
+            .label_style(st.font(Role::Tick))
+            .axis_desc_style(st.font(Role::Axis))
             .y_desc(p.y_desc.clone())
             .y_label_formatter(&fy);
         if bottom {
@@ -730,8 +684,8 @@ where
         chart
             .configure_secondary_axes()
             .y_labels(Y_LABELS)
-            .axis_style(BLACK.mix(0.7))
-            .label_style(text_style(12, C_TEXT))
+            .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
+            .label_style(st.font(Role::Tick))
             .y_label_formatter(&fy2)
             .draw()
             .map_err(draw_err)?;
@@ -739,31 +693,30 @@ where
         // spills into the neighbour); place it inside, reading upward like the left one.
         let (bx, by) = body.get_pixel_range();
         let (_, py) = chart.plotting_area().get_pixel_range();
-        let pos = (bx.end - bx.start - 4 - 2, (py.start + py.end) / 2 - by.start);
-        body.draw(&Text::new(
-            desc.clone(),
-            pos,
-            text_style(14, C_TEXT).pos(Pos::new(HPos::Center, VPos::Bottom)).transform(FontTransform::Rotate270),
-        ))
-        .map_err(draw_err)?;
+        let pos = (bx.end - bx.start - st.u(1.5), (py.start + py.end) / 2 - by.start);
+        body.draw(&Text::new(desc.clone(), pos, st.font(Role::Axis).pos(Pos::new(HPos::Center, VPos::Bottom)).transform(FontTransform::Rotate270))).map_err(draw_err)?;
     }
 
+    let root_px = |q: (i32, i32)| q;
     for l in &p.lines {
         // secondary-axis series are dashed: the reader's cue for "read this on the right"
-        let (px, single): (Vec<Px>, Option<Px>) = if l.secondary {
+        let (px, single): (Vec<(i32, i32)>, Option<(i32, i32)>) = if l.secondary {
             let all: Vec<(f64, f64)> = t.iter().zip(l.data).map(|(&ti, &v)| (ti, v)).collect();
             let coord = chart.secondary_plotting_area().as_coord_spec();
-            let px: Vec<_> = thin_px(&all, |q| coord.translate(q), MIN_PX, TOL_PX).iter().map(|q| coord.translate(q)).collect();
+            let px: Vec<_> = thin_px(&all, |q| coord.translate(q), st.u(0.5) as f64, st.u(0.15) as f64).iter().map(|q| root_px(coord.translate(q))).collect();
             (px, all.first().filter(|_| all.len() == 1).map(|q| coord.translate(q)))
         } else {
             let all: Vec<(f64, f64)> = t.iter().zip(l.data).map(|(&ti, &v)| (ti, sign * v)).collect();
             let coord = chart.plotting_area().as_coord_spec();
-            let px: Vec<_> = thin_px(&all, |q| coord.translate(q), MIN_PX, TOL_PX).iter().map(|q| coord.translate(q)).collect();
+            let px: Vec<_> = thin_px(&all, |q| coord.translate(q), st.u(0.5) as f64, st.u(0.15) as f64).iter().map(|q| root_px(coord.translate(q))).collect();
             (px, all.first().filter(|_| all.len() == 1).map(|q| coord.translate(q)))
         };
-        pen.stroke(root, &px, l.color, 2, l.secondary)?;
+        let plot = chart.plotting_area().strip_coord_spec();
+        let (ox, oy) = plot.get_base_pixel();
+        let local: Vec<(i32, i32)> = px.iter().map(|&(x, y)| (x - ox, y - oy)).collect();
+        stroke(&plot, st, &local, l.color, st.line(), l.secondary)?;
         if let Some(q) = single {
-            root.draw(&Circle::new(q, 3, l.color.filled())).map_err(draw_err)?;
+            plot.draw(&Circle::new((q.0 - ox, q.1 - oy), st.u(1.5), l.color.filled())).map_err(draw_err)?;
         }
     }
     Ok(())
@@ -772,8 +725,9 @@ where
 // ---------------------------------------------------------------------------------------
 // Legends (drawn outside the data area so they never hide a curve)
 
+/// The key of a legend entry.
 #[derive(Clone, Copy)]
-enum Marker {
+pub(crate) enum Marker {
     Line,
     Dashed,
     Circle,
@@ -795,75 +749,63 @@ impl LegendEntry {
     }
 }
 
-const LEGEND_FONT: u32 = 13;
-const LEGEND_KEY_W: i32 = 22;
-const LEGEND_GAP: i32 = 18;
-const LEGEND_LINE_H: i32 = 18;
+/// Legend geometry in points: key length, gap after an entry, row height.
+const KEY_PT: f64 = 12.0;
+const GAP_PT: f64 = 7.0;
+const ROW_PT: f64 = 9.0;
 
-fn legend_entry_width(e: &LegendEntry) -> i32 {
-    let style = text_style(LEGEND_FONT, C_TEXT);
-    let w = style.font.box_size(&e.label).map(|(w, _)| w as i32).unwrap_or(7 * e.label.chars().count() as i32);
-    LEGEND_KEY_W + 6 + w
+fn legend_entry_width(st: &Style, e: &LegendEntry) -> i32 {
+    st.u(KEY_PT + 3.0) + st.text_width(&e.label, Role::Tick)
 }
 
-fn draw_legend_entry<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, (x, y): (i32, i32), e: &LegendEntry) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let cy = y + LEGEND_LINE_H / 2;
-    match e.marker {
-        Marker::Line => area
-            .draw(&PathElement::new(vec![(x, cy), (x + LEGEND_KEY_W, cy)], e.color.stroke_width(3)))
-            .map_err(draw_err)?,
+/// Draw a legend key of `marker` at `(x, y)` (top left of a row) in `area`.
+pub(crate) fn legend_key(area: &Area, st: &Style, (x, y): (i32, i32), color: RGBColor, marker: Marker) -> Result<(), String> {
+    let cy = y + st.u(ROW_PT / 2.0);
+    let kw = st.u(KEY_PT);
+    match marker {
+        Marker::Line => area.draw(&PathElement::new(vec![(x, cy), (x + kw, cy)], color.stroke_width(st.line()))).map_err(draw_err),
         Marker::Dashed => {
-            for (a, b) in [(0, 8), (13, LEGEND_KEY_W)] {
-                area.draw(&PathElement::new(vec![(x + a, cy), (x + b, cy)], e.color.stroke_width(3))).map_err(draw_err)?;
+            for (a, b) in [(0, kw * 2 / 5), (kw * 3 / 5, kw)] {
+                area.draw(&PathElement::new(vec![(x + a, cy), (x + b, cy)], color.stroke_width(st.line()))).map_err(draw_err)?;
             }
+            Ok(())
         }
-        Marker::Circle => area.draw(&Circle::new((x + LEGEND_KEY_W / 2, cy), 6, e.color.filled())).map_err(draw_err)?,
-        Marker::Triangle => area
-            .draw(&TriangleMarker::new((x + LEGEND_KEY_W / 2, cy), 8, e.color.filled()))
-            .map_err(draw_err)?,
+        Marker::Circle => area.draw(&Circle::new((x + kw / 2, cy), st.u(2.5), color.filled())).map_err(draw_err),
+        Marker::Triangle => area.draw(&TriangleMarker::new((x + kw / 2, cy), st.u(3.2), color.filled())).map_err(draw_err),
     }
-    area.draw(&Text::new(
-        e.label.clone(),
-        (x + LEGEND_KEY_W + 6, cy),
-        text_style(LEGEND_FONT, C_TEXT).pos(Pos::new(HPos::Left, VPos::Center)),
-    ))
-    .map_err(draw_err)
 }
 
-fn draw_legend_row<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, (x0, y0): (i32, i32), entries: &[LegendEntry]) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let mut x = x0;
+fn draw_legend_entry(area: &Area, st: &Style, (x, y): (i32, i32), e: &LegendEntry) -> Result<(), String> {
+    legend_key(area, st, (x, y), e.color, e.marker)?;
+    let cy = y + st.u(ROW_PT / 2.0);
+    area.draw(&Text::new(e.label.clone(), (x + st.u(KEY_PT + 3.0), cy), st.font(Role::Tick).pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)
+}
+
+/// The rows [`draw_legend_wrapped`] takes for `entries` between `x0` and `x_max`.
+fn legend_rows(st: &Style, entries: &[LegendEntry], x0: i32, x_max: i32) -> usize {
+    let (mut x, mut rows) = (x0, 1);
     for e in entries {
-        draw_legend_entry(area, (x, y0), e)?;
-        x += legend_entry_width(e) + LEGEND_GAP;
+        let w = legend_entry_width(st, e);
+        if x > x0 && x + w > x_max {
+            x = x0;
+            rows += 1;
+        }
+        x += w + st.u(GAP_PT);
     }
-    Ok(())
+    rows
 }
 
 /// Entries left to right, wrapping to a new row before `x_max`.
-fn draw_legend_wrapped<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    (x0, y0): (i32, i32),
-    x_max: i32,
-    entries: &[LegendEntry],
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
+fn draw_legend_wrapped(area: &Area, st: &Style, (x0, y0): (i32, i32), x_max: i32, entries: &[LegendEntry]) -> Result<(), String> {
     let (mut x, mut y) = (x0, y0);
     for e in entries {
-        let w = legend_entry_width(e);
+        let w = legend_entry_width(st, e);
         if x > x0 && x + w > x_max {
             x = x0;
-            y += LEGEND_LINE_H;
+            y += st.u(ROW_PT);
         }
-        draw_legend_entry(area, (x, y), e)?;
-        x += w + LEGEND_GAP;
+        draw_legend_entry(area, st, (x, y), e)?;
+        x += w + st.u(GAP_PT);
     }
     Ok(())
 }
@@ -902,11 +844,11 @@ mod tests {
     #[test]
     fn renders_svg_with_labels() {
         let p = tmp("helix.svg");
-        trajectory_figure(&helix(400), "Test helix", &p).expect("svg renders");
+        trajectory_figure(&helix(400), "Test helix", &p, &Layout::default()).expect("svg renders");
         let text = std::fs::read_to_string(&p).expect("svg readable");
         assert!(text.len() > 10_000, "svg too small: {} bytes", text.len());
         assert!(text.starts_with("<svg") || text.contains("<svg"));
-        for label in ["depth z (m)", "time t (s)", "speed V (m/s)", "Test helix", "x (m)", "r_p1 (cm"] {
+        for label in ["depth z (m)", "time t (s)", "V (m/s)", "Test helix", "x (m)", "r_p1 (cm", "m₀ (g)", "δ (deg)"] {
             assert!(text.contains(label), "svg lacks {label:?}");
         }
         let _ = std::fs::remove_file(&p);
@@ -915,12 +857,12 @@ mod tests {
     #[test]
     fn renders_png() {
         let p = tmp("helix.png");
-        trajectory_figure(&helix(400), "Test helix", &p).expect("png renders");
+        trajectory_figure(&helix(400), "Test helix", &p, &Layout::default()).expect("png renders");
         let bytes = std::fs::read(&p).expect("png readable");
         assert!(bytes.len() > 20_000, "png too small: {} bytes", bytes.len());
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-        // 1600 × 1000 (IHDR width and height, big-endian)
-        assert_eq!(&bytes[16..24], &[0, 0, 0x06, 0x40, 0, 0, 0x03, 0xe8]);
+        // 7 in at 300 dpi: 2100 px wide (IHDR width, big-endian)
+        assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 2100);
         let _ = std::fs::remove_file(&p);
         // no temporary sibling left behind
         let leftovers: Vec<_> = std::fs::read_dir(std::env::temp_dir())
@@ -934,7 +876,7 @@ mod tests {
     #[test]
     fn extension_is_case_insensitive() {
         let p = tmp("upper.PNG");
-        trajectory_figure(&helix(50), "upper", &p).expect("png renders");
+        trajectory_figure(&helix(50), "upper", &p, &Layout::default()).expect("png renders");
         assert!(p.exists());
         let _ = std::fs::remove_file(&p);
     }
@@ -943,7 +885,7 @@ mod tests {
     fn degenerate_trajectories_render() {
         // one sample: every series constant, time span zero
         let p = tmp("single.svg");
-        trajectory_figure(&helix(1), "", &p).expect("single sample renders, empty title");
+        trajectory_figure(&helix(1), "", &p, &Layout::default()).expect("single sample renders, empty title");
         assert!(std::fs::metadata(&p).map(|m| m.len() > 1000).unwrap_or(false));
         let _ = std::fs::remove_file(&p);
 
@@ -953,8 +895,38 @@ mod tests {
         s.t = 10.0;
         traj.samples.push(s);
         let p = tmp("constant.png");
-        trajectory_figure(&traj, "constant", &p).expect("constant renders");
+        trajectory_figure(&traj, "constant", &p, &Layout::default()).expect("constant renders");
         assert!(std::fs::metadata(&p).map(|m| m.len() > 1000).unwrap_or(false));
+        let _ = std::fs::remove_file(&p);
+    }
+
+    #[test]
+    fn m0_and_the_tail_are_on_separate_axes() {
+        // issue 15: "m0 (g) and δ (deg) share one y-axis"
+        let d = Data::from_trajectory(&helix(10));
+        for id in PanelId::ALL.into_iter().filter(|p| *p != PanelId::ThreeD) {
+            let p = time_panel(id, &d);
+            let axes = [Some(p.y_desc.as_str()), p.y2_desc.as_deref()];
+            let on_m0 = axes.iter().flatten().any(|a| a.contains("m₀"));
+            let on_tail = axes.iter().flatten().any(|a| a.contains("δ"));
+            assert!(!(on_m0 && on_tail), "{id:?}: {axes:?}");
+        }
+    }
+
+    #[test]
+    fn panel_lists() {
+        assert_eq!(PanelId::parse_list("3d,depth"), Ok(vec![PanelId::ThreeD, PanelId::Depth]));
+        assert_eq!(PanelId::parse_list("all").unwrap().len(), 8);
+        let e = PanelId::parse_list("3d,wings").unwrap_err();
+        assert!(e.contains("\"wings\"") && e.contains("attitude"), "{e}");
+    }
+
+    #[test]
+    fn pdf_renders() {
+        let p = tmp("helix.pdf");
+        let layout = Layout { style: Style::single_column(), panels: vec![PanelId::Depth] };
+        trajectory_figure(&helix(100), "pdf", &p, &layout).expect("pdf renders");
+        assert!(std::fs::read(&p).unwrap().starts_with(b"%PDF-"));
         let _ = std::fs::remove_file(&p);
     }
 
@@ -971,18 +943,18 @@ mod tests {
     fn empty_trajectory_is_an_error() {
         let traj = Trajectory { samples: vec![], stop: StopReason::Duration, stats: DopriStats::default() };
         let p = tmp("empty.svg");
-        let e = trajectory_figure(&traj, "empty", &p).unwrap_err();
+        let e = trajectory_figure(&traj, "empty", &p, &Layout::default()).unwrap_err();
         assert!(e.contains("no samples"), "{e}");
         assert!(!p.exists());
     }
 
     #[test]
     fn unknown_extension_is_an_error() {
-        let p = tmp("figure.pdf");
-        let e = trajectory_figure(&helix(10), "x", &p).unwrap_err();
-        assert!(e.contains(".pdf") && e.contains(".svg") && e.contains(".png"), "{e}");
+        let p = tmp("figure.jpg");
+        let e = trajectory_figure(&helix(10), "x", &p, &Layout::default()).unwrap_err();
+        assert!(e.contains(".jpg") && e.contains(".pdf") && e.contains(".svg") && e.contains(".png"), "{e}");
         assert!(!p.exists());
-        let e = trajectory_figure(&helix(10), "x", &tmp("noext")).unwrap_err();
+        let e = trajectory_figure(&helix(10), "x", &tmp("noext"), &Layout::default()).unwrap_err();
         assert!(e.contains("extension"), "{e}");
     }
 
@@ -990,7 +962,7 @@ mod tests {
     fn unwritable_path_is_an_error_not_a_panic() {
         for ext in ["png", "svg"] {
             let p = std::env::temp_dir().join("glidefish-no-such-dir-xyz").join(format!("f.{ext}"));
-            let e = trajectory_figure(&helix(10), "x", &p).unwrap_err();
+            let e = trajectory_figure(&helix(10), "x", &p, &Layout::default()).unwrap_err();
             assert!(e.contains("f.") && e.contains("cannot write figure"), "{e}");
         }
     }

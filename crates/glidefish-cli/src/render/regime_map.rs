@@ -54,18 +54,13 @@ pub fn draw(grid: &RegimeGrid, facets: &[Facet], cols: usize, title: &str, out: 
     if facets.is_empty() {
         return Err("no panels to draw".into());
     }
-    super::plot::ensure_font()?;
+    super::canvas::Format::of(out)?;
     let cols = cols.clamp(1, facets.len());
     let rows = facets.len().div_ceil(cols);
     // smaller panels when there are many
     let (pw, ph) = if cols * rows > 16 { (300u32, 270u32) } else if cols * rows > 4 { (380, 340) } else { (520, 460) };
     let (w, h) = (pw * cols as u32 + 190, ph * rows as u32 + 60);
-    let ext = out.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).unwrap_or_default();
-    match ext.as_str() {
-        "svg" => super::render_atomic(out, |tmp| render(SVGBackend::new(tmp, (w, h)).into_drawing_area(), grid, facets, cols, rows, title)),
-        "png" => super::render_atomic(out, |tmp| render(BitMapBackend::new(tmp, (w, h)).into_drawing_area(), grid, facets, cols, rows, title)),
-        other => Err(format!("unsupported figure format '.{other}' (accepted: .svg, .png)")),
-    }
+    super::canvas::write_px(out, (w, h), |root| render(root.clone(), grid, facets, cols, rows, title))
 }
 
 fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, grid: &RegimeGrid, facets: &[Facet], cols: usize, rows: usize, title: &str) -> Result<(), String>

@@ -987,7 +987,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         None => (None, None),
         Some(o) => (
             output("output.csv", &o.csv, &["csv", "parquet"], ".csv, .parquet (or \"-\" for standard output)")?,
-            output("output.plot", &o.plot, &["svg", "png"], ".svg, .png")?,
+            output("output.plot", &o.plot, &["svg", "png", "pdf"], ".svg, .png, .pdf")?,
         ),
     };
     if let Some(v) = &raw.vehicle {
