@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use glidefish::files::output;
 
 /// Figure formats, by extension (lower case). A format added to the renderer is added here.
-pub const FIGURE_EXTENSIONS: &[&str] = &["svg", "png"];
+pub const FIGURE_EXTENSIONS: &[&str] = &["svg", "png", "pdf"];
 
 fn extension(path: &Path) -> Option<String> {
     path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase())
