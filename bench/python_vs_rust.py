@@ -44,13 +44,17 @@ except ImportError as e:  # pragma: no cover
     sys.exit(0)
 
 
-def median_time(n, f):
+def times(n, f):
     t = []
     for _ in range(max(1, n)):
         t0 = time.perf_counter()
         f()
         t.append(time.perf_counter() - t0)
-    return statistics.median(t)
+    return statistics.median(t), min(t)
+
+
+def median_time(n, f):
+    return times(n, f)[0]
 
 
 def rust_timings(args):
@@ -92,7 +96,7 @@ def main():
     v = gf.Vehicle.builtin("miniature-glider")
     tail = 45 * np.pi / 180
     v.spiral(m0=0.03, r_p1=0.005, tail=tail)
-    py_spiral = median_time(args.repeats, lambda: v.spiral(m0=0.03, r_p1=0.005, tail=tail))
+    py_spiral, py_spiral_min = times(args.repeats, lambda: v.spiral(m0=0.03, r_p1=0.005, tail=tail))
     py_spiral_units = median_time(args.repeats, lambda: v.spiral(m0="30g", r_p1="0.5cm", tail="45deg"))
     m0 = 0.010 + 0.030 * np.arange(100) / 99.0
     tails = np.deg2rad(20.0 + 40.0 * np.arange(100) / 99.0)
@@ -101,9 +105,9 @@ def main():
     def sweep():
         sw["d"] = gf.sweep_spiral(v, m0, 0.005, tails, grid=True)
 
-    py_sweep = median_time(args.sweep_repeats, sweep)
+    py_sweep, py_sweep_min = times(args.sweep_repeats, sweep)
     conv = int(sw["d"]["converged"].sum())
-    py_sim = median_time(args.sim_repeats, lambda: gf.simulate(v, m0="30g", r_p1="0.5cm", tail="45deg", duration="120s", summary=True))
+    py_sim, py_sim_min = times(args.sim_repeats, lambda: gf.simulate(v, m0="30g", r_p1="0.5cm", tail="45deg", duration="120s", summary=True))
     res = {
         "spiral_rust_us": rust["spiral_s"] * 1e6,
         "spiral_python_us": py_spiral * 1e6,
@@ -116,6 +120,9 @@ def main():
         "simulate_rust_s": rust["simulate_s"],
         "simulate_python_s": py_sim,
         "simulate_ratio": py_sim / rust["simulate_s"],
+        "min_spiral_overhead_us": (py_spiral_min - rust["spiral_min_s"]) * 1e6,
+        "min_sweep_ratio": py_sweep_min / rust["sweep_min_s"],
+        "min_simulate_ratio": py_sim_min / rust["simulate_min_s"],
     }
     cli = cli_path(args.cli)
     if cli:

@@ -24,7 +24,8 @@ use glidefish::sim::summary::RunSummary;
 use glidefish::sim::{ControlSchedule, InitialState, SimConfig, Simulator};
 use glidefish::vehicle::builtin;
 
-fn median<R>(n: usize, mut f: impl FnMut() -> R) -> f64 {
+/// Median and minimum of `n` timed calls (the minimum is the robust figure on a busy machine).
+fn median<R>(n: usize, mut f: impl FnMut() -> R) -> (f64, f64) {
     let mut t = Vec::with_capacity(n);
     for _ in 0..n.max(1) {
         let t0 = Instant::now();
@@ -32,7 +33,7 @@ fn median<R>(n: usize, mut f: impl FnMut() -> R) -> f64 {
         t.push(t0.elapsed().as_secs_f64());
     }
     t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
+    (t[t.len() / 2], t[0])
 }
 
 fn main() {
@@ -68,8 +69,14 @@ fn main() {
         (rows, rs)
     });
     println!(
-        "{{\"spiral_s\": {spiral_s:e}, \"spiral_repeats\": {repeats}, \"sweep_s\": {sweep_s:e}, \"sweep_points\": {}, \"sweep_converged\": {converged}, \"sweep_repeats\": {sweep_repeats}, \"simulate_s\": {simulate_s:e}, \"simulate_samples\": {samples}, \"sim_repeats\": {sim_repeats}, \"threads\": {}}}",
+        "{{\"spiral_s\": {:e}, \"spiral_min_s\": {:e}, \"spiral_repeats\": {repeats}, \"sweep_s\": {:e}, \"sweep_min_s\": {:e}, \"sweep_points\": {}, \"sweep_converged\": {converged}, \"sweep_repeats\": {sweep_repeats}, \"simulate_s\": {:e}, \"simulate_min_s\": {:e}, \"simulate_samples\": {samples}, \"sim_repeats\": {sim_repeats}, \"threads\": {}}}",
+        spiral_s.0,
+        spiral_s.1,
+        sweep_s.0,
+        sweep_s.1,
         m0.len() * tail.len(),
+        simulate_s.0,
+        simulate_s.1,
         rayon::current_num_threads()
     );
 }
