@@ -33,6 +33,16 @@ fn finite(name: &str, x: f64) -> PyResult<f64> {
     }
 }
 
+fn lock<T>(m: &Mutex<T>) -> PyResult<std::sync::MutexGuard<'_, T>> {
+    m.lock().map_err(|_| bad("the controller panicked in an earlier call"))
+}
+
+/// One tick of a glide controller: the command for speed V (m/s) and glide angle θ_g (rad) at t (s).
+fn glide_step(c: &Mutex<impl GlideController>, speed: f64, glide_angle: f64, t: f64) -> PyResult<f64> {
+    let m = GlideMeasurement { speed: finite("speed", speed)?, glide_angle: finite("glide_angle", glide_angle)? };
+    Ok(lock(c)?.update(&m, finite("t", t)?))
+}
+
 /// The passivity-based glide controller (6.30) with gain K_C on the Chapter 6 model.
 #[pyclass(module = "glidefish.control", name = "PassivityController")]
 pub struct PyPassivity {
@@ -51,11 +61,10 @@ impl PyPassivity {
     }
     /// The command u_δ (rad) for speed V (m/s) and glide angle θ_g (rad) at time t (s).
     fn step(&self, speed: f64, glide_angle: f64, t: f64) -> PyResult<f64> {
-        let m = GlideMeasurement { speed: finite("speed", speed)?, glide_angle: finite("glide_angle", glide_angle)? };
-        Ok(self.inner.lock().map_err(|_| bad("controller poisoned"))?.update(&m, finite("t", t)?))
+        glide_step(&self.inner, speed, glide_angle, t)
     }
     fn reset(&self) -> PyResult<()> {
-        self.inner.lock().map_err(|_| bad("controller poisoned"))?.reset();
+        lock(&self.inner)?.reset();
         Ok(())
     }
     /// The equilibrium the design holds: V_e (m/s), θ_ge (rad), α_e (rad).
@@ -88,17 +97,16 @@ impl PyPi {
     }
     /// The command u_δ (rad) for speed V (m/s) and glide angle θ_g (rad) at time t (s).
     fn step(&self, speed: f64, glide_angle: f64, t: f64) -> PyResult<f64> {
-        let m = GlideMeasurement { speed: finite("speed", speed)?, glide_angle: finite("glide_angle", glide_angle)? };
-        Ok(self.inner.lock().map_err(|_| bad("controller poisoned"))?.update(&m, finite("t", t)?))
+        glide_step(&self.inner, speed, glide_angle, t)
     }
     fn reset(&self) -> PyResult<()> {
-        self.inner.lock().map_err(|_| bad("controller poisoned"))?.reset();
+        lock(&self.inner)?.reset();
         Ok(())
     }
     /// The integral of the error (rad·s).
     #[getter]
     fn integral(&self) -> PyResult<f64> {
-        Ok(self.inner.lock().map_err(|_| bad("controller poisoned"))?.integral())
+        Ok(lock(&self.inner)?.integral())
     }
 }
 
@@ -138,7 +146,7 @@ impl PyObserver {
     /// Advance to time t (s) with the measured pitch θ (rad) and the applied u_δ (rad); the
     /// estimate (V, θ_g, α, ω2).
     fn step<'py>(&self, py: Python<'py>, t: f64, pitch: f64, u_applied: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let x = self.inner.lock().map_err(|_| bad("observer poisoned"))?.update(t, pitch, u_applied).map_err(|e| bad(e.to_string()))?;
+        let x = lock(&self.inner)?.update(t, pitch, u_applied).map_err(|e| bad(e.to_string()))?;
         Ok(PyArray1::from_slice(py, &x))
     }
     /// The gain H0 (4,).
@@ -148,6 +156,6 @@ impl PyObserver {
     }
     #[getter]
     fn estimate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(PyArray1::from_slice(py, &self.inner.lock().map_err(|_| bad("observer poisoned"))?.estimate()))
+        Ok(PyArray1::from_slice(py, &lock(&self.inner)?.estimate()))
     }
 }

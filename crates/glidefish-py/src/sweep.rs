@@ -178,9 +178,14 @@ pub fn _sweep_spiral<'py>(
         let u: Vec<Controls> = (0..m0.len()).map(|i| Controls::new(m0[i], rp1[i], tail[i])).collect();
         py.detach(|| sweep::spiral_list(v, &u, &opts)).map_err(sweep_err)?
     };
+    spiral_dict(py, &points)
+}
+
+/// Spiral sweep points as the dict of columns.
+fn spiral_dict<'py>(py: Python<'py>, points: &[SweepPoint<SpiralRecord>]) -> PyResult<Bound<'py, PyDict>> {
     let mut cols = Columns::new(SPIRAL_COLUMNS, points.len());
     let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
-    for p in &points {
+    for p in points {
         a.push(p.controls.m0);
         b.push(p.controls.r_p1);
         c.push(p.controls.tail);
@@ -265,13 +270,5 @@ pub fn _spiral_repair<'py>(
         }
         out
     });
-    let mut cols = Columns::new(SPIRAL_COLUMNS, repaired.len());
-    let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
-    for p in &repaired {
-        a.push(p.controls.m0);
-        b.push(p.controls.r_p1);
-        c.push(p.controls.tail);
-        cols.push(p.outcome.as_ref().map(spiral_row));
-    }
-    cols.into_dict(py, &[("m0_kg", a), ("r_p1_m", b), ("tail_rad", c)])
+    spiral_dict(py, &repaired)
 }
