@@ -189,11 +189,12 @@ fn slices_of_a_3d_grid_go_through_the_target_or_the_middle() {
     // grid φ −60, −30, 0, 30, 60°; θ −60, −26.7, 6.7, 40°; v1 0.1, 0.25, 0.4 m/s; the target
     // spiral is at φ −34.3°, θ −42.1°, v1 0.280 m/s
     let t = svg("target");
-    for s in ["slice φ = -30.0000 deg (target -34.28", "slice θ = -26.6667 deg (target -42.1", "slice v1 = 0.2500 m/s (target 0.280"] {
+    // three significant digits and a true minus sign (issue 15: no four-decimal titles)
+    for s in ["slice φ = −30 deg (target −34.3)", "slice θ = −26.7 deg (target −42.1)", "slice v1 = 0.25 m/s (target 0.28)"] {
         assert!(t.contains(s), "no '{s}' in the target slices");
     }
     let m = svg("middle");
-    for s in ["slice φ = 0.0000 deg", "slice θ = 6.6667 deg", "slice v1 = 0.2500 m/s"] {
+    for s in ["slice φ = 0 deg", "slice θ = 6.67 deg", "slice v1 = 0.25 m/s"] {
         assert!(m.contains(s), "no '{s}' in the middle slices");
     }
     let o = basin(&d.join("x.csv"), &["--plot", "x.svg", "--slices", "corner"], "1");

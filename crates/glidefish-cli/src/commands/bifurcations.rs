@@ -71,7 +71,7 @@ pub struct BifurcationsSpiralArgs {
     /// Format of --out and --curves.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: FileFormat,
-    /// The region map with the curves on top (.svg or .png).
+    /// The region map with the curves on top (.svg, .png or .pdf).
     #[arg(long)]
     pub plot: Option<PathBuf>,
     #[command(flatten)]

@@ -74,7 +74,7 @@ pub struct ContinueArgs {
     /// standard output).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Draw the bifurcation diagram (.svg or .png): the --y quantities against the
+    /// Draw the bifurcation diagram (.svg, .png or .pdf): the --y quantities against the
     /// parameter, stable parts solid, unstable dashed, special points marked.
     #[arg(long)]
     pub plot: Option<PathBuf>,

@@ -18,6 +18,7 @@ use super::args::quantity;
 use super::scenario;
 use super::vehicle::resolve;
 use crate::error::{CliError, CliResult};
+use crate::render::style::fixed;
 use crate::render;
 
 #[derive(Debug, Subcommand)]
@@ -46,7 +47,7 @@ pub struct ControlRunArgs {
     /// CSV output file (the columns of `simulate`); `-` for standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Figure: trajectory and time series (.svg or .png).
+    /// Figure: trajectory and time series (.svg, .png or .pdf).
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Print nothing but errors.
@@ -165,8 +166,20 @@ fn text(s: &ControlSummary, c: &ControllerSpec, o: &ControlOutcome, out: Option<
     };
     let mut t = format!(
         "{}: closed loop, controller {} at T = {} s; simulated {:.3} s ({why}); {} steps accepted, {} rejected, {} field evaluations\n\
-         final: depth {:.4} m, yaw {:.4} deg, pitch {:.4} deg, roll {:.4} deg, V {:.5} m/s, tail {:.4} deg\n",
-        s.vehicle, s.controller, c.period, s.last.t_s, s.steps_accepted, s.steps_rejected, s.field_evaluations, s.last.z_m, s.last.psi_deg, s.last.theta_deg, s.last.phi_deg, s.last.V_m_s, s.last.tail_deg
+         final: depth {} m, yaw {} deg, pitch {} deg, roll {} deg, V {} m/s, tail {} deg\n",
+        s.vehicle,
+        s.controller,
+        c.period,
+        s.last.t_s,
+        s.steps_accepted,
+        s.steps_rejected,
+        s.field_evaluations,
+        fixed(s.last.z_m, 4),
+        fixed(s.last.psi_deg, 4),
+        fixed(s.last.theta_deg, 4),
+        fixed(s.last.phi_deg, 4),
+        fixed(s.last.V_m_s, 5),
+        fixed(s.last.tail_deg, 4)
     );
     if let (ControlOutcome::Heading(h), Some(r)) = (o, &s.regime) {
         t += &format!(

@@ -303,6 +303,7 @@ pub fn run(a: SimulateArgs) -> CliResult {
 }
 
 fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>, motion: &LongTimeMotion) -> String {
+    use render::style::fixed;
     let last = t.samples.last().expect("a trajectory has at least its initial sample");
     let d = derived(&last.state);
     let why = match t.stop {
@@ -312,18 +313,18 @@ fn summary(name: &str, t: &Trajectory, out: Option<&Path>, plot: Option<&Path>, 
     };
     let mut s = format!(
         "{name}: simulated {:.3} s ({why}); {} steps accepted, {} rejected, {} field evaluations\n\
-         final: depth {:.4} m, theta {:.4} deg, phi {:.4} deg, V {:.5} m/s, alpha {:.4} deg, beta {:.4} deg, yaw rate {:.5} rad/s\n",
+         final: depth {} m, theta {} deg, phi {} deg, V {} m/s, alpha {} deg, beta {} deg, yaw rate {} rad/s\n",
         last.t,
         t.stats.accepted,
         t.stats.rejected,
         t.stats.evaluations,
-        last.state[2],
-        d.theta.to_degrees(),
-        d.phi.to_degrees(),
-        d.speed,
-        d.alpha.to_degrees(),
-        d.beta.to_degrees(),
-        d.yaw_rate
+        fixed(last.state[2], 4),
+        fixed(d.theta.to_degrees(), 4),
+        fixed(d.phi.to_degrees(), 4),
+        fixed(d.speed, 5),
+        fixed(d.alpha.to_degrees(), 4),
+        fixed(d.beta.to_degrees(), 4),
+        fixed(d.yaw_rate, 5)
     );
     s += &format!("long-time motion: {}\n", motion_text(motion, last.t));
     if let Some(p) = out {

@@ -35,7 +35,7 @@ pub struct SweepOutput {
     /// device or FIFO is written into, a symbolic link followed to its target).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Plot an output against an input (.svg or .png); one curve per value of the other inputs.
+    /// Plot an output against an input (.svg, .png or .pdf); one curve per value of the other inputs.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Horizontal axis of the plot: an input key (m0_kg, r_p1_m, tail_deg) [default: the input with most values].

@@ -49,7 +49,7 @@ fn symbol(a: MapAxis) -> &'static str {
     }
 }
 
-/// Draw `facets` of `grid` to `out` (.svg or .png), `cols` panels a row, under `title`.
+/// Draw `facets` of `grid` to `out` (.svg, .png or .pdf), `cols` panels a row, under `title`.
 pub fn draw(grid: &RegimeGrid, facets: &[Facet], cols: usize, title: &str, out: &Path) -> Result<(), String> {
     if facets.is_empty() {
         return Err("no panels to draw".into());

@@ -212,8 +212,27 @@ pub fn number(v: f64, sig: usize) -> String {
     }
 }
 
+/// `v` with `decimals` decimals, and "0.0000" where it would read "-0.0000" (a value that
+/// rounds to zero has no sign).
+pub fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn no_negative_zero() {
+        // defect 12 of issue 15: "depth -0.0000 m"
+        assert_eq!(fixed(-0.00001, 4), "0.0000");
+        assert_eq!(fixed(-0.0, 4), "0.0000");
+        assert_eq!(fixed(-0.00006, 4), "-0.0001");
+        assert_eq!(fixed(12.5, 1), "12.5");
+    }
+
     use super::*;
 
     #[test]

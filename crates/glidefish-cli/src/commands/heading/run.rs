@@ -133,7 +133,7 @@ pub struct RunArgs {
     /// Write the trajectory with the autopilot's telemetry to this CSV file.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write a figure (.svg or .png): yaw, tail angle, sideslip against time and the top view.
+    /// Write a figure (.svg, .png or .pdf): yaw, tail angle, sideslip against time and the top view.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Format of the report on standard output.

@@ -76,7 +76,7 @@ pub struct SweepArgs {
     /// Fail at this step of the write path (1 = the first); for testing.
     #[arg(long, hide = true)]
     pub fail_at_step: Option<u64>,
-    /// The regime map as a figure (.svg or .png): regimes as colours over the two --plot-axes,
+    /// The regime map as a figure (.svg, .png or .pdf): regimes as colours over the two --plot-axes,
     /// one panel per combination of the values of the other two.
     #[arg(long)]
     pub plot: Option<PathBuf>,

@@ -56,7 +56,7 @@ pub enum FeedbackArg {
 /// initial error), overshoot, peak control effort |u_δ|, integrated absolute error
 /// ∫|θ_g − θ_ge| dt, the linear verdict of the full closed loop, and with the observer its
 /// glide-angle RMS error after --transient. --csv writes every sample of every run (long
-/// format, one row per run and time), --plot a figure (.svg or .png).
+/// format, one row per run and time), --plot a figure (.svg, .png or .pdf).
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Preset runs (they set --controllers, --kc, noise and observer defaults).
@@ -120,7 +120,7 @@ pub struct RunArgs {
     /// Write every sample of every run to this CSV file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// Write a figure (.svg or .png).
+    /// Write a figure (.svg, .png or .pdf).
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Format of the metrics printed on standard output.

@@ -115,10 +115,10 @@ pub struct RunArgs {
     /// Write every tick of every run to this CSV file.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write a figure (.svg or .png): κ, τ, V against the reference and the three controls.
+    /// Write a figure (.svg, .png or .pdf): κ, τ, V against the reference and the three controls.
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Write the 3-D paths (.svg or .png) against the reference helix placed through the end
+    /// Write the 3-D paths (.svg, .png or .pdf) against the reference helix placed through the end
     /// of the first run's path (Fig. 8.12).
     #[arg(long)]
     pub plot3d: Option<PathBuf>,
