@@ -441,6 +441,8 @@ struct Plan {
     times: Vec<PanelId>,
     /// Width of the 3-D view (when there are time panels beside it).
     left_w: u32,
+    /// A narrow figure: the 3-D view above the time panels, this high (units), not beside them.
+    stacked_3d: Option<u32>,
     cols: usize,
     row_h: u32,
 }
@@ -455,15 +457,24 @@ impl Plan {
         let three_d = layout.panels.contains(&PanelId::ThreeD);
         let times: Vec<PanelId> = layout.panels.iter().copied().filter(|p| *p != PanelId::ThreeD).collect();
         let n = times.len();
-        let left_w = if times.is_empty() { w } else if three_d { 0.38 * w } else { 0.0 };
-        let right_w = w - left_w;
+        // narrower than 5 in, a 3-D view beside time panels would be too small to read
+        let stack = three_d && !times.is_empty() && w < 5.0 * 72.0;
+        let left_w = if times.is_empty() || stack { w } else if three_d { 0.38 * w } else { 0.0 };
+        let right_w = if stack { w } else { w - left_w };
         // two columns where each is still 1.7 in wide
         let cols = if n > 3 && right_w >= 2.0 * 1.7 * 72.0 { 2 } else { 1 };
         let rows = n.div_ceil(cols.max(1));
         let col_w = right_w / cols as f64;
         let row_h = if n == 0 { 0.0 } else { (0.42 * col_w).clamp(70.0, 150.0) };
-        let body = if n == 0 { 0.85 * w } else { (rows as f64 * row_h + X_AXIS_PT).max(if three_d { 1.1 * left_w } else { 0.0 }) };
-        Plan { style: st, size: (st.width_u(), st.uu(body)), three_d, times, left_w: st.uu(left_w), cols, row_h: st.uu(row_h) }
+        let body = if n == 0 {
+            0.85 * w
+        } else if stack {
+            0.85 * w + rows as f64 * row_h + X_AXIS_PT
+        } else {
+            (rows as f64 * row_h + X_AXIS_PT).max(if three_d { 1.1 * left_w } else { 0.0 })
+        };
+        let stacked_3d = stack.then(|| st.uu(0.85 * w));
+        Plan { style: st, size: (st.width_u(), st.uu(body)), three_d, times, left_w: st.uu(left_w), stacked_3d, cols, row_h: st.uu(row_h) }
     }
 }
 
@@ -472,7 +483,10 @@ fn draw_figure(root: &Area, d: &Data, title: &str, title_u: u32, plan: &Plan) ->
     let (head, body) = root.split_vertically(title_u);
     draw_title(&head, st, title)?;
     let mut tag = 0;
-    let (left, right) = body.split_horizontally(plan.left_w);
+    let (left, right) = match plan.stacked_3d {
+        Some(h) => body.split_vertically(h),
+        None => body.split_horizontally(plan.left_w),
+    };
     if plan.three_d {
         draw_3d(root, &left, st, d, &next_tag(&mut tag))?;
     }
