@@ -73,7 +73,7 @@ pub struct BifurcationsSpiralArgs {
     /// Format of --out and --curves.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: FileFormat,
-    /// The region map with the curves on top (.svg or .png), e.g. regions.svg.
+    /// The region map with the curves on top (.svg, .png or .pdf), e.g. regions.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     #[command(flatten)]

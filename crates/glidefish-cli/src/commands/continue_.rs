@@ -74,7 +74,7 @@ pub struct ContinueArgs {
     /// standard output).
     #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
-    /// Draw the bifurcation diagram (.svg or .png): the --y quantities against the
+    /// Draw the bifurcation diagram (.svg, .png or .pdf): the --y quantities against the
     /// parameter, stable parts solid, unstable dashed, special points marked, e.g. branch.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,

@@ -426,6 +426,7 @@ pub fn run(a: SimulateArgs) -> CliResult {
 
 /// The summary lines; `t` holds the run's last samples (all of them when `whole`), `samples` the run's count.
 fn summary(name: &str, t: &Trajectory, samples: u64, whole: bool, out: Option<&Path>, plot: Option<&Path>, motion: &LongTimeMotion) -> String {
+    use render::style::fixed;
     let last = t.samples.last().expect("a trajectory has at least its initial sample");
     let d = derived(&last.state);
     let why = match t.stop {
@@ -435,18 +436,18 @@ fn summary(name: &str, t: &Trajectory, samples: u64, whole: bool, out: Option<&P
     };
     let mut s = format!(
         "{name}: simulated {:.3} s ({why}); {} steps accepted, {} rejected, {} field evaluations\n\
-         final: depth {:.4} m, theta {:.4} deg, phi {:.4} deg, V {:.5} m/s, alpha {:.4} deg, beta {:.4} deg, yaw rate {:.5} rad/s\n",
+         final: depth {} m, theta {} deg, phi {} deg, V {} m/s, alpha {} deg, beta {} deg, yaw rate {} rad/s\n",
         last.t,
         t.stats.accepted,
         t.stats.rejected,
         t.stats.evaluations,
-        last.state[2],
-        d.theta.to_degrees(),
-        d.phi.to_degrees(),
-        d.speed,
-        d.alpha.to_degrees(),
-        d.beta.to_degrees(),
-        d.yaw_rate
+        fixed(last.state[2], 4),
+        fixed(d.theta.to_degrees(), 4),
+        fixed(d.phi.to_degrees(), 4),
+        fixed(d.speed, 5),
+        fixed(d.alpha.to_degrees(), 4),
+        fixed(d.beta.to_degrees(), 4),
+        fixed(d.yaw_rate, 5)
     );
     let first = t.samples.first().map_or(0.0, |f| f.t);
     let over = if whole { String::new() } else { format!(" (classified on the last {} samples, from t = {first:.1} s)", t.samples.len()) };

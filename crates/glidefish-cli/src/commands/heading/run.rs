@@ -133,7 +133,7 @@ pub struct RunArgs {
     /// Write the trajectory with the autopilot's telemetry to this CSV file, e.g. heading.csv.
     #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
-    /// Write a figure (.svg or .png): yaw, tail angle, sideslip against time and the top view, e.g. heading.svg.
+    /// Write a figure (.svg, .png or .pdf): yaw, tail angle, sideslip against time and the top view, e.g. heading.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Format of the report on standard output.

@@ -115,10 +115,10 @@ pub struct RunArgs {
     /// Write every tick of every run to this CSV file, e.g. track.csv.
     #[arg(long, value_parser = crate::render::paths::file_arg)]
     pub out: Option<PathBuf>,
-    /// Write a figure (.svg or .png): κ, τ, V against the reference and the three controls, e.g. track.svg.
+    /// Write a figure (.svg, .png or .pdf): κ, τ, V against the reference and the three controls, e.g. track.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
-    /// Write the 3-D paths (.svg or .png) against the reference helix placed through the end
+    /// Write the 3-D paths (.svg, .png or .pdf) against the reference helix placed through the end
     /// of the first run's path (Fig. 8.12), e.g. paths.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot3d: Option<PathBuf>,
