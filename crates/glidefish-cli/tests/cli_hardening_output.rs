@@ -70,7 +70,7 @@ fn a_fifo_is_written_into_and_dash_is_standard_output() {
     assert!(o.status.success(), "{}", err(&o));
     assert_eq!(o.stdout, want);
     let o = bin().args(["sweep", "spiral", "--m0", "20g,30g", "--rp1", "0.5cm", "--tail", "45deg", "--format", "csv", "--out", "-"]).output().unwrap();
-    assert!(o.status.success() && o.stdout.starts_with(b"vehicle,m0_kg,"), "{}", err(&o));
+    assert!(o.status.success() && o.stdout.starts_with(b"index,vehicle,m0_kg,"), "{}", err(&o));
     assert_eq!(listing(&d), ["ref.csv", "rows.fifo"]);
 }
 

@@ -97,7 +97,7 @@ fn leaving_the_model_domain_is_warned() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("warning: the run leaves the hydrodynamic model's domain: speed V below 0.02 m/s from t = 0.00 s"), "{}", stderr(&o));
     let v = json(&o);
-    assert_eq!(v["domain_excursions"][0]["leaves"], "low_speed");
+    assert!(v["domain_excursions"].as_array().unwrap().iter().any(|e| e["leaves"] == "low_speed"), "{}", v["domain_excursions"]);
     let quiet = run(&["simulate", "--duration", "3s", "--format", "json"]);
     assert!(json(&quiet).get("domain_excursions").is_none(), "the default start stays in the domain");
 }

@@ -1,0 +1,91 @@
+//! Issue 15: a streamed simulation is the collected one sample for sample and stops on its
+//! sink's error; the runner's progress moves point by point; the inverse spiral's reach.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use glidefish::ensemble::runner::{self, MemorySink, Progress};
+use glidefish::equilibrium::reach::{reach, Stop};
+use glidefish::equilibrium::NewtonOptions;
+use glidefish::sim::{ControlSchedule, InitialState, Sample, SimConfig, Simulator, StreamError};
+use glidefish::{dynamics::Controls, vehicle::builtin};
+
+#[test]
+fn streaming_gives_the_samples_of_simulate_and_stops_on_the_sink_error() {
+    let v = builtin::load("miniature-glider").unwrap();
+    let sim = Simulator::new(&v);
+    let sched = ControlSchedule::constant(Controls::new(0.03, 0.005, 45f64.to_radians()));
+    let cfg = SimConfig { duration: 50.0, ..SimConfig::default() };
+    let init = InitialState::dissertation_spiral_start();
+    let whole = sim.simulate(&init, &sched, &cfg).unwrap();
+    let mut got: Vec<Sample> = Vec::new();
+    let end = sim
+        .simulate_streaming(&init, &sched, &cfg, &mut |s: &Sample| {
+            got.push(*s);
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+    // the same computation: bit-identical samples
+    assert_eq!(got, whole.samples);
+    assert_eq!(end.samples as usize, whole.samples.len());
+    assert_eq!((end.stop, end.stats), (whole.stop, whole.stats));
+    let mut n = 0;
+    let e = sim.simulate_streaming(&init, &sched, &cfg, &mut |_s: &Sample| {
+        n += 1;
+        if n == 10 { Err("disk full") } else { Ok(()) }
+    });
+    assert!(matches!(e, Err(StreamError::Sink("disk full"))));
+    assert_eq!(n, 10, "no sample after the sink's error");
+}
+
+/// Counts the block updates; the per-point ticks go to `tick`.
+struct Ticks {
+    blocks: u64,
+    tick: Box<dyn Fn(u64) + Sync + Send>,
+}
+
+impl Progress for Ticks {
+    fn started(&mut self, _total: u64) {}
+    fn advanced(&mut self, _done: u64) {
+        self.blocks += 1;
+    }
+    fn finished(&mut self) {}
+    fn per_point(&self) -> Option<&(dyn Fn(u64) + Sync)> {
+        Some(&*self.tick)
+    }
+}
+
+#[test]
+fn progress_moves_as_points_finish_not_once_per_block() {
+    static POINTS: AtomicU64 = AtomicU64::new(0);
+    static HIGHEST: AtomicU64 = AtomicU64::new(0);
+    let mut p = Ticks {
+        blocks: 0,
+        tick: Box::new(|done| {
+            POINTS.fetch_add(1, Ordering::Relaxed);
+            HIGHEST.fetch_max(done, Ordering::Relaxed);
+        }),
+    };
+    let mut sink = MemorySink::default();
+    // one block of 500 points: before, progress came once, at its end
+    runner::run(500, 2048, |i| i * 2, &mut sink, &mut p).unwrap();
+    assert_eq!(p.blocks, 1);
+    assert_eq!(POINTS.load(Ordering::Relaxed), 500);
+    assert_eq!(HIGHEST.load(Ordering::Relaxed), 500);
+}
+
+/// The issue's request κ = 20/m at 0.264 m/s is out of reach; the answer names the binding
+/// limit and a reachable helix, and that helix solves within the actuator ranges.
+#[test]
+fn the_reach_of_the_inverse_spiral_names_its_limit() {
+    let v = builtin::load("miniature-glider").unwrap();
+    let opts = NewtonOptions::default();
+    let r = reach(&v, 20.0, 1.07, 0.264, 1.0, &opts).unwrap();
+    assert_eq!(r.to_speed.stop, Stop::Reached, "{r}");
+    let ray = r.towards_request.as_ref().unwrap();
+    assert!(ray.stop != Stop::Reached && ray.reached < 1.0, "{r}");
+    // the furthest helix is flown at the requested speed, within the actuator ranges
+    assert!((ray.spiral.speed - 0.264).abs() < 1e-9, "{}", ray.spiral.speed);
+    assert!(v.check_controls(&ray.spiral.controls).is_ok());
+    let (lo, hi) = r.curvature.as_ref().unwrap();
+    assert!(lo.last.curvature < hi.last.curvature && hi.last.curvature < 20.0, "{r}");
+}
