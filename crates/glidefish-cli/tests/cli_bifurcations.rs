@@ -61,7 +61,7 @@ fn bad_input_exits_2_naming_the_flag() {
         (&["--x", "m0=5g..40g", "--y", "tail=5deg", "--rp1", "0.3cm"], "--y tail=5deg"),
         (&["--x", "m0=5g..40g", "--y", "tail=5deg..60deg", "--rp1", "0.3cm", "--grid", "1x10"], "--grid 1x10"),
         (&["--x", "m0=5g..40g", "--y", "tail=5deg..60deg", "--rp1", "0.3cm", "--m0", "10g"], "--m0: m0 is already an axis"),
-        (&["--x", "m0=5g..40g", "--y", "tail=5deg..60deg", "--rp1", "0.3cm", "--plot", "a.jpg"], "--plot a.jpg"),
+        (&["--x", "m0=5g..40g", "--y", "tail=5deg..60deg", "--rp1", "0.3cm", "--plot", "a.jpg"], "'--plot <PLOT>': a.jpg: unsupported figure format"),
     ];
     for (args, msg) in cases {
         let mut a = vec!["bifurcations", "spiral"];

@@ -120,7 +120,8 @@ fn repository_vehicles_load_without_warning() {
     {
         let out = d.join(format!("identified{i}.toml"));
         let o = bin().arg("identify").args(&args).arg("--write-vehicle").arg(&out).output().unwrap();
-        assert!(o.status.success(), "{}", stderr(&o));
+        // a poor fit (exit 3, e.g. Table 4.1's large wings) still writes its vehicle file
+        assert!(matches!(o.status.code(), Some(0 | 3)), "{}", stderr(&o));
         let o = run(&["vehicle", "check", out.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         assert!(!stdout(&o).contains("warning"), "{}", stdout(&o));
@@ -192,7 +193,7 @@ fn bad_simulate_flags_exit_2() {
         (&["simulate", "--rtol", "1e-300", "--duration", "1s"][..], "--rtol 1e-300: must lie in [1e-14, 1]"),
         (&["simulate", "--atol", "10", "--duration", "1s"][..], "--atol 10: must lie in [1e-20, 1]"),
         (&["simulate", "--depth-limit", "0m", "--duration", "1s"][..], "--depth-limit 0m: must be deeper than the starting depth 0 m"),
-        (&["simulate", "--plot", "run.jpg", "--duration", "1s"][..], "--plot run.jpg: unsupported figure format"),
+        (&["simulate", "--plot", "run.jpg", "--duration", "1s"][..], "'--plot <PLOT>': run.jpg: unsupported figure format"),
     ] {
         let o = run(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));

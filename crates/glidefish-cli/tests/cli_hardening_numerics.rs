@@ -44,8 +44,9 @@ fn vehicle_with(dir: &std::path::Path, key: &str, line: &str) -> String {
 fn the_inverse_spiral_with_curvature_1e308_fails_without_hanging() {
     for damping in ["none", "line-search", "trust-region"] {
         let (code, _, err) = run_within(30, &["spiral", "--curvature", "1e308/m", "--torsion", "1.07/m", "--speed", "0.264m/s", "--damping", damping]);
-        assert_eq!(code, 1, "{damping}: {err}");
-        assert!(err.contains("non-finite residual or Jacobian"), "{damping}: {err}");
+        // an unreachable request is bad input (exit 2) that says what is reachable
+        assert_eq!(code, 2, "{damping}: {err}");
+        assert!(err.contains("non-finite residual or Jacobian") && err.contains("What it reaches"), "{damping}: {err}");
     }
 }
 
@@ -132,7 +133,7 @@ fn newton_options_out_of_range_are_bad_input() {
     let (code, _, err) = run_within(30, &["glide", "--m0", "30g", "--rp1", "5mm", "--max-iterations", "0"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--max-iterations: 0 is outside the allowed range (from 1 to 10000)"), "{err}");
-    let (code, _, err) = run_within(30, &["newton-region", "--vary", "phi=-20deg..20deg:3", "--max-iterations", "20000", "--out", "/nonexistent/x.csv"]);
+    let (code, _, err) = run_within(30, &["newton-region", "--vary", "phi=-20deg..20deg:3", "--max-iterations", "20000", "--out", std::env::temp_dir().join("glidefish-numerics-x.csv").to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--max-iterations: 20000"), "{err}");
 }

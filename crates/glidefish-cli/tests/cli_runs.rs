@@ -51,7 +51,7 @@ fn bad_paths_are_refused_before_any_work() {
     let nodir = d.join("nodir/x.csv");
     let cases: Vec<Vec<String>> = vec![
         vec!["simulate".into(), "--duration".into(), "100000s".into(), "--out".into(), nodir.display().to_string()],
-        vec!["simulate".into(), "--duration".into(), "100000s".into(), "--plot".into(), d.join("run.pdf").display().to_string()],
+        vec!["simulate".into(), "--duration".into(), "100000s".into(), "--plot".into(), d.join("run.jpg").display().to_string()],
         vec!["simulate".into(), "--plot".into(), d.join("nodir/run.svg").display().to_string()],
         vec!["sweep".into(), "glide".into(), "--m0".into(), "20g".into(), "--rp1".into(), "0.5cm".into(), "--out".into(), nodir.display().to_string()],
         vec!["sagittal".into(), "run".into(), "--out".into(), nodir.display().to_string()],
@@ -63,7 +63,7 @@ fn bad_paths_are_refused_before_any_work() {
         let o = run(&a);
         assert_eq!(o.status.code(), Some(2), "{a:?}: {}", stderr(&o));
         let e = stderr(&o);
-        assert!(e.contains("nodir") || e.contains("accepted: .svg, .png") || e.contains(".csv"), "{a:?}: {e}");
+        assert!(e.contains("nodir") || e.contains("accepted: .svg, .png, .pdf") || e.contains(".csv"), "{a:?}: {e}");
     }
     // nothing was created
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0);

@@ -81,7 +81,7 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     /// Width of the figure: 3.5in (single column), 7in (double column, the default), or any
-    /// width with its unit (17.8cm, 504pt). Text stays 7–9 pt at any width.
+    /// width with its unit (17.8cm, 504pt), e.g. --figure-width 3.5in. Text stays 7–9 pt at any width.
     #[arg(long, value_name = "WIDTH")]
     pub figure_width: Option<String>,
     /// The figure's panels, comma-separated, e.g. 3d,depth (one panel: 3d): 3d, depth, speed,

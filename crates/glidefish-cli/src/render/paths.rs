@@ -81,7 +81,8 @@ mod tests {
 
     #[test]
     fn figures_need_a_listed_extension_and_a_directory() {
-        assert!(figure_arg("run.pdf").unwrap_err().contains("accepted: .svg, .png"));
+        assert!(figure_arg("run.jpg").unwrap_err().contains("accepted: .svg, .png, .pdf"));
+        assert!(figure_arg("run.pdf").is_ok());
         assert!(figure_arg("run").unwrap_err().contains("no figure extension"));
         let e = figure_arg("no-such-dir-glidefish/run.svg").unwrap_err();
         assert!(e.contains("no-such-dir-glidefish"), "{e}");

@@ -275,6 +275,12 @@ _DEG = math.pi / 180.0
 _STATES = ("theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg")
 
 
+def _snap(x: float) -> float:
+    """``units::decimal::snap``: ``x`` rounded to 15 significant digits (both languages format
+    and parse correctly rounded, so the result is the library's bit for bit)."""
+    return x if x == 0.0 or not math.isfinite(x) else float(f"{x:.14e}")
+
+
 def table_5_2(*, raw: bool = False, as_frame: bool = False):
     """Table 5.2 recomputed (``study::table_5_2``) beside the printed values, with the keys of
     ``glidefish reproduce table-5.2 --format json``'s rows (``theta_deg_table``,
@@ -287,7 +293,9 @@ def table_5_2(*, raw: bool = False, as_frame: bool = False):
     for r in t["rows"]:
         tab, c = r["table"], r["computed"]
         # the id columns through SI and back, as the CLI computes them
-        row: Dict[str, Any] = {"m0_g": tab["m0_g"] * 1e-3 * 1e3, "r_p1_cm": tab["r_p1_cm"] * 1e-2 * 1e2, "delta_deg": tab["delta_deg"] * _DEG / _DEG}
+        # (SI keys: the printed g and cm times 1e-3 and 1e-2, snapped to the intended decimal
+        # as the CLI's id columns are, units::decimal::snap)
+        row: Dict[str, Any] = {"m0_kg": _snap(tab["m0_g"] * 1e-3 * 1e3 * 1e-3), "r_p1_m": _snap(tab["r_p1_cm"] * 1e-2 * 1e2 * 1e-2), "delta_deg": tab["delta_deg"] * _DEG / _DEG}
         printed = [tab["theta_deg"], tab["phi_deg"], tab["w3_rad_s"], tab["V_m_s"], tab["alpha_deg"], tab["beta_deg"]]
         for i, k in enumerate(_STATES):
             row[f"{k}_table"] = printed[i]

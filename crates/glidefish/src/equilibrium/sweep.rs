@@ -303,18 +303,24 @@ mod tests {
         assert_eq!(msg, "the sweep has 16000000 points, more than the limit of 10,000,000");
     }
 
-    /// A list sweep of the grid's snake-ordered points is the grid sweep; its ranges are checked.
+    /// A list sweep of the grid's snake-ordered points, put in Cartesian order, is the grid sweep;
+    /// its ranges are checked.
     #[test]
     fn list_sweeps_are_the_grid_sweeps_of_the_same_points() {
         let v = crate::vehicle::builtin::load("miniature-glider").unwrap();
         let opts = NewtonOptions::default();
         let tail = [30f64.to_radians(), 45f64.to_radians()];
-        let grid = spiral_grid(&v, &[0.02, 0.03], &[0.005], &tail, &opts).unwrap();
-        let points: Vec<Controls> = grid.iter().map(|p| p.controls).collect();
-        assert_eq!(spiral_list(&v, &points, &opts).unwrap(), grid);
-        let glides = glide_grid(&v, &[0.02, 0.03], &[0.004, 0.005], &opts).unwrap();
-        let gp: Vec<(f64, f64)> = glides.iter().map(|p| (p.controls.m0, p.controls.r_p1)).collect();
-        assert_eq!(glide_list(&v, &gp, &opts).unwrap(), glides);
+        let (m0, rp1) = ([0.02, 0.03], [0.004, 0.005]);
+        let grid = spiral_grid(&v, &m0, &rp1[1..], &tail, &opts).unwrap();
+        // the grid is solved in snake order and returned in Cartesian order
+        let lens = [2, 1, 2];
+        let order = snake_order(&lens);
+        let points: Vec<Controls> = order.iter().map(|i| Controls::new(m0[i[0]], rp1[1 + i[1]], tail[i[2]])).collect();
+        assert_eq!(into_cartesian(&lens, &order, spiral_list(&v, &points, &opts).unwrap()), grid);
+        let glides = glide_grid(&v, &m0, &rp1, &opts).unwrap();
+        let order = snake_order(&[2, 2]);
+        let gp: Vec<(f64, f64)> = order.iter().map(|i| (m0[i[0]], rp1[i[1]])).collect();
+        assert_eq!(into_cartesian(&[2, 2], &order, glide_list(&v, &gp, &opts).unwrap()), glides);
         match spiral_list(&v, &[Controls::new(0.02, 0.005, 80f64.to_radians())], &opts) {
             Err(SweepError::OutOfRange(e)) => assert_eq!(e.control, Control::Tail),
             other => panic!("expected an out-of-range tail, got {other:?}"),

@@ -353,16 +353,19 @@ mod tests {
     #[test]
     fn every_figure_command_parses_with_the_cli_grammar() {
         // the index prints these for a user to type: the grammar must accept each of them
+        // (output paths are checked as they are parsed, so the folder must exist)
+        let dir = std::env::temp_dir().join(format!("glidefish-figure-grammar-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
         for res in [Resolution::Quick, Resolution::Default, Resolution::Fine] {
             for spec in lib::FIGURES {
-                let text = spec.command(&CommandContext { dir: Path::new("out/figs"), resolution: res.lib(), reference_flag: " --reference ../data" });
+                let text = spec.command(&CommandContext { dir: &dir, resolution: res.lib(), reference_flag: " --reference ../data" });
                 let argv: Vec<&str> = text.split_whitespace().collect();
                 assert_eq!(argv[0], "glidefish");
                 let cli = Cli::try_parse_from(&argv).unwrap_or_else(|e| panic!("`{text}` does not parse: {e}"));
                 let ok = match (spec.kind, &cli.command) {
                     (Kind::Scaling, Command::Reproduce(_)) => true,
-                    (Kind::NewtonRegion, Command::NewtonRegion(a)) => a.run.out == Path::new("out/figs").join(format!("{}.csv", spec.stems[0])),
-                    (Kind::Basin, Command::Basin(a)) => a.plot.as_deref() == Some(Path::new("out/figs").join(format!("{}.svg", spec.stems[0])).as_path()),
+                    (Kind::NewtonRegion, Command::NewtonRegion(a)) => a.run.out == dir.join(format!("{}.csv", spec.stems[0])),
+                    (Kind::Basin, Command::Basin(a)) => a.plot.as_deref() == Some(dir.join(format!("{}.svg", spec.stems[0])).as_path()),
                     (Kind::Sweep, Command::Sweep(crate::commands::sweep::SweepCmd::Spiral(a))) => a.output.format == Format::Csv,
                     (Kind::Sagittal, Command::Sagittal(crate::commands::sagittal::SagittalCmd::Run(_))) => true,
                     (Kind::Heading | Kind::Tracking, Command::Reproduce(a)) => a.only == [spec.id],
