@@ -27,6 +27,7 @@
 //!
 //! A value is read as `cell × scale + offset` in the column's unit, then converted to SI.
 
+use crate::files::toml_text::line_of;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -221,10 +222,6 @@ struct RawDetector {
     tail_tolerance: Option<Spanned<String>>,
 }
 
-/// The 1-based line of a byte offset.
-pub(super) fn line_of(text: &str, offset: usize) -> usize {
-    text.as_bytes()[..offset.min(text.len())].iter().filter(|b| **b == b'\n').count() + 1
-}
 
 /// Parse a mapping file's text; `origin` names it in messages. Every error names the
 /// origin, the line and the field.

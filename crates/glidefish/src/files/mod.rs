@@ -9,3 +9,4 @@
 
 pub mod input;
 pub mod output;
+pub(crate) mod toml_text;

@@ -49,6 +49,7 @@
 //! [`parse_str`] reads the text (with the origin used in messages, a path); it touches no
 //! file. Every error names the origin, the line and the field, the value and what is allowed.
 
+use crate::files::toml_text::line_of;
 use std::collections::BTreeMap;
 use std::fmt;
 use std::ops::Range;
@@ -412,10 +413,6 @@ pub fn default_controls() -> ControlSchedule {
     ControlSchedule::constant(Controls::new(0.030, 0.005, 45f64.to_radians()))
 }
 
-/// Line (from 1) of byte `offset` of `text`.
-fn line_of(text: &str, offset: usize) -> usize {
-    text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
-}
 
 /// Every field of a TOML document by dotted path (`controls.r_p1[2]` for array elements),
 /// with the byte range from its key (or element) to the end of its value.

@@ -9,6 +9,7 @@ use toml::Spanned;
 
 use super::errors::MissionFileError as E;
 use super::polygon;
+use crate::files::toml_text::{line_of, type_name};
 use crate::dynamics::Controls;
 use crate::mission::geodesy::{from_degrees, LocalFrame};
 use crate::mission::spec::{GeoPoint, GlideChoice, Leg, Limits, Mission, Point, Resolution, SensorSpec, SpiralChoice, Station, Target};
@@ -76,22 +77,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<MissionDocument, E> {
     rd.mission(root.get_ref(), root.span().start)
 }
 
-fn line_of(text: &str, offset: usize) -> usize {
-    let end = offset.min(text.len());
-    text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
-}
 
-fn type_name(v: &DeValue<'_>) -> &'static str {
-    match v {
-        DeValue::String(_) => "a string",
-        DeValue::Integer(_) => "an integer",
-        DeValue::Float(_) => "a float",
-        DeValue::Boolean(_) => "a boolean",
-        DeValue::Datetime(_) => "a date-time",
-        DeValue::Array(_) => "an array",
-        DeValue::Table(_) => "a table",
-    }
-}
 
 /// A number as TOML wrote it (integer or float), or None for any other type.
 fn number(v: &DeValue<'_>) -> Option<(f64, String)> {

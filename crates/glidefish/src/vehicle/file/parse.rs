@@ -10,6 +10,7 @@ use std::cell::RefCell;
 
 use super::error::{article, Location, VehicleError, VehicleWarning};
 use super::schema::*;
+use crate::files::toml_text::type_name;
 use crate::vehicle::{Actuator, Actuators, EnergyModel, Environment, Hydrodynamics, MassProperties, Vehicle};
 use crate::units::{self, Dimension, UnitError};
 use crate::vehicle::validate::{self, Bound, Problem, ValidationError};
@@ -108,17 +109,6 @@ struct Read {
     info: FieldInfo,
 }
 
-fn type_name(v: &DeValue<'_>) -> &'static str {
-    match v {
-        DeValue::String(_) => "a string",
-        DeValue::Integer(_) => "an integer",
-        DeValue::Float(_) => "a float",
-        DeValue::Boolean(_) => "a boolean",
-        DeValue::Datetime(_) => "a date-time",
-        DeValue::Array(_) => "an array",
-        DeValue::Table(_) => "a table",
-    }
-}
 
 /// Entries of a table in file order.
 fn entries<'a, 'i>(table: &'a DeTable<'i>) -> Vec<Entry<'a, 'i>> {
