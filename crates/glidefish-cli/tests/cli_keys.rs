@@ -177,3 +177,40 @@ fn help_has_the_range_syntax_and_threads_only_where_used() {
     let o = run(&["sweep", "glide", "--threads", "2", "--m0", "30g", "--rp1", "0.5cm", "--format", "csv"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// Every key of a JSON value, with its path.
+fn keys(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                out.push(format!("{path}.{k}"));
+                keys(x, &format!("{path}.{k}"), out);
+            }
+        }
+        serde_json::Value::Array(a) => a.iter().for_each(|x| keys(x, &format!("{path}[]"), out)),
+        _ => {}
+    }
+}
+
+/// Defect 2 (convention: angles in degrees): `heading run`, `track design`, `track run` and
+/// `simulate` wrote angles in radians (`psi0_rad`, `steady_error_rad`, `tail_rad`,
+/// `initial_theta_rad`, the spread's `angle_rad`) and keyless unit-less settings
+/// (`epsilon`, `tail_limit`). No JSON key of theirs ends in `_rad` now (rates `_rad_s` do).
+#[test]
+fn json_reports_give_angles_in_degrees() {
+    for args in [
+        &["heading", "run", "--duration", "40s", "--format", "json"][..],
+        &["track", "design", "--format", "json"],
+        &["track", "run", "--law", "feedforward", "--duration", "20s", "--format", "json"],
+        &["simulate", "--duration", "400s", "--format", "json"],
+    ] {
+        let v: serde_json::Value = serde_json::from_str(&ok_stdout(args)).unwrap_or_else(|e| panic!("{args:?}: {e}"));
+        let mut all = Vec::new();
+        keys(&v, "", &mut all);
+        let rad: Vec<&String> = all.iter().filter(|k| k.ends_with("_rad")).collect();
+        assert!(rad.is_empty(), "{args:?}: keys in radians: {rad:?}");
+        for bare in [".settings.epsilon", ".settings.tail_limit", ".settings.reference"] {
+            assert!(!all.iter().any(|k| k == bare), "{args:?}: {bare} without its unit");
+        }
+    }
+}

@@ -40,7 +40,7 @@ const FILES: &[(&str, &[&str])] = &[
     ("fig_8_1_kappa_tau_V_vs_tail", &["tail_deg", "curvature_per_m", "torsion_per_m", "V_m_s"]),
     ("fig_8_2_kappa_tau_V_vs_m0", &["m0_kg", "curvature_per_m", "torsion_per_m", "V_m_s"]),
     ("fig_8_3_kappa_tau_V_vs_rp1", &["r_p1_m", "curvature_per_m", "torsion_per_m", "V_m_s"]),
-    ("fig_8_10_8_11_tracking_spiral", &["law", "t_s", "curvature_per_m", "torsion_per_m", "speed_m_s", "u_r_p1_m", "u_m0_kg", "u_tail_rad"]),
+    ("fig_8_10_8_11_tracking_spiral", &["law", "t_s", "curvature_per_m", "torsion_per_m", "speed_m_s", "u_r_p1_m", "u_m0_kg", "u_tail_deg"]),
     ("fig_8_12_tracking_path_3d", &["path", "t_s", "x_m", "y_m", "z_m"]),
     ("fig_8_13_8_14_tracking_speed_sinusoid", &["law", "t_s", "speed_ref_m_s", "speed_m_s", "u_m0_kg"]),
 ];

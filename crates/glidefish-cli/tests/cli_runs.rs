@@ -155,3 +155,39 @@ fn a_fit_that_does_not_fit_is_flagged() {
     assert!(good.status.success(), "{}", stderr(&good));
     assert_eq!(json(&good)["verdict"], "consistent");
 }
+
+/// Defect 5, the depth rating: a vehicle file's `[limits]` sets the depth rating and the
+/// fitted α range the warnings use; bad values are bad input naming the field.
+#[test]
+fn a_vehicle_depth_rating_warns_beyond_it() {
+    let d = tmpdir("limits");
+    let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../glidefish/vehicles/miniature-glider.toml")).unwrap();
+    let file = |name: &str, limits: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, format!("{base}\n[limits]\n{limits}\n")).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    // the default run sinks to 8.8 m in 60 s
+    let rated = file("rated.toml", "depth_rating = { value = \"5m\", provenance = \"assumed\", note = \"a test hull\" }");
+    let o = run(&["simulate", "--vehicle", &rated, "--duration", "60s", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("depth beyond 5 m from t = "), "{}", stderr(&o));
+    let v = json(&o);
+    let depth = v["domain_excursions"].as_array().unwrap().iter().find(|e| e["leaves"] == "depth").expect("a depth excursion");
+    assert_eq!(depth["limit_m"].as_f64(), Some(5.0));
+    assert!(depth["worst_m"].as_f64().unwrap() > 8.0, "{depth}");
+    // without the table the same run warns of nothing
+    let plain = run(&["simulate", "--duration", "60s", "--format", "json"]);
+    assert!(json(&plain).get("domain_excursions").is_none(), "{}", stderr(&plain));
+    for (name, limits, field) in [
+        ("negative.toml", "depth_rating = \"-3m\"", "limits.depth_rating"),
+        ("unit.toml", "depth_rating = \"3kg\"", "limits.depth_rating"),
+        ("alpha.toml", "fitted_alpha_max = \"120deg\"", "limits.fitted_alpha_max"),
+        ("unknown.toml", "rating = \"3m\"", "limits.rating"),
+    ] {
+        let o = run(&["simulate", "--vehicle", &file(name, limits), "--duration", "1s"]);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(field), "{name}: {}", stderr(&o));
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -26,7 +26,9 @@ fn a_tight_limit_and_a_wide_layer_converge_within_15_s_and_the_table_says_so() {
     assert!(st < 15.0, "{st}");
     assert_eq!(j["relative_degree"]["lg_h"].as_f64(), Some(0.0));
     assert_eq!(j["relative_degree"]["degree"].as_u64(), Some(2));
-    assert_eq!(j["settings"]["epsilon"].as_f64(), Some(10.0));
+    assert_eq!(j["settings"]["epsilon_rad_s"].as_f64(), Some(10.0));
+    assert_eq!(j["settings"]["tail_limit_deg"].as_f64().map(|x| (x * 1e9).round() / 1e9), Some(15.0));
+    assert_eq!(j["psi0_deg"].as_f64().map(|x| (x * 1e9).round() / 1e9), Some(30.0));
     let assumed: Vec<&str> = j["assumed"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
     assert!(assumed.contains(&"m0") && !assumed.contains(&"boundary layer ε"), "{assumed:?}");
 }
@@ -70,7 +72,7 @@ fn the_csv_holds_the_trajectory_and_the_telemetry_and_the_plot_is_written() {
     // the columns of `simulate`, then the telemetry
     let sim_head = "t_s,x_m,y_m,z_m,phi_deg,theta_deg,psi_deg";
     assert!(lines[0].starts_with(sim_head), "{}", lines[0]);
-    for c in ["beta_deg", "tail_cmd_deg", "q3", "yaw_error_deg", "e_deg", "s_rad_s", "gamma_rad", "tail_law_deg", "saturated"] {
+    for c in ["beta_deg", "tail_cmd_deg", "q3", "yaw_error_deg", "e_deg", "s_rad_s", "gamma_deg", "tail_law_deg", "saturated"] {
         assert!(head.contains(&c), "{c}");
     }
     // ticks at 0, 0.1, …, 39.9 s and the end sample at 40 s, which is not a tick

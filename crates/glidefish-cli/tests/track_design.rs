@@ -89,5 +89,6 @@ fn the_operating_spiral_by_its_helix() {
     // the default spiral's own helix gives the same controls back
     let j = json_ok(&run(&["track", "design", "--curvature", "0.9475961345097056/m", "--torsion", "0.7332648003704626/m", "--speed", "0.22381452235747473m/s"]));
     assert!((j["m0_kg"].as_f64().unwrap() - 0.03).abs() < 1e-9, "{}", j["m0_kg"]);
-    assert!((j["tail_rad"].as_f64().unwrap() - 45f64.to_radians()).abs() < 1e-8);
+    assert!((j["tail_deg"].as_f64().unwrap() - 45.0).abs() < 1e-6, "{}", j["tail_deg"]);
+    assert_eq!(j["output_units"], serde_json::json!(["rad", "rad", "m/s"]));
 }

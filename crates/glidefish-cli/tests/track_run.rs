@@ -34,7 +34,21 @@ fn all_three_laws_on_the_constant_spiral() {
     let t5 = ff["convergence_time_s"][0].as_f64().unwrap();
     assert!((28.9..29.1).contains(&t5), "{t5}");
     assert!(runs[2]["metrics"]["convergence_time_s"][0].is_null());
-    assert!(runs[0]["final_tick"]["u"].as_array().unwrap().len() == 3);
+    // arrays of mixed meaning are objects keyed with their units, angles in degrees
+    // (docs/output-conventions.md)
+    let tick = &runs[0]["final_tick"];
+    for (k, keys) in [("u", ["r_p1_m", "m0_kg", "tail_deg"]), ("u_ff", ["r_p1_m", "m0_kg", "tail_deg"]), ("y", ["phi_deg", "theta_deg", "v1_m_s"]), ("y_star", ["phi_deg", "theta_deg", "v1_m_s"])] {
+        for key in keys {
+            assert!(tick[k][key].is_f64(), "{k}.{key} in {tick}");
+        }
+    }
+    // the feedforward's tail ends at the operating spiral's 45°: degrees, not radians
+    let tail = runs[1]["final_tick"]["u_ff"]["tail_deg"].as_f64().unwrap();
+    assert!((30.0..60.0).contains(&tail), "{tail}");
+    for key in ["travel_r_p1_m", "travel_m0_kg", "travel_tail_deg", "deviation_integral_tail_deg_s"] {
+        assert!(ff["effort"][key].is_f64(), "{key} in {}", ff["effort"]);
+    }
+    assert!(j["initial_theta_deg"].as_f64().is_some_and(|t| (t + 7.2).abs() < 1e-9), "{}", j["initial_theta_deg"]);
 }
 
 #[test]

@@ -39,6 +39,8 @@ use std::fmt;
 
 pub mod decimal;
 pub mod range;
+#[cfg(feature = "serde")]
+pub mod serial;
 
 /// Powers of the base units kg, m, s, rad.
 pub type Signature = [i32; 4];

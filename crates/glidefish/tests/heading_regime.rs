@@ -226,23 +226,24 @@ fn the_report_serializes_with_unit_suffixed_keys_and_a_regime_tag() {
     let v = serde_json::to_value(r).unwrap();
     let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["final_error_rad", "overshoot_rad", "peak_error_rad", "regime", "saturated_share", "settling_time_s", "steady_error_rad"]);
+    assert_eq!(keys, ["final_error_deg", "overshoot_deg", "peak_error_deg", "regime", "saturated_share", "settling_time_s", "steady_error_deg"]);
     assert_eq!(v["regime"], "converged");
     let (_, _, r) = run(120.0, |t| deg(8.0) * (t * 1.0).sin());
     let v = serde_json::to_value(r).unwrap();
     assert_eq!(v["regime"], "limit_cycle");
-    for k in ["amplitude_rad", "period_s", "mean_rad", "cycles"] {
+    for k in ["amplitude_deg", "period_s", "mean_deg", "cycles"] {
         assert!(v.get(k).is_some(), "{k} in {v}");
     }
     let (_, _, r) = run(60.0, |t| -deg(30.0) * (t / 10.0).exp());
     let v = serde_json::to_value(r).unwrap();
     assert_eq!((v["regime"].as_str(), v["cause"].as_str()), (Some("diverged"), Some("turned_away")));
-    assert!(v.get("at_s").is_some() && v.get("error_rad").is_some(), "{v}");
+    assert!(v.get("at_s").is_some() && v.get("error_deg").is_some(), "{v}");
     let (_, _, r) = run(60.0, |t| deg(30.0) * (-t / 100.0).exp());
     assert_eq!(serde_json::to_value(r).unwrap()["regime"], "not_settled");
     assert_eq!(r.regime.name(), "not_settled");
     let s = serde_json::to_value(RegimeSettings::default()).unwrap();
-    assert_eq!(s["band_rad"], 2f64.to_radians());
+    // angles in degrees (docs/output-conventions.md); 1e-12: the rad → deg round trip
+    assert!((s["band_deg"].as_f64().unwrap() - 2.0).abs() < 1e-12, "{s}");
     assert_eq!(s["window_s"], 30.0);
 }
 

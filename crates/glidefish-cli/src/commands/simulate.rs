@@ -370,7 +370,7 @@ pub fn run(a: SimulateArgs) -> CliResult {
     // decimated copy for the figure and the last samples for the summary
     let mut rows = Rows::open(run.out.as_deref())?;
     let bar = progress_bar(a.quiet, run.config.duration);
-    let mut monitor = DomainMonitor::new(ModelDomain::default());
+    let mut monitor = DomainMonitor::new(ModelDomain::of(&run.vehicle));
     let mut figure = run.plot.as_ref().map(|_| Decimated::new(FIGURE_SAMPLES));
     let mut tail = Tail::new(TAIL_SAMPLES);
     let mut line = String::with_capacity(512);

@@ -66,8 +66,10 @@ pub enum YawRateSource {
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct HeadingSettings {
     /// The yaw reference r (rad). Default 0.
+    #[cfg_attr(feature = "serde", serde(rename = "reference_deg", serialize_with = "deg"))]
     pub reference: f64,
     /// k0 of the sliding surface s = ė + k0·e (7.16) (1/s, > 0). Default 10 (§7.3).
+    #[cfg_attr(feature = "serde", serde(rename = "k0_per_s"))]
     pub k0: f64,
     /// k1 of γ (rad of tail per unit of ‖·‖^k2, ≥ 0). Default 10 (§7.3 uses 10, 30, 50).
     pub k1: f64,
@@ -79,9 +81,11 @@ pub struct HeadingSettings {
     pub gain: GainLaw,
     /// The boundary-layer width ε of sat(s/ε) (rad/s, > 0). Not printed; default 1 rad/s
     /// (a yaw error of 0.1 rad at k0 = 10 and ė = 0 is at the layer's edge).
+    #[cfg_attr(feature = "serde", serde(rename = "epsilon_rad_s"))]
     pub epsilon: f64,
     /// The tail-angle limit: the command is clamped to ±`tail_limit` (rad, in (0, π/2]).
     /// Not printed; default 15° (the "tight" limit of `CH6_CH7.md`).
+    #[cfg_attr(feature = "serde", serde(rename = "tail_limit_deg", serialize_with = "deg"))]
     pub tail_limit: f64,
     /// The sign of the law. Default: as printed.
     pub sign: LawSign,
@@ -176,4 +180,11 @@ impl HeadingSettings {
         FirstOrderLowPass::new(self.alpha)?;
         Ok(())
     }
+}
+
+/// An angle held in rad, written in degrees (glidefish's output convention: angles in deg,
+/// under keys ending `_deg`; the law's coefficients k1, k2, k3 stay as printed).
+#[cfg(feature = "serde")]
+fn deg<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(x.to_degrees())
 }

@@ -63,13 +63,13 @@ pub const MIN_SAMPLES: usize = 10;
 pub struct RegimeSettings {
     /// Half-width of the error band around the reference (rad). Default 2° (0.0349 rad), the
     /// "within 2° of 0" of issue 12.
-    #[cfg_attr(feature = "serde", serde(rename = "band_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "band_deg", serialize_with = "crate::units::serial::deg"))]
     pub band: f64,
     /// Length of the final window judged (s). Default 30 s. The run must be at least this long.
     #[cfg_attr(feature = "serde", serde(rename = "window_s"))]
     pub window: f64,
     /// Diverged when |e| reaches this (rad), greater than `band`. Default π (180°).
-    #[cfg_attr(feature = "serde", serde(rename = "turn_away_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "turn_away_deg", serialize_with = "crate::units::serial::deg"))]
     pub turn_away: f64,
     /// Diverged when the largest |e| in the window exceeds this many times the largest |e|
     /// before it (and the band); greater than 1. Default 2.
@@ -78,12 +78,12 @@ pub struct RegimeSettings {
     pub min_cycles: usize,
     /// Limit cycle: the smallest amplitude (half peak-to-peak, rad) that counts as an
     /// oscillation, positive. Default 0.5° (8.73e-3 rad).
-    #[cfg_attr(feature = "serde", serde(rename = "min_amplitude_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "min_amplitude_deg", serialize_with = "crate::units::serial::deg"))]
     pub min_amplitude: f64,
     /// Limit cycle: a crossing of the window mean counts after the error has gone this far
     /// (rad) beyond the mean on both sides, so that sensor noise about the mean does not
     /// count; ≥ 0. Default 0.25° (4.36e-3 rad).
-    #[cfg_attr(feature = "serde", serde(rename = "hysteresis_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "hysteresis_deg", serialize_with = "crate::units::serial::deg"))]
     pub hysteresis: f64,
     /// Limit cycle: largest (max − min)/mean of the periods, in (0, 1). Default 0.05.
     pub period_tolerance: f64,
@@ -91,7 +91,7 @@ pub struct RegimeSettings {
     pub amplitude_tolerance: f64,
     /// Steady offset: largest change (rad) of the least-squares line through the window over
     /// the window, positive. Default 0.5° (8.73e-3 rad).
-    #[cfg_attr(feature = "serde", serde(rename = "drift_tolerance_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "drift_tolerance_deg", serialize_with = "crate::units::serial::deg"))]
     pub drift_tolerance: f64,
     /// Saturated: |u| ≥ limit·(1 − this), in [0, 1). Default 1e-6.
     pub saturation_tolerance: f64,
@@ -168,7 +168,7 @@ pub enum Regime {
         #[cfg_attr(feature = "serde", serde(rename = "settling_time_s"))]
         settling_time: f64,
         /// Time average of e over the window (rad).
-        #[cfg_attr(feature = "serde", serde(rename = "steady_error_rad"))]
+        #[cfg_attr(feature = "serde", serde(rename = "steady_error_deg", serialize_with = "crate::units::serial::deg"))]
         steady_error: f64,
     },
     /// Settled within ±band of a mean outside the band, without drift.
@@ -177,19 +177,19 @@ pub enum Regime {
         #[cfg_attr(feature = "serde", serde(rename = "settling_time_s"))]
         settling_time: f64,
         /// Time average of e over the window (rad).
-        #[cfg_attr(feature = "serde", serde(rename = "steady_error_rad"))]
+        #[cfg_attr(feature = "serde", serde(rename = "steady_error_deg", serialize_with = "crate::units::serial::deg"))]
         steady_error: f64,
     },
     /// A sustained oscillation in the window.
     LimitCycle {
         /// Mean half peak-to-peak of the cycles (rad).
-        #[cfg_attr(feature = "serde", serde(rename = "amplitude_rad"))]
+        #[cfg_attr(feature = "serde", serde(rename = "amplitude_deg", serialize_with = "crate::units::serial::deg"))]
         amplitude: f64,
         /// Mean spacing of like crossings of the window mean (s).
         #[cfg_attr(feature = "serde", serde(rename = "period_s"))]
         period: f64,
         /// Time average of e over the complete cycles (rad).
-        #[cfg_attr(feature = "serde", serde(rename = "mean_rad"))]
+        #[cfg_attr(feature = "serde", serde(rename = "mean_deg", serialize_with = "crate::units::serial::deg"))]
         mean: f64,
         /// Full cycles seen in the window (like crossings − 1, the more of up and down).
         cycles: usize,
@@ -200,7 +200,7 @@ pub enum Regime {
         #[cfg_attr(feature = "serde", serde(rename = "at_s"))]
         at: f64,
         /// The error then (rad).
-        #[cfg_attr(feature = "serde", serde(rename = "error_rad"))]
+        #[cfg_attr(feature = "serde", serde(rename = "error_deg", serialize_with = "crate::units::serial::deg"))]
         error: f64,
         /// Which rule fired.
         cause: Divergence,
@@ -208,10 +208,10 @@ pub enum Regime {
     /// None of the above decided within the run.
     NotSettled {
         /// The error at the last sample (rad).
-        #[cfg_attr(feature = "serde", serde(rename = "error_rad"))]
+        #[cfg_attr(feature = "serde", serde(rename = "error_deg", serialize_with = "crate::units::serial::deg"))]
         error: f64,
         /// Max − min of e over the window (rad).
-        #[cfg_attr(feature = "serde", serde(rename = "spread_rad"))]
+        #[cfg_attr(feature = "serde", serde(rename = "spread_deg", serialize_with = "crate::units::serial::deg"))]
         spread: f64,
     },
 }
@@ -239,14 +239,14 @@ pub struct RegimeReport {
     /// Fraction of the controller ticks with the tail command at its limit, in [0, 1].
     pub saturated_share: f64,
     /// The error of largest magnitude over the run (rad, signed).
-    #[cfg_attr(feature = "serde", serde(rename = "peak_error_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "peak_error_deg", serialize_with = "crate::units::serial::deg"))]
     pub peak_error: f64,
     /// The error at the last sample (rad).
-    #[cfg_attr(feature = "serde", serde(rename = "final_error_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "final_error_deg", serialize_with = "crate::units::serial::deg"))]
     pub final_error: f64,
     /// The largest excursion past the reference, opposite in sign to the initial error (rad,
     /// ≥ 0); `None` when the initial error is 0.
-    #[cfg_attr(feature = "serde", serde(rename = "overshoot_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "overshoot_deg", serialize_with = "crate::units::serial::deg_opt"))]
     pub overshoot: Option<f64>,
 }
 

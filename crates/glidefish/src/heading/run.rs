@@ -87,7 +87,7 @@ pub struct HeadingTick {
     #[cfg_attr(feature = "serde", serde(rename = "t_s"))]
     pub t: f64,
     /// The yaw error e = wrap(ψ_f − r) the law saw (rad).
-    #[cfg_attr(feature = "serde", serde(rename = "e_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "e_deg", serialize_with = "crate::units::serial::deg"))]
     pub e: f64,
     /// ė (rad/s).
     #[cfg_attr(feature = "serde", serde(rename = "e_dot_rad_s"))]
@@ -96,10 +96,10 @@ pub struct HeadingTick {
     #[cfg_attr(feature = "serde", serde(rename = "s_rad_s"))]
     pub s: f64,
     /// γ (rad).
-    #[cfg_attr(feature = "serde", serde(rename = "gamma_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "gamma_deg", serialize_with = "crate::units::serial::deg"))]
     pub gamma: f64,
     /// The tail command after the limit (rad).
-    #[cfg_attr(feature = "serde", serde(rename = "tail_cmd_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "tail_cmd_deg", serialize_with = "crate::units::serial::deg"))]
     pub tail: f64,
     /// Whether the limit clipped it.
     pub saturated: bool,

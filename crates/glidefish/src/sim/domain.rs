@@ -7,10 +7,12 @@
 //! The dissertation does not print the α range of its CFD runs (§3.2.2: drag quadratic and
 //! lift and pitch moment linear in α, fitted to Fluent runs "with different angles of
 //! attack"); fits of this form hold below stall, taken here as |α| ≤ 15°
-//! ([`ASSUMED_FITTED_ALPHA`]). A caller that knows better sets [`ModelDomain::alpha_max`].
+//! ([`ASSUMED_FITTED_ALPHA`]). A vehicle file that knows better says so in its `[limits]`
+//! table (`fitted_alpha_max`, and `depth_rating`), which [`ModelDomain::of`] reads.
 
 use super::Sample;
 use crate::dynamics::derived;
+use crate::vehicle::Vehicle;
 
 /// The |α| up to which the coefficients are taken to hold (rad): 15°, an assumption (module text).
 pub const ASSUMED_FITTED_ALPHA: f64 = 15.0 * std::f64::consts::PI / 180.0;
@@ -23,6 +25,8 @@ pub const LOW_SPEED: f64 = 0.02;
 pub struct ModelDomain {
     /// Largest |α| the coefficients hold for (rad).
     pub alpha_max: f64,
+    /// Whether `alpha_max` is the assumption [`ASSUMED_FITTED_ALPHA`] rather than the vehicle's.
+    pub alpha_assumed: bool,
     /// Smallest speed the model is used at (m/s).
     pub speed_min: f64,
     /// The vehicle's depth rating (m, positive down), if known.
@@ -31,7 +35,16 @@ pub struct ModelDomain {
 
 impl Default for ModelDomain {
     fn default() -> Self {
-        ModelDomain { alpha_max: ASSUMED_FITTED_ALPHA, speed_min: LOW_SPEED, depth_rating: None }
+        ModelDomain { alpha_max: ASSUMED_FITTED_ALPHA, alpha_assumed: true, speed_min: LOW_SPEED, depth_rating: None }
+    }
+}
+
+impl ModelDomain {
+    /// The domain of `vehicle`: its `[limits]` (depth rating, fitted α range) where the file
+    /// gives them, the assumptions of [`Default`] otherwise.
+    pub fn of(vehicle: &Vehicle) -> Self {
+        let l = &vehicle.limits;
+        ModelDomain { alpha_max: l.fitted_alpha_max.unwrap_or(ASSUMED_FITTED_ALPHA), alpha_assumed: l.fitted_alpha_max.is_none(), depth_rating: l.depth_rating, ..ModelDomain::default() }
     }
 }
 
@@ -46,8 +59,9 @@ pub enum Leaves {
 }
 
 /// One way a run left the domain: when first, how far at worst, for how many samples.
+/// Serialized with the unit in the keys: `limit_deg`/`worst_deg` (α), `limit_m_s`/`worst_m_s`
+/// (speed), `limit_m`/`worst_m` (depth).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Excursion {
     pub leaves: Leaves,
     /// The limit crossed (rad for α, m/s for the speed, m for the depth).
@@ -59,6 +73,8 @@ pub struct Excursion {
     pub worst_t_s: f64,
     /// Samples outside the domain.
     pub samples: u64,
+    /// Whether the limit is an assumption (α without the vehicle's `fitted_alpha_max`).
+    pub assumed: bool,
 }
 
 impl std::fmt::Display for Excursion {
@@ -68,7 +84,11 @@ impl std::fmt::Display for Excursion {
                 "angle of attack |α|",
                 format!("{:.1}°", self.worst.to_degrees()),
                 format!("{:.1}°", self.limit.to_degrees()),
-                "the hydrodynamic coefficients are fitted for smaller angles (assumed range; §3.2.2 does not print it)",
+                if self.assumed {
+                    "the hydrodynamic coefficients are fitted for smaller angles (assumed range; §3.2.2 does not print it, a vehicle file may give it as [limits] fitted_alpha_max)"
+                } else {
+                    "the hydrodynamic coefficients are fitted for smaller angles (the vehicle file's [limits] fitted_alpha_max)"
+                },
             ),
             Leaves::LowSpeed => (
                 "speed V",
@@ -84,6 +104,27 @@ impl std::fmt::Display for Excursion {
             "{what} {beyond} {limit} from t = {:.2} s ({} samples; worst {worst} at t = {:.2} s): {why}",
             self.first_t_s, self.samples, self.worst_t_s
         )
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Excursion {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let (unit, k) = match self.leaves {
+            Leaves::AngleOfAttack => ("deg", 1f64.to_degrees()),
+            Leaves::LowSpeed => ("m_s", 1.0),
+            Leaves::Depth => ("m", 1.0),
+        };
+        let mut m = s.serialize_map(Some(7))?;
+        m.serialize_entry("leaves", &self.leaves)?;
+        m.serialize_entry(&format!("limit_{unit}"), &(self.limit * k))?;
+        m.serialize_entry("first_t_s", &self.first_t_s)?;
+        m.serialize_entry(&format!("worst_{unit}"), &(self.worst * k))?;
+        m.serialize_entry("worst_t_s", &self.worst_t_s)?;
+        m.serialize_entry("samples", &self.samples)?;
+        m.serialize_entry("limit_assumed", &self.assumed)?;
+        m.end()
     }
 }
 
@@ -104,15 +145,15 @@ impl DomainMonitor {
         let d = derived(&s.state);
         let depth = s.state[2];
         let checks = [
-            (Leaves::AngleOfAttack, self.domain.alpha_max, d.alpha.abs(), d.speed >= self.domain.speed_min && d.alpha.abs() > self.domain.alpha_max, true),
-            (Leaves::LowSpeed, self.domain.speed_min, d.speed, d.speed < self.domain.speed_min, false),
-            (Leaves::Depth, self.domain.depth_rating.unwrap_or(f64::INFINITY), depth, self.domain.depth_rating.is_some_and(|r| depth > r), true),
+            (Leaves::AngleOfAttack, self.domain.alpha_max, d.alpha.abs(), d.speed >= self.domain.speed_min && d.alpha.abs() > self.domain.alpha_max, true, self.domain.alpha_assumed),
+            (Leaves::LowSpeed, self.domain.speed_min, d.speed, d.speed < self.domain.speed_min, false, false),
+            (Leaves::Depth, self.domain.depth_rating.unwrap_or(f64::INFINITY), depth, self.domain.depth_rating.is_some_and(|r| depth > r), true, false),
         ];
-        for (k, (leaves, limit, value, outside, larger_is_worse)) in checks.into_iter().enumerate() {
+        for (k, (leaves, limit, value, outside, larger_is_worse, assumed)) in checks.into_iter().enumerate() {
             if !outside {
                 continue;
             }
-            let e = self.found[k].get_or_insert(Excursion { leaves, limit, first_t_s: s.t, worst: value, worst_t_s: s.t, samples: 0 });
+            let e = self.found[k].get_or_insert(Excursion { leaves, limit, first_t_s: s.t, worst: value, worst_t_s: s.t, samples: 0, assumed });
             e.samples += 1;
             if (larger_is_worse && value > e.worst) || (!larger_is_worse && value < e.worst) {
                 e.worst = value;
@@ -158,5 +199,21 @@ mod tests {
         assert_eq!((e[1].leaves, e[1].samples, e[1].worst), (Leaves::LowSpeed, 1, 0.001));
         assert_eq!((e[2].leaves, e[2].worst, e[2].samples), (Leaves::Depth, 12.0, 2));
         assert!(e[0].to_string().starts_with("angle of attack |α| beyond 15.0° from t = 1.00 s (2 samples; worst 40.0° at t = 2.00 s)"), "{}", e[0]);
+        assert!(e[0].assumed && e[0].to_string().contains("assumed range"), "{}", e[0]);
+    }
+
+    #[test]
+    fn the_vehicle_limits_set_the_domain() {
+        let mut v = crate::vehicle::builtin::load("grace").unwrap();
+        assert_eq!(ModelDomain::of(&v), ModelDomain::default());
+        v.limits = crate::vehicle::OperatingLimits { depth_rating: Some(5.0), fitted_alpha_max: Some(25f64.to_radians()) };
+        let d = ModelDomain::of(&v);
+        assert_eq!((d.depth_rating, d.alpha_max, d.alpha_assumed), (Some(5.0), 25f64.to_radians(), false));
+        let mut m = DomainMonitor::new(d);
+        // α = 20°: inside the vehicle's 25°, outside the assumed 15°
+        m.observe(&sample(1.0, [0.3, 0.0, 0.3 * 20f64.to_radians().tan()], 6.0));
+        let e = m.excursions();
+        assert_eq!(e.iter().map(|e| e.leaves).collect::<Vec<_>>(), [Leaves::Depth]);
+        assert!(e[0].to_string().contains("depth beyond 5 m"), "{}", e[0]);
     }
 }

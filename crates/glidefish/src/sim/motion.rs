@@ -124,7 +124,7 @@ impl ClassifyOptions {
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Spread {
     /// Of φ and θ, the larger (rad).
-    #[cfg_attr(feature = "serde", serde(rename = "angle_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "angle_deg", serialize_with = "crate::units::serial::deg"))]
     pub angle: f64,
     /// Of v1, v2, v3, the largest (m/s).
     #[cfg_attr(feature = "serde", serde(rename = "velocity_m_s"))]
@@ -139,9 +139,9 @@ pub struct Spread {
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Steady {
     /// Pitch θ, roll φ (rad) at the last sample.
-    #[cfg_attr(feature = "serde", serde(rename = "theta_deg", serialize_with = "serial::deg"))]
+    #[cfg_attr(feature = "serde", serde(rename = "theta_deg", serialize_with = "crate::units::serial::deg"))]
     pub theta: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "phi_deg", serialize_with = "serial::deg"))]
+    #[cfg_attr(feature = "serde", serde(rename = "phi_deg", serialize_with = "crate::units::serial::deg"))]
     pub phi: f64,
     /// Speed (m/s).
     #[cfg_attr(feature = "serde", serde(rename = "V_m_s"))]
@@ -165,9 +165,9 @@ pub struct Steady {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Triple {
-    #[cfg_attr(feature = "serde", serde(rename = "phi_deg", serialize_with = "serial::deg"))]
+    #[cfg_attr(feature = "serde", serde(rename = "phi_deg", serialize_with = "crate::units::serial::deg"))]
     pub phi: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "theta_deg", serialize_with = "serial::deg"))]
+    #[cfg_attr(feature = "serde", serde(rename = "theta_deg", serialize_with = "crate::units::serial::deg"))]
     pub theta: f64,
     #[cfg_attr(feature = "serde", serde(rename = "V_m_s"))]
     pub speed: f64,
@@ -634,10 +634,6 @@ impl serde::Serialize for LongTimeMotion {
 #[cfg(feature = "serde")]
 mod serial {
     use serde::Serializer;
-
-    pub fn deg<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_f64(x.to_degrees())
-    }
 
     pub fn error_message<S: Serializer, E: std::fmt::Display>(e: &Option<E>, s: S) -> Result<S::Ok, S::Error> {
         match e {

@@ -184,11 +184,12 @@ impl TrackingDesign {
             vehicle: vehicle.to_string(),
             m0_kg: s.controls.m0,
             r_p1_m: s.controls.r_p1,
-            tail_rad: s.controls.tail,
+            tail: s.controls.tail,
             curvature_per_m: s.curvature,
             torsion_per_m: s.torsion,
             speed_m_s: s.speed,
             outputs: self.plant.outputs.iter().map(|o| o.name().to_string()).collect(),
+            output_units: self.plant.outputs.iter().map(|o| o.unit().to_string()).collect(),
             nominal_outputs: self.plant.nominal_outputs.clone(),
             plant_poles: self.plant.system.poles().map(|p| p.iter().map(|z| [z.re, z.im]).collect()).unwrap_or_default(),
             weights: self.weights.kind,
@@ -226,18 +227,25 @@ pub struct ControllerMatrices {
     pub D: Vec<Vec<f64>>,
 }
 
-/// What `glidefish track design` prints: keys with their units.
+/// What `glidefish track design` prints: keys with their units (SI, angles in degrees; the
+/// plant's and controller's signals, `nominal_outputs` and the matrices, are SI like the
+/// controller file, their units in `output_units` and `INPUT_UNITS`).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DesignReport {
     pub vehicle: String,
     pub m0_kg: f64,
     pub r_p1_m: f64,
-    pub tail_rad: f64,
+    /// The operating spiral's tail angle (rad; written in degrees, `tail_deg`).
+    #[cfg_attr(feature = "serde", serde(rename = "tail_deg", serialize_with = "crate::units::serial::deg"))]
+    pub tail: f64,
     pub curvature_per_m: f64,
     pub torsion_per_m: f64,
     pub speed_m_s: f64,
     pub outputs: Vec<String>,
+    /// The SI unit of each output (rad, m/s, rad/s), as the controller's error channels.
+    pub output_units: Vec<String>,
+    /// The outputs at the operating point, SI (in `output_units`).
     pub nominal_outputs: Vec<f64>,
     #[cfg_attr(feature = "serde", serde(serialize_with = "crate::equilibrium::record::pairs_as_objects"))]
     pub plant_poles: Vec<[f64; 2]>,

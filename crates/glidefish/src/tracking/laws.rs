@@ -68,14 +68,45 @@ pub struct TrackTick {
     pub reference: Target,
     /// The instantaneous κ, τ, V of the readings.
     pub measured: SpiralGeometry,
-    /// y* = (φ*, θ*, v1*) of the feedforward spiral and y = (φ, θ, v1) read.
+    /// y* = (φ*, θ*, v1*) of the feedforward spiral and y = (φ, θ, v1) read (rad, m/s;
+    /// written as objects `{"phi_deg", "theta_deg", "v1_m_s"}`).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "tick_serial::outputs"))]
     pub y_star: [f64; 3],
+    #[cfg_attr(feature = "serde", serde(serialize_with = "tick_serial::outputs"))]
     pub y: [f64; 3],
-    /// u_ff and the command u (after the clamp), (r_p1, m0, δ) in m, kg, rad.
+    /// u_ff and the command u (after the clamp), (r_p1, m0, δ) in m, kg, rad (written as
+    /// objects `{"r_p1_m", "m0_kg", "tail_deg"}`).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "tick_serial::controls"))]
     pub u_ff: [f64; 3],
+    #[cfg_attr(feature = "serde", serde(serialize_with = "tick_serial::controls"))]
     pub u: [f64; 3],
-    /// Which commands the clamp cut.
+    /// Which commands the clamp cut (written as `{"r_p1", "m0", "tail"}`).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "tick_serial::flags"))]
     pub saturated: [bool; 3],
+}
+
+/// The keyed JSON of a [`TrackTick`]'s arrays (docs/output-conventions.md).
+#[cfg(feature = "serde")]
+mod tick_serial {
+    use crate::units::serial::keyed;
+    use serde::Serializer;
+
+    pub fn outputs<S: Serializer>(y: &[f64; 3], s: S) -> Result<S::Ok, S::Error> {
+        keyed(s, &[("phi_deg", y[0].to_degrees()), ("theta_deg", y[1].to_degrees()), ("v1_m_s", y[2])])
+    }
+
+    pub fn controls<S: Serializer>(u: &[f64; 3], s: S) -> Result<S::Ok, S::Error> {
+        keyed(s, &[("r_p1_m", u[0]), ("m0_kg", u[1]), ("tail_deg", u[2].to_degrees())])
+    }
+
+    pub fn flags<S: Serializer>(b: &[bool; 3], s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(3))?;
+        for (k, v) in ["r_p1", "m0", "tail"].iter().zip(b) {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
 }
 
 /// The law's own state.

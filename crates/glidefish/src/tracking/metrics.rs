@@ -130,7 +130,9 @@ pub struct Metrics {
     /// The largest of the channels' convergence times per band (`None` if any is not converged).
     #[cfg_attr(feature = "serde", serde(rename = "convergence_time_s"))]
     pub convergence_time: [Option<f64>; 2],
-    /// Effort of (r_p1, m0, δ).
+    /// Effort of (r_p1, m0, δ), SI (written as one object: `travel_r_p1_m`, `travel_m0_kg`,
+    /// `travel_tail_deg`, `deviation_integral_r_p1_m_s`, `…_m0_kg_s`, `…_tail_deg_s`).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "effort_keyed"))]
     pub effort: [Effort; 3],
     /// Share of the ticks at which any command was clamped.
     pub saturated_share: f64,
@@ -191,6 +193,23 @@ pub fn measure(log: &[TrackTick], period: f64, settings: &MetricSettings, variat
     Metrics { settings: *settings, curvature, torsion, speed, convergence_time, effort, saturated_share, sinusoid }
 }
 
+/// [`Metrics::effort`] as one object with the unit in each key, the tail's in degrees.
+#[cfg(feature = "serde")]
+fn effort_keyed<S: serde::Serializer>(e: &[Effort; 3], s: S) -> Result<S::Ok, S::Error> {
+    let d = 1f64.to_degrees();
+    crate::units::serial::keyed(
+        s,
+        &[
+            ("travel_r_p1_m", e[0].travel),
+            ("travel_m0_kg", e[1].travel),
+            ("travel_tail_deg", e[2].travel * d),
+            ("deviation_integral_r_p1_m_s", e[0].deviation_integral),
+            ("deviation_integral_m0_kg_s", e[1].deviation_integral),
+            ("deviation_integral_tail_deg_s", e[2].deviation_integral * d),
+        ],
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -221,3 +240,4 @@ mod tests {
         assert_eq!(s.from, 20.0);
     }
 }
+

@@ -244,6 +244,17 @@ impl Default for EnergyModel {
     }
 }
 
+/// Where the vehicle and its model may be used (the optional `[limits]` table): a simulation
+/// that goes beyond them warns (`sim::domain`); nothing is clamped.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OperatingLimits {
+    /// The depth the hull is rated for (m, positive down); `None`: not known.
+    pub depth_rating: Option<f64>,
+    /// The largest |α| the hydrodynamic coefficients were fitted for (rad); `None`: not
+    /// known, and the simulation assumes 15° (`sim::domain::ASSUMED_FITTED_ALPHA`).
+    pub fitted_alpha_max: Option<f64>,
+}
+
 /// A validated vehicle, SI throughout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
@@ -255,6 +266,8 @@ pub struct Vehicle {
     pub actuators: Actuators,
     /// The energy of the consumers (the `[energy]` table; the assumed defaults when absent).
     pub energy: EnergyModel,
+    /// Depth rating and the fitted α range (the `[limits]` table; unknown when absent).
+    pub limits: OperatingLimits,
     /// Every parameter as written in the file, with unit and provenance (for display).
     pub fields: Vec<FieldInfo>,
 }

@@ -123,6 +123,11 @@ pub const MOVABLE_ENERGY: Bound = bound(0.0, 1e7, [0.0, 1e4], "J/m", "energy is 
 pub const POWER: Bound = bound(0.0, 1e5, [0.0, 1e3], "W", "power is never negative; 100 kW is no small robot");
 /// The surface swimming speed: 1 mm/s to 20 m/s; usual 1 cm/s to 3 m/s.
 pub const SURFACE_SPEED: Bound = bound(1e-3, 20.0, [0.01, 3.0], "m/s", "from 1 mm/s to 20 m/s");
+// The [limits] table (issue 15).
+/// A depth rating: 1 cm to 11,000 m (the deepest ocean); usual 0.5 m to 6,000 m.
+pub const DEPTH_RATING: Bound = bound(0.01, 11_000.0, [0.5, 6_000.0], "m", "from 1 cm to 11,000 m, the deepest ocean");
+/// The fitted α range: up to 90°; usual 5° to 30° (below stall).
+pub const FITTED_ALPHA: Bound = bound(1e-3, std::f64::consts::FRAC_PI_2, [5.0 * std::f64::consts::PI / 180.0, 30.0 * std::f64::consts::PI / 180.0], "rad", "an angle of attack from 0 to 90°");
 /// The smallest usual non-zero actuator time constant.
 pub const TIME_CONSTANT_USUAL_MIN: f64 = 1e-3;
 
@@ -299,6 +304,8 @@ fn values(v: &Vehicle) -> Vec<(&'static str, f64, Bound)> {
         ("energy.surface_speed", v.energy.surface_speed, SURFACE_SPEED),
         ("energy.surface_power", v.energy.surface_power, POWER),
     ]);
+    out.extend(v.limits.depth_rating.map(|d| ("limits.depth_rating", d, DEPTH_RATING)));
+    out.extend(v.limits.fitted_alpha_max.map(|a| ("limits.fitted_alpha_max", a, FITTED_ALPHA)));
     out
 }
 

@@ -389,7 +389,7 @@ fn table(p: &Parsed, o: &HeadingOutcome) -> String {
     t
 }
 
-/// The report as JSON (SI units, keys with units).
+/// The report as JSON (keys with units: SI, angles in degrees; docs/output-conventions.md).
 #[derive(Serialize)]
 struct JsonReport<'a> {
     vehicle: &'static str,
@@ -397,7 +397,7 @@ struct JsonReport<'a> {
     m0_kg: f64,
     r_p1_m: f64,
     mw_rw3_kg_m: f64,
-    psi0_rad: f64,
+    psi0_deg: f64,
     duration_s: f64,
     period_s: f64,
     servo_lag_s: Option<f64>,
@@ -414,9 +414,9 @@ struct JsonReport<'a> {
 
 #[derive(Serialize)]
 struct GlideJson {
-    theta_rad: f64,
+    theta_deg: f64,
     speed_m_s: f64,
-    alpha_rad: f64,
+    alpha_deg: f64,
 }
 
 impl<'a> JsonReport<'a> {
@@ -428,7 +428,7 @@ impl<'a> JsonReport<'a> {
             m0_kg: r.m0,
             r_p1_m: r.r_p1,
             mw_rw3_kg_m: p.mw_rw3,
-            psi0_rad: r.initial.psi,
+            psi0_deg: r.initial.psi.to_degrees(),
             duration_s: r.duration,
             period_s: r.period,
             servo_lag_s: r.servo_lag,
@@ -437,7 +437,7 @@ impl<'a> JsonReport<'a> {
             current_m_s: p.current,
             yaw_moment_n_m: p.yaw_moment,
             assumed: p.assumed.iter().filter(|a| !a.3).map(|a| a.0).collect(),
-            glide: GlideJson { theta_rad: o.equilibrium.theta, speed_m_s: o.equilibrium.speed, alpha_rad: o.equilibrium.alpha },
+            glide: GlideJson { theta_deg: o.equilibrium.theta.to_degrees(), speed_m_s: o.equilibrium.speed, alpha_deg: o.equilibrium.alpha.to_degrees() },
             relative_degree: &o.relative_degree,
             regime: &o.regime,
         }
@@ -482,7 +482,7 @@ fn summary_csv(p: &Parsed, o: &HeadingOutcome) -> String {
 }
 
 /// The telemetry columns after the trajectory's.
-pub const TELEMETRY_COLUMNS: [&str; 7] = ["yaw_error_deg", "e_deg", "e_dot_deg_s", "s_rad_s", "gamma_rad", "tail_law_deg", "saturated"];
+pub const TELEMETRY_COLUMNS: [&str; 7] = ["yaw_error_deg", "e_deg", "e_dot_deg_s", "s_rad_s", "gamma_deg", "tail_law_deg", "saturated"];
 
 /// The trajectory (the columns of `simulate`) with the autopilot's telemetry at each tick
 /// (empty cells at the final sample, which is not a tick).
@@ -508,7 +508,7 @@ pub fn samples_csv(o: &HeadingOutcome) -> String {
         }
         match o.ticks.get(k).filter(|tk| tk.t == smp.t) {
             Some(tk) => {
-                let _ = write!(s, ",{:?},{:?},{:?},{:?},{:?},{}", tk.e.to_degrees(), tk.e_dot.to_degrees(), tk.s, tk.gamma, tk.tail.to_degrees(), u8::from(tk.saturated));
+                let _ = write!(s, ",{:?},{:?},{:?},{:?},{:?},{}", tk.e.to_degrees(), tk.e_dot.to_degrees(), tk.s, tk.gamma.to_degrees(), tk.tail.to_degrees(), u8::from(tk.saturated));
             }
             None => s.push_str(",,,,,,"),
         }

@@ -202,7 +202,7 @@ fn table(r: &DesignReport) -> String {
         r.vehicle,
         r.m0_kg * 1e3,
         r.r_p1_m * 1e2,
-        r.tail_rad.to_degrees(),
+        r.tail.to_degrees(),
         r.curvature_per_m,
         r.torsion_per_m,
         r.speed_m_s

@@ -345,7 +345,7 @@ struct JsonReport<'a> {
     duration_s: f64,
     period_s: f64,
     feedback: Option<&'static str>,
-    initial_theta_rad: f64,
+    initial_theta_deg: f64,
     /// The unprinted choices.
     assumed: Vec<&'static str>,
     runs: Vec<JsonRun<'a>>,
@@ -359,7 +359,7 @@ impl<'a> JsonReport<'a> {
             duration_s: all.duration,
             period_s: all.period,
             feedback: all.feedback,
-            initial_theta_rad: lib::section_8_4_initial_state().theta,
+            initial_theta_deg: lib::section_8_4_initial_state().theta.to_degrees(),
             assumed: vec!["reference helix of Figs 8.10-8.12", "sinusoid amplitude and period of Figs 8.13-8.14", "initial pitch -7.2 deg (OCR -72)", "PI gains in SI, added to the feedforward"],
             runs: all.runs.iter().map(|(law, o)| JsonRun { law, metrics: &o.metrics, final_tick: o.ticks.last() }).collect(),
         }
@@ -367,7 +367,7 @@ impl<'a> JsonReport<'a> {
 }
 
 fn summary_csv(all: &Runs) -> String {
-    let mut s = String::from("law,convergence_5pct_s,convergence_2pct_s,steady_rel_error_curvature,steady_rel_error_torsion,steady_rel_error_speed,rms_rel_error_curvature,rms_rel_error_torsion,rms_rel_error_speed,travel_r_p1_m,travel_m0_kg,travel_tail_rad,saturated_share,sinusoid_delay_s,sinusoid_amplitude_ratio\n");
+    let mut s = String::from("law,convergence_5pct_s,convergence_2pct_s,steady_rel_error_curvature,steady_rel_error_torsion,steady_rel_error_speed,rms_rel_error_curvature,rms_rel_error_torsion,rms_rel_error_speed,travel_r_p1_m,travel_m0_kg,travel_tail_deg,saturated_share,sinusoid_delay_s,sinusoid_amplitude_ratio\n");
     let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:?}"));
     for (law, r) in &all.runs {
         let m = &r.metrics;
@@ -384,7 +384,7 @@ fn summary_csv(all: &Runs) -> String {
             m.speed.rms_relative_error,
             m.effort[0].travel,
             m.effort[1].travel,
-            m.effort[2].travel,
+            m.effort[2].travel.to_degrees(),
             m.saturated_share,
             o(m.sinusoid.map(|x| x.delay)),
             o(m.sinusoid.map(|x| x.amplitude_ratio))
@@ -395,8 +395,8 @@ fn summary_csv(all: &Runs) -> String {
 
 /// The columns of `--out`.
 pub const TICK_COLUMNS: [&str; 24] = [
-    "law", "t_s", "curvature_ref_per_m", "curvature_per_m", "torsion_ref_per_m", "torsion_per_m", "speed_ref_m_s", "speed_m_s", "phi_star_rad", "phi_rad", "theta_star_rad", "theta_rad", "v1_star_m_s",
-    "v1_m_s", "u_ff_r_p1_m", "u_ff_m0_kg", "u_ff_tail_rad", "u_r_p1_m", "u_m0_kg", "u_tail_rad", "x_m", "y_m", "z_m", "saturated",
+    "law", "t_s", "curvature_ref_per_m", "curvature_per_m", "torsion_ref_per_m", "torsion_per_m", "speed_ref_m_s", "speed_m_s", "phi_star_deg", "phi_deg", "theta_star_deg", "theta_deg", "v1_star_m_s",
+    "v1_m_s", "u_ff_r_p1_m", "u_ff_m0_kg", "u_ff_tail_deg", "u_r_p1_m", "u_m0_kg", "u_tail_deg", "x_m", "y_m", "z_m", "saturated",
 ];
 
 /// Every tick of `runs` (label, outcome), one row per run and tick (long format).
@@ -416,18 +416,18 @@ pub fn ticks_csv(runs: &[(String, &TrackOutcome)]) -> String {
                 k.measured.torsion,
                 k.reference.speed,
                 k.measured.speed,
-                k.y_star[0],
-                k.y[0],
-                k.y_star[1],
-                k.y[1],
+                k.y_star[0].to_degrees(),
+                k.y[0].to_degrees(),
+                k.y_star[1].to_degrees(),
+                k.y[1].to_degrees(),
                 k.y_star[2],
                 k.y[2],
                 k.u_ff[0],
                 k.u_ff[1],
-                k.u_ff[2],
+                k.u_ff[2].to_degrees(),
                 k.u[0],
                 k.u[1],
-                k.u[2],
+                k.u[2].to_degrees(),
                 p[0],
                 p[1],
                 p[2],

@@ -50,11 +50,11 @@ pub struct TrackPoint {
     #[cfg_attr(feature = "serde", serde(rename = "depth_m"))]
     pub depth: f64,
     /// Roll, pitch, yaw (rad).
-    #[cfg_attr(feature = "serde", serde(rename = "phi_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "phi_deg", serialize_with = "crate::units::serial::deg"))]
     pub phi: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "theta_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "theta_deg", serialize_with = "crate::units::serial::deg"))]
     pub theta: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "psi_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "psi_deg", serialize_with = "crate::units::serial::deg"))]
     pub psi: f64,
     /// Speed through the water (m/s).
     #[cfg_attr(feature = "serde", serde(rename = "speed_m_s"))]
@@ -64,7 +64,7 @@ pub struct TrackPoint {
     pub m0: f64,
     #[cfg_attr(feature = "serde", serde(rename = "r_p1_m"))]
     pub r_p1: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "tail_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "tail_deg", serialize_with = "crate::units::serial::deg"))]
     pub tail: f64,
     /// The plan segment being flown.
     pub segment: usize,
@@ -82,11 +82,11 @@ pub struct SensorSample {
     pub east: f64,
     #[cfg_attr(feature = "serde", serde(rename = "depth_m"))]
     pub depth: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "phi_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "phi_deg", serialize_with = "crate::units::serial::deg"))]
     pub phi: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "theta_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "theta_deg", serialize_with = "crate::units::serial::deg"))]
     pub theta: f64,
-    #[cfg_attr(feature = "serde", serde(rename = "psi_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "psi_deg", serialize_with = "crate::units::serial::deg"))]
     pub psi: f64,
     /// The field's value there (the field's unit).
     pub reading: f64,
@@ -172,7 +172,7 @@ pub struct Usage {
     #[cfg_attr(feature = "serde", serde(rename = "movable_mass_travel_m"))]
     pub movable_mass_travel: f64,
     /// Tail servo travel, Σ|Δδ| (rad) (surface flapping not included: that is propulsion).
-    #[cfg_attr(feature = "serde", serde(rename = "tail_travel_rad"))]
+    #[cfg_attr(feature = "serde", serde(rename = "tail_travel_deg", serialize_with = "crate::units::serial::deg"))]
     pub tail_travel: f64,
     /// Time each actuator was moving (s).
     #[cfg_attr(feature = "serde", serde(rename = "pump_time_s"))]

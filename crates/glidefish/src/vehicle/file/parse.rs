@@ -11,7 +11,7 @@ use std::cell::RefCell;
 use super::error::{article, Location, VehicleError, VehicleWarning};
 use super::schema::*;
 use crate::files::toml_text::type_name;
-use crate::vehicle::{Actuator, Actuators, EnergyModel, Environment, Hydrodynamics, MassProperties, Vehicle};
+use crate::vehicle::{Actuator, Actuators, EnergyModel, Environment, Hydrodynamics, MassProperties, OperatingLimits, Vehicle};
 use crate::units::{self, Dimension, UnitError};
 use crate::vehicle::validate::{self, Bound, Problem, ValidationError};
 
@@ -388,6 +388,22 @@ impl<'s> Parser<'s> {
             },
         };
 
+        // [limits] (optional; absent fields are not known)
+        let limits = match find(root, "limits") {
+            None => OperatingLimits::default(),
+            Some((_, v)) => match v.get_ref() {
+                DeValue::Table(t) => self.limits(t, &mut fields)?,
+                other => {
+                    return Err(VehicleError::WrongType {
+                        at: self.at(v.span()),
+                        path: "limits".into(),
+                        expected: format!("a table [limits] holding {}", keys_of(&LIMITS).join(", ")),
+                        found: type_name(other).to_string(),
+                    })
+                }
+            },
+        };
+
         fields.sort_by_key(|(start, _)| *start);
         let vehicle = Vehicle {
             name,
@@ -397,6 +413,7 @@ impl<'s> Parser<'s> {
             hydro,
             actuators: Actuators { m0, r_p1, tail },
             energy,
+            limits,
             fields: fields.iter().map(|(_, f)| f.clone()).collect(),
         };
         let mut warnings = self.warnings.take();
@@ -871,6 +888,21 @@ impl<'s> Parser<'s> {
             fields.push((read.key_start, read.info));
         }
         Ok(e)
+    }
+
+    fn limits(&self, table: &DeTable<'_>, fields: &mut Vec<(usize, FieldInfo)>) -> Result<OperatingLimits, VehicleError> {
+        self.only_keys("limits", table, &keys_of(&LIMITS))?;
+        let mut l = OperatingLimits::default();
+        for spec in &LIMITS {
+            let Some(read) = self.optional(table, "limits", spec)? else { continue };
+            let slot = match spec.key {
+                "depth_rating" => &mut l.depth_rating,
+                _ => &mut l.fitted_alpha_max,
+            };
+            *slot = Some(read.si);
+            fields.push((read.key_start, read.info));
+        }
+        Ok(l)
     }
 
     fn actuator(

@@ -114,7 +114,7 @@ pub struct VehicleDocument {
 // The format: tables and fields.
 
 /// Top-level tables, in the order a file should write them.
-pub(super) const TABLES: [&str; 8] = [
+pub(super) const TABLES: [&str; 9] = [
     "vehicle",
     "environment",
     "mass",
@@ -123,14 +123,16 @@ pub(super) const TABLES: [&str; 8] = [
     "actuators.rp1",
     "actuators.tail",
     "energy",
+    "limits",
 ];
-pub(super) const ROOT_KEYS: [&str; 6] = [
+pub(super) const ROOT_KEYS: [&str; 7] = [
     "vehicle",
     "environment",
     "mass",
     "hydrodynamics",
     "actuators",
     "energy",
+    "limits",
 ];
 pub(super) const VEHICLE_KEYS: [&str; 3] = ["name", "description", "reference"];
 pub(super) const VALUE_KEYS: [&str; 3] = ["value", "provenance", "note"];
@@ -297,6 +299,14 @@ pub(super) const ENERGY: [Spec; 7] = [
     spec("surface_power", D::POWER, Rule::NonNegative, "power drawn while swimming on the surface"),
 ];
 
+/// The optional `[limits]` table (issue 15): where the vehicle and its model may be used; a
+/// simulation beyond them warns. Bounds in [`Vehicle::validate`].
+#[rustfmt::skip]
+pub(super) const LIMITS: [Spec; 2] = [
+    spec("depth_rating", D::LENGTH, Rule::Positive, "the depth the hull is rated for; a simulation deeper warns"),
+    spec("fitted_alpha_max", D::ANGLE, Rule::Positive, "the largest |α| the hydrodynamic coefficients were fitted for (15° assumed when absent); a simulation beyond it warns"),
+];
+
 pub(super) struct ActuatorSpec {
     pub(super) name: &'static str,
     pub(super) min: Spec,
@@ -372,6 +382,7 @@ pub(super) fn all_known_keys() -> Vec<(&'static str, &'static str)> {
     v.extend(HYDRO_DIMENSIONAL.iter().map(|s| ("hydrodynamics", s.key)));
     v.push(("hydrodynamics", "form"));
     v.extend(ENERGY.iter().map(|s| ("energy", s.key)));
+    v.extend(LIMITS.iter().map(|s| ("limits", s.key)));
     for a in &ACTUATOR_NAMES {
         let table: &'static str = match *a {
             "m0" => "actuators.m0",
