@@ -89,3 +89,51 @@ fn the_reach_of_the_inverse_spiral_names_its_limit() {
     let (lo, hi) = r.curvature.as_ref().unwrap();
     assert!(lo.last.curvature < hi.last.curvature && hi.last.curvature < 20.0, "{r}");
 }
+
+/// Defect 7 for sweeps: a sweep reports each stage with its size and every finished item
+/// (not once per chain), and the results do not depend on being watched.
+#[test]
+fn sweeps_report_each_stage_item_by_item() {
+    use glidefish::continuation::grid::{spiral_grid, spiral_grid_with, GridOptions};
+    use glidefish::equilibrium::sweep::{glide_grid, glide_grid_with, Stage, SweepProgress};
+    use std::sync::Mutex;
+
+    #[derive(Default)]
+    struct Log {
+        stages: Mutex<Vec<(Stage, u64)>>,
+        ticks: Mutex<Vec<u64>>,
+    }
+    impl SweepProgress for Log {
+        fn stage(&self, stage: Stage, total: u64) {
+            self.stages.lock().unwrap().push((stage, total));
+        }
+        fn done(&self, done: u64) {
+            self.ticks.lock().unwrap().push(done);
+        }
+    }
+    let v = builtin::load("grace").unwrap();
+    let m0: Vec<f64> = (0..3).map(|i| 0.02 + 0.005 * i as f64).collect();
+    let rp1 = [0.004, 0.005];
+    let tail: Vec<f64> = (0..5).map(|i| (20.0 + 10.0 * i as f64).to_radians()).collect();
+    let opts = GridOptions::default();
+    let log = Log::default();
+    let watched = spiral_grid_with(&v, &m0, &rp1, &tail, &opts, &log).unwrap();
+    assert_eq!(watched, spiral_grid(&v, &m0, &rp1, &tail, &opts).unwrap());
+    let stages = log.stages.lock().unwrap().clone();
+    assert_eq!(stages[..2], [(Stage::Continuation, 30), (Stage::Branches, 6)]);
+    assert!(stages[2..].iter().enumerate().all(|(k, (s, n))| *s == Stage::Simulation { round: k + 1 } && *n >= 1), "{stages:?}");
+    // every item ticks once: 30 points, 6 lines, and each round's simulations
+    let mut ticks = log.ticks.lock().unwrap().clone();
+    let items: u64 = stages.iter().map(|s| s.1).sum();
+    assert_eq!(ticks.len() as u64, items);
+    ticks.sort_unstable();
+    assert_eq!(ticks.iter().filter(|&&t| t == 30).count(), 1, "the continuation stage counts to its total");
+
+    let log = Log::default();
+    let g = glide_grid_with(&v, &[0.02, 0.03], &[0.003, 0.005, 0.007], &NewtonOptions::default(), &log).unwrap();
+    assert_eq!(g, glide_grid(&v, &[0.02, 0.03], &[0.003, 0.005, 0.007], &NewtonOptions::default()).unwrap());
+    assert_eq!(*log.stages.lock().unwrap(), [(Stage::Continuation, 6)]);
+    let mut t = log.ticks.lock().unwrap().clone();
+    t.sort_unstable();
+    assert_eq!(t, [1, 2, 3, 4, 5, 6]);
+}

@@ -104,18 +104,77 @@ impl Bar {
 
 /// The bar's style: "5,090 points/s" (whole points per second with thousands separators).
 pub fn points_style(template: &str) -> ProgressStyle {
+    rate_style(template, "points")
+}
+
+/// The bar's style with the rate in `items` per second ("12 runs/s").
+pub fn rate_style(template: &str, items: &'static str) -> ProgressStyle {
     ProgressStyle::with_template(template)
         .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .with_key("rate", |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-            let _ = w.write_str(&rate_text(s.per_sec()));
+        .with_key("rate", move |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+            let _ = w.write_str(&rate_text_of(s.per_sec(), items));
         })
         .progress_chars("=> ")
 }
 
-/// A rate of points per second for people: whole points with thousands separators.
-pub fn rate_text(per_sec: f64) -> String {
+/// A rate of items per second for people: whole items with thousands separators.
+fn rate_text_of(per_sec: f64, items: &str) -> String {
     let r = if per_sec.is_finite() { per_sec.max(0.0).round() as u64 } else { 0 };
-    format!("{} points/s", glidefish::units::range::thousands(r))
+    format!("{} {items}/s", glidefish::units::range::thousands(r))
+}
+
+/// The progress bar of a sweep (`glidefish::equilibrium::sweep::SweepProgress`): one bar per
+/// stage ("solving points", "tracing tail-angle branches", "simulating doubtful points"),
+/// moving as the worker threads finish items; on a terminal unless `--quiet`.
+pub struct SweepBar {
+    bar: std::sync::RwLock<Option<ProgressBar>>,
+    shown: bool,
+}
+
+impl SweepBar {
+    pub fn new(quiet: bool) -> Self {
+        SweepBar { bar: std::sync::RwLock::new(None), shown: !quiet && std::io::stderr().is_terminal() }
+    }
+}
+
+impl glidefish::equilibrium::sweep::SweepProgress for SweepBar {
+    fn stage(&self, stage: glidefish::equilibrium::sweep::Stage, total: u64) {
+        if !self.shown {
+            return;
+        }
+        use glidefish::equilibrium::sweep::Stage;
+        let items = match stage {
+            Stage::Continuation => "points",
+            Stage::Branches => "lines",
+            Stage::Simulation { .. } => "runs",
+        };
+        let b = ProgressBar::new(total);
+        b.set_style(rate_style("{msg} [{bar:40}] {human_pos}/{human_len} ({rate}, ETA {eta})", items));
+        b.set_message(stage.describe());
+        if let Ok(mut slot) = self.bar.write() {
+            if let Some(old) = slot.replace(b) {
+                old.finish_and_clear();
+            }
+        }
+    }
+    fn done(&self, done: u64) {
+        if let Ok(slot) = self.bar.read() {
+            // positions from several threads arrive out of order: the bar only moves forward
+            if let Some(b) = slot.as_ref().filter(|b| done > b.position()) {
+                b.set_position(done);
+            }
+        }
+    }
+}
+
+impl Drop for SweepBar {
+    fn drop(&mut self) {
+        if let Ok(mut slot) = self.bar.write() {
+            if let Some(b) = slot.take() {
+                b.finish_and_clear();
+            }
+        }
+    }
 }
 
 impl Progress for Bar {
@@ -199,8 +258,8 @@ pub fn report<T>(ran: Result<Ran<T>, RunnerError>, bar: Bar, a: &RunArgs, rows: 
 mod tests {
     #[test]
     fn rates_are_whole_points_per_second() {
-        assert_eq!(super::rate_text(5_090.0848), "5,090 points/s");
-        assert_eq!(super::rate_text(0.4), "0 points/s");
-        assert_eq!(super::rate_text(f64::NAN), "0 points/s");
+        assert_eq!(super::rate_text_of(5_090.0848, "points"), "5,090 points/s");
+        assert_eq!(super::rate_text_of(0.4, "runs"), "0 runs/s");
+        assert_eq!(super::rate_text_of(f64::NAN, "points"), "0 points/s");
     }
 }

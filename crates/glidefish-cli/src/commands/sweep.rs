@@ -10,6 +10,7 @@ use glidefish::units::Dimension;
 use super::args::values;
 use super::steady::SolverArgs;
 use super::vehicle::resolve;
+use super::ensemble_run::SweepBar;
 use crate::error::{CliError, CliResult};
 use crate::render::json::{self, Layout};
 use crate::render::record::{csv_header, csv_row, Format, Record, Typed, Value};
@@ -93,6 +94,10 @@ pub struct SweepSpiralArgs {
     pub output: SweepOutput,
     #[command(flatten)]
     pub threads: crate::cli::Threads,
+    /// No progress bar (one is drawn on a terminal, stage by stage: solving points, tracing
+    /// branches, simulating), e.g. -q.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -123,6 +128,10 @@ pub struct SweepGlideArgs {
     pub output: SweepOutput,
     #[command(flatten)]
     pub threads: crate::cli::Threads,
+    /// No progress bar (one is drawn on a terminal, stage by stage: solving points, tracing
+    /// branches, simulating), e.g. -q.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 pub fn run(cmd: SweepCmd) -> CliResult {
@@ -196,7 +205,9 @@ pub fn run_spiral(mut a: SweepSpiralArgs) -> CliResult<Counts> {
         SimulatePolicy::All => Simulate::All,
         SimulatePolicy::Never => Simulate::Never,
     };
-    let points = glidefish::continuation::grid::spiral_grid(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &GridOptions { newton: opts, duration, simulate, ..GridOptions::default() }).map_err(sweep_err)?;
+    let bar = SweepBar::new(a.quiet);
+    let points = glidefish::continuation::grid::spiral_grid_with(&vehicle, &axes[0].1, &axes[1].1, &axes[2].1, &GridOptions { newton: opts, duration, simulate, ..GridOptions::default() }, &bar).map_err(sweep_err)?;
+    drop(bar);
     let rows: Vec<SpiralRow> = points
         .iter()
         .map(|p| {
@@ -273,7 +284,9 @@ pub fn run_glide(mut a: SweepGlideArgs) -> CliResult<Counts> {
     let vehicle = resolve(&a.vehicle)?;
     let opts = a.solver.options()?;
     let axes = [("m0_kg", values("--m0", &a.m0, Dimension::MASS)?), ("r_p1_m", values("--rp1", &a.rp1, Dimension::LENGTH)?)];
-    let points = sweep::glide_grid(&vehicle, &axes[0].1, &axes[1].1, &opts).map_err(sweep_err)?;
+    let bar = SweepBar::new(a.quiet);
+    let points = sweep::glide_grid_with(&vehicle, &axes[0].1, &axes[1].1, &opts, &bar).map_err(sweep_err)?;
+    drop(bar);
     let recs: Vec<Row> = points
         .par_iter()
         .map(|p| match &p.outcome {

@@ -29,7 +29,7 @@ use crate::sim::{ControlSchedule, InitialState, SimConfig, Simulator};
 use crate::dynamics::{Controls, Model};
 use crate::equilibrium::record::SpiralRecord;
 use crate::equilibrium::spiral::{self, Spiral};
-use crate::equilibrium::sweep::{self, check_grid, snake_order, SweepError};
+use crate::equilibrium::sweep::{self, check_grid, snake_order, Counter, NoProgress, Stage, SweepError, SweepProgress};
 use crate::equilibrium::{EquilibriumError, NewtonOptions, Start};
 use crate::vehicle::{Control, Vehicle};
 
@@ -119,6 +119,12 @@ fn line_spirals(model: &Model, vehicle: &Vehicle, m0: f64, r_p1: f64, tails: &[f
 /// tail angle by arclength continuation and checked by simulation where in doubt (module
 /// text). Every value must lie in the vehicle's actuator range.
 pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], opts: &GridOptions) -> Result<Vec<GridPoint>, SweepError> {
+    spiral_grid_with(vehicle, m0, r_p1, tail, opts, &NoProgress)
+}
+
+/// [`spiral_grid`], reporting each stage as its items finish: the points of natural
+/// continuation, the tail-angle lines, and each round of settling simulations.
+pub fn spiral_grid_with(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], opts: &GridOptions, progress: &dyn SweepProgress) -> Result<Vec<GridPoint>, SweepError> {
     check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1), (Control::Tail, tail)])?;
     opts.continuation.validate().map_err(|e| SweepError::Options(e.to_string()))?;
     opts.classify.validate().map_err(|e| SweepError::Options(e.to_string()))?;
@@ -133,7 +139,7 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
     let (nm, nr, nt) = (m0.len(), r_p1.len(), tail.len());
     let order = snake_order(&[nm, nr, nt]);
     let points: Vec<Controls> = order.iter().map(|i| Controls::new(m0[i[0]], r_p1[i[1]], tail[i[2]])).collect();
-    let natural = sweep::spirals_parallel(&model, &points, newton);
+    let natural = sweep::spirals_parallel_with(&model, &points, newton, progress);
     // position in the list of each (m0, r_p1, tail) index
     let flat = |a: usize, b: usize, c: usize| (a * nr + b) * nt + c;
     let mut at = vec![0usize; points.len()];
@@ -141,11 +147,14 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
         at[flat(i[0], i[1], i[2])] = k;
     }
     let lines: Vec<(usize, usize)> = (0..nm).flat_map(|a| (0..nr).map(move |b| (a, b))).collect();
+    let count = Counter::start(progress, Stage::Branches, lines.len());
     let found: Vec<Vec<Vec<Spiral>>> = lines
         .par_iter()
         .map(|&(a, b)| {
             let nat: Vec<Option<&Spiral>> = (0..nt).map(|c| natural[at[flat(a, b, c)]].as_ref().ok()).collect();
-            line_spirals(&model, vehicle, m0[a], r_p1[b], tail, &nat, newton, &opts.continuation)
+            let line = line_spirals(&model, vehicle, m0[a], r_p1[b], tail, &nat, newton, &opts.continuation);
+            count.tick();
+            line
         })
         .collect();
     let mut per_point: Vec<Vec<Spiral>> = vec![Vec::new(); points.len()];
@@ -198,17 +207,19 @@ pub fn spiral_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], tail: &[f64], op
         .filter(|&k| points[k].tail != 0.0)
         .filter(|&k| opts.simulate == Simulate::All || (opts.simulate == Simulate::Doubtful && (doubtful(&cands[k]) || neighbours(k).into_iter().any(|j| far(pick(&cands, &chosen, k), pick(&cands, &chosen, j))))))
         .collect();
-    for _round in 0..MAX_ROUNDS {
+    for round in 0..MAX_ROUNDS {
         todo.retain(|&k| motion[k].is_none() && points[k].tail != 0.0);
         todo.sort_unstable();
         todo.dedup();
         if todo.is_empty() {
             break;
         }
+        let count = Counter::start(progress, Stage::Simulation { round: round + 1 }, todo.len());
         let results: Vec<(usize, Result<MotionClass, MotionError>, Option<Spiral>)> = todo
             .par_iter()
             .map(|&k| {
                 let (m, p) = settled(&sim, &model, points[k], opts);
+                count.tick();
                 (k, m, p)
             })
             .collect();

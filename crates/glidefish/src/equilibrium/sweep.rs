@@ -22,6 +22,65 @@ use crate::vehicle::{Control, OutOfRange, Vehicle};
 /// Points per continuation chain of the parallel sweeps.
 pub const CHAIN: usize = 1024;
 
+/// What a sweep is doing, for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Newton at each point from its neighbour's solution (points).
+    Continuation,
+    /// Arclength continuation along the tail-angle lines of a spiral grid (lines).
+    Branches,
+    /// Settling simulations of doubtful points, round 1, 2, … (simulations).
+    Simulation { round: usize },
+}
+
+impl Stage {
+    /// What the stage counts, for people: "solving points", "tracing branches", …
+    pub fn describe(self) -> String {
+        match self {
+            Stage::Continuation => "solving points".into(),
+            Stage::Branches => "tracing tail-angle branches".into(),
+            Stage::Simulation { round } => format!("simulating doubtful points (round {round})"),
+        }
+    }
+}
+
+/// Progress of a sweep. The library calls it (from worker threads, item by item) and never
+/// prints; a front end draws a bar.
+pub trait SweepProgress: Sync {
+    /// A stage starts with `total` items.
+    fn stage(&self, stage: Stage, total: u64);
+    /// `done` items of the current stage are finished (calls may arrive out of order).
+    fn done(&self, done: u64);
+}
+
+/// No progress reporting.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoProgress;
+
+impl SweepProgress for NoProgress {
+    fn stage(&self, _stage: Stage, _total: u64) {}
+    fn done(&self, _done: u64) {}
+}
+
+/// Counts the finished items of one stage into a [`SweepProgress`], from any thread.
+pub(crate) struct Counter<'a> {
+    done: std::sync::atomic::AtomicU64,
+    progress: &'a dyn SweepProgress,
+}
+
+impl<'a> Counter<'a> {
+    /// Start `stage` of `total` items.
+    pub(crate) fn start(progress: &'a dyn SweepProgress, stage: Stage, total: usize) -> Self {
+        progress.stage(stage, total as u64);
+        Counter { done: std::sync::atomic::AtomicU64::new(0), progress }
+    }
+
+    /// One more item finished.
+    pub(crate) fn tick(&self) {
+        self.progress.done(self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
+    }
+}
+
 /// Order a Cartesian product so that consecutive points differ in one control by one step
 /// ("snake" order), which keeps continuation steps short. `axes` are the value lists of the
 /// controls in nesting order (outermost first); the result lists index tuples.
@@ -63,6 +122,11 @@ pub fn into_cartesian<T>(lens: &[usize], order: &[Vec<usize>], items: Vec<T>) ->
 /// that one succeeded; otherwise (and if that fails) from the full strategy of
 /// [`spiral::solve`]. Results are in the input order.
 pub fn spirals(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<Result<Spiral, EquilibriumError>> {
+    spirals_ticking(model, points, opts, &|| {})
+}
+
+/// [`spirals`], calling `tick` as each point is solved.
+fn spirals_ticking(model: &Model, points: &[Controls], opts: &NewtonOptions, tick: &(dyn Fn() + Sync)) -> Vec<Result<Spiral, EquilibriumError>> {
     let mut out = Vec::with_capacity(points.len());
     let mut prev: Option<[f64; 6]> = None;
     for &u in points {
@@ -73,6 +137,7 @@ pub fn spirals(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<
         };
         prev = r.as_ref().ok().map(|s| s.state());
         out.push(r);
+        tick();
     }
     out
 }
@@ -82,13 +147,25 @@ pub fn spirals(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<
 /// solution, so that a chain that starts at a hard point does not lose what continuation
 /// across the chain boundary would have reached.
 pub fn spirals_parallel(model: &Model, points: &[Controls], opts: &NewtonOptions) -> Vec<Result<Spiral, EquilibriumError>> {
-    chains_then_repair(points, |chain| spirals(model, chain, opts), |prev: &Spiral, &u| spiral::solve_from(model, u, prev.state(), opts, from_previous_point()).ok())
+    spirals_parallel_with(model, points, opts, &NoProgress)
+}
+
+/// [`spirals_parallel`], reporting the points as they are solved ([`Stage::Continuation`]).
+pub fn spirals_parallel_with(model: &Model, points: &[Controls], opts: &NewtonOptions, progress: &dyn SweepProgress) -> Vec<Result<Spiral, EquilibriumError>> {
+    let count = Counter::start(progress, Stage::Continuation, points.len());
+    chains_then_repair(points, |chain| spirals_ticking(model, chain, opts, &|| count.tick()), |prev: &Spiral, &u| spiral::solve_from(model, u, prev.state(), opts, from_previous_point()).ok())
 }
 
 /// [`glides`] on all cores, in chains of [`CHAIN`] points, with the same repair pass as
 /// [`spirals_parallel`].
 pub fn glides_parallel(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec<Result<Glide, EquilibriumError>> {
-    chains_then_repair(points, |chain| glides(model, chain, opts), |g: &Glide, &(m0, rp1)| {
+    glides_parallel_with(model, points, opts, &NoProgress)
+}
+
+/// [`glides_parallel`], reporting the points as they are solved ([`Stage::Continuation`]).
+pub fn glides_parallel_with(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions, progress: &dyn SweepProgress) -> Vec<Result<Glide, EquilibriumError>> {
+    let count = Counter::start(progress, Stage::Continuation, points.len());
+    chains_then_repair(points, |chain| glides_ticking(model, chain, opts, &|| count.tick()), |g: &Glide, &(m0, rp1)| {
         (g.m0.signum() == m0.signum()).then(|| glide::solve_from(model, Controls::new(m0, rp1, 0.0), [g.theta, g.speed, g.alpha], opts, from_previous_point()).ok()).flatten()
     })
 }
@@ -127,6 +204,11 @@ pub fn spiral_sweep_cost(results: &[Result<Spiral, EquilibriumError>]) -> (usize
 
 /// Solve glides at each (m0, r_p1) in order, continuing from the previous solution.
 pub fn glides(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec<Result<Glide, EquilibriumError>> {
+    glides_ticking(model, points, opts, &|| {})
+}
+
+/// [`glides`], calling `tick` as each point is solved.
+fn glides_ticking(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions, tick: &(dyn Fn() + Sync)) -> Vec<Result<Glide, EquilibriumError>> {
     let mut out = Vec::with_capacity(points.len());
     let mut prev: Option<Glide> = None;
     for &(m0, rp1) in points {
@@ -138,6 +220,7 @@ pub fn glides(model: &Model, points: &[(f64, f64)], opts: &NewtonOptions) -> Vec
         };
         prev = r.as_ref().ok().cloned();
         out.push(r);
+        tick();
     }
     out
 }
@@ -235,19 +318,29 @@ fn check_points<const K: usize>(vehicle: &Vehicle, values: impl Iterator<Item = 
 /// from its neighbour ([`glides_parallel`]), with its stability and record, on all cores;
 /// returned in Cartesian order (m0 outermost).
 pub fn glide_grid(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], opts: &NewtonOptions) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
+    glide_grid_with(vehicle, m0, r_p1, opts, &NoProgress)
+}
+
+/// [`glide_grid`], reporting the points as they are solved.
+pub fn glide_grid_with(vehicle: &Vehicle, m0: &[f64], r_p1: &[f64], opts: &NewtonOptions, progress: &dyn SweepProgress) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
     check_grid(vehicle, &[(Control::M0, m0), (Control::RP1, r_p1)])?;
     let lens = [m0.len(), r_p1.len()];
     let order = snake_order(&lens);
     let points: Vec<(f64, f64)> = order.iter().map(|i| (m0[i[0]], r_p1[i[1]])).collect();
-    Ok(into_cartesian(&lens, &order, glide_list(vehicle, &points, opts)?))
+    Ok(into_cartesian(&lens, &order, glide_list_with(vehicle, &points, opts, progress)?))
 }
 
 /// Steady glides at a list of (m0, r_p1) (SI), in the list's order, each solved from its
 /// predecessor ([`glides_parallel`]), with its stability and record, on all cores.
 pub fn glide_list(vehicle: &Vehicle, points: &[(f64, f64)], opts: &NewtonOptions) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
+    glide_list_with(vehicle, points, opts, &NoProgress)
+}
+
+/// [`glide_list`], reporting the points as they are solved.
+pub fn glide_list_with(vehicle: &Vehicle, points: &[(f64, f64)], opts: &NewtonOptions, progress: &dyn SweepProgress) -> Result<Vec<SweepPoint<GlideRecord>>, SweepError> {
     check_points(vehicle, points.iter().map(|&(m0, rp1)| [m0, rp1]), &[Control::M0, Control::RP1], points.len())?;
     let model = Model::new(vehicle);
-    let results = glides_parallel(&model, points, opts);
+    let results = glides_parallel_with(&model, points, opts, progress);
     Ok(points
         .par_iter()
         .zip(results.into_par_iter())
