@@ -100,6 +100,7 @@ fn _glidefish(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ensemble::_newton_region, m)?)?;
     m.add_function(wrap_pyfunction!(lti::_care, m)?)?;
     m.add_function(wrap_pyfunction!(study::_table_5_2, m)?)?;
+    m.add_function(wrap_pyfunction!(study::_table_5_2_rows, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -932,48 +932,38 @@ fn table_5_2(dir: &Reference) -> CliResult<Table> {
     t.notes = study.notes;
     t.failures = study.failures;
     for row in &study.rows {
-        let r = &row.table;
-        let tab = [r.theta_deg, r.phi_deg, r.w3_rad_s, r.v_m_s, r.alpha_deg, r.beta_deg];
-        let (vz_t, r_t) = (r.v_vertical_m_s, r.r_m);
-        // the id columns through SI and back, as every computed value is
-        let mut cells = vec![num(r.m0_g * 1e-3 * 1e3, 0), num(r.r_p1_cm * 1e-2 * 1e2, 1), num(r.delta_deg * DEG / DEG, 0)];
-        match &row.computed {
-            Some(c) => {
-                for (i, (_, _, d)) in states.iter().enumerate() {
-                    cells.extend([num(tab[i], *d), num(c.states[i], *d + 1), num(c.difference[i], *d + 1)]);
-                }
-                cells.extend([
-                    num(vz_t, 3),
-                    num(c.vertical_speed_m_s, 4),
-                    num(c.vertical_speed_m_s - vz_t, 4),
-                    num(c.vertical_speed_dissertation_m_s, 4),
-                    num(c.vertical_speed_dissertation_m_s - vz_t, 4),
-                    num(r_t, 3),
-                    num(c.radius_m, 4),
-                    num(c.radius_m - r_t, 4),
-                    num(c.radius_dissertation_m, 4),
-                    num(c.radius_dissertation_m - r_t, 4),
-                    text(c.start.clone()),
-                ]);
-            }
-            None => {
-                for (i, (_, _, d)) in states.iter().enumerate() {
-                    cells.extend([num(tab[i], *d), num(f64::NAN, *d + 1), num(f64::NAN, *d + 1)]);
-                }
-                cells.extend([num(vz_t, 3), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4)]);
-                cells.extend([num(r_t, 3), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), num(f64::NAN, 4), text("failed")]);
-            }
+        // one flat record per row (study::table_5_2::FlatRow), as the Python bindings return it
+        let f = row.flat();
+        let o = |x: Option<f64>| x.unwrap_or(f64::NAN);
+        let mut cells = vec![num(f.m0_kg * 1e3, 0), num(f.r_p1_m * 1e2, 1), num(f.delta_deg, 0)];
+        let per_state = [
+            (f.theta_deg_table, f.theta_deg, f.dtheta_deg),
+            (f.phi_deg_table, f.phi_deg, f.dphi_deg),
+            (f.w3_rad_s_table, f.w3_rad_s, f.dw3_rad_s),
+            (f.V_m_s_table, f.V_m_s, f.dV_m_s),
+            (f.alpha_deg_table, f.alpha_deg, f.dalpha_deg),
+            (f.beta_deg_table, f.beta_deg, f.dbeta_deg),
+        ];
+        for ((_, _, d), (table, computed, diff)) in states.iter().zip(per_state) {
+            cells.extend([num(table, *d), num(o(computed), *d + 1), num(o(diff), *d + 1)]);
         }
-        cells.push(text(if row.flagged { "typo in the table (V_vert, R)" } else { "" }));
-        let yes_no = Cell::Flag;
-        match row.computed.as_ref().map(|c| c.stability) {
-            Some(s) => cells.extend([yes_no(s.stable), num(s.max_re_eigenvalue_per_s, 4), num(s.fastest_eigenvalue_per_s, 3), num(s.slowest_time_constant_s, 1)]),
-            None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3), num(f64::NAN, 1)]),
-        }
-        match row.computed.as_ref().and_then(|c| c.stability_as_printed) {
-            Some(p) => cells.extend([yes_no(p.stable), num(p.max_re_eigenvalue_per_s, 4), num(p.fastest_eigenvalue_per_s, 3)]),
-            None => cells.extend([text("—"), num(f64::NAN, 4), num(f64::NAN, 3)]),
-        }
+        cells.extend([
+            num(f.V_vertical_table_m_s, 3),
+            num(o(f.V_vertical_m_s), 4),
+            num(o(f.dV_vertical_m_s), 4),
+            num(o(f.V_vertical_dissertation_m_s), 4),
+            num(o(f.dV_vertical_dissertation_m_s), 4),
+            num(f.R_table_m, 3),
+            num(o(f.R_m), 4),
+            num(o(f.dR_m), 4),
+            num(o(f.R_dissertation_m), 4),
+            num(o(f.dR_dissertation_m), 4),
+            text(f.start),
+            text(f.note),
+        ]);
+        let verdict = |stable: Option<bool>| stable.map_or_else(|| text("—"), Cell::Flag);
+        cells.extend([verdict(f.stable), num(o(f.max_re_eigenvalue_per_s), 4), num(o(f.fastest_eigenvalue_per_s), 3), num(o(f.slowest_time_constant_s), 1)]);
+        cells.extend([verdict(f.stable_as_printed), num(o(f.max_re_eigenvalue_as_printed_per_s), 4), num(o(f.fastest_eigenvalue_as_printed_per_s), 3)]);
         t.push(cells, row.flagged);
     }
     match identification(&csv, &v, "miniature-glider", &["mw_rw3"], None, None) {

@@ -22,7 +22,6 @@ library reported.
 
 from __future__ import annotations
 
-import math
 from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -271,60 +270,15 @@ def newton_region(
     return _frame(d) if as_frame else d
 
 
-_DEG = math.pi / 180.0
-_STATES = ("theta_deg", "phi_deg", "w3_rad_s", "V_m_s", "alpha_deg", "beta_deg")
-
-
-def _snap(x: float) -> float:
-    """``units::decimal::snap``: ``x`` rounded to 15 significant digits (both languages format
-    and parse correctly rounded, so the result is the library's bit for bit)."""
-    return x if x == 0.0 or not math.isfinite(x) else float(f"{x:.14e}")
-
-
 def table_5_2(*, raw: bool = False, as_frame: bool = False):
-    """Table 5.2 recomputed (``study::table_5_2``) beside the printed values, with the keys of
-    ``glidefish reproduce table-5.2 --format json``'s rows (``theta_deg_table``,
-    ``theta_deg``, ``dtheta_deg``, ..., ``stable``, ``flagged``). ``raw=True`` gives the
-    library's own result (rows, notes, failures)."""
-    t = _glidefish._table_5_2()
+    """Table 5.2 recomputed (``study::table_5_2``) beside the printed values: one flat record
+    per row (the library's ``FlatRow``, which ``glidefish reproduce table-5.2 --format json``
+    writes too), keys ``m0_kg``, ``r_p1_m``, ``delta_deg``, ``theta_deg_table``,
+    ``theta_deg``, ``dtheta_deg``, ..., ``stable``, ``flagged``. ``raw=True`` gives the
+    library's nested result (rows, notes, failures)."""
     if raw:
-        return t
-    rows = []
-    for r in t["rows"]:
-        tab, c = r["table"], r["computed"]
-        # the id columns through SI and back, as the CLI computes them
-        # (SI keys: the printed g and cm times 1e-3 and 1e-2, snapped to the intended decimal
-        # as the CLI's id columns are, units::decimal::snap)
-        row: Dict[str, Any] = {"m0_kg": _snap(tab["m0_g"] * 1e-3 * 1e3 * 1e-3), "r_p1_m": _snap(tab["r_p1_cm"] * 1e-2 * 1e2 * 1e-2), "delta_deg": tab["delta_deg"] * _DEG / _DEG}
-        printed = [tab["theta_deg"], tab["phi_deg"], tab["w3_rad_s"], tab["V_m_s"], tab["alpha_deg"], tab["beta_deg"]]
-        for i, k in enumerate(_STATES):
-            row[f"{k}_table"] = printed[i]
-            row[k] = c["states"][i] if c else None
-            row[f"d{k}"] = c["difference"][i] if c else None
-        vz, rr = tab["V_vertical_m_s"], tab["R_m"]
-        row["V_vertical_table_m_s"] = vz
-        row["V_vertical_m_s"] = c["vertical_speed_m_s"] if c else None
-        row["dV_vertical_m_s"] = c["vertical_speed_m_s"] - vz if c else None
-        row["V_vertical_dissertation_m_s"] = c["vertical_speed_dissertation_m_s"] if c else None
-        row["dV_vertical_dissertation_m_s"] = c["vertical_speed_dissertation_m_s"] - vz if c else None
-        row["R_table_m"] = rr
-        row["R_m"] = c["radius_m"] if c else None
-        row["dR_m"] = c["radius_m"] - rr if c else None
-        row["R_dissertation_m"] = c["radius_dissertation_m"] if c else None
-        row["dR_dissertation_m"] = c["radius_dissertation_m"] - rr if c else None
-        row["start"] = c["start"] if c else "failed"
-        row["note"] = "typo in the table (V_vert, R)" if r["flagged"] else ""
-        st = c["stability"] if c else None
-        row["stable"] = st["stable"] if st else None
-        row["max_re_eigenvalue_per_s"] = st["max_re_eigenvalue_per_s"] if st else None
-        row["fastest_eigenvalue_per_s"] = st["fastest_eigenvalue_per_s"] if st else None
-        row["slowest_time_constant_s"] = st["slowest_time_constant_s"] if st else None
-        p = c["stability_as_printed"] if c else None
-        row["stable_as_printed"] = p["stable"] if p else None
-        row["max_re_eigenvalue_as_printed_per_s"] = p["max_re_eigenvalue_per_s"] if p else None
-        row["fastest_eigenvalue_as_printed_per_s"] = p["fastest_eigenvalue_per_s"] if p else None
-        row["flagged"] = r["flagged"]
-        rows.append(row)
+        return _glidefish._table_5_2()
+    rows = _glidefish._table_5_2_rows()
     if as_frame:
         import pandas as pd
 

@@ -79,6 +79,122 @@ pub struct Reproduction {
     pub failures: Vec<String>,
 }
 
+/// One row of Table 5.2 reproduced, flat: what `glidefish reproduce table-5.2` writes per row
+/// (CSV and JSON) and the Python bindings' `table_5_2()` returns, one record for both. The
+/// printed controls under SI keys (snapped to the printed decimal, `units::decimal::snap`),
+/// then per state the printed value (`…_table`), the computed one and computed − printed
+/// (`d…`); `None` where the spiral could not be solved.
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct FlatRow {
+    pub m0_kg: f64,
+    pub r_p1_m: f64,
+    pub delta_deg: f64,
+    pub theta_deg_table: f64,
+    pub theta_deg: Option<f64>,
+    pub dtheta_deg: Option<f64>,
+    pub phi_deg_table: f64,
+    pub phi_deg: Option<f64>,
+    pub dphi_deg: Option<f64>,
+    pub w3_rad_s_table: f64,
+    pub w3_rad_s: Option<f64>,
+    pub dw3_rad_s: Option<f64>,
+    pub V_m_s_table: f64,
+    pub V_m_s: Option<f64>,
+    pub dV_m_s: Option<f64>,
+    pub alpha_deg_table: f64,
+    pub alpha_deg: Option<f64>,
+    pub dalpha_deg: Option<f64>,
+    pub beta_deg_table: f64,
+    pub beta_deg: Option<f64>,
+    pub dbeta_deg: Option<f64>,
+    /// Vertical speed: printed; computed with v2 (physical) and its difference; computed
+    /// without v2 (as the dissertation did) and its difference.
+    pub V_vertical_table_m_s: f64,
+    pub V_vertical_m_s: Option<f64>,
+    pub dV_vertical_m_s: Option<f64>,
+    pub V_vertical_dissertation_m_s: Option<f64>,
+    pub dV_vertical_dissertation_m_s: Option<f64>,
+    /// Turning radius, likewise.
+    pub R_table_m: f64,
+    pub R_m: Option<f64>,
+    pub dR_m: Option<f64>,
+    pub R_dissertation_m: Option<f64>,
+    pub dR_dissertation_m: Option<f64>,
+    /// The start the solver used, or "failed".
+    pub start: String,
+    /// "typo in the table (V_vert, R)" on the flagged row, else "".
+    pub note: String,
+    /// The true linearisation (8 states).
+    pub stable: Option<bool>,
+    pub max_re_eigenvalue_per_s: Option<f64>,
+    pub fastest_eigenvalue_per_s: Option<f64>,
+    pub slowest_time_constant_s: Option<f64>,
+    /// The recipe (5.24) as printed.
+    pub stable_as_printed: Option<bool>,
+    pub max_re_eigenvalue_as_printed_per_s: Option<f64>,
+    pub fastest_eigenvalue_as_printed_per_s: Option<f64>,
+    pub flagged: bool,
+}
+
+impl Comparison {
+    /// The row flat ([`FlatRow`]).
+    pub fn flat(&self) -> FlatRow {
+        use crate::units::decimal::snap;
+        let t = &self.table;
+        let c = self.computed.as_ref();
+        let state = |i: usize| c.map(|c| c.states[i]);
+        let diff = |i: usize| c.map(|c| c.difference[i]);
+        let (vz, r) = (t.v_vertical_m_s, t.r_m);
+        let st = c.map(|c| c.stability);
+        let pr = c.and_then(|c| c.stability_as_printed);
+        FlatRow {
+            m0_kg: snap(t.m0_g * 1e-3),
+            r_p1_m: snap(t.r_p1_cm * 1e-2),
+            delta_deg: t.delta_deg,
+            theta_deg_table: t.theta_deg,
+            theta_deg: state(0),
+            dtheta_deg: diff(0),
+            phi_deg_table: t.phi_deg,
+            phi_deg: state(1),
+            dphi_deg: diff(1),
+            w3_rad_s_table: t.w3_rad_s,
+            w3_rad_s: state(2),
+            dw3_rad_s: diff(2),
+            V_m_s_table: t.v_m_s,
+            V_m_s: state(3),
+            dV_m_s: diff(3),
+            alpha_deg_table: t.alpha_deg,
+            alpha_deg: state(4),
+            dalpha_deg: diff(4),
+            beta_deg_table: t.beta_deg,
+            beta_deg: state(5),
+            dbeta_deg: diff(5),
+            V_vertical_table_m_s: vz,
+            V_vertical_m_s: c.map(|c| c.vertical_speed_m_s),
+            dV_vertical_m_s: c.map(|c| c.vertical_speed_m_s - vz),
+            V_vertical_dissertation_m_s: c.map(|c| c.vertical_speed_dissertation_m_s),
+            dV_vertical_dissertation_m_s: c.map(|c| c.vertical_speed_dissertation_m_s - vz),
+            R_table_m: r,
+            R_m: c.map(|c| c.radius_m),
+            dR_m: c.map(|c| c.radius_m - r),
+            R_dissertation_m: c.map(|c| c.radius_dissertation_m),
+            dR_dissertation_m: c.map(|c| c.radius_dissertation_m - r),
+            start: c.map_or_else(|| "failed".to_string(), |c| c.start.clone()),
+            note: if self.flagged { "typo in the table (V_vert, R)".into() } else { String::new() },
+            stable: st.map(|s| s.stable),
+            max_re_eigenvalue_per_s: st.map(|s| s.max_re_eigenvalue_per_s),
+            fastest_eigenvalue_per_s: st.map(|s| s.fastest_eigenvalue_per_s),
+            slowest_time_constant_s: st.map(|s| s.slowest_time_constant_s),
+            stable_as_printed: pr.map(|s| s.stable),
+            max_re_eigenvalue_as_printed_per_s: pr.map(|s| s.max_re_eigenvalue_per_s),
+            fastest_eigenvalue_as_printed_per_s: pr.map(|s| s.fastest_eigenvalue_per_s),
+            flagged: self.flagged,
+        }
+    }
+}
+
 /// Whether a row is the typo row of Table 5.2 (25 g, 0.7 cm, 45°).
 pub fn is_typo_row(m0: f64, r_p1: f64, tail: f64) -> bool {
     (m0 - 0.025).abs() < 1e-9 && (r_p1 - 0.007).abs() < 1e-9 && (tail - 45.0 * DEG).abs() < 1e-9
@@ -173,5 +289,12 @@ mod tests {
             assert!(c.vertical_speed_m_s < c.vertical_speed_dissertation_m_s);
         }
         assert!(t.notes[2].starts_with("Eigenvalues at (25 g, 0.3 cm, 45°)"));
+        // the flat row: SI keys that compare equal to the printed decimals, the differences
+        let f: Vec<FlatRow> = t.rows.iter().map(Comparison::flat).collect();
+        assert!(f.iter().any(|r| r.m0_kg == 0.025 && r.r_p1_m == 0.007 && r.delta_deg == 45.0 && r.flagged && !r.note.is_empty()));
+        for (r, c) in f.iter().zip(&t.rows) {
+            assert_eq!(r.dtheta_deg, Some(c.computed.as_ref().unwrap().difference[0]));
+            assert_eq!(r.dR_m, r.R_m.map(|x| x - r.R_table_m));
+        }
     }
 }
