@@ -92,6 +92,17 @@ pub struct Threads {
     pub threads: Option<u16>,
 }
 
+/// `--figure-width` of every command that writes a figure (checked when the command line is
+/// parsed: a bad width is exit 2 before any work).
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct FigureArgs {
+    /// Width of the figure(s): 3.5in (single column), 7in (double column), or any width with
+    /// its unit (17.8cm, 504pt), 2 in to 20 in, e.g. --figure-width 3.5in [default: each
+    /// kind's, docs/figure-style.md]. Text stays 7–9 pt at any width.
+    #[arg(long, value_name = "WIDTH", value_parser = crate::render::style::parse_width)]
+    pub figure_width: Option<f64>,
+}
+
 impl Command {
     /// The `--threads` of a command that runs in parallel (`Some(None)`: not given), `None`
     /// for a command that does not take it.
@@ -107,6 +118,30 @@ impl Command {
             Command::Reproduce(a) => a.threads.threads,
             _ => return None,
         })
+    }
+
+    /// The `--figure-width` of a command that writes figures (`None`: not given, or a
+    /// command that draws none).
+    pub fn figure_width(&self) -> Option<f64> {
+        use crate::commands::{bifurcations::BifurcationsCmd, continue_::ContinueCmd, control::ControlCmd, heading::HeadingCmd, mission::MissionCmd, sagittal::SagittalCmd, sweep::SweepCmd, track::TrackCmd};
+        let f = match self {
+            Command::Simulate(a) => &a.figure,
+            Command::Sweep(SweepCmd::Spiral(a)) => &a.output.figure,
+            Command::Sweep(SweepCmd::Glide(a)) => &a.output.figure,
+            Command::Continue(ContinueCmd::Spiral(a) | ContinueCmd::Glide(a)) => &a.figure,
+            Command::NewtonRegion(a) => &a.figure,
+            Command::Basin(a) => &a.figure,
+            Command::Sagittal(SagittalCmd::Run(a)) => &a.figure,
+            Command::Heading(HeadingCmd::Run(a)) => &a.figure,
+            Command::Heading(HeadingCmd::Sweep(a)) => &a.figure,
+            Command::Track(TrackCmd::Run(a)) => &a.figure,
+            Command::Bifurcations(BifurcationsCmd::Spiral(a)) => &a.figure,
+            Command::Control(ControlCmd::Run(a)) => &a.figure,
+            Command::Reproduce(a) => &a.figure,
+            Command::Mission(MissionCmd::Run(a)) => &a.figure,
+            _ => return None,
+        };
+        f.figure_width
     }
 }
 

@@ -7,6 +7,12 @@
 //! - every series line (a palette colour) at least 1.5 pt wide;
 //! - it renders to a PNG that is not blank.
 //!
+//! - no axis label, legend or title is a raw column key (`m0_kg`, `theta_deg`).
+//!
+//! The same checks run on the figures of the other commands: a bifurcation diagram
+//! (`continue`), a regime map (`heading sweep`), the mission figures (`mission run`) and a
+//! sweep (`sweep spiral`); and `--figure-width` is checked on commands other than `simulate`.
+//!
 //! That a series keeps its colour across panels is checked on the figure description
 //! (`render::lines::series_looks`, unit test `a_series_keeps_its_colour_across_panels`).
 
@@ -70,6 +76,14 @@ fn check(name: &str, svg: &str, opt: &usvg::Options) -> Vec<String> {
             bad.push(format!("{name}: a {stroke} line {:.2} pt wide", width / units_per_pt));
         }
     }
+    for (k, _) in svg.match_indices("<text") {
+        let tag = &svg[k..k + svg[k..].find('>').unwrap()];
+        let body = &svg[k + tag.len() + 1..];
+        let body = body[..body.find("</text>").unwrap_or(0)].trim();
+        if let Some(key) = raw_key(body) {
+            bad.push(format!("{name}: text {body:?} shows the column key {key:?}, not a symbol with its unit"));
+        }
+    }
     let tree = match usvg::Tree::from_str(svg, opt) {
         Ok(t) => t,
         Err(e) => return vec![format!("{name}: does not parse: {e}")],
@@ -104,6 +118,120 @@ fn check(name: &str, svg: &str, opt: &usvg::Options) -> Vec<String> {
         bad.push(format!("{name}: the PNG is nearly blank ({inked} inked pixels)"));
     }
     bad
+}
+
+/// Unit suffixes of column keys (docs/output-conventions.md).
+const KEY_UNITS: [&str; 12] = ["kg", "g", "m", "cm", "s", "deg", "rad", "rad_s", "m_s", "per_m", "kg_m", "ug_L"];
+
+/// The first word of `text` that is a column key: a snake_case word ending in a unit suffix
+/// (`m0_kg`, `theta_deg`, `w3_rad_s`, `chlorophyll_ug_L`).
+fn raw_key(text: &str) -> Option<&str> {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).find(|w| {
+        KEY_UNITS.iter().any(|u| w.strip_suffix(u).and_then(|n| n.strip_suffix('_')).is_some_and(|n| !n.is_empty() && n.chars().next().is_some_and(|c| c.is_ascii_alphabetic())))
+    })
+}
+
+#[test]
+fn raw_keys_are_recognised() {
+    for k in ["m0_kg", "r_p1_m", "tail_deg", "w3_rad_s", "V_m_s", "chlorophyll_ug_L", "R against m0_kg"] {
+        assert!(raw_key(k).is_some(), "{k}");
+    }
+    for t in ["m₀ (g)", "r_p1 (cm)", "r_p1 = 0.5 cm", "θ (deg)", "K_C = 1", "θ_g (deg)", "V_vertical (m/s)", "fig_5_1"] {
+        assert_eq!(raw_key(t), None, "{t}");
+    }
+}
+
+fn glidefish(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_glidefish")).args(args).output().unwrap()
+}
+
+/// The SVG's width in pt.
+fn width_pt(svg: &str) -> f64 {
+    let head = &svg[svg.find("<svg").unwrap()..];
+    attr(&head[..head.find('>').unwrap()], "width").and_then(|w| w.strip_suffix("pt")).and_then(|w| w.parse().ok()).unwrap_or(f64::NAN)
+}
+
+#[test]
+fn the_other_commands_figures_are_fit_for_a_paper() {
+    let d = temp("others");
+    std::fs::create_dir_all(&d).unwrap();
+    let p = |f: &str| d.join(f).to_str().unwrap().to_string();
+    let mission = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/missions/wintergreen-lake.toml");
+    // small and quick: a branch of 120 points, a 2 × 2 × 2 regime grid of 40 s runs, one mission
+    let runs: [(&str, Vec<String>); 4] = [
+        ("bifurcation diagram", ["continue", "spiral", "--vary", "tail=5deg..60deg", "--m0", "15g", "--rp1", "0.3cm", "--out", &p("branch.csv"), "--plot", &p("branch.svg")].map(String::from).to_vec()),
+        ("regime map", ["heading", "sweep", "--epsilon", "0.1rad/s,1rad/s", "--tail-limit", "15deg,30deg", "--k1", "10,30", "--k2", "0.8,1", "--duration", "40s", "--quiet", "--plot", &p("regimes.svg")].map(String::from).to_vec()),
+        ("mission figures", ["mission", "run", mission.to_str().unwrap(), "--out", &p("mission"), "--figure-format", "svg"].map(String::from).to_vec()),
+        ("sweep", ["sweep", "spiral", "--m0", "10g..40g:10g", "--rp1", "0.4cm,0.6cm", "--tail", "45deg", "--plot", &p("sweep.svg")].map(String::from).to_vec()),
+    ];
+    for (what, args) in &runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = glidefish(&args);
+        assert!(o.status.code().is_some_and(|c| c == 0), "{what}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+    let opt = options();
+    let mut bad = Vec::new();
+    let files = ["branch.svg", "regimes.svg", "mission/map.svg", "mission/depth.svg", "mission/profile.svg", "sweep.svg"];
+    for f in files {
+        let svg = std::fs::read_to_string(d.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        bad.extend(check(f, &svg, &opt));
+        // the defaults of docs/figure-style.md: several panels 7 in, one 3.5 in
+        let want = match f {
+            "branch.svg" | "regimes.svg" => 504.0,
+            _ => 252.0,
+        };
+        if width_pt(&svg) != want {
+            bad.push(format!("{f}: {} pt wide, expected {want} pt", width_pt(&svg)));
+        }
+    }
+    assert!(bad.is_empty(), "{} problems:\n{}", bad.len(), bad.join("\n"));
+    // the sweep's horizontal axis in the unit --m0 was typed in, its legends too
+    let sweep = std::fs::read_to_string(d.join("sweep.svg")).unwrap();
+    for want in ["m₀ (g)", ">\n40\n<", "r_p1 = 0.4 cm", "R (m)", "R against m₀"] {
+        assert!(sweep.contains(want), "sweep.svg lacks {want:?}");
+    }
+    assert!(!sweep.contains("(kg)"), "sweep.svg still shows kg");
+    // the mission map's colour bar names the reading, with its unit
+    let map = std::fs::read_to_string(d.join("mission/map.svg")).unwrap();
+    assert!(map.contains("chlorophyll (µg/L)") && map.contains("east (m)") && map.contains("north (m)"));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn figure_width_is_taken_by_the_other_commands() {
+    let d = temp("width");
+    std::fs::create_dir_all(&d).unwrap();
+    let p = |f: &str| d.join(f).to_str().unwrap().to_string();
+    let runs: [(&str, Vec<String>); 3] = [
+        ("branch.svg", ["continue", "spiral", "--vary", "tail=5deg..60deg", "--m0", "15g", "--rp1", "0.3cm", "--out", &p("branch.csv"), "--plot", &p("branch.svg"), "--figure-width", "3.5in"].map(String::from).to_vec()),
+        ("regimes.svg", ["heading", "sweep", "--epsilon", "0.1rad/s,1rad/s", "--tail-limit", "15deg", "--k1", "10", "--k2", "0.8,1", "--duration", "40s", "--quiet", "--plot", &p("regimes.svg"), "--figure-width", "3.5in"].map(String::from).to_vec()),
+        ("sweep.svg", ["sweep", "spiral", "--m0", "10g..40g:10g", "--rp1", "0.5cm", "--tail", "45deg", "--plot", &p("sweep.svg"), "--figure-width", "17.78cm"].map(String::from).to_vec()),
+    ];
+    let opt = options();
+    for (f, args) in &runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = glidefish(&args);
+        assert!(o.status.success(), "{f}: {}", String::from_utf8_lossy(&o.stderr));
+        let svg = std::fs::read_to_string(d.join(f)).unwrap();
+        let bad = check(f, &svg, &opt);
+        assert!(bad.is_empty(), "{}", bad.join("\n"));
+        // 3.5 in = 252 pt; 17.78 cm = 7 in = 504 pt (to the 0.01 pt the header is written to)
+        let want = if *f == "sweep.svg" { 504.0 } else { 252.0 };
+        assert!((width_pt(&svg) - want).abs() < 0.01, "{f}: {} pt wide, expected {want}", width_pt(&svg));
+    }
+    // a bad width is bad input (exit 2) naming the flag and what is allowed, before any work
+    for (args, says) in [(vec!["continue", "spiral", "--vary", "tail=5deg..60deg", "--plot"], "give a width with its unit"), (vec!["heading", "sweep", "--plot"], "outside 2–20 in")] {
+        let mut args = args;
+        let out = p("never.svg");
+        args.push(&out);
+        args.extend(["--figure-width", if says.starts_with("give") { "7" } else { "40in" }]);
+        let o = glidefish(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("--figure-width") && err.contains(says), "{args:?}: {err}");
+        assert!(!d.join("never.svg").exists());
+    }
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]

@@ -77,6 +77,8 @@ pub struct BifurcationsSpiralArgs {
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
     #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
+    #[command(flatten)]
     pub solver: SolverArgs,
 }
 

@@ -78,6 +78,8 @@ pub struct ContinueArgs {
     /// parameter, stable parts solid, unstable dashed, special points marked, e.g. branch.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// The quantities of the diagram, comma-separated, one panel each: theta, phi, w3, V,
     /// alpha, beta (a glide: theta, V, alpha) [default: theta,phi,V; a glide: theta,V].
     #[arg(long)]

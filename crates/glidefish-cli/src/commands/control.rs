@@ -50,6 +50,8 @@ pub struct ControlRunArgs {
     /// Figure: trajectory and time series (.svg, .png or .pdf), e.g. loop.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,

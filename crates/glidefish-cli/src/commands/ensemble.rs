@@ -130,6 +130,8 @@ pub struct NewtonRegionArgs {
     /// Heat map of the plain-Newton outcome (and damped, side by side) (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×, e.g. map.png.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.
     #[arg(long, value_enum, default_value = "target")]
     pub slices: Slices,
@@ -270,6 +272,8 @@ pub struct BasinArgs {
     /// Heat map of the convergence time (.svg or .png; 2-D grids, or three orthogonal slices of a 3-D grid), with the target spiral marked ×, e.g. map.png.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Where the slices of a 3-D grid lie: through the grid point nearest the target, or the grid's middle.
     #[arg(long, value_enum, default_value = "target")]
     pub slices: Slices,

@@ -44,6 +44,10 @@ pub fn dispatch(cli: Cli) -> CliResult {
             .build_global()
             .map_err(|e| CliError::failed(format!("--threads {n}: cannot start the worker threads: {e}")))?;
     }
+    // --figure-width: every figure of this run is drawn at it
+    if let Some(w) = cli.command.figure_width() {
+        crate::render::style::choose_width(w);
+    }
     match cli.command {
         Command::Vehicle(cmd) => vehicle::run(cmd),
         Command::Simulate(args) => simulate::run(args),

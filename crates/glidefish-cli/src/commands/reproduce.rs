@@ -58,6 +58,8 @@ pub struct ReproduceArgs {
     /// its CSV data and the index README.md (--out and --plot are the same option), e.g. figs/.
     #[arg(long, visible_alias = "out", value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Density of the figures' maps and sweeps: quick (under a second in all), default (Fig 5.2:
     /// 21×21×10 starts, Fig 5.3: 11×11×11), fine (twice as dense along every axis).
     #[arg(long, value_enum, default_value = "default")]

@@ -80,10 +80,8 @@ pub struct SimulateArgs {
     /// Figure: 3-D trajectory and time series (.svg, .png or .pdf), e.g. run.pdf.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
-    /// Width of the figure: 3.5in (single column), 7in (double column, the default), or any
-    /// width with its unit (17.8cm, 504pt), e.g. --figure-width 3.5in. Text stays 7–9 pt at any width.
-    #[arg(long, value_name = "WIDTH")]
-    pub figure_width: Option<String>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// The figure's panels, comma-separated, e.g. 3d,depth (one panel: 3d): 3d, depth, speed,
     /// attitude, incidence, rates, ballast, tail; or all (the dashboard, the default).
     #[arg(long, value_name = "LIST")]
@@ -333,13 +331,12 @@ fn progress_bar(quiet: bool, duration: f64) -> Option<ProgressBar> {
     Some(b)
 }
 
-/// The figure's layout from `--figure-width` and `--panels` (bad input: exit 2).
-pub fn figure_layout(width: Option<&str>, panels: Option<&str>) -> CliResult<render::plot::Layout> {
+/// The figure's layout from `--figure-width` (checked when parsed) and `--panels` (bad
+/// input: exit 2).
+pub fn figure_layout(width_in: Option<f64>, panels: Option<&str>) -> CliResult<render::plot::Layout> {
     let mut layout = render::plot::Layout::default();
-    if let Some(w) = width {
-        let inches = render::style::parse_width(w).map_err(CliError::bad)?;
+    if let Some(inches) = width_in {
         layout.style = render::style::Style::new(inches);
-        render::style::choose_width(inches);
     }
     if let Some(p) = panels {
         layout.panels = render::plot::PanelId::parse_list(p).map_err(CliError::bad)?;
@@ -348,7 +345,7 @@ pub fn figure_layout(width: Option<&str>, panels: Option<&str>) -> CliResult<ren
 }
 
 pub fn run(a: SimulateArgs) -> CliResult {
-    let layout = figure_layout(a.figure_width.as_deref(), a.panels.as_deref())?;
+    let layout = figure_layout(a.figure.figure_width, a.panels.as_deref())?;
     let run = resolve_run(&a)?;
     if a.format == SummaryFormat::Json && run.out.as_deref().is_some_and(|p| p.as_os_str() == "-") {
         return Err(CliError::bad("--format json prints the summary on standard output: write the CSV to a file (--out FILE), not to `-`"));

@@ -38,6 +38,8 @@ pub struct SweepOutput {
     /// Plot an output against an input (.svg, .png or .pdf); one curve per value of the other inputs, e.g. R.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Horizontal axis of the plot: an input key (m0_kg, r_p1_m, tail_deg) [default: the input with most values].
     #[arg(long)]
     pub x: Option<String>,
@@ -411,11 +413,17 @@ fn finish(vehicle: &str, kind: &str, axes: &[(&str, Vec<f64>)], rows: Vec<Row>, 
                     template.as_ref().map(|t| t.fields.iter().filter(|f| matches!(f.2, Value::Num(_))).map(|f| f.0.as_str()).collect::<Vec<_>>().join(", ")).unwrap_or_default()
                 )));
             }
-            panels.push(Panel { y_label: y.clone(), series: series_against(&recs, &keys, xi, y, &o.typed) });
+            panels.push(Panel { y_label: crate::render::axis_label(y), series: series_against(&recs, &keys, xi, y, &o.typed) });
         }
-        let names: Vec<String> = ys.iter().map(|y| crate::render::split_unit(y).0).collect();
-        let title = format!("{vehicle}: steady {kind}s, {} against {}", names.join(", "), crate::render::split_unit(&x).0);
-        stacked(p, &title, &x, Look::Sweep, &panels).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
+        // the horizontal axis in the unit its input was typed in: m₀ (g) for --m0 10g..40g:10g
+        let x_name = crate::render::split_unit(&x).0;
+        let x_label = match o.typed.show(&x, 1.0) {
+            Some((_, unit)) => format!("{} ({unit})", crate::render::symbol(&x_name)),
+            None => crate::render::axis_label(&x),
+        };
+        let names: Vec<String> = ys.iter().map(|y| crate::render::symbol(&crate::render::split_unit(y).0)).collect();
+        let title = format!("{vehicle}: steady {kind}s, {} against {}", names.join(", "), crate::render::symbol(&x_name));
+        stacked(p, &title, &x_label, Look::Sweep, &panels).map_err(|e| CliError::failed(format!("plot {}: {e}", p.display())))?;
     }
     Ok(Counts { points: recs.len(), failures, grid: None })
 }
@@ -434,11 +442,14 @@ fn series_against(recs: &[Record], keys: &[&str], xi: usize, y: &str, typed: &Ty
                 let x = value_of(r, k).unwrap_or(f64::NAN);
                 // in the unit the input was typed in: "m0 = 10 g"
                 let (x, unit) = typed.show(k, x).map_or((x, unit), |(y, u)| (y, u.to_string()));
-                format!("{name} = {} {unit}", super::steady::round(x)).trim_end().to_string()
+                format!("{} = {} {unit}", crate::render::symbol(&name), super::steady::round(x)).trim_end().to_string()
             })
             .collect();
         let label = label.join(", ");
-        let pt = (value_of(r, keys[xi]).unwrap_or(f64::NAN), value_of(r, y).unwrap_or(f64::NAN));
+        // x in the unit its input was typed in (as the axis says)
+        let x = value_of(r, keys[xi]).unwrap_or(f64::NAN);
+        let x = typed.show(keys[xi], x).map_or(x, |(v, _)| v);
+        let pt = (x, value_of(r, y).unwrap_or(f64::NAN));
         match series.iter_mut().find(|s| s.label == label) {
             Some(s) => s.points.push(pt),
             None => series.push(Series { label, points: vec![pt] }),

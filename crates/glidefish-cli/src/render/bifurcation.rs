@@ -1,55 +1,32 @@
 //! Bifurcation diagrams: one or more output quantities against a continuation parameter,
-//! SVG or PNG, written atomically ([`super::render_atomic`]).
+//! SVG, PNG or PDF ([`super::canvas`]), in the figure style of [`super::style`].
 //!
 //! The input is a render-level [`Diagram`], independent of the library's types: branches
-//! (one colour each) made of polyline [`Segment`]s, each stable (solid) or unstable
-//! (dashed), and [`Special`] points (folds, Hopf points, branch points, real eigenvalue
-//! crossings) drawn with one marker shape per kind and labelled beside the marker, at the
-//! candidate position that covers the least of the curves and of the other labels. Panels
-//! (one per y quantity) are stacked over the shared parameter axis; the legend sits in a
-//! strip above them, so it never hides a curve. Text uses the embedded DejaVu Sans.
+//! (one palette colour each, the same in every panel) made of polyline [`Segment`]s, each
+//! stable (solid) or unstable (dashed), and [`Special`] points (folds, Hopf points, branch
+//! points, real eigenvalue crossings) drawn with one marker shape per kind and labelled
+//! beside the marker, at the candidate position that covers the least of the curves and of
+//! the other labels. Panels (one per y quantity) are stacked over the shared parameter axis;
+//! the legend sits in a strip above them, so it never hides a curve. Sizes are in points
+//! (drawn in quarter points): 7 in wide with several panels, 3.5 in with one, unless
+//! `--figure-width` says.
 
 use std::ops::Range;
 use std::path::Path;
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::plot::{axis_decimals, draw_err, padded, thin_px, tick_label};
+use super::canvas::Area;
+use super::plot::{axis_decimals, draw_err, draw_title, padded, stroke, thin_px, tick_label, title_strip_pt};
+use super::style::{Style, Text as Role, UNITS_PER_PT};
 
-// This diagram is still laid out in pixels of 1/96 in (written through
-// [`super::canvas::write_px`]); its sizes below are in those pixels.
-
-/// A drawing position.
+/// A drawing position (drawing units of the whole figure).
 type Px = (i32, i32);
 /// Minimum spacing of drawn polyline points, and the largest deviation a dropped point may
-/// have from the drawn line (px).
+/// have from the drawn line (drawing units: half and a sixth of a point).
 const MIN_PX: f64 = 2.0;
 const TOL_PX: f64 = 0.6;
-const C_TEXT: RGBColor = super::style::INK;
-
-fn text_style(size: u32, color: RGBColor) -> TextStyle<'static> {
-    let mut style = TextStyle::from((super::plot::FONT, size).into_font());
-    style.color = color.to_backend_color();
-    style
-}
-
-/// Stroke the polyline `px` (drawing units of `root`, the whole figure).
-fn stroke<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, px: &[Px], color: RGBColor, width: u32, dashed: bool) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    if px.len() < 2 {
-        return Ok(());
-    }
-    let style = color.stroke_width(width);
-    if dashed {
-        root.draw(&plotters::element::DashedPathElement::new(px.to_vec(), 9, 5, style)).map_err(draw_err)
-    } else {
-        root.draw(&PathElement::new(px.to_vec(), style)).map_err(draw_err)
-    }
-}
 
 /// What a diagram shows.
 #[derive(Debug, Clone, PartialEq)]
@@ -130,29 +107,54 @@ pub struct Special {
     pub point: Point,
 }
 
-const WIDTH: u32 = 1100;
-const TITLE_H: u32 = 44;
-const LEGEND_H: u32 = 30;
-/// Height of one panel of several; a single panel gets [`SINGLE_H`].
-const PANEL_H: u32 = 380;
-const SINGLE_H: u32 = 620;
-const X_AREA: u32 = 50;
-const Y_AREA: u32 = 74;
-const X_LABELS: usize = 10;
-const Y_LABELS: usize = 7;
-const LABEL_FONT: u32 = 13;
-const LEGEND_FONT: u32 = 13;
-const MARKER_R: i32 = 6;
+/// Panel heights (pt): one panel of several, and a single panel, as fractions of the width
+/// with a floor that keeps a narrow figure readable.
+const PANEL_FRAC: f64 = 0.27;
+const PANEL_MIN_PT: f64 = 100.0;
+const SINGLE_FRAC: f64 = 0.62;
+const SINGLE_MIN_PT: f64 = 150.0;
+/// The bottom panel's horizontal axis (tick labels and description), the others' (ticks).
+const X_AREA_PT: f64 = 22.0;
+const X_TICKS_PT: f64 = 11.0;
+const Y_AREA_PT: f64 = 36.0;
+const X_LABELS: usize = 8;
+const Y_LABELS: usize = 6;
+/// A marker's half size (pt).
+const MARKER_PT: f64 = 3.0;
+/// Legend geometry (pt): key length, gap after an entry, row height.
+const KEY_PT: f64 = 12.0;
+const GAP_PT: f64 = 8.0;
+const ROW_PT: f64 = 10.0;
 const C_KEY: RGBColor = RGBColor(70, 70, 70);
 const C_LEADER: RGBColor = RGBColor(110, 110, 110);
 
-/// The figure size for `panels` panels.
-fn size(panels: usize) -> (u32, u32) {
-    let body = if panels == 1 { SINGLE_H } else { PANEL_H * panels as u32 };
-    (WIDTH, TITLE_H + LEGEND_H + body + 10)
+/// The figure's style: `--figure-width`, else double column for several panels and
+/// single column for one.
+fn style_for(panels: usize) -> Style {
+    super::style::chosen_width().map(Style::new).unwrap_or(if panels > 1 { Style::default() } else { Style::single_column() })
 }
 
-/// Draw `d` into `path` (.svg or .png, any case).
+/// The heights (pt) of the title strip, the legend strip and one panel, and the figure's
+/// size in drawing units.
+struct Layout {
+    title_pt: f64,
+    legend_pt: f64,
+    panel_pt: f64,
+    size: (u32, u32),
+}
+
+fn layout(st: &Style, d: &Diagram) -> Layout {
+    let n = d.y_labels.len();
+    let w = st.width_pt();
+    let title_pt = title_strip_pt(st, &d.title, w);
+    let rows = legend_rows(st, &legend_entries(d), st.width_u() as i32);
+    let legend_pt = ROW_PT * rows as f64 + 4.0;
+    let panel_pt = if n == 1 { (SINGLE_FRAC * w).max(SINGLE_MIN_PT) } else { (PANEL_FRAC * w).max(PANEL_MIN_PT) };
+    let body = panel_pt * n as f64 + X_AREA_PT - X_TICKS_PT + 4.0;
+    Layout { title_pt, legend_pt, panel_pt, size: (st.width_u(), st.uu(title_pt + legend_pt + body)) }
+}
+
+/// Draw `d` into `path` (.svg, .png or .pdf, any case).
 pub fn diagram(path: &Path, d: &Diagram) -> Result<(), String> {
     super::canvas::Format::of(path)?;
     if d.y_labels.is_empty() {
@@ -166,32 +168,32 @@ pub fn diagram(path: &Path, d: &Diagram) -> Result<(), String> {
     if !d.branches.iter().flat_map(|b| &b.segments).flat_map(|s| &s.points).any(|p| p.x.is_finite() && p.y.iter().any(|y| y.is_finite())) {
         return Err("nothing to plot: the branches have no finite point".into());
     }
-    super::canvas::write_px(path, size(n), |root| draw_all(root, d))
+    let st = style_for(n);
+    let lay = layout(&st, d);
+    super::canvas::write(path, lay.size, |root| draw_all(root, &st, &lay, d))
 }
 
-/// The colour of branch `i`.
+/// The colour of branch `i` (in every panel).
 fn colour(i: usize) -> RGBColor {
     super::PALETTE[i % super::PALETTE.len()]
 }
 
-fn draw_all<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Diagram) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    root.fill(&WHITE).map_err(draw_err)?;
-    let (head, rest) = root.split_vertically(TITLE_H);
-    head.draw(&Text::new(d.title.clone(), (WIDTH as i32 / 2, TITLE_H as i32 / 2 + 2), text_style(22, C_TEXT).pos(Pos::new(HPos::Center, VPos::Center))))
-        .map_err(draw_err)?;
-    let (legend, body) = rest.split_vertically(LEGEND_H);
-    draw_legend(&legend, d)?;
+fn draw_all(root: &Area, st: &Style, lay: &Layout, d: &Diagram) -> Result<(), String> {
+    let (head, rest) = root.split_vertically(st.u(lay.title_pt));
+    draw_title(&head, st, &d.title)?;
+    let (legend, body) = rest.split_vertically(st.u(lay.legend_pt));
+    draw_legend(&legend, st, d)?;
 
     let xr = padded(extent(d, |p| Some(p.x)));
     let n = d.y_labels.len();
-    let body = body.margin(0, 10, 12, 18);
-    let areas = body.split_evenly((n, 1));
     let zoom = zoom_window(d, &xr);
-    for (k, area) in areas.iter().enumerate() {
-        draw_panel(root, area, d, k, xr.clone(), zoom.clone(), k + 1 == n)?;
+    let mut rest = body;
+    for k in 0..n {
+        let bottom = k + 1 == n;
+        let h = st.u(lay.panel_pt + if bottom { X_AREA_PT - X_TICKS_PT } else { 0.0 });
+        let (area, below) = rest.split_vertically(h);
+        draw_panel(root, &area, st, d, k, xr.clone(), zoom.clone(), bottom)?;
+        rest = below;
     }
     Ok(())
 }
@@ -209,7 +211,7 @@ fn extent(d: &Diagram, f: impl Fn(&Point) -> Option<f64>) -> Option<(f64, f64)> 
     (lo <= hi).then_some((lo, hi))
 }
 
-/// A pixel rectangle [x0, x1) × [y0, y1).
+/// A rectangle [x0, x1) × [y0, y1) in drawing units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Rect {
     x0: i32,
@@ -234,25 +236,15 @@ impl Rect {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn draw_panel<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    area: &DrawingArea<DB, Shift>,
-    d: &Diagram,
-    k: usize,
-    xr: Range<f64>,
-    zoom: Option<Range<f64>>,
-    bottom: bool,
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
+fn draw_panel(root: &Area, area: &Area, st: &Style, d: &Diagram, k: usize, xr: Range<f64>, zoom: Option<Range<f64>>, bottom: bool) -> Result<(), String> {
     let yr = padded(extent(d, |p| Some(p.y[k])));
     let (dx, dy) = (axis_decimals(&xr, X_LABELS), axis_decimals(&yr, Y_LABELS));
     let mut chart = ChartBuilder::on(area)
-        .margin_top(8)
-        .margin_bottom(if bottom { 0 } else { 8 })
-        .x_label_area_size(if bottom { X_AREA } else { 22 })
-        .y_label_area_size(Y_AREA)
+        .margin_top(st.u(4.0))
+        .margin_left(st.u(2.0))
+        .margin_right(st.u(8.0))
+        .x_label_area_size(st.u(if bottom { X_AREA_PT } else { X_TICKS_PT }))
+        .y_label_area_size(st.u(Y_AREA_PT))
         .build_cartesian_2d(xr.clone(), yr.clone())
         .map_err(draw_err)?;
     let fx = move |v: &f64| tick_label(*v, dx);
@@ -261,11 +253,13 @@ where
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(X_LABELS)
             .y_labels(Y_LABELS)
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.12))
-            .axis_style(BLACK.mix(0.7))
-            .label_style(text_style(13, C_TEXT))
-            .axis_desc_style(text_style(15, C_TEXT))
+            .max_light_lines(1)
+            .light_line_style(BLACK.mix(0.04).stroke_width(st.uu(0.3)))
+            .bold_line_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
+            .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
+            .set_all_tick_mark_size(st.u(2.0))
+            .label_style(st.font(Role::Tick))
+            .axis_desc_style(st.font(Role::Axis))
             .y_desc(d.y_labels[k].clone())
             .x_label_formatter(&fx)
             .y_label_formatter(&fy);
@@ -278,8 +272,9 @@ where
     let (px_range, py_range) = chart.plotting_area().get_pixel_range();
     let plot_rect = Rect { x0: px_range.start, y0: py_range.start, x1: px_range.end, y1: py_range.end };
     let to_px = |p: &(f64, f64)| coord.translate(p);
+    let r = st.u(MARKER_PT);
 
-    // the curves, and the pixels they cover (obstacles for the labels)
+    // the curves, and the drawing units they cover (obstacles for the labels)
     let mut covered: Vec<Px> = Vec::new();
     for (i, b) in d.branches.iter().enumerate() {
         for s in &b.segments {
@@ -287,9 +282,9 @@ where
                 let px: Vec<Px> = thin_px(&run, to_px, MIN_PX, TOL_PX).iter().map(to_px).collect();
                 densify(&px, &mut covered);
                 if px.len() == 1 {
-                    root.draw(&Circle::new(px[0], 2, colour(i).filled())).map_err(draw_err)?;
+                    root.draw(&Circle::new(px[0], st.u(1.0), colour(i).filled())).map_err(draw_err)?;
                 }
-                stroke(root, &px, colour(i), 2, !s.stable)?;
+                stroke(root, st, &px, colour(i), st.line(), !s.stable)?;
             }
         }
     }
@@ -304,31 +299,31 @@ where
         .filter(|(s, _)| s.point.x.is_finite() && s.point.y[k].is_finite())
         .map(|(s, i)| (to_px(&(s.point.x, s.point.y[k])), s.kind, colour(i), s.label.as_str()))
         .collect();
-    taken.extend(marks.iter().map(|m| Rect { x0: m.0 .0 - MARKER_R, y0: m.0 .1 - MARKER_R, x1: m.0 .0 + MARKER_R + 1, y1: m.0 .1 + MARKER_R + 1 }));
+    taken.extend(marks.iter().map(|m| Rect { x0: m.0 .0 - r, y0: m.0 .1 - r, x1: m.0 .0 + r + 1, y1: m.0 .1 + r + 1 }));
     if let Some(zx) = zoom {
-        if let Some(inset) = draw_inset(root, d, k, zx, &coord, &plot_rect, &covered, &taken)? {
+        if let Some(inset) = draw_inset(root, st, d, k, zx, &coord, &plot_rect, &covered, &taken)? {
             taken.push(inset);
         }
     }
     for &(at, kind, c, _) in &marks {
-        draw_marker(root, at, kind, c, MARKER_R)?;
+        draw_marker(root, st, at, kind, c, r)?;
     }
-    let style = text_style(LABEL_FONT, C_TEXT);
+    let font = st.font(Role::Tick);
     for &(at, _, _, label) in &marks {
         if label.is_empty() {
             continue;
         }
-        let (w, h) = style.font.box_size(label).map(|(w, h)| (w as i32, h as i32)).unwrap_or((7 * label.chars().count() as i32, LABEL_FONT as i32));
-        let (bx, lead) = place_label(at, (w + 6, h + 4), &covered, &taken, &plot_rect);
+        let (w, h) = (st.text_width(label, Role::Tick), st.u(Role::Tick.pt()));
+        let (bx, lead) = place_label(at, r, (w + st.u(3.0), h + st.u(2.0)), &covered, &taken, &plot_rect);
         taken.push(bx);
         if lead {
             let centre = ((bx.x0 + bx.x1) / 2, (bx.y0 + bx.y1) / 2);
             let end = nearest_on(&bx, at);
-            let start = toward(at, centre, MARKER_R + 2);
-            root.draw(&PathElement::new(vec![start, end], C_LEADER.stroke_width(1))).map_err(draw_err)?;
+            let start = toward(at, centre, r + st.u(1.0));
+            root.draw(&PathElement::new(vec![start, end], C_LEADER.stroke_width(st.uu(0.5)))).map_err(draw_err)?;
         }
         root.draw(&Rectangle::new([(bx.x0, bx.y0), (bx.x1, bx.y1)], WHITE.mix(0.85).filled())).map_err(draw_err)?;
-        root.draw(&Text::new(label.to_string(), ((bx.x0 + bx.x1) / 2, (bx.y0 + bx.y1) / 2), style.pos(Pos::new(HPos::Center, VPos::Center)))).map_err(draw_err)?;
+        root.draw(&Text::new(label.to_string(), ((bx.x0 + bx.x1) / 2, (bx.y0 + bx.y1) / 2), font.pos(Pos::new(HPos::Center, VPos::Center)))).map_err(draw_err)?;
     }
     Ok(())
 }
@@ -415,8 +410,9 @@ fn clipped_runs(run: &[(f64, f64)], xr: &Range<f64>, yr: &Range<f64>) -> Vec<Vec
 /// chart showing what it magnifies. Returns the inset's rectangle, or `None` when the
 /// interval holds no finite point.
 #[allow(clippy::too_many_arguments)]
-fn draw_inset<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+fn draw_inset(
+    root: &Area,
+    st: &Style,
     d: &Diagram,
     k: usize,
     zx: Range<f64>,
@@ -424,10 +420,7 @@ fn draw_inset<DB: DrawingBackend>(
     plot: &Rect,
     covered: &[Px],
     taken: &[Rect],
-) -> Result<Option<Rect>, String>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<Option<Rect>, String> {
     let wide = -f64::MAX..f64::MAX;
     // (branch, stable, polyline) inside the interval
     type Run = (usize, bool, Vec<(f64, f64)>);
@@ -452,13 +445,14 @@ where
         let h = 0.08 * (zy.end - zy.start);
         (zy.start - h)..(zy.end + h)
     };
+    let thin = st.uu(0.5);
     // the magnified region, outlined in the main chart
     let (a, b) = (main.translate(&(zx.start, zy.end)), main.translate(&(zx.end, zy.start)));
-    let outline = Rect { x0: a.0.min(b.0) - 2, y0: a.1.max(plot.y0), x1: a.0.max(b.0) + 2, y1: b.1.min(plot.y1) };
-    root.draw(&Rectangle::new([(outline.x0, outline.y0), (outline.x1, outline.y1)], C_LEADER.mix(0.8).stroke_width(1))).map_err(draw_err)?;
+    let outline = Rect { x0: a.0.min(b.0) - st.u(1.0), y0: a.1.max(plot.y0), x1: a.0.max(b.0) + st.u(1.0), y1: b.1.min(plot.y1) };
+    root.draw(&Rectangle::new([(outline.x0, outline.y0), (outline.x1, outline.y1)], C_LEADER.mix(0.8).stroke_width(thin))).map_err(draw_err)?;
 
-    let (w, h) = (((plot.x1 - plot.x0) as f64 * 0.34) as i32, ((plot.y1 - plot.y0) as f64 * 0.5) as i32);
-    let m = 10;
+    let (w, h) = (((plot.x1 - plot.x0) as f64 * 0.36) as i32, ((plot.y1 - plot.y0) as f64 * 0.55) as i32);
+    let m = st.u(4.0);
     let corners = [(plot.x1 - w - m, plot.y0 + m), (plot.x1 - w - m, plot.y1 - h - m), (plot.x0 + m, plot.y0 + m), (plot.x0 + m, plot.y1 - h - m)];
     let (x0, y0) = corners
         .iter()
@@ -472,26 +466,27 @@ where
         .expect("four corners");
     let frame = Rect { x0, y0, x1: x0 + w, y1: y0 + h };
     root.draw(&Rectangle::new([(frame.x0, frame.y0), (frame.x1, frame.y1)], WHITE.filled())).map_err(draw_err)?;
-    root.draw(&Rectangle::new([(frame.x0, frame.y0), (frame.x1, frame.y1)], C_LEADER.stroke_width(1))).map_err(draw_err)?;
+    root.draw(&Rectangle::new([(frame.x0, frame.y0), (frame.x1, frame.y1)], C_LEADER.stroke_width(thin))).map_err(draw_err)?;
     let area = root.clone().shrink((frame.x0 + 1, frame.y0 + 1), ((w - 2) as u32, (h - 2) as u32));
-    let (dx, dy) = (axis_decimals(&zx, 4), axis_decimals(&zy, 5));
+    let (dx, dy) = (axis_decimals(&zx, 3), axis_decimals(&zy, 4));
     let mut chart = ChartBuilder::on(&area)
-        .margin(6)
-        .margin_right(12)
-        .x_label_area_size(24)
-        .y_label_area_size(52)
+        .margin(st.u(2.0))
+        .margin_right(st.u(6.0))
+        .x_label_area_size(st.u(10.0))
+        .y_label_area_size(st.u(24.0))
         .build_cartesian_2d(zx.clone(), zy.clone())
         .map_err(draw_err)?;
     let fx = move |v: &f64| tick_label(*v, dx);
     let fy = move |v: &f64| tick_label(*v, dy);
     chart
         .configure_mesh()
-        .x_labels(4)
-        .y_labels(5)
+        .x_labels(3)
+        .y_labels(4)
         .light_line_style(TRANSPARENT)
-        .bold_line_style(BLACK.mix(0.08))
-        .axis_style(BLACK.mix(0.6))
-        .label_style(text_style(11, C_TEXT))
+        .bold_line_style(BLACK.mix(0.08).stroke_width(st.uu(0.3)))
+        .axis_style(BLACK.mix(0.6).stroke_width(st.axis_line()))
+        .set_all_tick_mark_size(st.u(1.5))
+        .label_style(st.font(Role::Tick))
         .x_label_formatter(&fx)
         .y_label_formatter(&fy)
         .draw()
@@ -501,14 +496,14 @@ where
     for (i, stable, run) in &runs {
         for part in clipped_runs(run, &zx, &zy) {
             let px: Vec<Px> = thin_px(&part, to_px, MIN_PX, TOL_PX).iter().map(to_px).collect();
-            stroke(root, &px, colour(*i), 2, !stable)?;
+            stroke(root, st, &px, colour(*i), st.line(), !stable)?;
         }
     }
     for (i, b) in d.branches.iter().enumerate() {
         for s in &b.special {
             let q = (s.point.x, s.point.y[k]);
             if zx.contains(&q.0) && zy.contains(&q.1) {
-                draw_marker(root, to_px(&q), s.kind, colour(i), MARKER_R - 1)?;
+                draw_marker(root, st, to_px(&q), s.kind, colour(i), st.u(MARKER_PT * 0.8))?;
             }
         }
     }
@@ -545,17 +540,19 @@ fn densify(px: &[Px], out: &mut Vec<Px>) {
     }
 }
 
-/// Where a `(w, h)` label of the marker at `at` goes: the candidate box (eight directions,
-/// three distances) that covers the fewest curve pixels, overlaps no other label or marker
-/// and stays in the plot, nearer ones preferred. Also whether it is far enough from the
-/// marker to need a leader line.
-fn place_label(at: Px, (w, h): (i32, i32), covered: &[Px], taken: &[Rect], plot: &Rect) -> (Rect, bool) {
+/// Where a `(w, h)` label of the marker of half size `r` at `at` goes: the candidate box
+/// (eight directions, four distances) that covers the fewest curve points, overlaps no
+/// other label or marker and stays in the plot, nearer ones preferred. Also whether it is
+/// far enough from the marker to need a leader line. All in drawing units.
+fn place_label(at: Px, r: i32, (w, h): (i32, i32), covered: &[Px], taken: &[Rect], plot: &Rect) -> (Rect, bool) {
     const DIRS: [(i32, i32); 8] = [(1, -1), (1, 1), (-1, -1), (-1, 1), (1, 0), (-1, 0), (0, -1), (0, 1)];
-    const GAPS: [i32; 4] = [4, 16, 34, 60];
+    /// Gaps between marker and label, in points.
+    const GAPS_PT: [f64; 4] = [2.0, 8.0, 17.0, 30.0];
+    let clear = UNITS_PER_PT as i32;
     let mut best: Option<(f64, Rect, bool)> = None;
-    for (gi, &gap) in GAPS.iter().enumerate() {
+    for (gi, &gap) in GAPS_PT.iter().enumerate() {
         for (di, &(sx, sy)) in DIRS.iter().enumerate() {
-            let r = MARKER_R + gap;
+            let r = r + (gap * UNITS_PER_PT) as i32;
             let x0 = match sx {
                 1 => at.0 + r,
                 -1 => at.0 - r - w,
@@ -567,10 +564,11 @@ fn place_label(at: Px, (w, h): (i32, i32), covered: &[Px], taken: &[Rect], plot:
                 _ => at.1 - h / 2,
             };
             let bx = Rect { x0, y0, x1: x0 + w, y1: y0 + h };
-            let hits = covered.iter().filter(|&&p| bx.grow(2).contains(p)).count() as f64;
-            let clashes = taken.iter().filter(|t| t.overlaps(&bx.grow(2))).count() as f64;
+            // covered points are a quarter point apart: 10 a unit of curve length is 40 a point
+            let hits = covered.iter().filter(|&&p| bx.grow(clear).contains(p)).count() as f64;
+            let clashes = taken.iter().filter(|t| t.overlaps(&bx.grow(clear))).count() as f64;
             let outside = if bx.inside(plot) { 0.0 } else { 1.0 };
-            let cost = 1e6 * outside + 1e4 * clashes + 40.0 * hits + 30.0 * gi as f64 + di as f64;
+            let cost = 1e6 * outside + 1e4 * clashes + 10.0 * hits + 30.0 * gi as f64 + di as f64;
             if best.as_ref().is_none_or(|b| cost < b.0) {
                 best = Some((cost, bx, gi > 1));
             }
@@ -592,12 +590,11 @@ fn toward(a: Px, b: Px, dist: i32) -> Px {
     ((a.0 as f64 + dx / len * dist as f64).round() as i32, (a.1 as f64 + dy / len * dist as f64).round() as i32)
 }
 
-/// The marker of `kind` at `at`: filled with the branch colour, outlined in black.
-fn draw_marker<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, (x, y): Px, kind: Kind, c: RGBColor, r: i32) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let outline = BLACK.stroke_width(1);
+/// The marker of `kind` at `at`, half size `r`: filled with the branch colour, outlined in
+/// black.
+fn draw_marker(area: &Area, st: &Style, (x, y): Px, kind: Kind, c: RGBColor, r: i32) -> Result<(), String> {
+    let outline = BLACK.stroke_width(st.uu(0.5));
+    let e = st.u(0.5);
     let polygon = |pts: Vec<Px>| -> Result<(), String> {
         area.draw(&Polygon::new(pts.clone(), c.filled())).map_err(draw_err)?;
         let mut ring = pts.clone();
@@ -605,13 +602,13 @@ where
         area.draw(&PathElement::new(ring, outline)).map_err(draw_err)
     };
     match kind {
-        Kind::Fold => polygon(vec![(x - r + 1, y - r + 1), (x + r - 1, y - r + 1), (x + r - 1, y + r - 1), (x - r + 1, y + r - 1)]),
-        Kind::Hopf => polygon(vec![(x, y - r - 1), (x + r + 1, y), (x, y + r + 1), (x - r - 1, y)]),
-        Kind::BranchPoint => polygon(vec![(x, y - r - 1), (x + r + 1, y + r), (x - r - 1, y + r)]),
+        Kind::Fold => polygon(vec![(x - r + e, y - r + e), (x + r - e, y - r + e), (x + r - e, y + r - e), (x - r + e, y + r - e)]),
+        Kind::Hopf => polygon(vec![(x, y - r - e), (x + r + e, y), (x, y + r + e), (x - r - e, y)]),
+        Kind::BranchPoint => polygon(vec![(x, y - r - e), (x + r + e, y + r), (x - r - e, y + r)]),
         Kind::RealCrossing => {
             for (a, b) in [((x - r, y - r), (x + r, y + r)), ((x - r, y + r), (x + r, y - r))] {
-                area.draw(&PathElement::new(vec![a, b], BLACK.stroke_width(4))).map_err(draw_err)?;
-                area.draw(&PathElement::new(vec![a, b], c.stroke_width(2))).map_err(draw_err)?;
+                area.draw(&PathElement::new(vec![a, b], BLACK.stroke_width(st.uu(2.5)))).map_err(draw_err)?;
+                area.draw(&PathElement::new(vec![a, b], c.stroke_width(st.line()))).map_err(draw_err)?;
             }
             Ok(())
         }
@@ -625,12 +622,10 @@ enum Key {
     Mark(Kind),
 }
 
-/// The legend strip: the branches by colour, solid = stable, dashed = unstable, and the
-/// marker of each kind of special point that occurs.
-fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, d: &Diagram) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
+/// The legend's entries: the branches by colour (when there are several or they are
+/// named), solid = stable, dashed = unstable, and the marker of each kind of special point
+/// that occurs.
+fn legend_entries(d: &Diagram) -> Vec<(Key, String)> {
     let mut entries: Vec<(Key, String)> = Vec::new();
     if d.branches.len() > 1 || d.branches.iter().any(|b| !b.label.is_empty()) {
         entries.extend(d.branches.iter().enumerate().map(|(i, b)| (Key::Line(colour(i)), b.label.clone())));
@@ -642,25 +637,61 @@ where
             entries.push((Key::Mark(kind), format!("{} {}", kind.code(), kind.name())));
         }
     }
-    let style = text_style(LEGEND_FONT, C_TEXT);
-    let width = |t: &str| style.font.box_size(t).map(|(w, _)| w as i32).unwrap_or(7 * t.chars().count() as i32);
-    const KEY_W: i32 = 28;
-    const GAP: i32 = 22;
-    let total: i32 = entries.iter().map(|(_, t)| KEY_W + 6 + width(t) + GAP).sum::<i32>() - GAP;
-    let mut x = ((WIDTH as i32 - total) / 2).max(10);
-    let cy = LEGEND_H as i32 / 2;
-    for (key, text) in &entries {
-        match key {
-            Key::Line(c) => area.draw(&PathElement::new(vec![(x, cy), (x + KEY_W, cy)], c.stroke_width(3))).map_err(draw_err)?,
-            Key::Dashed(c) => {
-                for (a, b) in [(0, 8), (13, 21)] {
-                    area.draw(&PathElement::new(vec![(x + a, cy), (x + b, cy)], c.stroke_width(3))).map_err(draw_err)?;
-                }
+    entries
+}
+
+fn entry_width(st: &Style, text: &str) -> i32 {
+    st.u(KEY_PT + 3.0) + st.text_width(text, Role::Tick)
+}
+
+/// The rows of entries, each as (first, end) indices, in a strip `width` units wide.
+fn legend_row_spans(st: &Style, entries: &[(Key, String)], width: i32) -> Vec<(usize, usize)> {
+    let room = width - st.u(8.0);
+    let mut rows: Vec<(usize, usize)> = Vec::new();
+    let mut used = 0;
+    for (i, (_, t)) in entries.iter().enumerate() {
+        let w = entry_width(st, t);
+        match rows.last_mut() {
+            Some(r) if used + st.u(GAP_PT) + w <= room => {
+                r.1 = i + 1;
+                used += st.u(GAP_PT) + w;
             }
-            Key::Mark(kind) => draw_marker(area, (x + KEY_W / 2, cy), *kind, RGBColor(200, 200, 200), MARKER_R)?,
+            _ => {
+                rows.push((i, i + 1));
+                used = w;
+            }
         }
-        area.draw(&Text::new(text.clone(), (x + KEY_W + 6, cy), style.pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)?;
-        x += KEY_W + 6 + width(text) + GAP;
+    }
+    rows
+}
+
+fn legend_rows(st: &Style, entries: &[(Key, String)], width: i32) -> usize {
+    legend_row_spans(st, entries, width).len().max(1)
+}
+
+/// The legend strip, each row centred.
+fn draw_legend(area: &Area, st: &Style, d: &Diagram) -> Result<(), String> {
+    let entries = legend_entries(d);
+    let width = area.dim_in_pixel().0 as i32;
+    let font = st.font(Role::Tick);
+    let kw = st.u(KEY_PT);
+    for (row, &(a, b)) in legend_row_spans(st, &entries, width).iter().enumerate() {
+        let total: i32 = entries[a..b].iter().map(|(_, t)| entry_width(st, t)).sum::<i32>() + st.u(GAP_PT) * (b - a - 1) as i32;
+        let mut x = (width - total) / 2;
+        let cy = st.u(2.0 + ROW_PT * (row as f64 + 0.5));
+        for (key, text) in &entries[a..b] {
+            match key {
+                Key::Line(c) => area.draw(&PathElement::new(vec![(x, cy), (x + kw, cy)], c.stroke_width(st.line()))).map_err(draw_err)?,
+                Key::Dashed(c) => {
+                    for (p, q) in [(0, kw * 2 / 5), (kw * 3 / 5, kw)] {
+                        area.draw(&PathElement::new(vec![(x + p, cy), (x + q, cy)], c.stroke_width(st.line()))).map_err(draw_err)?;
+                    }
+                }
+                Key::Mark(kind) => draw_marker(area, st, (x + kw / 2, cy), *kind, RGBColor(200, 200, 200), st.u(MARKER_PT))?,
+            }
+            area.draw(&Text::new(text.clone(), (x + kw + st.u(3.0), cy), font.pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)?;
+            x += entry_width(st, text) + st.u(GAP_PT);
+        }
     }
     Ok(())
 }
@@ -776,9 +807,11 @@ mod tests {
         diagram(&path, &made_up(1)).expect("png renders");
         let bytes = std::fs::read(&path).expect("png readable");
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
-        // laid out in 1/96 in, rendered at 300 dpi
-        let (w, h) = size(1);
-        let px = |v: u32| (v as f64 * super::super::canvas::PNG_DPI / 96.0).ceil() as u32;
+        // sized in points (single column: one panel), rendered at 300 dpi
+        let lay = layout(&style_for(1), &made_up(1));
+        let (w, h) = lay.size;
+        assert_eq!(w, 1008, "3.5 in = 252 pt = 1008 quarter points");
+        let px = |v: u32| (v as f64 / UNITS_PER_PT * super::super::canvas::PNG_DPI / 72.0).ceil() as u32;
         assert_eq!(&bytes[16..24], [px(w).to_be_bytes(), px(h).to_be_bytes()].concat().as_slice());
         let _ = std::fs::remove_file(&path);
     }
@@ -813,15 +846,16 @@ mod tests {
     #[test]
     fn labels_avoid_curves_and_each_other() {
         // a horizontal line through the marker: the label goes above or below it, clear of it
-        let covered: Vec<Px> = (0..400).map(|x| (x, 200)).collect();
-        let plot = Rect { x0: 0, y0: 0, x1: 400, y1: 400 };
-        let (b, _) = place_label((200, 200), (60, 16), &covered, &[], &plot);
-        assert!(!covered.iter().any(|&q| b.grow(2).contains(q)), "{b:?}");
+        // (drawing units: a 400 pt plot, a 60 × 16 pt label, a 6 pt marker)
+        let covered: Vec<Px> = (0..1600).map(|x| (x, 800)).collect();
+        let plot = Rect { x0: 0, y0: 0, x1: 1600, y1: 1600 };
+        let (b, _) = place_label((800, 800), 24, (240, 64), &covered, &[], &plot);
+        assert!(!covered.iter().any(|&q| b.grow(4).contains(q)), "{b:?}");
         // a second label at the same marker does not land on the first
-        let (c, _) = place_label((200, 200), (60, 16), &covered, &[b], &plot);
+        let (c, _) = place_label((800, 800), 24, (240, 64), &covered, &[b], &plot);
         assert!(!c.overlaps(&b), "{b:?} {c:?}");
         // near the plot's corner the label stays inside
-        let (e, _) = place_label((395, 5), (60, 16), &[], &[], &plot);
+        let (e, _) = place_label((1580, 20), 24, (240, 64), &[], &[], &plot);
         assert!(e.inside(&plot), "{e:?}");
     }
 

@@ -47,19 +47,9 @@ impl Format {
 /// Draw a figure of `size_u` drawing units with `draw` and write it to `path` in the format
 /// its extension names. Nothing is written when drawing or conversion fails.
 pub fn write(path: &Path, size_u: (u32, u32), draw: impl FnOnce(&Area) -> Result<(), String>) -> Result<(), String> {
-    write_scaled(path, size_u, UNITS_PER_PT, draw)
-}
-
-/// As [`write`], for a figure laid out in pixels of 1/96 in (the figures not yet drawn in
-/// points): the same physical size a 96-dpi bitmap of `size_px` had.
-pub fn write_px(path: &Path, size_px: (u32, u32), draw: impl FnOnce(&Area) -> Result<(), String>) -> Result<(), String> {
-    write_scaled(path, size_px, 96.0 / 72.0, draw)
-}
-
-fn write_scaled(path: &Path, size_u: (u32, u32), units_per_pt: f64, draw: impl FnOnce(&Area) -> Result<(), String>) -> Result<(), String> {
     let format = Format::of(path)?;
     super::plot::ensure_font()?;
-    let svg = svg_string(size_u, units_per_pt, draw)?;
+    let svg = svg_string(size_u, UNITS_PER_PT, draw)?;
     let bytes = encode(&svg, format).map_err(|e| format!("cannot write figure {}: {e}", path.display()))?;
     super::render_atomic(path, |tmp| std::fs::write(tmp, &bytes).map_err(|e| e.to_string()))
 }

@@ -42,8 +42,9 @@ pub fn check_figure_path(out: &Path) -> CliResult {
 /// ("φ", "deg"). A name without a known unit suffix comes back whole, with an empty unit.
 pub fn split_unit(col: &str) -> (String, String) {
     // longest suffixes first
-    const UNITS: [(&str, &str); 11] = [
+    const UNITS: [(&str, &str); 12] = [
         ("_rad_s", "rad/s"),
+        ("_ug_L", "µg/L"),
         ("_per_m", "1/m"),
         ("_kg_m", "kg·m"),
         ("_m_s", "m/s"),
@@ -76,8 +77,21 @@ pub fn split_unit(col: &str) -> (String, String) {
 pub fn axis_label(col: &str) -> String {
     match split_unit(col) {
         (name, unit) if unit.is_empty() => name,
-        (name, unit) => format!("{name} ({unit})"),
+        (name, unit) => format!("{} ({unit})", symbol(&name)),
     }
+}
+
+/// A quantity's name as figures write it (the name of [`split_unit`], which tables keep as
+/// typed): `m0` → `m₀`, `V_vertical` → `vertical speed`; other names unchanged.
+pub fn symbol(name: &str) -> String {
+    match name {
+        "m0" => "m₀",
+        "V_vertical" | "V_v" => "vertical speed",
+        "V_h" => "horizontal speed",
+        "glide_angle" => "glide angle",
+        n => n,
+    }
+    .to_string()
 }
 
 /// Check that `path` names an output format this build can write (by extension, any case):

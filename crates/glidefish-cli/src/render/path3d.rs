@@ -163,7 +163,7 @@ pub fn path_figure(path: &Path, title: &str, series: &[PathSeries]) -> Result<()
     if !series.iter().any(|s| s.points.iter().any(|p| p.iter().all(|v| v.is_finite()))) {
         return Err(format!("cannot plot {}: no finite points", path.display()));
     }
-    let st = Style::single_column();
+    let st = super::style::chosen_width().map(Style::new).unwrap_or_else(Style::single_column);
     let legend_h = st.uu(6.0 + 10.0 * (series.len() + 1) as f64);
     let title_u = st.uu(super::plot::title_strip_pt(&st, title, st.width_pt()));
     let size = (st.width_u(), st.uu(st.width_pt() * 0.9) + legend_h + title_u);

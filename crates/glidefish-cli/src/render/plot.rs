@@ -97,7 +97,7 @@ pub struct Layout {
 
 impl Default for Layout {
     fn default() -> Self {
-        Layout { style: Style::default(), panels: PanelId::ALL.to_vec() }
+        Layout { style: super::style::chosen_width().map(Style::new).unwrap_or_default(), panels: PanelId::ALL.to_vec() }
     }
 }
 
@@ -748,17 +748,17 @@ pub(crate) enum Marker {
     Triangle,
 }
 
-struct LegendEntry {
+pub(crate) struct LegendEntry {
     label: String,
     color: RGBColor,
     marker: Marker,
 }
 
 impl LegendEntry {
-    fn line(label: &str, color: RGBColor) -> Self {
+    pub(crate) fn line(label: &str, color: RGBColor) -> Self {
         LegendEntry { label: label.to_string(), color, marker: Marker::Line }
     }
-    fn marker(label: &str, color: RGBColor, marker: Marker) -> Self {
+    pub(crate) fn marker(label: &str, color: RGBColor, marker: Marker) -> Self {
         LegendEntry { label: label.to_string(), color, marker }
     }
 }
@@ -766,7 +766,7 @@ impl LegendEntry {
 /// Legend geometry in points: key length, gap after an entry, row height.
 const KEY_PT: f64 = 12.0;
 const GAP_PT: f64 = 7.0;
-const ROW_PT: f64 = 9.0;
+pub(crate) const ROW_PT: f64 = 9.0;
 
 fn legend_entry_width(st: &Style, e: &LegendEntry) -> i32 {
     st.u(KEY_PT + 3.0) + st.text_width(&e.label, Role::Tick)
@@ -796,7 +796,7 @@ fn draw_legend_entry(area: &Area, st: &Style, (x, y): (i32, i32), e: &LegendEntr
 }
 
 /// The rows [`draw_legend_wrapped`] takes for `entries` between `x0` and `x_max`.
-fn legend_rows(st: &Style, entries: &[LegendEntry], x0: i32, x_max: i32) -> usize {
+pub(crate) fn legend_rows(st: &Style, entries: &[LegendEntry], x0: i32, x_max: i32) -> usize {
     let (mut x, mut rows) = (x0, 1);
     for e in entries {
         let w = legend_entry_width(st, e);
@@ -810,7 +810,7 @@ fn legend_rows(st: &Style, entries: &[LegendEntry], x0: i32, x_max: i32) -> usiz
 }
 
 /// Entries left to right, wrapping to a new row before `x_max`.
-fn draw_legend_wrapped(area: &Area, st: &Style, (x0, y0): (i32, i32), x_max: i32, entries: &[LegendEntry]) -> Result<(), String> {
+pub(crate) fn draw_legend_wrapped(area: &Area, st: &Style, (x0, y0): (i32, i32), x_max: i32, entries: &[LegendEntry]) -> Result<(), String> {
     let (mut x, mut y) = (x0, y0);
     for e in entries {
         let w = legend_entry_width(st, e);

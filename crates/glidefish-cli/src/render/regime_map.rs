@@ -2,12 +2,19 @@
 //! over two of the four axes, one panel per combination of grid values of the other two
 //! (columns: the faster-varying of them, rows: the slower). Each grid value gets an equal cell
 //! (the values are a grid, often log-spaced), labelled with its value. The panels come from the
-//! library's [`RegimeGrid::facets`]; this draws them.
+//! library's [`RegimeGrid::facets`]; this draws them in the figure style of [`super::style`]:
+//! 3.5 in wide for one panel, 7 in for several (wider when more than four panels share a
+//! row), or `--figure-width`; the legend of the regimes at the right, outside the panels.
 
 use std::path::Path;
 
 use glidefish::heading::map::{Facet, MapAxis, RegimeGrid, RegimeTag};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::canvas::Area;
+use super::plot::{draw_err, draw_title, draw_title_in, title_lines, title_strip_pt};
+use super::style::{Style, Text as Role, UNITS_PER_PT, WIDTH_RANGE_IN};
 
 /// The colour of each regime, in the order of [`RegimeTag::ALL`]: converged green, steady
 /// offset blue, limit cycle orange, diverged vermilion, not settled grey, failed black
@@ -30,7 +37,7 @@ pub fn short(v: f64) -> String {
     s
 }
 
-/// The axis name with its unit, for labels: `ε (rad/s)`, `tail limit (deg)`, `k1`.
+/// The axis name with its unit, for labels: `boundary layer ε (rad/s)`, `tail limit (deg)`, `k1`.
 pub fn axis_title(a: MapAxis) -> &'static str {
     match a {
         MapAxis::Epsilon => "boundary layer ε (rad/s)",
@@ -40,13 +47,51 @@ pub fn axis_title(a: MapAxis) -> &'static str {
     }
 }
 
-fn symbol(a: MapAxis) -> &'static str {
+/// The same, short, for a narrow panel: `ε (rad/s)`.
+fn axis_title_short(a: MapAxis) -> &'static str {
     match a {
-        MapAxis::Epsilon => "ε",
-        MapAxis::TailLimit => "limit",
-        MapAxis::K1 => "k1",
-        MapAxis::K2 => "k2",
+        MapAxis::Epsilon => "ε (rad/s)",
+        a => axis_title(a),
     }
+}
+
+/// A panel's fixed value: `ε = 0.1 rad/s`, `tail limit = 15 deg`, `k1 = 30`.
+fn fixed_value(a: MapAxis, v: f64) -> String {
+    match a {
+        MapAxis::Epsilon => format!("ε = {} rad/s", short(v)),
+        MapAxis::TailLimit => format!("tail limit = {} deg", short(v)),
+        MapAxis::K1 => format!("k1 = {}", short(v)),
+        MapAxis::K2 => format!("k2 = {}", short(v)),
+    }
+}
+
+/// Layout in points: the panels' strip for their captions, the axes' label areas, the
+/// legend's swatch and row, and the narrowest panel the default width allows.
+const CAPTION_PT: f64 = 12.0;
+const X_AREA_PT: f64 = 22.0;
+const Y_AREA_PT: f64 = 30.0;
+const SWATCH_PT: f64 = 7.0;
+const ROW_PT: f64 = 11.0;
+const MIN_PANEL_PT: f64 = 110.0;
+const MARGIN_PT: f64 = 3.0;
+
+/// The style of a figure of `cols` panels a row whose legend is `side_pt` wide.
+fn style_for(cols: usize, side_pt: f64) -> Style {
+    if let Some(w) = super::style::chosen_width() {
+        return Style::new(w);
+    }
+    if cols == 1 {
+        // one panel, or panels in one column: a single-column figure
+        return Style::single_column();
+    }
+    let need_in = (side_pt + cols as f64 * MIN_PANEL_PT) / 72.0;
+    Style::new(need_in.clamp(super::style::DOUBLE_COLUMN_IN, WIDTH_RANGE_IN.1))
+}
+
+/// The legend's width (pt): the heading, or a swatch and the longest regime name.
+fn side_pt(st: &Style) -> f64 {
+    let widest = RegimeTag::ALL.iter().map(|t| st.text_width(t.label(), Role::Tick)).chain(std::iter::once(st.text_width("regime", Role::Panel))).max().unwrap_or(0) as f64 / UNITS_PER_PT;
+    SWATCH_PT + 4.0 + widest + 8.0
 }
 
 /// Draw `facets` of `grid` to `out` (.svg, .png or .pdf), `cols` panels a row, under `title`.
@@ -57,36 +102,43 @@ pub fn draw(grid: &RegimeGrid, facets: &[Facet], cols: usize, title: &str, out: 
     super::canvas::Format::of(out)?;
     let cols = cols.clamp(1, facets.len());
     let rows = facets.len().div_ceil(cols);
-    // smaller panels when there are many
-    let (pw, ph) = if cols * rows > 16 { (300u32, 270u32) } else if cols * rows > 4 { (380, 340) } else { (520, 460) };
-    let (w, h) = (pw * cols as u32 + 190, ph * rows as u32 + 60);
-    super::canvas::write_px(out, (w, h), |root| render(root.clone(), grid, facets, cols, rows, title))
+    let side = side_pt(&Style::default());
+    let st = style_for(cols, side);
+    let panel_w = (st.width_pt() - side) / cols as f64;
+    // the plotting area 0.8 of its width high, with the axes, the caption and the margins
+    let panel_h = (panel_w - Y_AREA_PT - 2.0 * MARGIN_PT) * 0.8 + X_AREA_PT + CAPTION_PT + 2.0 * MARGIN_PT + 2.0;
+    let title_pt = title_strip_pt(&st, title, st.width_pt());
+    let size = (st.width_u(), st.uu(title_pt + rows as f64 * panel_h + 4.0));
+    super::canvas::write(out, size, |root| render(root, &st, (title_pt, side), grid, facets, cols, rows, title))
 }
 
-fn render<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, grid: &RegimeGrid, facets: &[Facet], cols: usize, rows: usize, title: &str) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let er = |e: &dyn std::fmt::Display| e.to_string();
-    root.fill(&WHITE).map_err(|e| er(&e))?;
-    let (top, rest) = root.split_vertically(50);
-    top.draw(&Text::new(title.to_string(), (20, 15), ("sans-serif", 20).into_font())).map_err(|e| er(&e))?;
-    let (area, legend) = rest.split_horizontally(rest.dim_in_pixel().0 - 190);
+#[allow(clippy::too_many_arguments)]
+fn render(root: &Area, st: &Style, (title_pt, side): (f64, f64), grid: &RegimeGrid, facets: &[Facet], cols: usize, rows: usize, title: &str) -> Result<(), String> {
+    let (top, rest) = root.split_vertically(st.u(title_pt));
+    draw_title(&top, st, title)?;
+    let (area, legend) = rest.split_horizontally(rest.dim_in_pixel().0 as i32 - st.u(side));
     let cells = area.split_evenly((rows, cols));
     for (f, cell) in facets.iter().zip(cells.iter()) {
-        let caption = f.fixed.iter().map(|&(a, k)| format!("{} = {}", symbol(a), short(grid.axis(a)[k]))).collect::<Vec<_>>().join(", ");
+        let caption = f.fixed.iter().map(|&(a, k)| fixed_value(a, grid.axis(a)[k])).collect::<Vec<_>>().join(", ");
         let (xs, ys) = (grid.axis(f.x), grid.axis(f.y));
-        // label every k-th value when they would crowd (about 34 px a label across, 20 up)
-        let pw = cell.dim_in_pixel().0.saturating_sub(90).max(40) as usize;
-        let ph = cell.dim_in_pixel().1.saturating_sub(80).max(40) as usize;
-        let (kx, ky) = ((f.nx * 34).div_ceil(pw).max(1), (f.ny * 20).div_ceil(ph).max(1));
-        let mut chart = ChartBuilder::on(cell)
-            .caption(&caption, ("sans-serif", 15))
-            .margin(8)
-            .x_label_area_size(38)
-            .y_label_area_size(52)
+        let (cw, _) = cell.dim_in_pixel();
+        let caption_u = st.u(CAPTION_PT * title_lines(st, &caption, cw as f64 / UNITS_PER_PT).1.len().max(1) as f64);
+        let (head, body) = cell.split_vertically(caption_u);
+        draw_title_in(&head, st, &caption, Role::Panel)?;
+        let (bw, bh) = body.dim_in_pixel();
+        let (pw, ph) = ((bw as i32 - st.u(Y_AREA_PT + 2.0 * MARGIN_PT)).max(st.u(20.0)), (bh as i32 - st.u(X_AREA_PT + 2.0 * MARGIN_PT)).max(st.u(20.0)));
+        // label every k-th value when they would crowd (a label's width and a gap across, a
+        // line up)
+        let widest = xs.iter().map(|&v| st.text_width(&short(v), Role::Tick)).max().unwrap_or(0) + st.u(4.0);
+        let kx = ((widest * f.nx as i32) as u32).div_ceil(pw as u32).max(1) as usize;
+        let ky = ((st.u(Role::Tick.pt() + 2.0) * f.ny as i32) as u32).div_ceil(ph as u32).max(1) as usize;
+        let pick = |a: MapAxis, room: i32| if st.text_width(axis_title(a), Role::Axis) <= room { axis_title(a) } else { axis_title_short(a) };
+        let mut chart = ChartBuilder::on(&body)
+            .margin(st.u(MARGIN_PT))
+            .x_label_area_size(st.u(X_AREA_PT))
+            .y_label_area_size(st.u(Y_AREA_PT))
             .build_cartesian_2d(-0.5..f.nx as f64 - 0.5, -0.5..f.ny as f64 - 0.5)
-            .map_err(|e| er(&e))?;
+            .map_err(draw_err)?;
         // the key points fall on the integers (one per grid value): their labels are the values
         let label = |vals: &[f64], every: usize, v: &f64| {
             let i = v.round();
@@ -101,13 +153,16 @@ where
             .disable_mesh()
             .x_labels(f.nx)
             .y_labels(f.ny)
-            .x_desc(axis_title(f.x))
-            .y_desc(axis_title(f.y))
+            .x_desc(pick(f.x, pw))
+            .y_desc(pick(f.y, ph))
             .x_label_formatter(&|v| label(xs, kx, v))
             .y_label_formatter(&|v| label(ys, ky, v))
-            .label_style(("sans-serif", 12))
+            .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
+            .set_all_tick_mark_size(st.u(2.0))
+            .label_style(st.font(Role::Tick))
+            .axis_desc_style(st.font(Role::Axis))
             .draw()
-            .map_err(|e| er(&e))?;
+            .map_err(draw_err)?;
         chart
             .draw_series((0..f.ny).flat_map(|iy| {
                 (0..f.nx).map(move |ix| {
@@ -116,25 +171,28 @@ where
                     Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], c.filled())
                 })
             }))
-            .map_err(|e| er(&e))?;
+            .map_err(draw_err)?;
         // thin white lines between the cells
+        let seam = st.uu(0.5);
         chart
             .draw_series((0..f.ny).flat_map(|iy| {
                 (0..f.nx).map(move |ix| {
                     let (x, y) = (ix as f64, iy as f64);
-                    Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], WHITE.stroke_width(1))
+                    Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], WHITE.stroke_width(seam))
                 })
             }))
-            .map_err(|e| er(&e))?;
+            .map_err(draw_err)?;
     }
-    let font = ("sans-serif", 14).into_font();
-    legend.draw(&Text::new("regime", (10, 40), font.clone())).map_err(|e| er(&e))?;
+    let y0 = st.u(CAPTION_PT + 4.0);
+    let x0 = st.u(4.0);
+    legend.draw(&Text::new("regime", (x0, y0), st.font(Role::Panel).pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)?;
     for (i, t) in RegimeTag::ALL.iter().enumerate() {
-        let y = 66 + 26 * i as i32;
-        legend.draw(&Rectangle::new([(10, y), (28, y + 18)], REGIME_COLOURS[i].filled())).map_err(|e| er(&e))?;
-        legend.draw(&Text::new(t.label().to_string(), (36, y + 2), font.clone())).map_err(|e| er(&e))?;
+        let cy = y0 + st.u(ROW_PT * (i as f64 + 1.2));
+        let h = st.u(SWATCH_PT / 2.0);
+        legend.draw(&Rectangle::new([(x0, cy - h), (x0 + 2 * h, cy + h)], REGIME_COLOURS[i].filled())).map_err(draw_err)?;
+        legend.draw(&Rectangle::new([(x0, cy - h), (x0 + 2 * h, cy + h)], BLACK.mix(0.5).stroke_width(st.uu(0.3)))).map_err(draw_err)?;
+        legend.draw(&Text::new(t.label().to_string(), (x0 + 2 * h + st.u(4.0), cy), st.font(Role::Tick).pos(Pos::new(HPos::Left, VPos::Center)))).map_err(draw_err)?;
     }
-    root.present().map_err(|e| er(&e))?;
     Ok(())
 }
 

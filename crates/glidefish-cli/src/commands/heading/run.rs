@@ -136,6 +136,8 @@ pub struct RunArgs {
     /// Write a figure (.svg, .png or .pdf): yaw, tail angle, sideslip against time and the top view, e.g. heading.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Format of the report on standard output.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,

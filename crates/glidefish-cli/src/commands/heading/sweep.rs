@@ -82,6 +82,8 @@ pub struct SweepArgs {
     /// one panel per combination of the values of the other two, e.g. regimes.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// The two axes of each panel (horizontal, vertical): two of epsilon, tail-limit, k1, k2.
     #[arg(long, default_value = "epsilon,tail-limit")]
     pub plot_axes: String,

@@ -26,6 +26,24 @@ use crate::error::{CliError, CliResult};
 use crate::render::json::{self, Layout};
 use crate::render::mission as figures;
 
+/// The format of the figures `--out` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FigureFormat {
+    Png,
+    Svg,
+    Pdf,
+}
+
+impl FigureFormat {
+    fn ext(self) -> &'static str {
+        match self {
+            FigureFormat::Png => "png",
+            FigureFormat::Svg => "svg",
+            FigureFormat::Pdf => "pdf",
+        }
+    }
+}
+
 /// The instruments the flight computer reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum InstrumentsArg {
@@ -46,6 +64,11 @@ pub struct RunArgs {
     /// depth.png, profile.png to this folder (created if missing), e.g. wintergreen/.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The format of the figures in --out: map.png, map.svg or map.pdf (and depth, profile).
+    #[arg(long, value_enum, default_value = "png", requires = "out")]
+    pub figure_format: FigureFormat,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// The scalar field the virtual sensor reads: a CSV grid with columns north_m, east_m,
     /// depth_m and the value column (--field-column) [default: the built-in bloom, centred on
     /// the first station (docs/mission-run.md)].
@@ -116,7 +139,7 @@ pub fn run(a: RunArgs) -> CliResult {
     let cmp = compare(&vehicle, &report, &sim);
     let quantity = env.field.as_ref().map_or("value", |f| f.quantity()).to_string();
     if let Some(dir) = &a.out {
-        write_outputs(dir, mission, &doc.readings, plan, &sim, &quantity)?;
+        write_outputs(dir, a.figure_format, mission, &doc.readings, plan, &sim, &quantity)?;
     }
     let text = match a.format {
         Format::Json => {
@@ -128,7 +151,7 @@ pub fn run(a: RunArgs) -> CliResult {
     crate::render::write_atomic(Path::new("-"), text.as_bytes())
 }
 
-fn write_outputs(dir: &Path, mission: &Mission, readings: &[Vec<(String, f64)>], plan: &Plan, sim: &MissionRun, quantity: &str) -> CliResult {
+fn write_outputs(dir: &Path, format: FigureFormat, mission: &Mission, readings: &[Vec<(String, f64)>], plan: &Plan, sim: &MissionRun, quantity: &str) -> CliResult {
     std::fs::create_dir_all(dir).map_err(|e| CliError::bad(format!("--out {}: cannot create the folder: {e}", dir.display())))?;
     crate::render::write_atomic(&dir.join("track.csv"), figures::track_csv(sim).as_bytes())?;
     crate::render::write_atomic(&dir.join("samples.csv"), figures::samples_csv(sim, quantity).as_bytes())?;
@@ -142,9 +165,11 @@ fn write_outputs(dir: &Path, mission: &Mission, readings: &[Vec<(String, f64)>],
     }
     let stations: Vec<(String, Point)> = mission.stations.iter().map(|s| (s.name.clone(), s.position)).collect();
     let fig = |r: Result<(), String>, name: &str| r.map_err(|e| CliError::failed(format!("{}: {e}", dir.join(name).display())));
-    fig(figures::map_figure(&dir.join("map.png"), &mission.name, plan, sim, &stations, quantity), "map.png")?;
-    fig(figures::depth_figure(&dir.join("depth.png"), &mission.name, plan, sim), "depth.png")?;
-    fig(figures::profile_figure(&dir.join("profile.png"), &mission.name, sim, &stations, quantity), "profile.png")?;
+    let name = |f: &str| format!("{f}.{}", format.ext());
+    let (map, depth, profile) = (name("map"), name("depth"), name("profile"));
+    fig(figures::map_figure(&dir.join(&map), &format!("{}: map", mission.name), plan, sim, &stations, quantity), &map)?;
+    fig(figures::depth_figure(&dir.join(&depth), &format!("{}: depth", mission.name), plan, sim), &depth)?;
+    fig(figures::profile_figure(&dir.join(&profile), &format!("{}: samples", mission.name), sim, &stations, quantity), &profile)?;
     Ok(())
 }
 

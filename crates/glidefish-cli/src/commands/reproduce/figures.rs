@@ -267,8 +267,15 @@ fn basin_files(f: &BasinFigure, csv: &Path, svg: &Path) -> CliResult {
     heat_map(&f.rows, &axes_meta(&f.axes, &f.components), &["time_s".to_string()], "convergence time (s); grey: not converged; ×: target", &title, &options, svg, time)
 }
 
+/// The dissertation's units for the figures' axes and legends: m0 in g, r_p1 in cm (the CSV
+/// keeps the SI keys).
+fn dissertation_units() -> crate::render::record::Typed {
+    use glidefish::units::Dimension;
+    crate::render::record::Typed::of(&[("m0_kg", "1g", Dimension::MASS), ("r_p1_m", "1cm", Dimension::LENGTH)])
+}
+
 fn sweep_files(f: &SweepFigure, csv: &Path, svg: &Path) -> CliResult {
-    let o = SweepOutput { format: Format::Csv, out: Some(csv.to_path_buf()), plot: Some(svg.to_path_buf()), x: Some(f.x.to_string()), y: Some(f.ys.join(",")), typed: Default::default() };
+    let o = SweepOutput { format: Format::Csv, out: Some(csv.to_path_buf()), plot: Some(svg.to_path_buf()), figure: Default::default(), x: Some(f.x.to_string()), y: Some(f.ys.join(",")), typed: dissertation_units() };
     crate::commands::sweep::write_spiral(&f.vehicle, &f.axes, &f.points, &o).map(|_| ())
 }
 

@@ -123,6 +123,8 @@ pub struct RunArgs {
     /// Write a figure (.svg, .png or .pdf), e.g. fig62.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Format of the metrics printed on standard output.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,

@@ -118,6 +118,8 @@ pub struct RunArgs {
     /// Write a figure (.svg, .png or .pdf): κ, τ, V against the reference and the three controls, e.g. track.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::cli::FigureArgs,
     /// Write the 3-D paths (.svg, .png or .pdf) against the reference helix placed through the end
     /// of the first run's path (Fig. 8.12), e.g. paths.svg.
     #[arg(long, value_parser = crate::render::paths::figure_arg)]
@@ -453,7 +455,7 @@ pub fn figure(path: &std::path::Path, title: &str, duration: f64, runs: &[(Strin
         panel("torsion τ (1/m)", &|k| k.measured.torsion, Some(&|k| k.reference.torsion)),
         panel("speed V (m/s)", &|k| k.measured.speed, Some(&|k| k.reference.speed)),
         panel("r_p1 (cm)", &|k| k.u[0] * 100.0, None),
-        panel("m0 (g)", &|k| k.u[1] * 1e3, None),
+        panel("m₀ (g)", &|k| k.u[1] * 1e3, None),
         panel("tail δ (deg)", &|k| k.u[2].to_degrees(), None),
     ];
     lines::stacked(path, title, "t (s)", Look::TimeHistory { t_end: duration }, &panels)
