@@ -468,19 +468,23 @@ fn draw_inset(
     root.draw(&Rectangle::new([(frame.x0, frame.y0), (frame.x1, frame.y1)], WHITE.filled())).map_err(draw_err)?;
     root.draw(&Rectangle::new([(frame.x0, frame.y0), (frame.x1, frame.y1)], C_LEADER.stroke_width(thin))).map_err(draw_err)?;
     let area = root.clone().shrink((frame.x0 + 1, frame.y0 + 1), ((w - 2) as u32, (h - 2) as u32));
-    let (dx, dy) = (axis_decimals(&zx, 3), axis_decimals(&zy, 4));
+    // as many parameter ticks as their labels fit side by side (two to four)
+    let (y_area, margins) = (st.u(24.0), st.u(8.0));
+    let label_w = st.text_width(&tick_label(zx.end, axis_decimals(&zx, 4)), Role::Tick) + st.u(6.0);
+    let nx = ((w - y_area - margins) / label_w.max(1)).clamp(2, 4) as usize;
+    let (dx, dy) = (axis_decimals(&zx, nx), axis_decimals(&zy, 4));
     let mut chart = ChartBuilder::on(&area)
         .margin(st.u(2.0))
         .margin_right(st.u(6.0))
         .x_label_area_size(st.u(10.0))
-        .y_label_area_size(st.u(24.0))
+        .y_label_area_size(y_area)
         .build_cartesian_2d(zx.clone(), zy.clone())
         .map_err(draw_err)?;
     let fx = move |v: &f64| tick_label(*v, dx);
     let fy = move |v: &f64| tick_label(*v, dy);
     chart
         .configure_mesh()
-        .x_labels(3)
+        .x_labels(nx)
         .y_labels(4)
         .light_line_style(TRANSPARENT)
         .bold_line_style(BLACK.mix(0.08).stroke_width(st.uu(0.3)))
@@ -570,7 +574,7 @@ fn place_label(at: Px, r: i32, (w, h): (i32, i32), covered: &[Px], taken: &[Rect
             let outside = if bx.inside(plot) { 0.0 } else { 1.0 };
             let cost = 1e6 * outside + 1e4 * clashes + 10.0 * hits + 30.0 * gi as f64 + di as f64;
             if best.as_ref().is_none_or(|b| cost < b.0) {
-                best = Some((cost, bx, gi > 1));
+                best = Some((cost, bx, gi >= 1));
             }
         }
     }
