@@ -820,6 +820,7 @@ mod tests {
             format: None,
             out: None,
             plot: None,
+            figure: Default::default(),
             y: None,
             guess: None,
             max_points: 20_000,

@@ -251,15 +251,9 @@ fn draw_panel(root: &Area, area: &Area, st: &Style, d: &Diagram, k: usize, xr: R
     let fy = move |v: &f64| tick_label(*v, dy);
     {
         let mut mesh = chart.configure_mesh();
-        mesh.x_labels(X_LABELS)
+        st.mesh(&mut mesh)
+            .x_labels(X_LABELS)
             .y_labels(Y_LABELS)
-            .max_light_lines(1)
-            .light_line_style(BLACK.mix(0.04).stroke_width(st.uu(0.3)))
-            .bold_line_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
-            .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
-            .set_all_tick_mark_size(st.u(2.0))
-            .label_style(st.font(Role::Tick))
-            .axis_desc_style(st.font(Role::Axis))
             .y_desc(d.y_labels[k].clone())
             .x_label_formatter(&fx)
             .y_label_formatter(&fy);

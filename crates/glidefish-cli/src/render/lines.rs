@@ -247,21 +247,13 @@ fn draw(area: &Area, st: &Style, c: &Chart, looks: &[(RGBColor, bool)]) -> Resul
         .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|x| e(&x))?;
-    chart
-        .configure_mesh()
+    st.mesh(&mut chart.configure_mesh())
         .x_labels(6)
         .y_labels(6)
-        .max_light_lines(1)
-        .light_line_style(BLACK.mix(0.04).stroke_width(st.uu(0.3)))
-        .bold_line_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
-        .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
-        .set_all_tick_mark_size(st.u(2.0))
         .x_desc(super::axis_label(c.x_label))
         .y_desc(super::axis_label(&c.panel.y_label))
         .x_label_formatter(&fx)
         .y_label_formatter(&fy)
-        .label_style(st.font(Role::Tick))
-        .axis_desc_style(st.font(Role::Axis))
         .draw()
         .map_err(|x| e(&x))?;
     for (p, &(col, dashed)) in curves.into_iter().zip(looks) {

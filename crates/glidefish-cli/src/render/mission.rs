@@ -151,25 +151,6 @@ fn head<'a>(root: &Area<'a>, st: &Style, (title_pt, legend_pt): (f64, f64), titl
     Ok(body)
 }
 
-/// The mesh of a chart in the figure style.
-macro_rules! styled_mesh {
-    ($chart:expr, $st:expr, $fx:expr, $fy:expr) => {
-        $chart
-            .configure_mesh()
-            .x_labels(6)
-            .y_labels(6)
-            .max_light_lines(1)
-            .light_line_style(BLACK.mix(0.04).stroke_width($st.uu(0.3)))
-            .bold_line_style(BLACK.mix(0.12).stroke_width($st.uu(0.4)))
-            .axis_style(BLACK.mix(0.7).stroke_width($st.axis_line()))
-            .set_all_tick_mark_size($st.u(2.0))
-            .label_style($st.font(Role::Tick))
-            .axis_desc_style($st.font(Role::Axis))
-            .x_label_formatter($fx)
-            .y_label_formatter($fy)
-    };
-}
-
 /// Tick formatters for the ranges `x` and `y` (one format per axis, a true minus sign).
 fn formats(x: &Range<f64>, y: &Range<f64>) -> (impl Fn(&f64) -> String, impl Fn(&f64) -> String) {
     let (dx, dy) = (axis_decimals(x, 6), axis_decimals(y, 6));
@@ -215,7 +196,7 @@ fn draw_map(body: &Area, st: &Style, plan: &Plan, run: &MissionRun, stations: &[
         .y_label_area_size(st.u(Y_AREA_PT))
         .build_cartesian_2d(xr, yr)
         .map_err(err)?;
-    styled_mesh!(chart, st, &fx, &fy).x_desc("east (m)").y_desc("north (m)").draw().map_err(err)?;
+    st.mesh(&mut chart.configure_mesh()).x_labels(6).y_labels(6).x_label_formatter(&fx).y_label_formatter(&fy).x_desc("east (m)").y_desc("north (m)").draw().map_err(err)?;
     chart.draw_series(DashedLineSeries::new(planned.iter().map(|p| (p.east, p.north)), st.uu(3.0), st.uu(1.8), INK.stroke_width(st.uu(0.8)))).map_err(err)?;
     let blue = PALETTE[0];
     let track: Vec<(f64, f64)> = thin(&run.track.iter().map(|p| (p.east, p.north)).collect::<Vec<_>>());
@@ -321,7 +302,7 @@ fn draw_depth(body: &Area, st: &Style, plan: &Plan, run: &MissionRun) -> Result<
         .y_label_area_size(st.u(Y_AREA_PT))
         .build_cartesian_2d(0.0..t1, d1..d0)
         .map_err(err)?;
-    styled_mesh!(chart, st, &fx, &fy).x_desc("time t (s)").y_desc("depth z (m)").draw().map_err(err)?;
+    st.mesh(&mut chart.configure_mesh()).x_labels(6).y_labels(6).x_label_formatter(&fx).y_label_formatter(&fy).x_desc("time t (s)").y_desc("depth z (m)").draw().map_err(err)?;
     chart.draw_series(DashedLineSeries::new(planned.iter().map(|p| (p.t, p.depth)), st.uu(3.0), st.uu(1.8), INK.stroke_width(st.uu(0.8)))).map_err(err)?;
     let track: Vec<(f64, f64)> = thin(&run.track.iter().map(|p| (p.t, p.depth)).collect::<Vec<_>>());
     chart.draw_series(LineSeries::new(track, PALETTE[0].stroke_width(st.line()))).map_err(err)?;
@@ -368,7 +349,7 @@ fn draw_profile(body: &Area, st: &Style, run: &MissionRun, under: &[(usize, Opti
         .y_label_area_size(st.u(Y_AREA_PT))
         .build_cartesian_2d(r0..r1, d1..d0)
         .map_err(err)?;
-    styled_mesh!(chart, st, &fx, &fy).x_desc(quantity_label(quantity)).y_desc("depth z (m)").draw().map_err(err)?;
+    st.mesh(&mut chart.configure_mesh()).x_labels(6).y_labels(6).x_label_formatter(&fx).y_label_formatter(&fy).x_desc(quantity_label(quantity)).y_desc("depth z (m)").draw().map_err(err)?;
     for (k, g) in groups.iter().enumerate() {
         let c = PALETTE[k % PALETTE.len()];
         let pts: Vec<(f64, f64)> = under.iter().filter(|u| u.1 == *g).map(|&(i, _)| (run.samples[i].reading, run.samples[i].depth)).collect();

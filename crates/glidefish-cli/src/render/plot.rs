@@ -676,15 +676,9 @@ fn draw_panel(area: &Area, st: &Style, t: &[f64], t_range: Range<f64>, p: &Panel
     let no_label = |_: &f64| String::new();
     {
         let mut mesh = chart.configure_mesh();
-        mesh.x_labels(X_LABELS)
+        st.mesh(&mut mesh)
+            .x_labels(X_LABELS)
             .y_labels(Y_LABELS)
-            .max_light_lines(1)
-            .light_line_style(BLACK.mix(0.04).stroke_width(st.uu(0.3)))
-            .bold_line_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
-            .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
-            .set_all_tick_mark_size(st.u(2.0))
-            .label_style(st.font(Role::Tick))
-            .axis_desc_style(st.font(Role::Axis))
             .y_desc(p.y_desc.clone())
             .y_label_formatter(&fy);
         if bottom {

@@ -7,6 +7,8 @@
 //! figure: a single-column figure (3.5 in) and a double-column one (7 in) carry the same
 //! 7–9 pt text, as a journal sets it.
 
+use plotters::chart::MeshStyle;
+use plotters::coord::ranged1d::Ranged;
 use plotters::prelude::*;
 use plotters::style::{FontDesc, FontFamily};
 
@@ -162,6 +164,18 @@ impl Style {
         let mut style = TextStyle::from(FontDesc::new(FontFamily::Name(super::plot::FONT), size, FontStyle::Normal));
         style.color = INK.to_backend_color();
         style
+    }
+
+    /// The figure style on a chart's mesh: faint grid lines, 0.6 pt axes, 2 pt ticks, tick
+    /// labels and axis descriptions in their fonts.
+    pub fn mesh<'m, 'a, 'b, X: Ranged, Y: Ranged, DB: DrawingBackend>(&self, mesh: &'m mut MeshStyle<'a, 'b, X, Y, DB>) -> &'m mut MeshStyle<'a, 'b, X, Y, DB> {
+        mesh.max_light_lines(1)
+            .light_line_style(BLACK.mix(0.04).stroke_width(self.uu(0.3)))
+            .bold_line_style(BLACK.mix(0.12).stroke_width(self.uu(0.4)))
+            .axis_style(BLACK.mix(0.7).stroke_width(self.axis_line()))
+            .set_all_tick_mark_size(self.u(2.0))
+            .label_style(self.font(Text::Tick))
+            .axis_desc_style(self.font(Text::Axis))
     }
 
     /// The width of `text` in `role`'s font, in drawing units (measured with the embedded
