@@ -34,7 +34,7 @@ pub enum SagittalCmd {
     /// the gain H0 (6.37), observability and the error dynamics.
     Observer(ObserverArgs),
     /// Closed-loop runs (Figs 6.2–6.6, P/PI comparisons) with metrics, CSV and plots.
-    Run(run::RunArgs),
+    Run(Box<run::RunArgs>),
 }
 
 pub fn run(c: SagittalCmd) -> CliResult {
@@ -42,7 +42,7 @@ pub fn run(c: SagittalCmd) -> CliResult {
         SagittalCmd::Equilibrium(a) => print_output(a.format, equilibrium(a)),
         SagittalCmd::Stability(a) => print_output(a.format, stability::stability(a)),
         SagittalCmd::Observer(a) => print_output(a.format, observer(a)),
-        SagittalCmd::Run(a) => run::run(a),
+        SagittalCmd::Run(a) => run::run(*a),
     }
 }
 

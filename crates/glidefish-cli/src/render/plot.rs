@@ -388,7 +388,7 @@ pub(crate) fn title_lines(st: &Style, title: &str, room_pt: f64) -> (f64, Vec<St
     let mut lines: Vec<String> = Vec::new();
     for part in parts {
         match lines.last_mut() {
-            Some(l) if width(pt, &format!("{l}{part}").trim_end()) <= room => l.push_str(part),
+            Some(l) if width(pt, format!("{l}{part}").trim_end()) <= room => l.push_str(part),
             _ => lines.push(part.to_string()),
         }
     }

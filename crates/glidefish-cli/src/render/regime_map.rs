@@ -142,7 +142,7 @@ fn render(root: &Area, st: &Style, (title_pt, side): (f64, f64), grid: &RegimeGr
         // the key points fall on the integers (one per grid value): their labels are the values
         let label = |vals: &[f64], every: usize, v: &f64| {
             let i = v.round();
-            if (v - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < vals.len() && (i as usize) % every == 0 {
+            if (v - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < vals.len() && (i as usize).is_multiple_of(every) {
                 short(vals[i as usize])
             } else {
                 String::new()
