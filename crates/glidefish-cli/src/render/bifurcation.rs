@@ -294,22 +294,37 @@ fn draw_panel(root: &Area, area: &Area, st: &Style, d: &Diagram, k: usize, xr: R
         .map(|(s, i)| (to_px(&(s.point.x, s.point.y[k])), s.kind, colour(i), s.label.as_str()))
         .collect();
     taken.extend(marks.iter().map(|m| Rect { x0: m.0 .0 - r, y0: m.0 .1 - r, x1: m.0 .0 + r + 1, y1: m.0 .1 + r + 1 }));
+    // the labels first, then the inset where it hides no marker and no label if it can; a
+    // label the inset still covers moves
+    let size = |label: &str| (st.text_width(label, Role::Tick) + st.u(3.0), st.u(Role::Tick.pt() + 2.0));
+    let mut boxes: Vec<Option<(Rect, bool)>> = Vec::new();
+    for &(at, _, _, label) in &marks {
+        let placed = (!label.is_empty()).then(|| place_label(at, r, size(label), &covered, &taken, &plot_rect));
+        if let Some((bx, _)) = placed {
+            taken.push(bx);
+        }
+        boxes.push(placed);
+    }
     if let Some(zx) = zoom {
         if let Some(inset) = draw_inset(root, st, d, k, zx, &coord, &plot_rect, &covered, &taken)? {
-            taken.push(inset);
+            for i in 0..marks.len() {
+                let Some((bx, _)) = boxes[i] else { continue };
+                if bx.overlaps(&inset) {
+                    let others: Vec<Rect> = taken.iter().copied().filter(|t| *t != bx).chain(std::iter::once(inset)).collect();
+                    let moved = place_label(marks[i].0, r, size(marks[i].3), &covered, &others, &plot_rect);
+                    taken.retain(|t| *t != bx);
+                    taken.push(moved.0);
+                    boxes[i] = Some(moved);
+                }
+            }
         }
     }
     for &(at, kind, c, _) in &marks {
         draw_marker(root, st, at, kind, c, r)?;
     }
     let font = st.font(Role::Tick);
-    for &(at, _, _, label) in &marks {
-        if label.is_empty() {
-            continue;
-        }
-        let (w, h) = (st.text_width(label, Role::Tick), st.u(Role::Tick.pt()));
-        let (bx, lead) = place_label(at, r, (w + st.u(3.0), h + st.u(2.0)), &covered, &taken, &plot_rect);
-        taken.push(bx);
+    for (&(at, _, _, label), placed) in marks.iter().zip(&boxes) {
+        let Some((bx, lead)) = *placed else { continue };
         if lead {
             let centre = ((bx.x0 + bx.x1) / 2, (bx.y0 + bx.y1) / 2);
             let end = nearest_on(&bx, at);
