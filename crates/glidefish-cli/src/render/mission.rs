@@ -19,7 +19,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::canvas::Area;
 use super::plot::{axis_decimals, draw_legend_wrapped, draw_title, legend_rows, tick_label, title_strip_pt, LegendEntry, Marker, ROW_PT as LEGEND_ROW_PT};
-use super::style::{Style, Text as Role, INK};
+use super::style::{Style, Text as Role, GREY, INK};
 use super::PALETTE;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -227,8 +227,15 @@ fn draw_map(body: &Area, st: &Style, plan: &Plan, run: &MissionRun, stations: &[
         boxes.extend([(x - w / 2, y - r - gy - h), (x - w / 2, y + r + gy)]);
         let outside = |x0: i32, y0: i32| x0 < px.start || x0 + w > px.end || y0 < py.start || y0 + h > py.end;
         let cost = |(i, &(x0, y0)): (usize, &(i32, i32))| 100_000 * outside(x0, y0) as usize + 1000 * taken.iter().filter(|t| x0 < t[2] && t[0] < x0 + w && y0 < t[3] && t[1] < y0 + h).count() + i;
-        let (x0, y0) = boxes.iter().enumerate().min_by_key(|&(i, b)| cost((i, b))).map(|(_, b)| *b).expect("candidates");
+        let (i, (x0, y0)) = boxes.iter().enumerate().min_by_key(|&(i, b)| cost((i, b))).map(|(i, b)| (i, *b)).expect("candidates");
         taken.push([x0, y0, x0 + w, y0 + h]);
+        if i >= 4 {
+            // away from its triangle: a thin leader line to the name's nearest edge
+            let end = (x.clamp(x0, x0 + w), y.clamp(y0, y0 + h));
+            let area = chart.plotting_area().strip_coord_spec();
+            let (ox, oy) = area.get_base_pixel();
+            area.draw(&PathElement::new(vec![(x - ox, y - oy), (end.0 - ox, end.1 - oy)], GREY.stroke_width(st.uu(0.5)))).map_err(err)?;
+        }
         root_text(&chart, st, name, (x0, y0), Pos::new(HPos::Left, VPos::Top))?;
     }
     colour_bar(&bar, st, r0, r1, &quantity_label(quantity))
