@@ -97,7 +97,7 @@ pub struct Layout {
 
 impl Default for Layout {
     fn default() -> Self {
-        Layout { style: Style::default(), panels: PanelId::ALL.to_vec() }
+        Layout { style: super::style::chosen_width().map(Style::new).unwrap_or_default(), panels: PanelId::ALL.to_vec() }
     }
 }
 
@@ -388,7 +388,7 @@ pub(crate) fn title_lines(st: &Style, title: &str, room_pt: f64) -> (f64, Vec<St
     let mut lines: Vec<String> = Vec::new();
     for part in parts {
         match lines.last_mut() {
-            Some(l) if width(pt, &format!("{l}{part}").trim_end()) <= room => l.push_str(part),
+            Some(l) if width(pt, format!("{l}{part}").trim_end()) <= room => l.push_str(part),
             _ => lines.push(part.to_string()),
         }
     }
@@ -676,15 +676,9 @@ fn draw_panel(area: &Area, st: &Style, t: &[f64], t_range: Range<f64>, p: &Panel
     let no_label = |_: &f64| String::new();
     {
         let mut mesh = chart.configure_mesh();
-        mesh.x_labels(X_LABELS)
+        st.mesh(&mut mesh)
+            .x_labels(X_LABELS)
             .y_labels(Y_LABELS)
-            .max_light_lines(1)
-            .light_line_style(BLACK.mix(0.04).stroke_width(st.uu(0.3)))
-            .bold_line_style(BLACK.mix(0.12).stroke_width(st.uu(0.4)))
-            .axis_style(BLACK.mix(0.7).stroke_width(st.axis_line()))
-            .set_all_tick_mark_size(st.u(2.0))
-            .label_style(st.font(Role::Tick))
-            .axis_desc_style(st.font(Role::Axis))
             .y_desc(p.y_desc.clone())
             .y_label_formatter(&fy);
         if bottom {
@@ -748,17 +742,17 @@ pub(crate) enum Marker {
     Triangle,
 }
 
-struct LegendEntry {
+pub(crate) struct LegendEntry {
     label: String,
     color: RGBColor,
     marker: Marker,
 }
 
 impl LegendEntry {
-    fn line(label: &str, color: RGBColor) -> Self {
+    pub(crate) fn line(label: &str, color: RGBColor) -> Self {
         LegendEntry { label: label.to_string(), color, marker: Marker::Line }
     }
-    fn marker(label: &str, color: RGBColor, marker: Marker) -> Self {
+    pub(crate) fn marker(label: &str, color: RGBColor, marker: Marker) -> Self {
         LegendEntry { label: label.to_string(), color, marker }
     }
 }
@@ -766,7 +760,7 @@ impl LegendEntry {
 /// Legend geometry in points: key length, gap after an entry, row height.
 const KEY_PT: f64 = 12.0;
 const GAP_PT: f64 = 7.0;
-const ROW_PT: f64 = 9.0;
+pub(crate) const ROW_PT: f64 = 9.0;
 
 fn legend_entry_width(st: &Style, e: &LegendEntry) -> i32 {
     st.u(KEY_PT + 3.0) + st.text_width(&e.label, Role::Tick)
@@ -796,7 +790,7 @@ fn draw_legend_entry(area: &Area, st: &Style, (x, y): (i32, i32), e: &LegendEntr
 }
 
 /// The rows [`draw_legend_wrapped`] takes for `entries` between `x0` and `x_max`.
-fn legend_rows(st: &Style, entries: &[LegendEntry], x0: i32, x_max: i32) -> usize {
+pub(crate) fn legend_rows(st: &Style, entries: &[LegendEntry], x0: i32, x_max: i32) -> usize {
     let (mut x, mut rows) = (x0, 1);
     for e in entries {
         let w = legend_entry_width(st, e);
@@ -810,7 +804,7 @@ fn legend_rows(st: &Style, entries: &[LegendEntry], x0: i32, x_max: i32) -> usiz
 }
 
 /// Entries left to right, wrapping to a new row before `x_max`.
-fn draw_legend_wrapped(area: &Area, st: &Style, (x0, y0): (i32, i32), x_max: i32, entries: &[LegendEntry]) -> Result<(), String> {
+pub(crate) fn draw_legend_wrapped(area: &Area, st: &Style, (x0, y0): (i32, i32), x_max: i32, entries: &[LegendEntry]) -> Result<(), String> {
     let (mut x, mut y) = (x0, y0);
     for e in entries {
         let w = legend_entry_width(st, e);
