@@ -67,3 +67,14 @@ fn bad_energy_values_are_named() {
     let e = parse_vehicle(&format!("energy = 3\n{GRACE}"), "bad.toml").unwrap_err();
     assert!(e.to_string().contains("a table [energy]"), "{e}");
 }
+
+/// `energy` or `limits` written as a value, not a table: an error naming the table and its keys.
+#[test]
+fn optional_tables_that_are_not_tables_are_named() {
+    let base = glidefish::vehicle::builtin::source("grace").unwrap();
+    for (name, keys) in [("energy", "pump"), ("limits", "depth_rating")] {
+        let text = format!("{name} = 3\n{base}");
+        let e = glidefish::vehicle::parse_vehicle(&text, "test.toml").unwrap_err().to_string();
+        assert!(e.contains(&format!("a table [{name}] holding")) && e.contains(keys), "{e}");
+    }
+}

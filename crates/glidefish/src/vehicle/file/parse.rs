@@ -372,36 +372,15 @@ impl<'s> Parser<'s> {
         let r_p1 = self.actuator(at, &ACTUATORS[1], &mut fields)?;
         let tail = self.actuator(at, &ACTUATORS[2], &mut fields)?;
 
-        // [energy] (optional; absent fields take the assumed defaults)
-        let energy = match find(root, "energy") {
+        // [energy] (optional; absent fields take the assumed defaults) and [limits]
+        // (optional; absent fields are not known)
+        let energy = match self.optional_table(root, "energy", &ENERGY)? {
+            Some(t) => self.energy(t, &mut fields)?,
             None => EnergyModel::default(),
-            Some((_, v)) => match v.get_ref() {
-                DeValue::Table(t) => self.energy(t, &mut fields)?,
-                other => {
-                    return Err(VehicleError::WrongType {
-                        at: self.at(v.span()),
-                        path: "energy".into(),
-                        expected: format!("a table [energy] holding {}", keys_of(&ENERGY).join(", ")),
-                        found: type_name(other).to_string(),
-                    })
-                }
-            },
         };
-
-        // [limits] (optional; absent fields are not known)
-        let limits = match find(root, "limits") {
+        let limits = match self.optional_table(root, "limits", &LIMITS)? {
+            Some(t) => self.limits(t, &mut fields)?,
             None => OperatingLimits::default(),
-            Some((_, v)) => match v.get_ref() {
-                DeValue::Table(t) => self.limits(t, &mut fields)?,
-                other => {
-                    return Err(VehicleError::WrongType {
-                        at: self.at(v.span()),
-                        path: "limits".into(),
-                        expected: format!("a table [limits] holding {}", keys_of(&LIMITS).join(", ")),
-                        found: type_name(other).to_string(),
-                    })
-                }
-            },
         };
 
         fields.sort_by_key(|(start, _)| *start);
@@ -888,6 +867,23 @@ impl<'s> Parser<'s> {
             fields.push((read.key_start, read.info));
         }
         Ok(e)
+    }
+
+    /// The optional top-level table `name` holding the fields `specs`: `None` if absent, an
+    /// error if `name` is not a table.
+    fn optional_table<'a, 'i>(&self, root: &'a DeTable<'i>, name: &str, specs: &[Spec]) -> Result<Option<&'a DeTable<'i>>, VehicleError> {
+        match find(root, name) {
+            None => Ok(None),
+            Some((_, v)) => match v.get_ref() {
+                DeValue::Table(t) => Ok(Some(t)),
+                other => Err(VehicleError::WrongType {
+                    at: self.at(v.span()),
+                    path: name.into(),
+                    expected: format!("a table [{name}] holding {}", keys_of(specs).join(", ")),
+                    found: type_name(other).to_string(),
+                }),
+            },
+        }
     }
 
     fn limits(&self, table: &DeTable<'_>, fields: &mut Vec<(usize, FieldInfo)>) -> Result<OperatingLimits, VehicleError> {
