@@ -2,6 +2,8 @@
 //! the thread count and the block size, a resumed run gives the file of an uninterrupted
 //! one, the corners of the map fall in the regimes the lead measured on Grace, and a map that
 //! cannot be run is refused before any row.
+// cells[row * columns + column] spelled out for the reader, zeros included
+#![allow(clippy::erasing_op, clippy::identity_op)]
 
 use glidefish::ensemble::runner::file::{FileOptions, Resume};
 use glidefish::ensemble::runner::{MemorySink, NoProgress, Ran, RunnerError, TableRow};
