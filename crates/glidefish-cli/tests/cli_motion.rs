@@ -32,7 +32,7 @@ fn tumbling_and_not_settled_are_named() {
     let err = simulate("17g", "0.2cm", "57.5deg");
     assert!(err.contains("long-time motion: tumbling: rolls over at t = 444.5 s, 27 roll-overs, 0 pitch-overs, mean speed 0.0724 m/s"), "{err}");
     let err = simulate("7g", "0.4cm", "50deg");
-    assert!(err.contains("long-time motion: not settled within 600.0 s (still changing: angle spread 2.42e-3 rad (tolerance 1e-4)"), "{err}");
+    assert!(err.contains("long-time motion: not settled within 600.0 s (still changing: angle spread 1.39e-1 deg (tolerance 5.730e-3 deg)"), "{err}");
 }
 
 #[test]

@@ -522,17 +522,15 @@ pub(crate) fn class_text(c: &MotionClass, simulated: f64) -> String {
                 .changing
                 .iter()
                 .map(|c| {
-                    let unit = match c.quantity {
-                        "angle" => " rad",
-                        "velocity" => " m/s",
-                        "rate" => " rad/s",
-                        _ => "",
-                    };
                     if c.quantity == "growth" {
                         return format!("rests near an unstable steady motion, largest Re λ {:+.2e} 1/s", c.value);
                     }
+                    let (unit, k) = c.unit();
+                    let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
                     let what = if c.quantity == "field" { "field norm".to_string() } else { format!("{} spread", c.quantity) };
-                    format!("{what} {:.2e}{unit} (tolerance {:e})", c.value, c.tolerance)
+                    // the tolerance to three digits in degrees, exactly as given otherwise
+                    let tol = if k == 1.0 { format!("{:e}", c.tolerance) } else { format!("{:.3e}", c.tolerance * k) };
+                    format!("{what} {:.2e}{unit} (tolerance {tol}{unit})", c.value * k)
                 })
                 .collect();
             let mut t = format!("not settled within {simulated:.1} s");

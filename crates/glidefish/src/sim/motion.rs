@@ -215,9 +215,9 @@ pub struct Tumbling {
     pub mean_speed: f64,
 }
 
-/// One quantity that was still changing when the run ended.
+/// One quantity that was still changing when the run ended. Serialized with its unit, the
+/// angle in degrees: `{"quantity": "angle", "unit": "deg", "value": …, "tolerance": …}`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Change {
     /// "angle" (rad), "velocity" (m/s), "rate" (rad/s), "field" (max-norm of the reduced
     /// field) or "growth" (1/s: the largest real part of the linearisation at the last sample
@@ -226,6 +226,34 @@ pub struct Change {
     /// Its spread over the final window (the field: its norm at the last sample).
     pub value: f64,
     pub tolerance: f64,
+}
+
+impl Change {
+    /// The unit it is shown in and the factor from the SI value held: angles in degrees
+    /// (docs/output-conventions.md), the field norm without a unit.
+    pub fn unit(&self) -> (&'static str, f64) {
+        match self.quantity {
+            "angle" => ("deg", 1f64.to_degrees()),
+            "velocity" => ("m/s", 1.0),
+            "rate" => ("rad/s", 1.0),
+            "growth" => ("1/s", 1.0),
+            _ => ("", 1.0),
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Change {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let (unit, k) = self.unit();
+        let mut m = s.serialize_map(Some(4))?;
+        m.serialize_entry("quantity", self.quantity)?;
+        m.serialize_entry("unit", unit)?;
+        m.serialize_entry("value", &(self.value * k))?;
+        m.serialize_entry("tolerance", &(self.tolerance * k))?;
+        m.end()
+    }
 }
 
 /// No steady state, cycle or tumbling within the run.
