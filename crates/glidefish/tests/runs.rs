@@ -120,14 +120,15 @@ fn sweeps_report_each_stage_item_by_item() {
     let watched = spiral_grid_with(&v, &m0, &rp1, &tail, &opts, &log).unwrap();
     assert_eq!(watched, spiral_grid(&v, &m0, &rp1, &tail, &opts).unwrap());
     let stages = log.stages.lock().unwrap().clone();
-    assert_eq!(stages[..2], [(Stage::Continuation, 30), (Stage::Branches, 6)]);
+    let (points, lines) = ((m0.len() * rp1.len() * tail.len()) as u64, (m0.len() * rp1.len()) as u64);
+    assert_eq!(stages[..2], [(Stage::Continuation, points), (Stage::Branches, lines)]);
     assert!(stages[2..].iter().enumerate().all(|(k, (s, n))| *s == Stage::Simulation { round: k + 1 } && *n >= 1), "{stages:?}");
-    // every item ticks once: 30 points, 6 lines, and each round's simulations
+    // every item ticks once: the points, the lines, and each round's simulations
     let mut ticks = log.ticks.lock().unwrap().clone();
     let items: u64 = stages.iter().map(|s| s.1).sum();
     assert_eq!(ticks.len() as u64, items);
     ticks.sort_unstable();
-    assert_eq!(ticks.iter().filter(|&&t| t == 30).count(), 1, "the continuation stage counts to its total");
+    assert!(ticks.contains(&points), "the continuation stage counts to its total");
 
     let log = Log::default();
     let g = glide_grid_with(&v, &[0.02, 0.03], &[0.003, 0.005, 0.007], &NewtonOptions::default(), &log).unwrap();

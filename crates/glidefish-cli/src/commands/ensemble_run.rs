@@ -123,6 +123,14 @@ fn rate_text_of(per_sec: f64, items: &str) -> String {
     format!("{} {items}/s", glidefish::units::range::thousands(r))
 }
 
+/// Move `bar` to `done` unless it is already past: positions from several threads arrive out
+/// of order, and a bar only moves forward.
+fn forward(bar: &ProgressBar, done: u64) {
+    if done > bar.position() {
+        bar.set_position(done);
+    }
+}
+
 /// The progress bar of a sweep (`glidefish::equilibrium::sweep::SweepProgress`): one bar per
 /// stage ("solving points", "tracing tail-angle branches", "simulating doubtful points"),
 /// moving as the worker threads finish items; on a terminal unless `--quiet`.
@@ -159,9 +167,8 @@ impl glidefish::equilibrium::sweep::SweepProgress for SweepBar {
     }
     fn done(&self, done: u64) {
         if let Ok(slot) = self.bar.read() {
-            // positions from several threads arrive out of order: the bar only moves forward
-            if let Some(b) = slot.as_ref().filter(|b| done > b.position()) {
-                b.set_position(done);
+            if let Some(b) = slot.as_ref() {
+                forward(b, done);
             }
         }
     }
@@ -186,18 +193,11 @@ impl Progress for Bar {
         b.set_style(points_style("{msg} [{bar:40}] {human_pos}/{human_len} ({rate}, ETA {eta})"));
         b.set_message(self.what.to_string());
         let shared = b.clone();
-        // positions from several threads arrive out of order: the bar only moves forward
-        self.tick = Some(Box::new(move |done| {
-            if done > shared.position() {
-                shared.set_position(done);
-            }
-        }));
+        self.tick = Some(Box::new(move |done| forward(&shared, done)));
         self.bar = b;
     }
     fn advanced(&mut self, done: u64) {
-        if done > self.bar.position() {
-            self.bar.set_position(done);
-        }
+        forward(&self.bar, done);
     }
     fn finished(&mut self) {
         self.bar.finish_and_clear();

@@ -23,10 +23,9 @@ pub const LOW_SPEED: f64 = 0.02;
 /// The domain of the hydrodynamic model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelDomain {
-    /// Largest |α| the coefficients hold for (rad).
-    pub alpha_max: f64,
-    /// Whether `alpha_max` is the assumption [`ASSUMED_FITTED_ALPHA`] rather than the vehicle's.
-    pub alpha_assumed: bool,
+    /// Largest |α| the coefficients were fitted for (rad), if known; `None`: the assumption
+    /// [`ASSUMED_FITTED_ALPHA`] ([`ModelDomain::alpha_max`]).
+    pub fitted_alpha_max: Option<f64>,
     /// Smallest speed the model is used at (m/s).
     pub speed_min: f64,
     /// The vehicle's depth rating (m, positive down), if known.
@@ -35,7 +34,7 @@ pub struct ModelDomain {
 
 impl Default for ModelDomain {
     fn default() -> Self {
-        ModelDomain { alpha_max: ASSUMED_FITTED_ALPHA, alpha_assumed: true, speed_min: LOW_SPEED, depth_rating: None }
+        ModelDomain { fitted_alpha_max: None, speed_min: LOW_SPEED, depth_rating: None }
     }
 }
 
@@ -44,7 +43,12 @@ impl ModelDomain {
     /// gives them, the assumptions of [`Default`] otherwise.
     pub fn of(vehicle: &Vehicle) -> Self {
         let l = &vehicle.limits;
-        ModelDomain { alpha_max: l.fitted_alpha_max.unwrap_or(ASSUMED_FITTED_ALPHA), alpha_assumed: l.fitted_alpha_max.is_none(), depth_rating: l.depth_rating, ..ModelDomain::default() }
+        ModelDomain { fitted_alpha_max: l.fitted_alpha_max, depth_rating: l.depth_rating, ..ModelDomain::default() }
+    }
+
+    /// The |α| limit watched (rad): the fitted range if known, else the assumption.
+    pub fn alpha_max(&self) -> f64 {
+        self.fitted_alpha_max.unwrap_or(ASSUMED_FITTED_ALPHA)
     }
 }
 
@@ -145,7 +149,7 @@ impl DomainMonitor {
         let d = derived(&s.state);
         let depth = s.state[2];
         let checks = [
-            (Leaves::AngleOfAttack, self.domain.alpha_max, d.alpha.abs(), d.speed >= self.domain.speed_min && d.alpha.abs() > self.domain.alpha_max, true, self.domain.alpha_assumed),
+            (Leaves::AngleOfAttack, self.domain.alpha_max(), d.alpha.abs(), d.speed >= self.domain.speed_min && d.alpha.abs() > self.domain.alpha_max(), true, self.domain.fitted_alpha_max.is_none()),
             (Leaves::LowSpeed, self.domain.speed_min, d.speed, d.speed < self.domain.speed_min, false, false),
             (Leaves::Depth, self.domain.depth_rating.unwrap_or(f64::INFINITY), depth, self.domain.depth_rating.is_some_and(|r| depth > r), true, false),
         ];
@@ -208,7 +212,7 @@ mod tests {
         assert_eq!(ModelDomain::of(&v), ModelDomain::default());
         v.limits = crate::vehicle::OperatingLimits { depth_rating: Some(5.0), fitted_alpha_max: Some(25f64.to_radians()) };
         let d = ModelDomain::of(&v);
-        assert_eq!((d.depth_rating, d.alpha_max, d.alpha_assumed), (Some(5.0), 25f64.to_radians(), false));
+        assert_eq!((d.depth_rating, d.alpha_max(), d.fitted_alpha_max.is_some()), (Some(5.0), 25f64.to_radians(), true));
         let mut m = DomainMonitor::new(d);
         // α = 20°: inside the vehicle's 25°, outside the assumed 15°
         m.observe(&sample(1.0, [0.3, 0.0, 0.3 * 20f64.to_radians().tan()], 6.0));

@@ -100,12 +100,7 @@ mod tick_serial {
     }
 
     pub fn flags<S: Serializer>(b: &[bool; 3], s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut m = s.serialize_map(Some(3))?;
-        for (k, v) in ["r_p1", "m0", "tail"].iter().zip(b) {
-            m.serialize_entry(k, v)?;
-        }
-        m.end()
+        keyed(s, &[("r_p1", b[0]), ("m0", b[1]), ("tail", b[2])])
     }
 }
 

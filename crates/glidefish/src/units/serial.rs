@@ -17,9 +17,9 @@ pub fn deg_opt<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> 
     }
 }
 
-/// Numbers written as one JSON object, under the keys given (each key with its unit), for a
+/// Values written as one JSON object, under the keys given (each key with its unit), for a
 /// fixed-order array whose entries have different meanings and units.
-pub fn keyed<S: Serializer>(s: S, entries: &[(&str, f64)]) -> Result<S::Ok, S::Error> {
+pub fn keyed<S: Serializer, T: serde::Serialize>(s: S, entries: &[(&str, T)]) -> Result<S::Ok, S::Error> {
     use serde::ser::SerializeMap;
     let mut m = s.serialize_map(Some(entries.len()))?;
     for (k, v) in entries {
